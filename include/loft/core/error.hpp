@@ -78,7 +78,8 @@ class NumericalError : public Error {
 class Cancelled : public Error {
  public:
   /// \param stage the stage that was running when the cancel request arrived
-  explicit Cancelled(const std::string& stage) : Error(stage, "cancelled by the progress callback") {}
+  explicit Cancelled(const std::string& stage)
+      : Error(stage, "cancelled by the progress callback") {}
 };
 
 /// A member was called before the object was computed, or with arguments that violate its

@@ -14,7 +14,7 @@ enum class Info {
   NotComputed,     ///< `compute()` has not been called (or was reset).
   NoConvergence,   ///< An iterative method stopped before meeting its tolerance.
   NumericalIssue,  ///< A factorisation or evaluation broke down (not positive definite, NaN, ...).
-  InvalidInput     ///< The input was rejected; used by APIs that return a status instead of throwing.
+  InvalidInput  ///< The input was rejected; used by APIs that return a status instead of throwing.
 };
 
 /// A short English name for `info`, e.g. `"NoConvergence"`.

@@ -14,8 +14,8 @@
 /// | `static int ambient_dimension(const Mesh&)` | the run-time ambient dimension |
 /// | `static Index num_vertices(const Mesh&)` | `#V` |
 /// | `static Index num_simplices(const Mesh&)` | `#S`, the number of top simplices |
-/// | `static Index simplex_vertex(const Mesh&, Index s, int k)` | vertex `k` (0..K) of simplex `s` |
-/// | `static Scalar coordinate(const Mesh&, Index v, int d)` | coordinate `d` of vertex `v` |
+/// | `static Index simplex_vertex(const Mesh&, Index s, int k)` | vertex `k` (0..K) of simplex `s`
+/// | | `static Scalar coordinate(const Mesh&, Index v, int d)` | coordinate `d` of vertex `v` |
 ///
 /// `loft::SimplexMesh` (simplex_mesh.hpp) is the default model; the OpenMesh adapter is another.
 /// `loft::is_mesh_v<Mesh>` tells whether a type models the concept, and `LOFT_ASSERT_MESH(Mesh)`
@@ -43,16 +43,17 @@ struct is_mesh_impl : std::false_type {};
 
 template <class T>
 struct is_mesh_impl<
-    T, std::void_t<typename mesh_traits<T>::Scalar, typename mesh_traits<T>::Index,
-                   decltype(mesh_traits<T>::dimension), decltype(mesh_traits<T>::simplex_dimension),
-                   decltype(mesh_traits<T>::ambient_dimension(std::declval<const T&>())),
-                   decltype(mesh_traits<T>::num_vertices(std::declval<const T&>())),
-                   decltype(mesh_traits<T>::num_simplices(std::declval<const T&>())),
-                   decltype(mesh_traits<T>::simplex_vertex(
-                       std::declval<const T&>(), std::declval<typename mesh_traits<T>::Index>(), 0)),
-                   decltype(mesh_traits<T>::coordinate(
-                       std::declval<const T&>(), std::declval<typename mesh_traits<T>::Index>(),
-                       0))>> : std::true_type {};
+    T,
+    std::void_t<typename mesh_traits<T>::Scalar, typename mesh_traits<T>::Index,
+                decltype(mesh_traits<T>::dimension), decltype(mesh_traits<T>::simplex_dimension),
+                decltype(mesh_traits<T>::ambient_dimension(std::declval<const T&>())),
+                decltype(mesh_traits<T>::num_vertices(std::declval<const T&>())),
+                decltype(mesh_traits<T>::num_simplices(std::declval<const T&>())),
+                decltype(mesh_traits<T>::simplex_vertex(
+                    std::declval<const T&>(), std::declval<typename mesh_traits<T>::Index>(), 0)),
+                decltype(mesh_traits<T>::coordinate(
+                    std::declval<const T&>(), std::declval<typename mesh_traits<T>::Index>(), 0))>>
+    : std::true_type {};
 }  // namespace detail
 
 /// True when `mesh_traits<Mesh>` provides every member of the mesh-traits concept.
@@ -60,8 +61,8 @@ template <class Mesh>
 inline constexpr bool is_mesh_v = detail::is_mesh_impl<Mesh>::value;
 
 /// Fails compilation with a readable message when `Mesh` does not model the mesh-traits concept.
-#define LOFT_ASSERT_MESH(Mesh)                                                       \
-  static_assert(::loft::is_mesh_v<Mesh>,                                             \
+#define LOFT_ASSERT_MESH(Mesh)                                                        \
+  static_assert(::loft::is_mesh_v<Mesh>,                                              \
                 "loft: this type does not model the mesh-traits concept; specialise " \
                 "loft::mesh_traits<Mesh> (see loft/core/mesh_traits.hpp)")
 

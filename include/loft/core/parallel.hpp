@@ -28,7 +28,8 @@ void parallel_for(std::ptrdiff_t begin, std::ptrdiff_t end, Body&& body, int thr
   if (end <= begin) return;
   if (threads <= 0) threads = default_thread_count();
   const std::ptrdiff_t n = end - begin;
-  const std::ptrdiff_t max_chunks = std::max<std::ptrdiff_t>(1, n / std::max<std::ptrdiff_t>(1, grain));
+  const std::ptrdiff_t max_chunks =
+      std::max<std::ptrdiff_t>(1, n / std::max<std::ptrdiff_t>(1, grain));
   const std::ptrdiff_t chunks = std::min<std::ptrdiff_t>(threads, max_chunks);
   if (chunks <= 1) {
     body(begin, end);

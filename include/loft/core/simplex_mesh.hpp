@@ -65,8 +65,8 @@ class SimplexMesh {
         if (v < 0 || static_cast<Eigen::Index>(v) >= m_V.rows())
           throw InvalidInput("loft::SimplexMesh", "simplex " + std::to_string(s) +
                                                       " refers to vertex " + std::to_string(v) +
-                                                      " outside [0, " +
-                                                      std::to_string(m_V.rows()) + ")");
+                                                      " outside [0, " + std::to_string(m_V.rows()) +
+                                                      ")");
       }
   }
 

@@ -16,13 +16,15 @@
 #define LOFT_DETAIL_STR2(x) #x
 #define LOFT_DETAIL_STR(x) LOFT_DETAIL_STR2(x)
 /// The version as a string literal, for example `"0.1.0"`.
-#define LOFT_VERSION_STRING                                                              \
-  LOFT_DETAIL_STR(LOFT_VERSION_MAJOR)                                                    \
+#define LOFT_VERSION_STRING           \
+  LOFT_DETAIL_STR(LOFT_VERSION_MAJOR) \
   "." LOFT_DETAIL_STR(LOFT_VERSION_MINOR) "." LOFT_DETAIL_STR(LOFT_VERSION_PATCH)
 
 namespace loft {
 /// The version string of the headers in use, e.g. `"0.1.0"`.
-inline constexpr const char* version_string() noexcept { return LOFT_VERSION_STRING; }
+inline constexpr const char* version_string() noexcept {
+  return LOFT_VERSION_STRING;
+}
 }  // namespace loft
 
 #endif  // LOFT_CORE_VERSION_HPP
