@@ -4,7 +4,13 @@ if(NOT LOFT_CONSUMER_TESTS)
   return()
 endif()
 set(_stage "${CMAKE_CURRENT_BINARY_DIR}/stage")
-set(_common -DLOFT_CXX=${CMAKE_CXX_COMPILER} -DLOFT_GENERATOR=${CMAKE_GENERATOR})
+if(TARGET loft::openmesh)
+  set(_expect_openmesh ON)
+else()
+  set(_expect_openmesh OFF)
+endif()
+set(_common -DLOFT_CXX=${CMAKE_CXX_COMPILER} -DLOFT_GENERATOR=${CMAKE_GENERATOR}
+  -DLOFT_EXPECT_OPENMESH=${_expect_openmesh})
 add_test(NAME consumer.install
   COMMAND ${CMAKE_COMMAND} ${_common}
     -DMODE=install -DLOFT_BINARY_DIR=${PROJECT_BINARY_DIR} -DSTAGE=${_stage}

@@ -1,9 +1,13 @@
 cmake_minimum_required(VERSION 3.16)
 project(loft_consumer LANGUAGES CXX)
 find_package(loft 0.1 CONFIG REQUIRED)
-find_package(loft CONFIG QUIET COMPONENTS openmesh) # an optional component may be absent
+if(LOFT_EXPECT_OPENMESH)
+  find_package(loft CONFIG REQUIRED COMPONENTS openmesh)
+endif()
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE loft::loft)
-if(loft_openmesh_FOUND)
-  target_link_libraries(consumer PRIVATE loft::openmesh)
+target_link_libraries(consumer PRIVATE loft::loft $<TARGET_NAME_IF_EXISTS:loft::openmesh>)
+# A component that was not installed must be reported as not found, not silently accepted.
+find_package(loft CONFIG QUIET COMPONENTS no_such_adapter)
+if(loft_FOUND OR loft_no_such_adapter_FOUND)
+  message(FATAL_ERROR "a missing loft component was reported as found")
 endif()
