@@ -1,0 +1,216 @@
+/// \file
+/// \brief Reading and writing `.contour` curve-network files (Ctr2Suf format, see
+/// docs/repair.md), and an OBJ view of a network.
+#ifndef LOFT_IO_CONTOUR_HPP
+#define LOFT_IO_CONTOUR_HPP
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <istream>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "loft/core/error.hpp"
+#include "loft/repair/curve_network.hpp"
+
+namespace loft {
+
+namespace detail {
+/// Whitespace tokenizer that remembers the line of each token (for error messages).
+class ContourTokens {
+ public:
+  ContourTokens(std::istream& in, std::string name) : m_in(in), m_name(std::move(name)) {}
+  long line() const { return m_line; }
+  const std::string& name() const { return m_name; }
+  std::string next(const std::string& what) {
+    std::string tok;
+    int c;
+    while ((c = m_in.get()) != EOF) {
+      if (c == '\n') {
+        if (!tok.empty()) {
+          m_pending_newline = true;
+          break;
+        }
+        ++m_line;
+        continue;
+      }
+      if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+        if (!tok.empty()) break;
+        continue;
+      }
+      tok.push_back(static_cast<char>(c));
+    }
+    m_tok_line = m_line;
+    if (m_pending_newline) {
+      ++m_line;
+      m_pending_newline = false;
+    }
+    if (tok.empty()) throw IoError(m_name, m_line, "unexpected end of file, expected " + what);
+    return tok;
+  }
+  long token_line() const { return m_tok_line; }
+  template <class T>
+  T number(const std::string& what) {
+    const std::string tok = next(what);
+    std::istringstream ss(tok);
+    T v{};
+    ss >> v;
+    if (ss.fail() || !ss.eof())
+      throw IoError(m_name, m_tok_line, "expected " + what + ", found '" + tok + "'");
+    if constexpr (std::is_floating_point_v<T>)
+      if (!std::isfinite(v)) throw IoError(m_name, m_tok_line, what + " is not finite");
+    return v;
+  }
+  bool at_end() {
+    int c;
+    while ((c = m_in.peek()) != EOF && std::isspace(c)) m_in.get();
+    return c == EOF;
+  }
+
+ private:
+  std::istream& m_in;
+  std::string m_name;
+  long m_line = 1;
+  long m_tok_line = 1;
+  bool m_pending_newline = false;
+};
+}  // namespace detail
+
+/// Reads a `.contour` network from a stream.
+///
+/// Accepts both plane sign conventions (`a x + b y + c z + d = 0` and `= d`) and non-unit
+/// normals: `d` is ignored and the offset recomputed from the vertices. The side labels are then
+/// checked and normalised by `loft::normalize_curve_network` (labels(e, 0) on the left of
+/// `normal × (x_b − x_a)`).
+/// \param in the stream
+/// \param name the file name used in error messages
+/// \param flipped if not null, receives for each plane whether its labels were swapped
+/// \return the network
+/// \throws loft::IoError naming the file, line, plane and record of a malformed record;
+///         loft::InvalidInput (from `normalize_curve_network`) for a semantically bad network
+template <class Scalar = double>
+CurveNetwork<Scalar> read_contour(std::istream& in, const std::string& name = "<stream>",
+                                  std::vector<bool>* flipped = nullptr) {
+  detail::ContourTokens t(in, name);
+  CurveNetwork<Scalar> net;
+  const long np = t.number<long>("the number of planes");
+  if (np <= 0) throw IoError(name, t.token_line(), "the number of planes must be positive");
+  if (np > 100000) throw IoError(name, t.token_line(), "implausible number of planes");
+  net.planes.resize(static_cast<std::size_t>(np));
+  for (long k = 0; k < np; ++k) {
+    auto& p = net.planes[static_cast<std::size_t>(k)];
+    const std::string pk = "plane " + std::to_string(k) + " ";
+    for (int d = 0; d < 3; ++d) p.normal(d) = t.number<Scalar>(pk + "normal coefficient");
+    const long line = t.token_line();
+    if (p.normal.norm() == Scalar(0)) throw IoError(name, line, pk + "has a zero normal");
+    (void)t.number<Scalar>(pk + "offset");
+    const long nv = t.number<long>(pk + "vertex count");
+    const long ne = t.number<long>(pk + "edge count");
+    if (nv < 0 || ne < 0 || nv > 100000000 || ne > 100000000)
+      throw IoError(name, t.token_line(), pk + "has an invalid vertex or edge count");
+    p.vertices.resize(nv, 3);
+    p.edges.resize(ne, 2);
+    p.labels.resize(ne, 2);
+    for (long i = 0; i < nv; ++i)
+      for (int d = 0; d < 3; ++d)
+        p.vertices(i, d) = t.number<Scalar>(pk + "vertex " + std::to_string(i) + " coordinate");
+    for (long e = 0; e < ne; ++e) {
+      const std::string er = pk + "edge " + std::to_string(e);
+      for (int s = 0; s < 2; ++s) {
+        const long v = t.number<long>(er + " vertex index");
+        if (v < 0 || v >= nv)
+          throw IoError(name, t.token_line(),
+                        er + " refers to vertex " + std::to_string(v) + " outside [0, " +
+                            std::to_string(nv) + ")");
+        p.edges(e, s) = static_cast<int>(v);
+      }
+      for (int s = 0; s < 2; ++s) {
+        const long l = t.number<long>(er + " label");
+        if (l < 0 || l > 1000000) throw IoError(name, t.token_line(), er + " has an invalid label");
+        p.labels(e, s) = static_cast<int>(l);
+      }
+    }
+  }
+  if (!t.at_end()) throw IoError(name, t.line(), "unexpected data after the last plane");
+  auto f = normalize_curve_network(net, name);
+  if (flipped) *flipped = f;
+  return net;
+}
+
+/// Reads a `.contour` file; see the stream overload.
+/// \throws loft::IoError if the file cannot be opened or is malformed; loft::InvalidInput
+template <class Scalar = double>
+CurveNetwork<Scalar> read_contour(const std::string& file, std::vector<bool>* flipped = nullptr) {
+  std::ifstream in(file);
+  if (!in) throw IoError(file, 0, "cannot open the file for reading");
+  return read_contour<Scalar>(in, file, flipped);
+}
+
+/// Writes a network in `.contour` format, in the `a x + b y + c z + d = 0` convention with unit
+/// normals, `labels(e, 0)` on the left of `normal × (x_b − x_a)`, with 17 significant digits.
+/// \throws loft::IoError if the stream fails
+template <class Scalar>
+void write_contour(std::ostream& out, const CurveNetwork<Scalar>& net,
+                   const std::string& name = "<stream>") {
+  char buf[256];
+  out << net.planes.size() << "\n";
+  for (const auto& p : net.planes) {
+    std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g\n", double(p.normal(0)),
+                  double(p.normal(1)), double(p.normal(2)), -double(p.offset));
+    out << buf << p.vertices.rows() << " " << p.edges.rows() << "\n";
+    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", double(p.vertices(i, 0)),
+                    double(p.vertices(i, 1)), double(p.vertices(i, 2)));
+      out << buf;
+    }
+    for (Eigen::Index e = 0; e < p.edges.rows(); ++e)
+      out << p.edges(e, 0) << " " << p.edges(e, 1) << " " << p.labels(e, 0) << " " << p.labels(e, 1)
+          << "\n";
+  }
+  if (!out) throw IoError(name, 0, "write failed");
+}
+
+/// Writes a `.contour` file; see the stream overload.
+/// \throws loft::IoError if the file cannot be written
+template <class Scalar>
+void write_contour(const std::string& file, const CurveNetwork<Scalar>& net) {
+  std::ofstream out(file);
+  if (!out) throw IoError(file, 0, "cannot open the file for writing");
+  write_contour(out, net, file);
+}
+
+/// Writes the curves of a network as OBJ polylines (`v` and `l` records) for viewing; one `o`
+/// group per plane.
+/// \throws loft::IoError if the file cannot be written
+template <class Scalar>
+void write_contour_obj(const std::string& file, const CurveNetwork<Scalar>& net) {
+  std::ofstream out(file);
+  if (!out) throw IoError(file, 0, "cannot open the file for writing");
+  char buf[256];
+  long base = 1;
+  for (std::size_t k = 0; k < net.planes.size(); ++k) {
+    const auto& p = net.planes[k];
+    out << "o plane" << k << "\n";
+    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+      std::snprintf(buf, sizeof buf, "v %.17g %.17g %.17g\n", double(p.vertices(i, 0)),
+                    double(p.vertices(i, 1)), double(p.vertices(i, 2)));
+      out << buf;
+    }
+    for (Eigen::Index e = 0; e < p.edges.rows(); ++e)
+      out << "l " << base + p.edges(e, 0) << " " << base + p.edges(e, 1) << "\n";
+    base += static_cast<long>(p.vertices.rows());
+  }
+  if (!out) throw IoError(file, 0, "write failed");
+}
+
+}  // namespace loft
+
+#endif  // LOFT_IO_CONTOUR_HPP
