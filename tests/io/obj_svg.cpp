@@ -1,0 +1,80 @@
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <sstream>
+
+#include "io_test_util.hpp"
+#include "loft/io/obj.hpp"
+#include "loft/io/svg.hpp"
+
+namespace {
+std::string error_of(const std::string& path) {
+  try {
+    loft::read_obj(path);
+  } catch (const loft::IoError& e) {
+    return e.what();
+  }
+  return "";
+}
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+TEST_CASE("obj: mesh round trip is exact", "[io]") {
+  Eigen::MatrixXd V = Eigen::MatrixXd::Random(5, 3);
+  Eigen::MatrixXi F(3, 3);
+  F << 0, 1, 2, 2, 3, 4, 4, 1, 0;
+  const auto p = tmp_path("m.obj");
+  loft::write_obj(p, V, F);
+  const auto d = loft::read_obj(p);
+  CHECK(d.vertices == V);
+  CHECK(d.faces == F);
+}
+
+TEST_CASE("obj: polylines round trip as l records, 2D written with z = 0", "[io]") {
+  Eigen::MatrixXd V(4, 2);
+  V << 0, 0, 1, 0, 1, 1, 0, 1;
+  const std::vector<std::vector<int>> lines = {{0, 1, 2, 3, 0}, {1, 3}};
+  const auto p = tmp_path("l.obj");
+  loft::write_obj_lines(p, V, lines);
+  const auto d = loft::read_obj(p);
+  CHECK(d.lines == lines);
+  CHECK(d.vertices.leftCols(2) == V);
+  CHECK(d.vertices.col(2).isZero());
+  CHECK_THROWS_AS(loft::write_obj_lines(p, V, {{0}}), loft::InvalidInput);
+}
+
+TEST_CASE("obj: slashes, negative references and malformed records", "[io]") {
+  const auto ok = write_text("ok.obj", "v 0 0 0\nv 1 0 0\nvt 0 0\nv 0 1 0 1\nf 1/1 2//1 -1\n");
+  const auto d = loft::read_obj(ok);
+  REQUIRE(d.faces.rows() == 1);
+  CHECK(d.faces(0, 2) == 2);
+  CHECK(error_of(write_text("num.obj", "v 0 0 0\nv 1 x 0\n")).find("num.obj:2") !=
+        std::string::npos);
+  CHECK(error_of(write_text("nan.obj", "v 0 nan 0\n")).find("finite") != std::string::npos);
+  CHECK(error_of(write_text("cols.obj", "v 0 0\n")).find("cols.obj:1") != std::string::npos);
+  CHECK(error_of(write_text("ref.obj", "v 0 0 0\nf 1 2 3\n")).find("ref.obj:2") !=
+        std::string::npos);
+  CHECK(error_of(write_text("short.obj", "v 0 0 0\nf 1 1\n")).find("fewer than 3") !=
+        std::string::npos);
+}
+
+TEST_CASE("svg: closed and open polylines, y flipped", "[io]") {
+  Eigen::MatrixXd V(3, 2);
+  V << 0, 0, 1, 0, 0, 1;
+  const auto p = tmp_path("a.svg");
+  loft::write_svg(p, V, {{0, 1, 2, 0}, {0, 1}});
+  const std::string s = slurp(p);
+  CHECK(s.find("<polygon") != std::string::npos);
+  CHECK(s.find("<polyline") != std::string::npos);
+  // Width 512, margin 16: vertex (0,1) is at the top, x = 16, y = 16; (0,0) at y = 496.
+  CHECK(s.find("16,16") != std::string::npos);
+  CHECK(s.find("16,496") != std::string::npos);
+  loft::SvgOptions bad;
+  bad.width = -1;
+  CHECK_THROWS_AS(loft::write_svg(p, V, {{0, 1}}, bad), loft::InvalidInput);
+  CHECK_THROWS_AS(loft::write_svg(p, V, {{0, 7}}), loft::InvalidInput);
+}
