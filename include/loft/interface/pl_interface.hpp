@@ -1,0 +1,312 @@
+/// \file
+/// \brief `loft::pl_interface`: the piecewise-linear interface set of a labelled triangulation or
+/// tetrahedral mesh (dissertation 3.3.1, "Interface set reconstruction").
+#ifndef LOFT_INTERFACE_PL_INTERFACE_HPP
+#define LOFT_INTERFACE_PL_INTERFACE_HPP
+
+#include <algorithm>
+#include <array>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "loft/core/error.hpp"
+#include "loft/core/mesh_traits.hpp"
+#include "loft/interface/labels.hpp"
+#include "loft/topology/simplicial_complex.hpp"
+
+namespace loft {
+
+/// Where a vertex of a PL interface set lies in the primal complex.
+struct PrimalSimplex {
+  /// 1: an edge point, 2: a face point (on a triangle), 3: a cell point (inside a tetrahedron).
+  int dimension = 0;
+  /// The `dimension + 1` primal vertices of the simplex, sorted; unused entries are -1.
+  std::array<int, 4> vertices{{-1, -1, -1, -1}};
+  /// Index of a top simplex of the mesh that contains the point.
+  int simplex = -1;
+};
+
+/// Options of `loft::pl_interface`. There are none yet; the struct keeps the signature stable.
+struct PLInterfaceOptions {
+  /// Validate `F` and `c` (sizes, finiteness). Turn off only for inputs already checked.
+  bool check_input = true;
+  /// Does nothing (no field can be out of range); present for the params convention.
+  void check() const {}
+};
+
+/// A piecewise-linear interface set: a curve network (K = 2) or a triangle complex (K = 3).
+///
+/// \tparam Scalar coordinate type
+/// \tparam Dim ambient dimension (or `loft::Dynamic`)
+/// \tparam K simplex dimension of the primal mesh: 2 gives segments, 3 gives triangles
+template <class Scalar, int Dim, int K>
+struct PLInterface {
+  static_assert(K == 2 || K == 3, "loft::PLInterface: K must be 2 or 3");
+  /// `#I × Dim` positions of the interface vertices (edge, face and cell points).
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Dim> vertices;
+  /// K = 2: `#C × 2` segments; K = 3: `#C × 3` triangles (indices into `vertices`).
+  Eigen::Matrix<int, Eigen::Dynamic, K> cells;
+  /// `#C × 2`: the two labels each cell separates. For K = 2 in Dim = 2 (planar triangulations
+  /// with the orientation of each triangle taken into account) label `cell_labels(c, 0)` lies to
+  /// the LEFT of the segment `cells(c,0) -> cells(c,1)`.
+  Eigen::Matrix<int, Eigen::Dynamic, 2> cell_labels;
+  /// `#I` records: the primal simplex each interface vertex lies on.
+  std::vector<PrimalSimplex> primal;
+  /// `#V` labels of the primal vertices (eq. 2.2, lowest index wins ties).
+  Eigen::VectorXi vertex_labels;
+};
+
+namespace detail {
+template <class Scalar, int Dim>
+struct PLBuilder {
+  std::vector<Scalar> coords;  // flat, dim per point
+  std::vector<PrimalSimplex> primal;
+  std::vector<int> cells;
+  std::vector<int> cell_labels;
+  int dim = 0;
+  int add_point(const Scalar* x, const PrimalSimplex& p) {
+    coords.insert(coords.end(), x, x + dim);
+    primal.push_back(p);
+    return static_cast<int>(primal.size()) - 1;
+  }
+  const Scalar* point(int i) const { return coords.data() + static_cast<std::size_t>(i) * dim; }
+};
+}  // namespace detail
+
+/// The piecewise-linear interface set of the labelling of `mesh` by `F` at offset `c`
+/// (dissertation 3.3.1, "Interface set reconstruction"; labels by eq. 2.2).
+///
+/// - Edge points: on each primal edge `(a, b)` whose labels `i = L(a)`, `j = L(b)` differ, at the
+///   zero crossing of the linear interpolation of \f$(F_i + c_i) - (F_j + c_j)\f$ along the edge.
+/// - Face points: the centroid of the three edge points of each triangle whose three vertices
+///   carry three different labels (no common label).
+/// - K = 2: in a triangle with two labels the two edge points are joined by a segment; in a
+///   triangle with three labels the face point is joined to each edge point (a junction).
+/// - K = 3: a tetrahedron with two labels gives the marching-tetrahedra triangle or quad (split in
+///   two triangles); a tetrahedron with three or four labels gets a cell point at the centroid of
+///   its edge points and a fan of triangles to it: for each face, the triangle `(edge point, face
+///   point, cell point)` per edge of a three-label face, `(edge point, edge point, cell point)`
+///   for a two-label face.
+///
+/// Edge and face points are shared between neighbouring simplices, so the output is watertight
+/// wherever the primal complex is closed: every interface edge inside the complex is shared by
+/// at least two cells (exactly two away from junctions).
+///
+/// \tparam Mesh a model of `loft::mesh_traits` with `simplex_dimension` 2 or 3
+/// \param mesh the primal complex (`#V` vertices)
+/// \param F `#V × n` per-vertex vector function (n = `NumLabels`, fixed or `loft::Dynamic`)
+/// \param c n offsets
+/// \param opts options
+/// \return the interface set; its `primal` records name the edge/face/cell of each point
+/// \throws loft::InvalidInput if `F` has not `#V` rows, sizes disagree or values are not finite
+template <class Mesh, class DerivedF, class DerivedC>
+PLInterface<typename mesh_traits<Mesh>::Scalar, mesh_traits<Mesh>::dimension,
+            mesh_traits<Mesh>::simplex_dimension>
+pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
+             const Eigen::MatrixBase<DerivedC>& c, const PLInterfaceOptions& opts = {}) {
+  LOFT_ASSERT_MESH(Mesh);
+  using T = mesh_traits<Mesh>;
+  using Scalar = typename T::Scalar;
+  constexpr int Dim = T::dimension;
+  constexpr int K = T::simplex_dimension;
+  static_assert(K == 2 || K == 3, "loft::pl_interface: simplex_dimension must be 2 or 3");
+  const char* where = "loft::pl_interface";
+  opts.check();
+  if (F.rows() != static_cast<Eigen::Index>(T::num_vertices(mesh)))
+    throw InvalidInput(where, "F has " + std::to_string(F.rows()) + " rows, the mesh has " +
+                                  std::to_string(T::num_vertices(mesh)) + " vertices");
+  if (opts.check_input)
+    detail::check_labels_input(F, c, where);
+  else if (c.size() != F.cols())
+    throw InvalidInput(where, "offset vector c and F disagree in size");
+
+  const SimplicialComplex cx(mesh);
+  const int dim = T::ambient_dimension(mesh);
+  const int nv = cx.num_vertices();
+  PLInterface<Scalar, Dim, K> out;
+  out.vertex_labels.resize(nv);
+  for (int v = 0; v < nv; ++v) out.vertex_labels(v) = detail::label_of(F, c, v);
+  const Eigen::VectorXi& L = out.vertex_labels;
+
+  detail::PLBuilder<Scalar, Dim> b;
+  b.dim = dim;
+  std::vector<Scalar> tmp(static_cast<std::size_t>(dim));
+  auto pos = [&](int v, int d) { return static_cast<Scalar>(T::coordinate(mesh, v, d)); };
+
+  // Edge points.
+  std::vector<int> edge_point(static_cast<std::size_t>(cx.num_edges()), -1);
+  std::vector<int> edge_simplex(static_cast<std::size_t>(cx.num_edges()), -1);
+  for (int s = 0; s < cx.num_simplices(); ++s)
+    for (int l = 0; l < cx.edges_per_simplex(); ++l) edge_simplex[cx.simplex_edge(s, l)] = s;
+  for (int e = 0; e < cx.num_edges(); ++e) {
+    const int a = cx.edge(e)[0], bb = cx.edge(e)[1];
+    const int i = L(a), j = L(bb);
+    if (i == j) continue;
+    const Scalar da = (F(a, i) + c(i)) - (F(a, j) + c(j));
+    const Scalar db = (F(bb, i) + c(i)) - (F(bb, j) + c(j));
+    Scalar t = Scalar(0.5);
+    if (da - db > Scalar(0)) t = da / (da - db);
+    t = std::min(Scalar(1), std::max(Scalar(0), t));
+    for (int d = 0; d < dim; ++d)
+      tmp[static_cast<std::size_t>(d)] = (Scalar(1) - t) * pos(a, d) + t * pos(bb, d);
+    PrimalSimplex p;
+    p.dimension = 1;
+    p.vertices = {{a, bb, -1, -1}};
+    p.simplex = edge_simplex[static_cast<std::size_t>(e)];
+    edge_point[static_cast<std::size_t>(e)] = b.add_point(tmp.data(), p);
+  }
+  auto centroid_point = [&](const int* pts, int count, const PrimalSimplex& p) {
+    for (int d = 0; d < dim; ++d) {
+      Scalar sum = 0;
+      for (int k = 0; k < count; ++k) sum += b.point(pts[k])[d];
+      tmp[static_cast<std::size_t>(d)] = sum / Scalar(count);
+    }
+    return b.add_point(tmp.data(), p);
+  };
+  auto sorted_primal = [](int dimension, std::array<int, 4> v, int s) {
+    PrimalSimplex p;
+    p.dimension = dimension;
+    std::sort(v.begin(), v.begin() + dimension + 1);
+    p.vertices = v;
+    p.simplex = s;
+    return p;
+  };
+  auto emit = [&](std::initializer_list<int> pts, int l0, int l1) {
+    for (int q : pts) b.cells.push_back(q);
+    b.cell_labels.push_back(l0);
+    b.cell_labels.push_back(l1);
+  };
+
+  if constexpr (K == 2) {
+    for (int s = 0; s < cx.num_simplices(); ++s) {
+      const int v[3] = {cx.vertex(s, 0), cx.vertex(s, 1), cx.vertex(s, 2)};
+      const int l[3] = {L(v[0]), L(v[1]), L(v[2])};
+      if (l[0] == l[1] && l[1] == l[2]) continue;
+      bool ccw = true;
+      if (dim == 2) {
+        const Scalar ux = pos(v[1], 0) - pos(v[0], 0), uy = pos(v[1], 1) - pos(v[0], 1);
+        const Scalar wx = pos(v[2], 0) - pos(v[0], 0), wy = pos(v[2], 1) - pos(v[0], 1);
+        ccw = ux * wy - uy * wx >= Scalar(0);
+      }
+      // Local edge k joins v[k] and v[(k+1)%3].
+      int ep[3];
+      for (int k = 0; k < 3; ++k) ep[k] = edge_point[cx.simplex_edge(s, k)];
+      if (l[0] != l[1] && l[1] != l[2] && l[0] != l[2]) {
+        const int fp = centroid_point(ep, 3, sorted_primal(2, {{v[0], v[1], v[2], -1}}, s));
+        for (int k = 0; k < 3; ++k) {
+          const int u = k, w = (k + 1) % 3;
+          // In a ccw triangle, the segment face point -> edge point of (u, w) has w on its left.
+          if (ccw)
+            emit({fp, ep[k]}, l[w], l[u]);
+          else
+            emit({fp, ep[k]}, l[u], l[w]);
+        }
+      } else {
+        int lone = 0;
+        if (l[1] != l[0] && l[1] != l[2])
+          lone = 1;
+        else if (l[2] != l[0] && l[2] != l[1])
+          lone = 2;
+        const int x = (lone + 1) % 3, y = (lone + 2) % 3;
+        // Edge (lone, x) is local edge `lone`; edge (y, lone) is local edge `y`.
+        const int e_wx = ep[lone], e_wy = ep[y];
+        if (ccw)
+          emit({e_wx, e_wy}, l[lone], l[x]);
+        else
+          emit({e_wx, e_wy}, l[x], l[lone]);
+      }
+    }
+  } else {
+    std::vector<int> face_point(static_cast<std::size_t>(cx.num_faces()), -1);
+    for (int s = 0; s < cx.num_simplices(); ++s) {
+      const int v[4] = {cx.vertex(s, 0), cx.vertex(s, 1), cx.vertex(s, 2), cx.vertex(s, 3)};
+      const int l[4] = {L(v[0]), L(v[1]), L(v[2]), L(v[3])};
+      int distinct = 1;
+      for (int a = 1; a < 4; ++a) {
+        bool seen = false;
+        for (int bb = 0; bb < a; ++bb) seen = seen || l[bb] == l[a];
+        if (!seen) ++distinct;
+      }
+      if (distinct == 1) continue;
+      auto EP = [&](int i, int j) {
+        return edge_point[cx.simplex_edge(s, SimplicialComplex::local_edge_index3(i, j))];
+      };
+      if (distinct == 2) {
+        int inA[4], nA = 0, inB[4], nB = 0;
+        for (int a = 0; a < 4; ++a) {
+          if (l[a] == l[0])
+            inA[nA++] = a;
+          else
+            inB[nB++] = a;
+        }
+        if (nA == 1 || nB == 1) {
+          const int w = nA == 1 ? inA[0] : inB[0];
+          int o[3], no = 0;
+          for (int a = 0; a < 4; ++a)
+            if (a != w) o[no++] = a;
+          emit({EP(w, o[0]), EP(w, o[1]), EP(w, o[2])}, l[w], l[o[0]]);
+        } else {
+          const int a0 = inA[0], a1 = inA[1], b0 = inB[0], b1 = inB[1];
+          emit({EP(a0, b0), EP(a0, b1), EP(a1, b1)}, l[a0], l[b0]);
+          emit({EP(a0, b0), EP(a1, b1), EP(a1, b0)}, l[a0], l[b0]);
+        }
+        continue;
+      }
+      int pts[6], np = 0;
+      for (int le = 0; le < 6; ++le) {
+        const int q = edge_point[cx.simplex_edge(s, le)];
+        if (q >= 0) pts[np++] = q;
+      }
+      const int cp = centroid_point(pts, np, sorted_primal(3, {{v[0], v[1], v[2], v[3]}}, s));
+      for (int k = 0; k < 4; ++k) {
+        int fv[3], nf = 0;
+        for (int a = 0; a < 4; ++a)
+          if (a != k) fv[nf++] = a;
+        const int la = l[fv[0]], lb = l[fv[1]], lc = l[fv[2]];
+        if (la == lb && lb == lc) continue;
+        if (la != lb && lb != lc && la != lc) {
+          const int f = cx.simplex_face(s, k);
+          int& fp = face_point[static_cast<std::size_t>(f)];
+          if (fp < 0) {
+            const int e3[3] = {EP(fv[0], fv[1]), EP(fv[1], fv[2]), EP(fv[0], fv[2])};
+            fp = centroid_point(e3, 3, sorted_primal(2, {{v[fv[0]], v[fv[1]], v[fv[2]], -1}}, s));
+          }
+          emit({EP(fv[0], fv[1]), fp, cp}, l[fv[0]], l[fv[1]]);
+          emit({EP(fv[1], fv[2]), fp, cp}, l[fv[1]], l[fv[2]]);
+          emit({EP(fv[0], fv[2]), fp, cp}, l[fv[0]], l[fv[2]]);
+        } else {
+          // Two labels on the face: the lone vertex and its two bichromatic edges.
+          int lone = 0;
+          if (lb != la && lb != lc)
+            lone = 1;
+          else if (lc != la && lc != lb)
+            lone = 2;
+          const int x = (lone + 1) % 3, y = (lone + 2) % 3;
+          emit({EP(fv[lone], fv[x]), EP(fv[lone], fv[y]), cp}, l[fv[lone]], l[fv[x]]);
+        }
+      }
+    }
+  }
+
+  const int ni = static_cast<int>(b.primal.size());
+  out.vertices.resize(ni, dim);
+  for (int q = 0; q < ni; ++q)
+    for (int d = 0; d < dim; ++d) out.vertices(q, d) = b.point(q)[d];
+  const int nc = static_cast<int>(b.cell_labels.size() / 2);
+  out.cells.resize(nc, K);
+  out.cell_labels.resize(nc, 2);
+  for (int q = 0; q < nc; ++q) {
+    for (int k = 0; k < K; ++k) out.cells(q, k) = b.cells[static_cast<std::size_t>(q) * K + k];
+    out.cell_labels(q, 0) = b.cell_labels[static_cast<std::size_t>(q) * 2];
+    out.cell_labels(q, 1) = b.cell_labels[static_cast<std::size_t>(q) * 2 + 1];
+  }
+  out.primal = std::move(b.primal);
+  return out;
+}
+
+}  // namespace loft
+
+#endif  // LOFT_INTERFACE_PL_INTERFACE_HPP
