@@ -1,0 +1,620 @@
+/// \file
+/// \brief `loft::discretize_planes`: triangulates every plane of a curve network, constrained
+/// by its curves and its intersection lines, with vertices shared along each intersection line
+/// (dissertation 3.3.1, "Discretization").
+#ifndef LOFT_REPAIR_DISCRETIZE_PLANES_HPP
+#define LOFT_REPAIR_DISCRETIZE_PLANES_HPP
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "loft/core/error.hpp"
+#include "loft/core/progress.hpp"
+#include "loft/repair/curve_network.hpp"
+#include "loft/repair/planar_triangulation.hpp"
+
+namespace loft {
+
+/// Parameters of `loft::discretize_planes`.
+template <class Scalar = double>
+struct DiscretizationParams {
+  /// Sampling step along the intersection lines, in the units of the input (`fcm -s`).
+  Scalar step = Scalar(0.02);
+  /// Largest triangle area, in squared input units (`fcm -t ...a<A>`); <= 0: no bound.
+  Scalar max_area = Scalar(0.001);
+  /// The domain of every plane is its section with the bounding box of all curve vertices,
+  /// enlarged on every side by `margin` times the box diagonal.
+  Scalar margin = Scalar(0.05);
+  /// Points on a line closer than `snap * step` are merged; curve vertices closer than that to
+  /// a line are moved onto it.
+  Scalar snap = Scalar(0.05);
+  /// Rounds of sharing the Steiner points that the triangulator put on intersection lines.
+  int share_rounds = 4;
+  /// Optional progress callback (stage `"repair.discretize"`).
+  ProgressCallback progress;
+
+  /// \throws loft::InvalidInput naming the bad field
+  void check() const {
+    const std::string w = "loft::DiscretizationParams";
+    if (!(step > 0) || !std::isfinite(double(step))) throw InvalidInput(w, "step must be > 0");
+    if (!std::isfinite(double(max_area))) throw InvalidInput(w, "max_area must be finite");
+    if (!(margin > 0) || !std::isfinite(double(margin)))
+      throw InvalidInput(w, "margin must be > 0");
+    if (!(snap >= 0) || !(snap < Scalar(0.5))) throw InvalidInput(w, "snap must be in [0, 0.5)");
+    if (share_rounds < 0) throw InvalidInput(w, "share_rounds must be >= 0");
+  }
+};
+
+/// The triangulation of one plane, in a 2D frame of the plane.
+template <class Scalar = double>
+struct PlaneMesh {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  Vec3 origin;  ///< a point of the plane, the origin of the frame
+  Vec3 axis_u;  ///< first unit axis of the frame
+  Vec3 axis_v;  ///< second unit axis; `axis_u × axis_v = normal`
+  Vec3 normal;  ///< unit normal of the plane (as in the input network)
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 2> vertices;   ///< `#V × 2` frame coordinates
+  Eigen::Matrix<int, Eigen::Dynamic, 3> triangles;     ///< `#F × 3` counter-clockwise
+  Eigen::Matrix<int, Eigen::Dynamic, 2> curve_edges;   ///< `#C × 2` mesh edges on input curves
+  Eigen::Matrix<int, Eigen::Dynamic, 2> curve_labels;  ///< `#C × 2` (left, right) labels
+  /// `#V`: index of the vertex in `Discretization::points` (-1 if not on an intersection line).
+  std::vector<int> shared;
+
+  /// `#V × 3` positions in space.
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 3> positions() const {
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 3> P(vertices.rows(), 3);
+    for (Eigen::Index i = 0; i < vertices.rows(); ++i) {
+      const Vec3 x = origin + vertices(i, 0) * axis_u + vertices(i, 1) * axis_v;
+      P.row(i) = x.transpose();
+    }
+    return P;
+  }
+  /// Frame coordinates of a point of space (projected on the plane).
+  Eigen::Matrix<Scalar, 2, 1> to_plane(const Vec3& x) const {
+    const Vec3 d = x - origin;
+    return Eigen::Matrix<Scalar, 2, 1>(d.dot(axis_u), d.dot(axis_v));
+  }
+};
+
+/// An intersection line between two planes, with its shared vertices in order.
+struct IntersectionLine {
+  int plane_a = -1;         ///< first plane
+  int plane_b = -1;         ///< second plane (`plane_a < plane_b`)
+  std::vector<int> points;  ///< indices into `Discretization::points`, ordered along the line
+};
+
+/// The triangulated planes and the vertices they share (the set I of the dissertation).
+template <class Scalar = double>
+struct Discretization {
+  std::vector<PlaneMesh<Scalar>> planes;            ///< one mesh per input plane
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 3> points;  ///< `#I × 3` shared vertices
+  /// For each shared vertex, the (plane, mesh vertex) pairs that hold it (the planes P_v).
+  std::vector<std::vector<std::pair<int, int>>> holders;
+  std::vector<IntersectionLine> lines;        ///< all intersection lines inside the domain
+  std::vector<std::vector<int>> point_lines;  ///< for each shared vertex, the lines through it
+  /// Number of Steiner points the triangulator left on a line that could not be shared.
+  int unshared_line_points = 0;
+};
+
+namespace detail {
+
+template <class Scalar>
+struct DiscCand {
+  Scalar t;
+  int prio;    // 3 junction/endpoint, 2 curve hit, 1 sample
+  int shared;  // global id (prio 3) or -1
+  int plane, vertex, edge;
+  Scalar s;  // edge parameter
+};
+
+template <class Scalar>
+Scalar seg_dist2(const Eigen::Matrix<Scalar, 2, 1>& p, const Eigen::Matrix<Scalar, 2, 1>& a,
+                 const Eigen::Matrix<Scalar, 2, 1>& b, Scalar* param = nullptr) {
+  const Eigen::Matrix<Scalar, 2, 1> ab = b - a;
+  const Scalar l2 = ab.squaredNorm();
+  Scalar t = l2 > 0 ? (p - a).dot(ab) / l2 : Scalar(0);
+  t = std::clamp(t, Scalar(0), Scalar(1));
+  if (param) *param = t;
+  return (a + t * ab - p).squaredNorm();
+}
+
+}  // namespace detail
+
+/// Triangulates each plane of `net` (dissertation 3.3.1, "Discretization").
+///
+/// The domain of every plane is its section with an enlarged bounding box of all curves. The
+/// triangulation is constrained by the curve edges and by the intersection lines with the other
+/// planes. Every intersection line is sampled uniformly with `params.step`, plus the points where
+/// it meets curves of its two planes (curve vertices closer than `snap * step` are moved onto the
+/// line) and other lines (points common to three planes); all planes through a line use these
+/// same vertices. Region labels are not computed here (see `loft::flood_labels`).
+///
+/// \tparam Triangulator a model of the triangulator concept (planar_triangulation.hpp)
+/// \param net a normalised network (`loft::normalize_curve_network`, or read by
+///        `loft::read_contour`)
+/// \param params sampling and size parameters (checked)
+/// \param triangulate the triangulator
+/// \throws loft::InvalidInput on bad parameters or a network without planes
+template <class Scalar, class Triangulator>
+Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
+                                         const DiscretizationParams<Scalar>& params,
+                                         const Triangulator& triangulate) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  params.check();
+  const int np = static_cast<int>(net.planes.size());
+  if (np == 0) throw InvalidInput("loft::discretize_planes", "the network has no planes");
+  // bounding box
+  Vec3 lo = Vec3::Constant(std::numeric_limits<Scalar>::max()), hi = -lo;
+  for (const auto& p : net.planes)
+    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+      const Vec3 x = p.vertices.row(i).transpose();
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+  if (!(lo.array() <= hi.array()).all())
+    throw InvalidInput("loft::discretize_planes", "the network has no vertices");
+  const Scalar diag0 = std::max((hi - lo).norm(), Scalar(1e-12));
+  lo.array() -= params.margin * diag0;
+  hi.array() += params.margin * diag0;
+  const Scalar diag = (hi - lo).norm();
+  const Scalar tol = Scalar(1e-9) * diag;
+  const Scalar snapd = params.snap * params.step;
+  const Vec3 center = (lo + hi) / 2;
+
+  Discretization<Scalar> out;
+  out.planes.resize(static_cast<std::size_t>(np));
+  // working copies of the curves (vertices may be snapped)
+  std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, 3>> cv(static_cast<std::size_t>(np));
+  std::vector<std::vector<int>> vshared(static_cast<std::size_t>(np));
+  std::vector<std::vector<std::vector<std::pair<Scalar, int>>>> esplit(
+      static_cast<std::size_t>(np));
+  for (int a = 0; a < np; ++a) {
+    const auto& p = net.planes[std::size_t(a)];
+    auto& m = out.planes[std::size_t(a)];
+    m.normal = p.normal.normalized();
+    const Vec3 ax = std::abs(m.normal(0)) < Scalar(0.9) ? Vec3::UnitX() : Vec3::UnitY();
+    m.axis_u = m.normal.cross(ax).normalized();
+    m.axis_v = m.normal.cross(m.axis_u);
+    m.origin = center - (m.normal.dot(center) - p.offset) * m.normal;
+    cv[std::size_t(a)] = p.vertices;
+    vshared[std::size_t(a)].assign(std::size_t(p.vertices.rows()), -1);
+    esplit[std::size_t(a)].resize(std::size_t(p.edges.rows()));
+  }
+  std::vector<Vec3> gpts;
+  auto find_or_add = [&](const Vec3& x) {
+    for (std::size_t i = 0; i < gpts.size(); ++i)
+      if ((gpts[i] - x).norm() <= 1e3 * tol) return static_cast<int>(i);
+    gpts.push_back(x);
+    return static_cast<int>(gpts.size() - 1);
+  };
+  struct LineGeom {
+    Vec3 p0, d;
+    Scalar t0, t1;
+  };
+  std::vector<LineGeom> geoms;
+  std::vector<std::vector<std::pair<Scalar, int>>> line_pts;  // (t, gid)
+  for (int a = 0; a < np; ++a)
+    for (int b = a + 1; b < np; ++b) {
+      const auto& pa = net.planes[std::size_t(a)];
+      const auto& pb = net.planes[std::size_t(b)];
+      const Vec3 na = out.planes[std::size_t(a)].normal, nb = out.planes[std::size_t(b)].normal;
+      Vec3 d = na.cross(nb);
+      if (d.norm() < Scalar(1e-6)) continue;  // parallel
+      d.normalize();
+      // point on both planes closest to the box center
+      Eigen::Matrix<Scalar, 3, 3> Ms;
+      Ms.row(0) = na.transpose();
+      Ms.row(1) = nb.transpose();
+      Ms.row(2) = d.transpose();
+      const Vec3 rhs(pa.offset, pb.offset, d.dot(center));
+      const Vec3 p0 = Ms.fullPivLu().solve(rhs);
+      Scalar t0 = -std::numeric_limits<Scalar>::max(), t1 = std::numeric_limits<Scalar>::max();
+      bool empty = false;
+      for (int c = 0; c < 3; ++c) {
+        if (std::abs(d(c)) < Scalar(1e-12)) {
+          if (p0(c) < lo(c) || p0(c) > hi(c)) empty = true;
+          continue;
+        }
+        Scalar u0 = (lo(c) - p0(c)) / d(c), u1 = (hi(c) - p0(c)) / d(c);
+        if (u0 > u1) std::swap(u0, u1);
+        t0 = std::max(t0, u0);
+        t1 = std::min(t1, u1);
+      }
+      if (empty || t1 - t0 <= 10 * tol) continue;
+      IntersectionLine line;
+      line.plane_a = a;
+      line.plane_b = b;
+      const int lid = static_cast<int>(out.lines.size());
+      out.lines.push_back(line);
+      geoms.push_back({p0, d, t0, t1});
+      std::vector<detail::DiscCand<Scalar>> hard, soft;
+      hard.push_back({t0, 3, find_or_add(p0 + t0 * d), -1, -1, -1, 0});
+      hard.push_back({t1, 3, find_or_add(p0 + t1 * d), -1, -1, -1, 0});
+      for (int c = 0; c < np; ++c) {
+        if (c == a || c == b) continue;
+        const Vec3 nc = out.planes[std::size_t(c)].normal;
+        const Scalar den = nc.dot(d);
+        if (std::abs(den) < Scalar(1e-6)) continue;
+        const Scalar t = (net.planes[std::size_t(c)].offset - nc.dot(p0)) / den;
+        if (t <= t0 || t >= t1) continue;
+        hard.push_back({t, 3, find_or_add(p0 + t * d), -1, -1, -1, 0});
+      }
+      for (int side = 0; side < 2; ++side) {
+        const int q = side == 0 ? a : b;  // plane of the curves
+        const int o = side == 0 ? b : a;  // the other plane
+        const auto& pq = net.planes[std::size_t(q)];
+        const Vec3 no = out.planes[std::size_t(o)].normal;
+        const Scalar off = net.planes[std::size_t(o)].offset;
+        std::vector<Scalar> sd(std::size_t(pq.vertices.rows()));
+        for (Eigen::Index i = 0; i < pq.vertices.rows(); ++i) {
+          const Vec3 x = pq.vertices.row(i).transpose();
+          sd[std::size_t(i)] = no.dot(x) - off;
+          if (std::abs(sd[std::size_t(i)]) <= snapd)
+            soft.push_back({d.dot(x - p0), 2, -1, q, int(i), -1, 0});
+        }
+        for (Eigen::Index e = 0; e < pq.edges.rows(); ++e) {
+          const int i = pq.edges(e, 0), j = pq.edges(e, 1);
+          const Scalar si = sd[std::size_t(i)], sj = sd[std::size_t(j)];
+          if (std::abs(si) <= snapd || std::abs(sj) <= snapd) continue;
+          if ((si < 0) == (sj < 0)) continue;
+          const Scalar s = si / (si - sj);
+          const Vec3 x =
+              (1 - s) * pq.vertices.row(i).transpose() + s * pq.vertices.row(j).transpose();
+          soft.push_back({d.dot(x - p0), 2, -1, q, -1, int(e), s});
+        }
+      }
+      // merge: hard points first, then curve points
+      std::vector<std::pair<Scalar, int>> kept;
+      for (const auto& h : hard) {
+        bool dup = false;
+        for (const auto& k : kept) dup = dup || k.second == h.shared;
+        if (!dup) kept.push_back({h.t, h.shared});
+      }
+      std::sort(soft.begin(), soft.end(), [](const auto& x, const auto& y) { return x.t < y.t; });
+      for (const auto& s : soft) {
+        if (s.t < t0 - snapd || s.t > t1 + snapd) continue;
+        int best = -1;
+        Scalar bd = std::numeric_limits<Scalar>::max();
+        for (std::size_t k = 0; k < kept.size(); ++k) {
+          const Scalar dd = std::abs(kept[k].first - s.t);
+          if (dd < bd) {
+            bd = dd;
+            best = int(k);
+          }
+        }
+        int gid;
+        if (best >= 0 && bd <= std::max(snapd, 1e3 * tol)) {
+          gid = kept[std::size_t(best)].second;
+        } else {
+          gid = static_cast<int>(gpts.size());
+          gpts.push_back(p0 + s.t * d);
+          kept.push_back({s.t, gid});
+        }
+        if (s.vertex >= 0) {
+          auto& vs = vshared[std::size_t(s.plane)][std::size_t(s.vertex)];
+          if (vs < 0) vs = gid;
+        } else {
+          esplit[std::size_t(s.plane)][std::size_t(s.edge)].push_back({s.s, gid});
+        }
+      }
+      // uniform samples between consecutive kept points, at most `step` apart
+      std::sort(kept.begin(), kept.end());
+      {
+        std::vector<std::pair<Scalar, int>> dense;
+        for (std::size_t k = 0; k < kept.size(); ++k) {
+          dense.push_back(kept[k]);
+          if (k + 1 == kept.size()) break;
+          const Scalar ta = kept[k].first, tb = kept[k + 1].first;
+          const int nseg = static_cast<int>(std::ceil((tb - ta) / params.step - Scalar(1e-9)));
+          for (int j = 1; j < nseg; ++j) {
+            const Scalar t = ta + (tb - ta) * Scalar(j) / Scalar(nseg);
+            gpts.push_back(p0 + t * d);
+            dense.push_back({t, static_cast<int>(gpts.size() - 1)});
+          }
+        }
+        kept.swap(dense);
+      }
+      std::sort(kept.begin(), kept.end());
+      line_pts.push_back(kept);
+      (void)lid;
+    }
+  // snap curve vertices that became shared
+  for (int a = 0; a < np; ++a)
+    for (std::size_t i = 0; i < vshared[std::size_t(a)].size(); ++i)
+      if (vshared[std::size_t(a)][i] >= 0)
+        cv[std::size_t(a)].row(Eigen::Index(i)) =
+            gpts[std::size_t(vshared[std::size_t(a)][i])].transpose();
+
+  // plane polygons (plane ∩ box), counter-clockwise in the frame
+  auto plane_polygon = [&](int a) {
+    const auto& m = out.planes[std::size_t(a)];
+    const Scalar off = net.planes[std::size_t(a)].offset;
+    std::vector<Vec2> pts;
+    for (int c = 0; c < 3; ++c)
+      for (int mask = 0; mask < 4; ++mask) {
+        Vec3 x0, x1;
+        const int c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+        x0(c) = lo(c);
+        x1(c) = hi(c);
+        x0(c1) = x1(c1) = (mask & 1) ? hi(c1) : lo(c1);
+        x0(c2) = x1(c2) = (mask & 2) ? hi(c2) : lo(c2);
+        const Scalar s0 = m.normal.dot(x0) - off, s1 = m.normal.dot(x1) - off;
+        if ((s0 < 0) == (s1 < 0) && s0 != 0) continue;
+        const Scalar s = s0 == s1 ? Scalar(0) : s0 / (s0 - s1);
+        pts.push_back(m.to_plane(x0 + s * (x1 - x0)));
+      }
+    Vec2 c = Vec2::Zero();
+    for (const auto& x : pts) c += x;
+    c /= Scalar(std::max<std::size_t>(pts.size(), 1));
+    std::sort(pts.begin(), pts.end(), [&](const Vec2& x, const Vec2& y) {
+      return std::atan2(x(1) - c(1), x(0) - c(0)) < std::atan2(y(1) - c(1), y(0) - c(0));
+    });
+    std::vector<Vec2> uniq;
+    for (const auto& x : pts)
+      if (uniq.empty() || (uniq.back() - x).norm() > 1e3 * tol) uniq.push_back(x);
+    while (uniq.size() > 1 && (uniq.front() - uniq.back()).norm() <= 1e3 * tol) uniq.pop_back();
+    return uniq;
+  };
+
+  std::vector<std::vector<int>> plane_lines(static_cast<std::size_t>(np));
+  for (std::size_t l = 0; l < out.lines.size(); ++l) {
+    plane_lines[std::size_t(out.lines[l].plane_a)].push_back(int(l));
+    plane_lines[std::size_t(out.lines[l].plane_b)].push_back(int(l));
+  }
+  // curve segments per plane (after splitting), in the frame, with labels
+  std::vector<int> dirty(static_cast<std::size_t>(np), 1);
+  std::vector<std::vector<Vec2>> seg_a(static_cast<std::size_t>(np)),
+      seg_b(static_cast<std::size_t>(np));
+  std::vector<std::vector<std::pair<int, int>>> seg_lab(static_cast<std::size_t>(np));
+  for (int round = 0; round <= params.share_rounds; ++round) {
+    std::vector<std::vector<std::pair<Scalar, int>>> added(out.lines.size());
+    bool any = false;
+    for (int a = 0; a < np; ++a) {
+      if (!dirty[std::size_t(a)]) continue;
+      dirty[std::size_t(a)] = 0;
+      report_progress(params.progress, "repair.discretize", double(a) / np);
+      auto& m = out.planes[std::size_t(a)];
+      const auto& pc = net.planes[std::size_t(a)];
+      std::vector<Vec2> P;
+      std::vector<int> P_gid;
+      std::map<int, int> gid_local;
+      std::vector<std::pair<int, int>> segs;
+      auto add_gid = [&](int gid) {
+        auto it = gid_local.find(gid);
+        if (it != gid_local.end()) return it->second;
+        const int id = int(P.size());
+        P.push_back(m.to_plane(gpts[std::size_t(gid)]));
+        P_gid.push_back(gid);
+        gid_local[gid] = id;
+        return id;
+      };
+      // boundary polygon with line end points inserted
+      const auto poly = plane_polygon(a);
+      std::vector<std::vector<std::pair<Scalar, int>>> on_edge(poly.size());
+      for (int l : plane_lines[std::size_t(a)])
+        for (int end = 0; end < 2; ++end) {
+          const auto& lp = line_pts[std::size_t(l)];
+          const int gid = end == 0 ? lp.front().second : lp.back().second;
+          const Vec2 x = m.to_plane(gpts[std::size_t(gid)]);
+          std::size_t best = 0;
+          Scalar bd = std::numeric_limits<Scalar>::max(), bs = 0;
+          for (std::size_t k = 0; k < poly.size(); ++k) {
+            Scalar s;
+            const Scalar dd = detail::seg_dist2(x, poly[k], poly[(k + 1) % poly.size()], &s);
+            if (dd < bd) {
+              bd = dd;
+              best = k;
+              bs = s;
+            }
+          }
+          on_edge[best].push_back({bs, add_gid(gid)});
+        }
+      std::vector<int> ring;
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        ring.push_back(int(P.size()));
+        P.push_back(poly[k]);
+        P_gid.push_back(-1);
+        auto& oe = on_edge[k];
+        std::sort(oe.begin(), oe.end());
+        for (const auto& x : oe) ring.push_back(x.second);
+      }
+      for (std::size_t k = 0; k < ring.size(); ++k)
+        segs.push_back({ring[k], ring[(k + 1) % ring.size()]});
+      // lines
+      for (int l : plane_lines[std::size_t(a)]) {
+        auto& lp = line_pts[std::size_t(l)];
+        int prev = -1;
+        for (const auto& x : lp) {
+          const int id = add_gid(x.second);
+          if (prev >= 0 && prev != id) segs.push_back({prev, id});
+          prev = id;
+        }
+      }
+      // curves
+      std::vector<int> cv_local(std::size_t(pc.vertices.rows()));
+      for (Eigen::Index i = 0; i < pc.vertices.rows(); ++i) {
+        const int g = vshared[std::size_t(a)][std::size_t(i)];
+        if (g >= 0) {
+          cv_local[std::size_t(i)] = add_gid(g);
+        } else {
+          cv_local[std::size_t(i)] = int(P.size());
+          P.push_back(m.to_plane(cv[std::size_t(a)].row(i).transpose()));
+          P_gid.push_back(-1);
+        }
+      }
+      seg_a[std::size_t(a)].clear();
+      seg_b[std::size_t(a)].clear();
+      seg_lab[std::size_t(a)].clear();
+      const std::size_t first_curve_seg = segs.size();
+      for (Eigen::Index e = 0; e < pc.edges.rows(); ++e) {
+        auto sp = esplit[std::size_t(a)][std::size_t(e)];
+        std::sort(sp.begin(), sp.end());
+        int prev = cv_local[std::size_t(pc.edges(e, 0))];
+        std::vector<int> chain{prev};
+        for (const auto& x : sp) chain.push_back(add_gid(x.second));
+        chain.push_back(cv_local[std::size_t(pc.edges(e, 1))]);
+        for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+          if (chain[k] == chain[k + 1]) continue;
+          segs.push_back({chain[k], chain[k + 1]});
+          seg_a[std::size_t(a)].push_back(P[std::size_t(chain[k])]);
+          seg_b[std::size_t(a)].push_back(P[std::size_t(chain[k + 1])]);
+          seg_lab[std::size_t(a)].push_back({pc.labels(e, 0), pc.labels(e, 1)});
+        }
+      }
+      (void)first_curve_seg;
+      Eigen::Matrix<Scalar, Eigen::Dynamic, 2> PM(Eigen::Index(P.size()), 2);
+      for (std::size_t i = 0; i < P.size(); ++i) PM.row(Eigen::Index(i)) = P[i].transpose();
+      Eigen::Matrix<int, Eigen::Dynamic, 2> SM(Eigen::Index(segs.size()), 2);
+      for (std::size_t s = 0; s < segs.size(); ++s) {
+        SM(Eigen::Index(s), 0) = segs[s].first;
+        SM(Eigen::Index(s), 1) = segs[s].second;
+      }
+      PlanarTriangulation<Scalar> tri = triangulate(PM, SM, params.max_area);
+      m.vertices = tri.vertices;
+      m.triangles = tri.triangles;
+      m.shared.assign(std::size_t(tri.vertices.rows()), -1);
+      std::vector<char> is_input(std::size_t(tri.vertices.rows()), 0);
+      for (std::size_t i = 0; i < P.size(); ++i) {
+        const int v = tri.input_vertex[i];
+        is_input[std::size_t(v)] = 1;
+        if (P_gid[i] >= 0) m.shared[std::size_t(v)] = P_gid[i];
+      }
+      // Steiner points on lines: share them
+      for (Eigen::Index v = 0; v < tri.vertices.rows(); ++v) {
+        if (is_input[std::size_t(v)]) continue;
+        const Vec2 x = tri.vertices.row(v).transpose();
+        for (int l : plane_lines[std::size_t(a)]) {
+          const auto& g = geoms[std::size_t(l)];
+          const Vec2 q0 = m.to_plane(g.p0 + g.t0 * g.d), q1 = m.to_plane(g.p0 + g.t1 * g.d);
+          Scalar s;
+          if (detail::seg_dist2(x, q0, q1, &s) <= Scalar(1e4) * tol * tol) {
+            const Scalar t = g.t0 + s * (g.t1 - g.t0);
+            if (round < params.share_rounds) {
+              added[std::size_t(l)].push_back({t, int(v)});
+              any = true;
+            }
+            break;
+          }
+        }
+      }
+      // curve edges of the mesh: constrained edges on curve segments
+      std::vector<int> ce;
+      std::vector<int> cl;
+      const auto& sa = seg_a[std::size_t(a)];
+      const auto& sb = seg_b[std::size_t(a)];
+      for (Eigen::Index c = 0; c < tri.constrained_edges.rows(); ++c) {
+        const int u = tri.constrained_edges(c, 0), w = tri.constrained_edges(c, 1);
+        const Vec2 xu = tri.vertices.row(u).transpose(), xw = tri.vertices.row(w).transpose();
+        const Vec2 mid = (xu + xw) / 2;
+        const Scalar lim =
+            std::max(Scalar(1e-10) * (xw - xu).squaredNorm(), Scalar(1e2) * tol * tol);
+        for (std::size_t s = 0; s < sa.size(); ++s) {
+          if (mid(0) < std::min(sa[s](0), sb[s](0)) - 1e3 * tol ||
+              mid(0) > std::max(sa[s](0), sb[s](0)) + 1e3 * tol ||
+              mid(1) < std::min(sa[s](1), sb[s](1)) - 1e3 * tol ||
+              mid(1) > std::max(sa[s](1), sb[s](1)) + 1e3 * tol)
+            continue;
+          if (detail::seg_dist2(mid, sa[s], sb[s]) > lim) continue;
+          if (detail::seg_dist2(xu, sa[s], sb[s]) > lim ||
+              detail::seg_dist2(xw, sa[s], sb[s]) > lim)
+            continue;
+          const bool same = (xw - xu).dot(sb[s] - sa[s]) > 0;
+          ce.push_back(u);
+          ce.push_back(w);
+          cl.push_back(same ? seg_lab[std::size_t(a)][s].first : seg_lab[std::size_t(a)][s].second);
+          cl.push_back(same ? seg_lab[std::size_t(a)][s].second : seg_lab[std::size_t(a)][s].first);
+          break;
+        }
+      }
+      m.curve_edges.resize(Eigen::Index(ce.size() / 2), 2);
+      m.curve_labels.resize(Eigen::Index(ce.size() / 2), 2);
+      for (std::size_t k = 0; k < ce.size() / 2; ++k) {
+        m.curve_edges(Eigen::Index(k), 0) = ce[2 * k];
+        m.curve_edges(Eigen::Index(k), 1) = ce[2 * k + 1];
+        m.curve_labels(Eigen::Index(k), 0) = cl[2 * k];
+        m.curve_labels(Eigen::Index(k), 1) = cl[2 * k + 1];
+      }
+    }
+    if (!any) break;
+    for (std::size_t l = 0; l < out.lines.size(); ++l) {
+      if (added[l].empty()) continue;
+      const auto& g = geoms[l];
+      for (const auto& x : added[l]) {
+        bool dup = false;
+        for (const auto& k : line_pts[l]) dup = dup || std::abs(k.first - x.first) <= 1e3 * tol;
+        if (dup) continue;
+        gpts.push_back(g.p0 + x.first * g.d);
+        line_pts[l].push_back({x.first, int(gpts.size() - 1)});
+      }
+      std::sort(line_pts[l].begin(), line_pts[l].end());
+      dirty[std::size_t(out.lines[l].plane_a)] = 1;
+      dirty[std::size_t(out.lines[l].plane_b)] = 1;
+    }
+  }
+  // Steiner points that remained unshared on lines
+  for (int a = 0; a < np; ++a) {
+    const auto& m = out.planes[std::size_t(a)];
+    for (Eigen::Index v = 0; v < m.vertices.rows(); ++v) {
+      if (m.shared[std::size_t(v)] >= 0) continue;
+      const Vec2 x = m.vertices.row(v).transpose();
+      for (int l : plane_lines[std::size_t(a)]) {
+        const auto& g = geoms[std::size_t(l)];
+        if (detail::seg_dist2(x, m.to_plane(g.p0 + g.t0 * g.d), m.to_plane(g.p0 + g.t1 * g.d)) <=
+            Scalar(1e4) * tol * tol) {
+          ++out.unshared_line_points;
+          break;
+        }
+      }
+    }
+  }
+  // compact the shared points to those used by at least two planes
+  std::vector<std::vector<std::pair<int, int>>> holders(gpts.size());
+  for (int a = 0; a < np; ++a) {
+    const auto& m = out.planes[std::size_t(a)];
+    for (std::size_t v = 0; v < m.shared.size(); ++v)
+      if (m.shared[v] >= 0) holders[std::size_t(m.shared[v])].push_back({a, int(v)});
+  }
+  std::vector<int> remap(gpts.size(), -1);
+  int nI = 0;
+  for (std::size_t g = 0; g < gpts.size(); ++g) {
+    std::set<int> planes;
+    for (const auto& h : holders[g]) planes.insert(h.first);
+    if (planes.size() >= 2) remap[g] = nI++;
+  }
+  out.points.resize(nI, 3);
+  out.holders.assign(std::size_t(nI), {});
+  for (std::size_t g = 0; g < gpts.size(); ++g)
+    if (remap[g] >= 0) {
+      out.points.row(remap[g]) = gpts[g].transpose();
+      out.holders[std::size_t(remap[g])] = holders[g];
+    }
+  for (auto& m : out.planes)
+    for (auto& s : m.shared)
+      if (s >= 0) s = remap[std::size_t(s)];
+  out.point_lines.assign(std::size_t(nI), {});
+  for (std::size_t l = 0; l < out.lines.size(); ++l) {
+    for (const auto& x : line_pts[l]) {
+      const int g = remap[std::size_t(x.second)];
+      if (g < 0) continue;
+      if (!out.lines[l].points.empty() && out.lines[l].points.back() == g) continue;
+      out.lines[l].points.push_back(g);
+      out.point_lines[std::size_t(g)].push_back(int(l));
+    }
+  }
+  report_progress(params.progress, "repair.discretize", 1.0);
+  return out;
+}
+
+}  // namespace loft
+
+#endif  // LOFT_REPAIR_DISCRETIZE_PLANES_HPP

@@ -1,0 +1,126 @@
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "loft/adapters/cgal_triangulation.hpp"
+#include "loft/core/simplex_mesh.hpp"
+#include "loft/io/contour.hpp"
+#include "loft/repair/discretize_planes.hpp"
+#include "loft/repair/flood_labels.hpp"
+
+namespace {
+const char* kTwoSquares = R"(2
+0 0 1 0
+4 4
+0 0 0
+1 0 0
+1 1 0
+0 1 0
+0 1 1 0
+1 2 1 0
+2 3 1 0
+3 0 1 0
+1 0 0 -0.5
+4 4
+0.5 0.2 -0.5
+0.5 1.2 -0.5
+0.5 1.2 0.5
+0.5 0.2 0.5
+0 1 1 0
+1 2 1 0
+2 3 1 0
+3 0 1 0
+)";
+}  // namespace
+
+TEST_CASE("discretize: two planes share their intersection line", "[repair][discretize]") {
+  std::istringstream in(kTwoSquares);
+  const auto net = loft::read_contour<double>(in, "two.contour");
+  loft::DiscretizationParams<double> p;
+  p.step = 0.05;
+  p.max_area = 0.01;
+  const auto d = loft::discretize_planes(net, p, loft::CgalTriangulator{});
+  REQUIRE(d.planes.size() == 2);
+  REQUIRE(d.lines.size() == 1);
+  CHECK(d.unshared_line_points == 0);
+  // the line x = 0.5, z = 0 spans the enlarged box in y; samples at most `step` apart
+  const auto& line = d.lines[0];
+  REQUIRE(line.points.size() > 10);
+  for (std::size_t k = 0; k + 1 < line.points.size(); ++k) {
+    const double gap = (d.points.row(line.points[k + 1]) - d.points.row(line.points[k])).norm();
+    CHECK(gap <= p.step * 1.0001);
+    CHECK(gap > 0);
+  }
+  for (Eigen::Index i = 0; i < d.points.rows(); ++i) {
+    CHECK(d.points(i, 0) == Approx(0.5));
+    CHECK(d.points(i, 2) == Approx(0).margin(1e-12));
+    CHECK(d.holders[std::size_t(i)].size() == 2);
+  }
+  // both curves cross the line: y = 0, 1 on plane 0 and y = 0.2, 1.2 on plane 1
+  for (double y : {0.0, 1.0, 0.2, 1.2}) {
+    bool found = false;
+    for (Eigen::Index i = 0; i < d.points.rows(); ++i)
+      found = found || std::abs(d.points(i, 1) - y) < 1e-12;
+    CHECK(found);
+  }
+  for (std::size_t a = 0; a < 2; ++a) {
+    const auto& m = d.planes[a];
+    // every shared vertex of a plane lies at its 3D point
+    const auto P = m.positions();
+    for (std::size_t v = 0; v < m.shared.size(); ++v)
+      if (m.shared[v] >= 0)
+        CHECK((P.row(Eigen::Index(v)) - d.points.row(m.shared[v])).norm() < 1e-9);
+    // triangles respect the max area and are counter-clockwise
+    double total = 0;
+    for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
+      const Eigen::Vector2d a0 = m.vertices.row(m.triangles(t, 0)),
+                            a1 = m.vertices.row(m.triangles(t, 1)),
+                            a2 = m.vertices.row(m.triangles(t, 2));
+      const double area = ((a1 - a0).x() * (a2 - a0).y() - (a1 - a0).y() * (a2 - a0).x()) / 2;
+      CHECK(area > 0);
+      CHECK(area <= p.max_area * 1.0001);
+      total += area;
+    }
+    // flooding: the labelled area equals the square area 1
+    loft::SimplexMesh<double, 2, 2> sm(m.vertices, m.triangles);
+    const auto reg = loft::flood_labels(sm, m.curve_edges, m.curve_labels);
+    double inside = 0;
+    for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
+      const Eigen::Vector2d a0 = m.vertices.row(m.triangles(t, 0)),
+                            a1 = m.vertices.row(m.triangles(t, 1)),
+                            a2 = m.vertices.row(m.triangles(t, 2));
+      if (reg.triangle_labels(t) == 1)
+        inside += ((a1 - a0).x() * (a2 - a0).y() - (a1 - a0).y() * (a2 - a0).x()) / 2;
+    }
+    CHECK(inside == Approx(1.0).epsilon(1e-9));
+    CHECK(total > 1.0);
+  }
+}
+
+TEST_CASE("discretize: shipped data", "[repair][discretize][data]") {
+  const std::string file =
+      std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/EG2018/data/Bermano/Bermano.contour";
+  std::ifstream probe(file);
+  if (!probe) {
+    WARN("shipped data absent, skipped: " << file);
+    return;
+  }
+  const auto net = loft::read_contour<double>(file);
+  loft::DiscretizationParams<double> p;
+  p.step = 0.5;
+  p.max_area = 1;
+  const auto d = loft::discretize_planes(net, p, loft::CgalTriangulator{0.0});
+  std::size_t nv = 0;
+  for (std::size_t a = 0; a < d.planes.size(); ++a) {
+    const auto& m = d.planes[a];
+    nv += std::size_t(m.vertices.rows());
+    loft::SimplexMesh<double, 2, 2> sm(m.vertices, m.triangles);
+    CHECK_NOTHROW(
+        loft::flood_labels(sm, m.curve_edges, m.curve_labels, "plane " + std::to_string(a)));
+  }
+  WARN("Bermano: " << nv << " vertices, " << d.points.rows() << " shared, " << d.lines.size()
+                   << " lines, " << d.unshared_line_points << " unshared");
+  CHECK(d.points.rows() > 0);
+}
