@@ -1,0 +1,11 @@
+/// \file
+/// \brief Umbrella header of the topology module: simplicial complexes, vertex links and their
+/// contractibility, per-label topology, ray sampling of the offset space and enumeration.
+#ifndef LOFT_TOPOLOGY_HPP
+#define LOFT_TOPOLOGY_HPP
+
+#include "loft/topology/label_topology.hpp"
+#include "loft/topology/link.hpp"
+#include "loft/topology/simplicial_complex.hpp"
+
+#endif  // LOFT_TOPOLOGY_HPP

@@ -1,0 +1,235 @@
+/// \file
+/// \brief The i-link of a vertex and its contractibility: the per-label criterion for
+/// topological events (dissertation 2.3.2, "Critical offsets").
+#ifndef LOFT_TOPOLOGY_LINK_HPP
+#define LOFT_TOPOLOGY_LINK_HPP
+
+#include <algorithm>
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "loft/core/error.hpp"
+#include "loft/topology/simplicial_complex.hpp"
+
+namespace loft {
+
+/// A subcomplex of the link of a vertex: its vertices, edges and (K = 3) triangles, as vertex
+/// indices of the primal complex. For K = 2 the link of a vertex is a circle (interior) or an arc
+/// (boundary); for K = 3 a 2-sphere or a disk.
+struct Link {
+  std::vector<int> vertices;                  ///< link vertices
+  std::vector<std::array<int, 2>> edges;      ///< link edges (sorted endpoints)
+  std::vector<std::array<int, 3>> triangles;  ///< link triangles (K = 3 only)
+
+  /// Euler characteristic `#vertices − #edges + #triangles`.
+  int euler() const noexcept {
+    return static_cast<int>(vertices.size()) - static_cast<int>(edges.size()) +
+           static_cast<int>(triangles.size());
+  }
+};
+
+namespace detail {
+/// Reusable storage for link computations (no heap traffic once warmed up).
+struct LinkScratch {
+  std::vector<int> verts, parent;
+  std::vector<std::array<int, 2>> edges;
+  int triangles = 0;
+  void clear() {
+    verts.clear();
+    edges.clear();
+    triangles = 0;
+  }
+  int add_vertex(int u) {
+    for (std::size_t k = 0; k < verts.size(); ++k)
+      if (verts[k] == u) return static_cast<int>(k);
+    verts.push_back(u);
+    return static_cast<int>(verts.size()) - 1;
+  }
+  void add_edge(int a, int b) {
+    if (a > b) std::swap(a, b);
+    for (const auto& e : edges)
+      if (e[0] == a && e[1] == b) return;
+    edges.push_back({a, b});
+  }
+  int find(int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[x])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  }
+  /// True if the collected complex is non-empty, connected and has Euler characteristic 1.
+  bool contractible() {
+    const int nv = static_cast<int>(verts.size());
+    if (nv == 0) return false;
+    if (nv - static_cast<int>(edges.size()) + triangles != 1) return false;
+    parent.resize(static_cast<std::size_t>(nv));
+    for (int k = 0; k < nv; ++k) parent[static_cast<std::size_t>(k)] = k;
+    int comps = nv;
+    for (const auto& e : edges) {
+      const int a = find(add_vertex(e[0])), b = find(add_vertex(e[1]));
+      if (a != b) {
+        parent[static_cast<std::size_t>(a)] = b;
+        --comps;
+      }
+    }
+    return comps == 1;
+  }
+};
+
+/// Collects the `label`-link of `v` (labels `L`, or the full link if `label < 0`) into `sc`.
+inline void collect_link(const SimplicialComplex& cx, int v, const int* L, int label,
+                         LinkScratch& sc) {
+  sc.clear();
+  const int K = cx.simplex_dimension();
+  auto ok = [&](int u) { return label < 0 || L[u] == label; };
+  const auto st = cx.star(v);
+  for (const int* p = st.first; p != st.second; ++p) {
+    const int s = *p;
+    int o[3], n = 0;
+    for (int k = 0; k <= K; ++k) {
+      const int u = cx.vertex(s, k);
+      if (u != v) o[n++] = u;
+    }
+    bool all = true;
+    for (int a = 0; a < n; ++a) {
+      if (ok(o[a]))
+        sc.add_vertex(o[a]);
+      else
+        all = false;
+    }
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b)
+        if (ok(o[a]) && ok(o[b])) sc.add_edge(o[a], o[b]);
+    if (K == 3 && all) ++sc.triangles;
+  }
+}
+
+/// Collects the part of the `label`-link of boundary vertex `v` that lies on the boundary of the
+/// complex (K = 3: a subcomplex of the boundary circle of the link disk).
+inline void collect_boundary_link(const SimplicialComplex& cx, int v, const int* L, int label,
+                                  LinkScratch& sc) {
+  sc.clear();
+  auto ok = [&](int u) { return label < 0 || L[u] == label; };
+  const auto st = cx.star(v);
+  for (const int* p = st.first; p != st.second; ++p) {
+    const int s = *p;
+    int kv = 0;
+    for (int k = 0; k < 4; ++k)
+      if (cx.vertex(s, k) == v) kv = k;
+    for (int k = 0; k < 4; ++k) {
+      if (k == kv) continue;
+      const int u = cx.vertex(s, k);
+      if (ok(u) &&
+          cx.is_boundary_edge(cx.simplex_edge(s, SimplicialComplex::local_edge_index3(kv, k))))
+        sc.add_vertex(u);
+      // Boundary faces through v: the face opposite a vertex other than v.
+      if (cx.face_simplex_count(cx.simplex_face(s, k)) != 1) continue;
+      int o[2], n = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != k && j != kv) o[n++] = cx.vertex(s, j);
+      if (ok(o[0]) && ok(o[1])) sc.add_edge(o[0], o[1]);
+    }
+  }
+}
+
+/// The event test on raw labels; see `loft::is_topological_event`.
+inline bool is_event(const SimplicialComplex& cx, int v, const int* L, int label, LinkScratch& sc) {
+  collect_link(cx, v, L, label, sc);
+  if (!sc.contractible()) return true;
+  if (cx.simplex_dimension() == 3 && cx.is_boundary_vertex(v)) {
+    collect_boundary_link(cx, v, L, label, sc);
+    if (!sc.contractible()) return true;
+  }
+  return false;
+}
+
+inline void check_link_args(const SimplicialComplex& cx, int v, const Eigen::VectorXi& L,
+                            const char* where) {
+  if (L.size() != cx.num_vertices())
+    throw InvalidInput(where, "labels have " + std::to_string(L.size()) + " entries, the complex " +
+                                  std::to_string(cx.num_vertices()) + " vertices");
+  if (v < 0 || v >= cx.num_vertices())
+    throw InvalidInput(where, "vertex " + std::to_string(v) + " out of range");
+}
+
+inline Link to_link(const SimplicialComplex& cx, int v, const LinkScratch& sc, const int* L,
+                    int label) {
+  Link out;
+  out.vertices = sc.verts;
+  out.edges = sc.edges;
+  if (cx.simplex_dimension() == 3) {
+    const auto st = cx.star(v);
+    for (const int* p = st.first; p != st.second; ++p) {
+      std::array<int, 3> t;
+      int n = 0;
+      bool all = true;
+      for (int k = 0; k < 4; ++k) {
+        const int u = cx.vertex(*p, k);
+        if (u == v) continue;
+        t[static_cast<std::size_t>(n++)] = u;
+        all = all && (label < 0 || L[u] == label);
+      }
+      if (all) {
+        std::sort(t.begin(), t.end());
+        out.triangles.push_back(t);
+      }
+    }
+  }
+  return out;
+}
+}  // namespace detail
+
+/// The link of vertex `v`: the faces of the simplices of its star that do not contain `v`.
+/// \throws loft::InvalidInput if `v` is out of range
+inline Link vertex_link(const SimplicialComplex& cx, int v) {
+  const Eigen::VectorXi none = Eigen::VectorXi::Zero(cx.num_vertices());
+  detail::check_link_args(cx, v, none, "loft::vertex_link");
+  detail::LinkScratch sc;
+  detail::collect_link(cx, v, none.data(), -1, sc);
+  return detail::to_link(cx, v, sc, none.data(), -1);
+}
+
+/// The `label`-link of vertex `v` (dissertation 2.3.2): the subcomplex of the link of `v` made
+/// of the cells all of whose vertices carry `label` under the labelling `L`.
+/// \param L `#V` vertex labels
+/// \throws loft::InvalidInput if sizes disagree or `v` is out of range
+inline Link label_link(const SimplicialComplex& cx, int v, const Eigen::VectorXi& L, int label) {
+  detail::check_link_args(cx, v, L, "loft::label_link");
+  detail::LinkScratch sc;
+  detail::collect_link(cx, v, L.data(), label, sc);
+  return detail::to_link(cx, v, sc, L.data(), label);
+}
+
+/// Whether a subcomplex of a vertex link is contractible. Links are 2-spheres or disks (K = 3)
+/// and circles or arcs (K = 2), so their subcomplexes are planar or the whole sphere; for these a
+/// non-empty complex is contractible iff it is connected and its Euler characteristic is 1.
+/// The empty complex is not contractible.
+inline bool is_contractible(const Link& link) {
+  detail::LinkScratch sc;
+  sc.verts = link.vertices;
+  sc.edges = link.edges;
+  sc.triangles = static_cast<int>(link.triangles.size());
+  return sc.contractible();
+}
+
+/// Whether changing the label of `v` to or from `label` can change the topology of `label`
+/// (dissertation 2.3.2): true iff the `label`-link of `v` is not contractible. For K = 3 and a
+/// vertex on the boundary of the complex, the part of the `label`-link on the boundary must be
+/// contractible too (otherwise the number of boundary loops of the label's surface can change).
+/// The labels of `v` itself do not matter.
+/// \param L `#V` vertex labels
+/// \throws loft::InvalidInput if sizes disagree or `v` is out of range
+inline bool is_topological_event(const SimplicialComplex& cx, int v, const Eigen::VectorXi& L,
+                                 int label) {
+  detail::check_link_args(cx, v, L, "loft::is_topological_event");
+  detail::LinkScratch sc;
+  return detail::is_event(cx, v, L.data(), label, sc);
+}
+
+}  // namespace loft
+
+#endif  // LOFT_TOPOLOGY_LINK_HPP

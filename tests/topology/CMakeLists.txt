@@ -1,0 +1,1 @@
+loft_add_test(test_topology SOURCES label_topology.cpp link.cpp)
