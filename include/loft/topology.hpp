@@ -4,8 +4,10 @@
 #ifndef LOFT_TOPOLOGY_HPP
 #define LOFT_TOPOLOGY_HPP
 
+#include "loft/topology/enumerate_topologies.hpp"
 #include "loft/topology/label_topology.hpp"
 #include "loft/topology/link.hpp"
+#include "loft/topology/ray_sampling.hpp"
 #include "loft/topology/simplicial_complex.hpp"
 
 #endif  // LOFT_TOPOLOGY_HPP

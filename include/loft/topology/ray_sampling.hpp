@@ -1,0 +1,295 @@
+/// \file
+/// \brief Active and critical offsets along rays of the offset space, and the intervals of
+/// constant per-label topology between critical events (dissertation eq. 2.3, 2.3.2 "Topology
+/// sampling").
+#ifndef LOFT_TOPOLOGY_RAY_SAMPLING_HPP
+#define LOFT_TOPOLOGY_RAY_SAMPLING_HPP
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "loft/core/error.hpp"
+#include "loft/core/parallel.hpp"
+#include "loft/core/progress.hpp"
+#include "loft/interface/labels.hpp"
+#include "loft/topology/link.hpp"
+#include "loft/topology/simplicial_complex.hpp"
+
+namespace loft {
+
+/// Parameters of the ray sampling of the offset space.
+struct RaySamplingOptions {
+  /// Lattice half-width b: rays through the \f$(2b+1)^{n-1}\f$ lattice points of the hyperplane
+  /// orthogonal to \f$(1,\dots,1)\f$ (the centre, which gives no ray, excluded). >= 1.
+  int b = 1;
+  /// The box of offsets \f$[\mathrm{box\_min}, \mathrm{box\_max})^n\f$ that the rays are
+  /// restricted to (2.4.1 uses [0, 1)). Offsets are taken modulo the (1,…,1) direction, so a ray
+  /// point c lies in the box iff \f$\max_i c_i - \min_i c_i < \mathrm{box\_max} -
+  /// \mathrm{box\_min}\f$.
+  double box_min = 0.0;
+  double box_max = 1.0;       ///< upper end of the box, > box_min
+  int threads = 0;            ///< threads over rays (0: all cores)
+  ProgressCallback progress;  ///< stage "topology.rays"; may cancel
+  /// \throws loft::InvalidInput naming the bad field
+  void check() const {
+    if (b < 1) throw InvalidInput("loft::RaySamplingOptions::b", "must be >= 1");
+    if (!(box_max > box_min) || !std::isfinite(box_min) || !std::isfinite(box_max))
+      throw InvalidInput("loft::RaySamplingOptions::box_max", "need finite box_min < box_max");
+  }
+};
+
+/// A vertex label change along a ray: an active offset (eq. 2.3) at parameter `t`.
+struct RayEvent {
+  double t = 0;           ///< ray parameter: the offset is `t * direction`
+  int vertex = -1;        ///< the vertex that changes label
+  int from = -1;          ///< its label just before `t`
+  int to = -1;            ///< its label just after `t`
+  bool critical = false;  ///< the `from`- or `to`-link of the vertex is not contractible
+};
+
+/// An open interval of the ray between consecutive critical events (or the ray's ends) in which
+/// every labelling has the same per-label topology.
+struct RayInterval {
+  double begin = 0;        ///< start parameter
+  double end = 0;          ///< end parameter
+  Eigen::VectorXd offset;  ///< the offset at the midpoint, shifted along (1,…,1) into the box
+};
+
+/// The result of sampling one ray.
+struct Ray {
+  Eigen::VectorXd direction;           ///< n-vector orthogonal to (1,…,1)
+  double t_end = 0;                    ///< the ray leaves the box at `t_end`
+  std::vector<RayEvent> events;        ///< all active offsets in [0, t_end), sorted by t
+  std::vector<RayInterval> intervals;  ///< intervals of constant topology, in order
+  /// Number of critical events.
+  int num_critical() const {
+    int c = 0;
+    for (const auto& e : events) c += e.critical ? 1 : 0;
+    return c;
+  }
+};
+
+/// The directions of the sampling rays for `n` labels: \f$\sum_k m_k u_k\f$ over
+/// \f$m \in \{-b..b\}^{n-1} \setminus \{0\}\f$, with \f$u_k\f$ the orthonormal Helmert basis
+/// \f$u_k = (1,\dots,1,-k,0,\dots,0)/\sqrt{k(k+1)}\f$ (k ones) of the hyperplane orthogonal to
+/// (1,…,1). There are \f$(2b+1)^{n-1} - 1\f$ directions.
+/// \throws loft::InvalidInput if `n < 2` or `b < 1`
+inline std::vector<Eigen::VectorXd> ray_directions(int n, int b = 1) {
+  if (n < 2) throw InvalidInput("loft::ray_directions", "need at least 2 labels");
+  if (b < 1) throw InvalidInput("loft::ray_directions", "b must be >= 1");
+  double total = 1;
+  for (int k = 1; k < n; ++k) total *= 2 * b + 1;
+  if (total > 5e7) throw InvalidInput("loft::ray_directions", "(2b+1)^(n-1) is too large");
+  std::vector<Eigen::VectorXd> out;
+  std::vector<int> m(static_cast<std::size_t>(n - 1), -b);
+  for (;;) {
+    bool zero = true;
+    for (int x : m) zero = zero && x == 0;
+    if (!zero) {
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+      for (int k = 1; k < n; ++k) {
+        const double s = m[static_cast<std::size_t>(k - 1)] / std::sqrt(double(k) * (k + 1));
+        for (int j = 0; j < k; ++j) d(j) += s;
+        d(k) -= k * s;
+      }
+      out.push_back(d);
+    }
+    int k = 0;
+    while (k < n - 1 && m[static_cast<std::size_t>(k)] == b) m[static_cast<std::size_t>(k++)] = -b;
+    if (k == n - 1) break;
+    ++m[static_cast<std::size_t>(k)];
+  }
+  return out;
+}
+
+namespace detail {
+// Plain loops instead of Eigen reductions on dynamic vectors: GCC 12 with AVX-512 reports false
+// maybe-uninitialized warnings inside Eigen's vectorised reductions.
+inline double vmin(const Eigen::VectorXd& d) {
+  double m = d(0);
+  for (Eigen::Index i = 1; i < d.size(); ++i) m = std::min(m, d(i));
+  return m;
+}
+inline double vmax(const Eigen::VectorXd& d) {
+  double m = d(0);
+  for (Eigen::Index i = 1; i < d.size(); ++i) m = std::max(m, d(i));
+  return m;
+}
+
+/// Label just after parameter t = 0 along direction d: argmax of F(v,k), ties by larger slope,
+/// then lowest index.
+template <class DerivedF>
+int start_label(const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& d, int v) {
+  int best = 0;
+  for (int k = 1; k < F.cols(); ++k) {
+    const double a = static_cast<double>(F(v, k)), b = static_cast<double>(F(v, best));
+    if (a > b || (a == b && d(k) > d(best))) best = k;
+  }
+  return best;
+}
+
+/// Appends the label changes of vertex v along the ray (the breakpoints of the upper envelope of
+/// the lines F(v,k) + t d_k) for t in (0, t_end).
+template <class DerivedF>
+void vertex_events(const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& d, double t_end,
+                   int v, std::vector<RayEvent>& out) {
+  const int n = static_cast<int>(F.cols());
+  int a = start_label(F, d, v);
+  double t0 = 0;
+  for (;;) {
+    int next = -1;
+    double tn = t_end;
+    const double fa = static_cast<double>(F(v, a));
+    for (int k = 0; k < n; ++k) {
+      if (d(k) <= d(a)) continue;
+      double t = (fa - static_cast<double>(F(v, k))) / (d(k) - d(a));
+      if (t < t0) t = t0;  // rounding: it is already at most level
+      if (t < tn || (t == tn && next >= 0 && d(k) > d(next))) {
+        tn = t;
+        next = k;
+      }
+    }
+    if (next < 0 || !(tn < t_end)) return;
+    RayEvent e;
+    e.t = tn;
+    e.vertex = v;
+    e.from = a;
+    e.to = next;
+    out.push_back(e);
+    a = next;
+    t0 = tn;
+  }
+}
+
+/// Shifts t*d along (1,…,1) so that it lies centred in the box.
+inline Eigen::VectorXd offset_in_box(const Eigen::VectorXd& d, double t, double box_min,
+                                     double box_max) {
+  Eigen::VectorXd c(d.size());
+  for (Eigen::Index i = 0; i < d.size(); ++i) c(i) = t * d(i);
+  const double lo = vmin(c), hi = vmax(c);
+  const double shift = box_min - lo + 0.5 * ((box_max - box_min) - (hi - lo));
+  for (Eigen::Index i = 0; i < d.size(); ++i) c(i) += shift;
+  return c;
+}
+
+template <class DerivedF>
+Ray sample_ray_impl(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
+                    const Eigen::VectorXd& d, const RaySamplingOptions& opts, LinkScratch& sc,
+                    std::vector<int>& L) {
+  Ray r;
+  r.direction = d;
+  const double spread = vmax(d) - vmin(d);
+  r.t_end = (opts.box_max - opts.box_min) / spread;
+  const int nv = cx.num_vertices();
+  L.resize(static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v) {
+    L[static_cast<std::size_t>(v)] = start_label(F, d, v);
+    vertex_events(F, d, r.t_end, v, r.events);
+  }
+  std::sort(r.events.begin(), r.events.end(), [](const RayEvent& a, const RayEvent& b) {
+    return a.t < b.t || (a.t == b.t && a.vertex < b.vertex);
+  });
+  std::vector<double> cuts;
+  for (auto& e : r.events) {
+    e.critical =
+        is_event(cx, e.vertex, L.data(), e.from, sc) || is_event(cx, e.vertex, L.data(), e.to, sc);
+    L[static_cast<std::size_t>(e.vertex)] = e.to;
+    if (e.critical && (cuts.empty() || cuts.back() != e.t)) cuts.push_back(e.t);
+  }
+  double begin = 0;
+  cuts.push_back(r.t_end);
+  for (double c : cuts) {
+    if (c > begin) {
+      RayInterval iv;
+      iv.begin = begin;
+      iv.end = c;
+      iv.offset = offset_in_box(d, 0.5 * (begin + c), opts.box_min, opts.box_max);
+      r.intervals.push_back(iv);
+    }
+    begin = c;
+  }
+  return r;
+}
+
+template <class DerivedF>
+void check_ray_input(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
+                     const char* where) {
+  if (F.rows() != cx.num_vertices())
+    throw InvalidInput(where, "F has " + std::to_string(F.rows()) + " rows, the complex " +
+                                  std::to_string(cx.num_vertices()) + " vertices");
+  if (F.cols() < 2) throw InvalidInput(where, "need at least 2 labels (columns of F)");
+  detail::check_labels_input(F, Eigen::VectorXd::Zero(F.cols()), where);
+}
+}  // namespace detail
+
+/// Samples one ray \f$t \mapsto t\,d\f$, \f$t \in [0, t_{end})\f$, of the offset space of `F`:
+/// every active offset (eq. 2.3: a vertex switches between two labels that tie for the maximum),
+/// its criticality by the link test (`loft::is_topological_event` for the old and the new label),
+/// and the intervals between critical events. Per ray O(V n² + H log H + H L) for H events and
+/// links of at most L cells (the dissertation's O(H log H + L n H)).
+///
+/// \param cx the complex (K = 2 or 3)
+/// \param F `#V × n` vector function (n ≥ 2, fixed or dynamic)
+/// \param direction n-vector; only its component orthogonal to (1,…,1) matters, and it must be
+///   non-zero
+/// \throws loft::InvalidInput on bad sizes, non-finite values, a zero direction or bad options
+template <class DerivedF>
+Ray sample_ray(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
+               const Eigen::VectorXd& direction, const RaySamplingOptions& opts = {}) {
+  const char* where = "loft::sample_ray";
+  opts.check();
+  detail::check_ray_input(cx, F, where);
+  if (direction.size() != F.cols())
+    throw InvalidInput(where, "direction has " + std::to_string(direction.size()) +
+                                  " entries, F has " + std::to_string(F.cols()) + " columns");
+  Eigen::VectorXd d = direction;
+  double mean = 0;
+  for (Eigen::Index i = 0; i < d.size(); ++i) mean += d(i) / static_cast<double>(d.size());
+  bool finite = std::isfinite(mean);
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    d(i) -= mean;
+    finite = finite && std::isfinite(d(i));
+  }
+  if (!finite || !(detail::vmax(d) - detail::vmin(d) > 0))
+    throw InvalidInput(where, "direction is zero (or parallel to (1,...,1)) or not finite");
+  detail::LinkScratch sc;
+  std::vector<int> L;
+  return detail::sample_ray_impl(cx, F, d, opts, sc, L);
+}
+
+/// Samples all rays of `ray_directions(n, opts.b)` (in that order), in parallel.
+/// \throws loft::InvalidInput as `sample_ray`; loft::Cancelled if the progress callback asks
+template <class DerivedF>
+std::vector<Ray> sample_rays(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
+                             const RaySamplingOptions& opts = {}) {
+  opts.check();
+  detail::check_ray_input(cx, F, "loft::sample_rays");
+  const auto dirs = ray_directions(static_cast<int>(F.cols()), opts.b);
+  std::vector<Ray> rays(dirs.size());
+  const int threads = opts.threads > 0 ? opts.threads : default_thread_count();
+  const std::ptrdiff_t batch = std::max(1, 4 * threads);
+  for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(dirs.size()); b0 += batch) {
+    report_progress(opts.progress, "topology.rays", double(b0) / double(dirs.size()));
+    const std::ptrdiff_t b1 = std::min<std::ptrdiff_t>(b0 + batch, dirs.size());
+    parallel_for(
+        b0, b1,
+        [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+          detail::LinkScratch sc;
+          std::vector<int> L;
+          for (std::ptrdiff_t r = lo; r < hi; ++r)
+            rays[static_cast<std::size_t>(r)] =
+                detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts, sc, L);
+        },
+        threads, 1);
+  }
+  report_progress(opts.progress, "topology.rays", 1.0);
+  return rays;
+}
+
+}  // namespace loft
+
+#endif  // LOFT_TOPOLOGY_RAY_SAMPLING_HPP
