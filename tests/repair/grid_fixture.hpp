@@ -1,0 +1,53 @@
+// A small triangulated grid with a labelled square curve, shared by the repair tests.
+#ifndef LOFT_TESTS_REPAIR_GRID_FIXTURE_HPP
+#define LOFT_TESTS_REPAIR_GRID_FIXTURE_HPP
+
+#include <Eigen/Core>
+#include <random>
+
+namespace loft_test {
+// (n+1)^2 vertices on [0,n]^2, jittered interior when jitter > 0; two CCW triangles per cell
+struct Grid {
+  Eigen::Matrix<double, Eigen::Dynamic, 2> V;
+  Eigen::Matrix<int, Eigen::Dynamic, 3> F;
+  Eigen::Matrix<int, Eigen::Dynamic, 2> E;  // curve edges: square [lo,hi]^2, CCW, label 1 inside
+  Eigen::Matrix<int, Eigen::Dynamic, 2> L;
+  int n = 0;
+  int id(int i, int j) const { return j * (n + 1) + i; }
+};
+
+inline Grid make_grid(int n, int lo, int hi, double jitter = 0, unsigned seed = 1) {
+  Grid g;
+  g.n = n;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  g.V.resize((n + 1) * (n + 1), 2);
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const bool interior = i > 0 && j > 0 && i < n && j < n &&
+                            !(i >= lo && i <= hi && (j == lo || j == hi)) &&
+                            !(j >= lo && j <= hi && (i == lo || i == hi));
+      g.V(g.id(i, j), 0) = i + (interior ? u(rng) : 0.0);
+      g.V(g.id(i, j), 1) = j + (interior ? u(rng) : 0.0);
+    }
+  g.F.resize(2 * n * n, 3);
+  int f = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      g.F.row(f++) << g.id(i, j), g.id(i + 1, j), g.id(i + 1, j + 1);
+      g.F.row(f++) << g.id(i, j), g.id(i + 1, j + 1), g.id(i, j + 1);
+    }
+  const int k = hi - lo;
+  g.E.resize(4 * k, 2);
+  g.L.resize(4 * k, 2);
+  int e = 0;
+  for (int s = 0; s < k; ++s) g.E.row(e++) << g.id(lo + s, lo), g.id(lo + s + 1, lo);
+  for (int s = 0; s < k; ++s) g.E.row(e++) << g.id(hi, lo + s), g.id(hi, lo + s + 1);
+  for (int s = 0; s < k; ++s) g.E.row(e++) << g.id(hi - s, hi), g.id(hi - s - 1, hi);
+  for (int s = 0; s < k; ++s) g.E.row(e++) << g.id(lo, hi - s), g.id(lo, hi - s - 1);
+  for (int r = 0; r < 4 * k; ++r) g.L.row(r) << 1, 0;
+  return g;
+}
+}  // namespace loft_test
+
+#endif
