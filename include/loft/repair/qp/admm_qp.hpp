@@ -1,0 +1,366 @@
+/// \file
+/// \brief `loft::AdmmQp`: an OSQP-style ADMM backend with solution polishing, independent of
+/// `loft::ActiveSetQp` so that the two check each other.
+#ifndef LOFT_REPAIR_QP_ADMM_QP_HPP
+#define LOFT_REPAIR_QP_ADMM_QP_HPP
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include "loft/core/error.hpp"
+#include "loft/core/info.hpp"
+#include "loft/repair/qp/qp_backend.hpp"
+#include "loft/repair/qp/qp_problem.hpp"
+
+namespace loft {
+
+/// How `loft::AdmmQp` stores the matrices and factorises \f$H + \sigma I + \rho A^T A\f$.
+enum class AdmmLinearSystem {
+  Dense,   ///< Dense matrices, dense Cholesky (`Eigen::LLT`).
+  Sparse,  ///< Sparse copies of `H` and `A`, sparse Cholesky (`Eigen::SimplicialLLT`).
+  Auto     ///< Sparse when at most 10 % of the entries of `H` and `A` are non-zero.
+};
+
+/// Parameters of `loft::AdmmQp` (plain struct with defaults; the names follow OSQP).
+/// \tparam Scalar floating-point type
+template <class Scalar>
+struct AdmmQpParams {
+  Scalar rho = Scalar(0.1);              ///< Initial ADMM penalty \f$\rho > 0\f$.
+  Scalar sigma = Scalar(1e-6);           ///< Proximal regularisation \f$\sigma > 0\f$ of `x`.
+  Scalar alpha = Scalar(1.6);            ///< Over-relaxation, in (0, 2).
+  Scalar eps_abs = Scalar(1e-7);         ///< Absolute residual tolerance, > 0.
+  Scalar eps_rel = Scalar(1e-7);         ///< Relative residual tolerance, >= 0.
+  Scalar eps_infeasible = Scalar(1e-6);  ///< Tolerance of the infeasibility certificate, > 0.
+  int max_iterations = 20000;            ///< ADMM iteration limit, >= 1.
+  int check_interval = 5;          ///< Residuals are checked every this many iterations, >= 1.
+  bool adaptive_rho = true;        ///< Rebalance \f$\rho\f$ from the residual ratio.
+  int adaptive_rho_interval = 25;  ///< Iterations between \f$\rho\f$ updates, >= 1.
+  bool polish = true;              ///< Solve the KKT system of the guessed active set at the end.
+  Scalar polish_delta = Scalar(1e-9);  ///< Regularisation of the polishing KKT system, > 0.
+  int polish_refine_iterations = 5;    ///< Iterative-refinement steps of polishing, >= 0.
+  bool warm_start = true;  ///< Start from the hint `x` (when finite) and the last dual (same `m`).
+  AdmmLinearSystem linear_system = AdmmLinearSystem::Auto;  ///< Dense or sparse linear algebra.
+
+  /// \throws loft::InvalidInput naming the bad field
+  void check() const {
+    const char* w = "loft::AdmmQpParams";
+    if (!(rho > 0) || !std::isfinite(static_cast<double>(rho)))
+      throw InvalidInput(w, "rho must be > 0");
+    if (!(sigma > 0)) throw InvalidInput(w, "sigma must be > 0");
+    if (!(alpha > 0 && alpha < 2)) throw InvalidInput(w, "alpha must be in (0, 2)");
+    if (!(eps_abs > 0)) throw InvalidInput(w, "eps_abs must be > 0");
+    if (!(eps_rel >= 0)) throw InvalidInput(w, "eps_rel must be >= 0");
+    if (!(eps_infeasible > 0)) throw InvalidInput(w, "eps_infeasible must be > 0");
+    if (max_iterations < 1) throw InvalidInput(w, "max_iterations must be >= 1");
+    if (check_interval < 1) throw InvalidInput(w, "check_interval must be >= 1");
+    if (adaptive_rho_interval < 1) throw InvalidInput(w, "adaptive_rho_interval must be >= 1");
+    if (!(polish_delta > 0)) throw InvalidInput(w, "polish_delta must be > 0");
+    if (polish_refine_iterations < 0)
+      throw InvalidInput(w, "polish_refine_iterations must be >= 0");
+  }
+};
+
+/// OSQP-style ADMM solver for strictly convex QPs \f$\min \tfrac12 x^T H x + g^T x\f$,
+/// \f$A x \ge b\f$ (Stellato et al., "OSQP: an operator splitting solver for quadratic
+/// programs", 2020), a second `QpBackend` for the repair QPs of dissertation 3.4 (eqs. 3.6, 3.8).
+///
+/// With \f$z = A x\f$ the iteration is
+/// \f$(H + \sigma I + \rho A^T A)\tilde x = \sigma x - g + A^T(\rho z - y)\f$, relaxation by
+/// `alpha`, \f$z \leftarrow \max(\alpha A\tilde x + (1-\alpha) z + y/\rho,\ b)\f$ and the dual
+/// update of `y` (OSQP's sign: \f$y \le 0\f$; the multipliers reported are \f$\lambda = -y\f$).
+/// Rows of `A` are scaled to unit norm first; \f$\rho\f$ is rebalanced from the ratio of primal
+/// to dual residual (one refactorisation each time it changes by more than 5×). Primal
+/// infeasibility is detected by the Farkas certificate \f$\delta y \le 0\f$, \f$A^T\delta y
+/// \approx 0\f$, \f$b^T \delta y < 0\f$. After convergence, *polishing* guesses the active set
+/// from \f$(z, y)\f$, solves its KKT system with regularisation and iterative refinement, and
+/// keeps the result when it is primal and dual feasible: the answer is then as accurate as a
+/// direct method. Only matrix–vector products and one factorisation are needed, so the sparse
+/// mode suits large sparse problems.
+///
+/// \tparam Scalar_ floating-point type
+template <class Scalar_ = double>
+class AdmmQp {
+ public:
+  using Scalar = Scalar_;                                                ///< Scalar type.
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< Dense vector.
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< Dense matrix.
+  using SparseMatrix = Eigen::SparseMatrix<Scalar>;                      ///< Sparse matrix.
+  using Params = AdmmQpParams<Scalar>;                                   ///< Parameter struct.
+
+  /// A solver with default parameters.
+  AdmmQp() = default;
+  /// \param params the parameters (copied) \throws loft::InvalidInput if `params.check()` fails
+  explicit AdmmQp(const Params& params) : m_params(params) { m_params.check(); }
+
+  /// The parameters.
+  const Params& params() const noexcept { return m_params; }
+  /// Replaces the parameters. \throws loft::InvalidInput if `params.check()` fails
+  void set_params(const Params& params) {
+    params.check();
+    m_params = params;
+  }
+
+  /// Solves `qp`.
+  /// \param qp the problem; `H` must be positive definite
+  /// \param x `n`: on entry the warm-start hint (used when `params().warm_start` and finite);
+  ///        on exit the solution, or the last iterate when the status is not `Success`
+  /// \return `Info::Success` (residuals below tolerance, or polished); `Info::InvalidInput`
+  ///         when the constraints are infeasible (certificate found); `Info::NumericalIssue`
+  ///         when the factorisation fails (`H` not positive definite); `Info::NoConvergence`
+  ///         at the iteration limit
+  /// \throws loft::InvalidInput when `qp.check()` fails or `x` has the wrong size
+  Info solve(const QpProblem<Scalar>& qp, Eigen::Ref<Vector> x) {
+    qp.check();
+    const Eigen::Index n = qp.g.size(), m = qp.b.size();
+    if (x.size() != n)
+      throw InvalidInput("loft::AdmmQp::solve", "x has size " + std::to_string(x.size()) +
+                                                    ", expected n = " + std::to_string(n));
+    m_iterations = 0;
+    m_polished = false;
+    m_active.clear();
+    m_multipliers.setZero(m);
+    // Positive definiteness (the ADMM system is regularised by sigma, so check H itself).
+    {
+      Eigen::LLT<Matrix> llt(qp.H);
+      if (n > 0 && llt.info() != Eigen::Success) return set(qp, x, Vector(x), Info::NumericalIssue);
+    }
+    if (n == 0) {
+      for (Eigen::Index i = 0; i < m; ++i)
+        if (qp.b(i) > m_params.eps_abs) return set(qp, x, Vector(x), Info::InvalidInput);
+      return set(qp, x, Vector(x), Info::Success);
+    }
+    // Row scaling: A_s = D A, b_s = D b with unit rows (zero rows are kept as they are).
+    Vector D(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const Scalar nr = qp.A.row(i).norm();
+      D(i) = nr > Scalar(0) ? Scalar(1) / nr : Scalar(1);
+    }
+    const Matrix As = D.asDiagonal() * qp.A;
+    const Vector bs = D.cwiseProduct(qp.b);
+    for (Eigen::Index i = 0; i < m; ++i)  // a zero row that asks 0 >= b_i > 0
+      if (qp.A.row(i).norm() == Scalar(0) && bs(i) > m_params.eps_abs)
+        return set(qp, x, Vector(x), Info::InvalidInput);
+
+    m_sparse = m_params.linear_system == AdmmLinearSystem::Sparse;
+    if (m_params.linear_system == AdmmLinearSystem::Auto) {
+      const double nnz = static_cast<double>((qp.H.array() != Scalar(0)).count() +
+                                             (As.array() != Scalar(0)).count());
+      m_sparse = nnz <= 0.1 * static_cast<double>(n * n + m * n);
+    }
+    if (m_sparse) {
+      m_Hs = qp.H.sparseView();
+      m_As = As.sparseView();
+      m_Ats = m_As.transpose();
+    }
+    auto Amul = [&](const Vector& v) -> Vector {
+      return m_sparse ? Vector(m_As * v) : Vector(As * v);
+    };
+    auto Atmul = [&](const Vector& v) -> Vector {
+      return m_sparse ? Vector(m_Ats * v) : Vector(As.transpose() * v);
+    };
+    auto Hmul = [&](const Vector& v) -> Vector {
+      return m_sparse ? Vector(m_Hs * v) : Vector(qp.H * v);
+    };
+
+    Scalar rho = m_params.rho;
+    const Scalar sigma = m_params.sigma, alpha = m_params.alpha;
+    if (!factor(qp, As, rho)) return set(qp, x, Vector(x), Info::NumericalIssue);
+
+    Vector xk = Vector::Zero(n), yk = Vector::Zero(m);
+    if (m_params.warm_start && x.allFinite()) xk = x;
+    if (m_params.warm_start && m_last_y.size() == m) yk = m_last_y;
+    Vector zk = Amul(xk).cwiseMax(bs);
+    Vector xt, zt, zhat, ynew, dy, Ax, Hx, Aty;
+    Info status = Info::NoConvergence;
+    for (int it = 1; it <= m_params.max_iterations; ++it) {
+      m_iterations = it;
+      const Vector rhs = sigma * xk - qp.g + Atmul(rho * zk - yk);
+      xt = solve_kkt(rhs);
+      zt = Amul(xt);
+      xk = alpha * xt + (Scalar(1) - alpha) * xk;
+      zhat = alpha * zt + (Scalar(1) - alpha) * zk;
+      const Vector znew = (zhat + yk / rho).cwiseMax(bs);
+      ynew = yk + rho * (zhat - znew);
+      dy = ynew - yk;
+      yk = ynew;
+      zk = znew;
+      const bool check = it % m_params.check_interval == 0 || it == m_params.max_iterations;
+      const bool adapt = m_params.adaptive_rho && it % m_params.adaptive_rho_interval == 0;
+      if (!check && !adapt) continue;
+      Ax = Amul(xk);
+      Hx = Hmul(xk);
+      Aty = Atmul(yk);
+      const Scalar rp = m > 0 ? (Ax - zk).cwiseAbs().maxCoeff() : Scalar(0);
+      const Scalar rd = (Hx + qp.g + Aty).cwiseAbs().maxCoeff();
+      const Scalar np =
+          m > 0 ? std::max(Ax.cwiseAbs().maxCoeff(), zk.cwiseAbs().maxCoeff()) : Scalar(0);
+      const Scalar nd =
+          std::max({Hx.cwiseAbs().maxCoeff(), m > 0 ? Aty.cwiseAbs().maxCoeff() : Scalar(0),
+                    qp.g.cwiseAbs().maxCoeff()});
+      if (check) {
+        if (rp <= m_params.eps_abs + m_params.eps_rel * np &&
+            rd <= m_params.eps_abs + m_params.eps_rel * nd) {
+          status = Info::Success;
+          break;
+        }
+        if (m > 0 && infeasible(As, bs, dy)) {
+          m_last_y.resize(0);
+          return set(qp, x, xk, Info::InvalidInput);
+        }
+      }
+      if (adapt && rp > 0 && rd > 0) {
+        const Scalar ratio =
+            (rp / std::max(np, Scalar(1e-30))) / (rd / std::max(nd, Scalar(1e-30)));
+        const Scalar rnew = std::clamp(rho * std::sqrt(ratio), Scalar(1e-6), Scalar(1e6));
+        if (rnew > Scalar(5) * rho || rnew < rho / Scalar(5)) {
+          rho = rnew;
+          if (!factor(qp, As, rho)) return set(qp, x, xk, Info::NumericalIssue);
+        }
+      }
+    }
+    m_rho = rho;
+    m_last_y = yk;
+    // Multipliers of the original rows: lambda = -D y.
+    Vector lambda = (-D.cwiseProduct(yk)).cwiseMax(Scalar(0));
+    Vector xsol = xk;
+    if (m_params.polish && (status == Info::Success || status == Info::NoConvergence)) {
+      std::vector<int> act;
+      for (Eigen::Index i = 0; i < m; ++i)
+        if (zk(i) - bs(i) < -yk(i)) act.push_back(static_cast<int>(i));
+      Vector xp, lp;
+      if (polish(qp, As, bs, act, xp, lp)) {
+        xsol = xp;
+        lambda.setZero(m);
+        for (std::size_t k = 0; k < act.size(); ++k) lambda(act[k]) = D(act[k]) * lp(k);
+        m_polished = true;
+        status = Info::Success;
+      }
+    }
+    m_multipliers = lambda;
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (lambda(i) > Scalar(0)) m_active.push_back(static_cast<int>(i));
+    return set(qp, x, xsol, status);
+  }
+
+  /// Status of the last solve (`Info::NotComputed` before the first).
+  Info info() const noexcept { return m_info; }
+  /// ADMM iterations of the last solve.
+  int iterations() const noexcept { return m_iterations; }
+  /// Whether the last solution was polished (then it is accurate to the KKT solve).
+  bool polished() const noexcept { return m_polished; }
+  /// The final \f$\rho\f$ of the last solve.
+  Scalar rho() const noexcept { return m_rho; }
+  /// Whether the last solve used the sparse linear algebra.
+  bool used_sparse() const noexcept { return m_sparse; }
+  /// Rows with a positive multiplier at the last solution.
+  const std::vector<int>& active_set() const noexcept { return m_active; }
+  /// `m` multipliers \f$\lambda \ge 0\f$ of the last solve (\f$H x + g \approx A^T \lambda\f$).
+  const Vector& multipliers() const noexcept { return m_multipliers; }
+  /// The objective \f$\tfrac12 x^T H x + g^T x\f$ at the returned `x`.
+  Scalar objective() const noexcept { return m_objective; }
+
+ private:
+  Info set(const QpProblem<Scalar>& qp, Eigen::Ref<Vector> x, const Vector& xv, Info info) {
+    x = xv;
+    m_objective = xv.allFinite() ? qp.objective(xv) : std::numeric_limits<Scalar>::quiet_NaN();
+    m_info = info;
+    return info;
+  }
+
+  bool factor(const QpProblem<Scalar>& qp, const Matrix& As, Scalar rho) {
+    const Eigen::Index n = qp.g.size();
+    if (m_sparse) {
+      SparseMatrix K = m_Hs + SparseMatrix(rho * (m_Ats * m_As));
+      for (Eigen::Index i = 0; i < n; ++i) K.coeffRef(i, i) += m_params.sigma;
+      m_sllt.compute(K);
+      return m_sllt.info() == Eigen::Success;
+    }
+    Matrix K = qp.H;
+    K.noalias() += rho * As.transpose() * As;
+    K.diagonal().array() += m_params.sigma;
+    m_dllt.compute(K);
+    return m_dllt.info() == Eigen::Success;
+  }
+
+  Vector solve_kkt(const Vector& rhs) const {
+    return m_sparse ? Vector(m_sllt.solve(rhs)) : Vector(m_dllt.solve(rhs));
+  }
+
+  bool infeasible(const Matrix& As, const Vector& bs, const Vector& dy) const {
+    const Scalar dn = dy.cwiseAbs().maxCoeff();
+    if (!(dn > Scalar(0))) return false;
+    const Scalar e = m_params.eps_infeasible * dn;
+    if (dy.maxCoeff() > e) return false;
+    const Vector Atdy = m_sparse ? Vector(m_Ats * dy) : Vector(As.transpose() * dy);
+    if (Atdy.cwiseAbs().maxCoeff() > e) return false;
+    return bs.dot(dy.cwiseMin(Scalar(0))) < -e;
+  }
+
+  // KKT of the equality-constrained problem on the rows `act`: [H A'; A 0][x; nu] = [-g; b],
+  // solved with regularisation delta and iterative refinement; lambda = -nu must be >= 0.
+  bool polish(const QpProblem<Scalar>& qp, const Matrix& As, const Vector& bs,
+              const std::vector<int>& act, Vector& xp, Vector& lp) const {
+    const Eigen::Index n = qp.g.size(), q = static_cast<Eigen::Index>(act.size());
+    Matrix K0 = Matrix::Zero(n + q, n + q);
+    K0.topLeftCorner(n, n) = qp.H;
+    Vector rhs(n + q);
+    rhs.head(n) = -qp.g;
+    for (Eigen::Index k = 0; k < q; ++k) {
+      K0.block(n + k, 0, 1, n) = As.row(act[static_cast<std::size_t>(k)]);
+      K0.block(0, n + k, n, 1) = As.row(act[static_cast<std::size_t>(k)]).transpose();
+      rhs(n + k) = bs(act[static_cast<std::size_t>(k)]);
+    }
+    Matrix Kd = K0;
+    Kd.diagonal().head(n).array() += m_params.polish_delta;
+    Kd.diagonal().tail(q).array() -= m_params.polish_delta;
+    Eigen::LDLT<Matrix> ldlt(Kd);
+    if (ldlt.info() != Eigen::Success) return false;
+    Vector sol = ldlt.solve(rhs);
+    for (int r = 0; r < m_params.polish_refine_iterations; ++r) sol += ldlt.solve(rhs - K0 * sol);
+    if (!sol.allFinite()) return false;
+    xp = sol.head(n);
+    lp = -sol.tail(q);
+    const Scalar scale = Scalar(1) + qp.g.cwiseAbs().maxCoeff() + bs.cwiseAbs().maxCoeff();
+    const Scalar tol = Scalar(0.1) * std::sqrt(std::numeric_limits<Scalar>::epsilon()) * scale;
+    if (q > 0 && lp.minCoeff() < -tol) return false;
+    if (bs.size() > 0 && (bs - As * xp).maxCoeff() > tol) return false;
+    const Scalar stat = (qp.H * xp + qp.g -
+                         As.transpose() *
+                             [&] {
+                               Vector l = Vector::Zero(bs.size());
+                               for (Eigen::Index k = 0; k < q; ++k)
+                                 l(act[static_cast<std::size_t>(k)]) = lp(k);
+                               return l;
+                             }())
+                            .cwiseAbs()
+                            .maxCoeff();
+    return stat <= tol;
+  }
+
+  Params m_params;
+  Info m_info = Info::NotComputed;
+  int m_iterations = 0;
+  bool m_polished = false;
+  bool m_sparse = false;
+  Scalar m_rho = Scalar(0);
+  Scalar m_objective = Scalar(0);
+  std::vector<int> m_active;
+  Vector m_multipliers, m_last_y;
+  SparseMatrix m_Hs, m_As, m_Ats;
+  Eigen::LLT<Matrix> m_dllt;
+  Eigen::SimplicialLLT<SparseMatrix> m_sllt;
+};
+
+LOFT_ASSERT_QP_BACKEND(AdmmQp<double>);
+
+}  // namespace loft
+
+#endif  // LOFT_REPAIR_QP_ADMM_QP_HPP
