@@ -1,0 +1,1 @@
+loft_add_test(test_surface SOURCES marching_cubes.cpp marching_squares.cpp mesh_topology.cpp)
