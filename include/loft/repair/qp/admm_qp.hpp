@@ -328,7 +328,8 @@ class AdmmQp {
     if (!sol.allFinite()) return false;
     xp = sol.head(n);
     lp = -sol.tail(q);
-    const Scalar scale = Scalar(1) + qp.g.cwiseAbs().maxCoeff() + bs.cwiseAbs().maxCoeff();
+    const Scalar scale = Scalar(1) + qp.g.cwiseAbs().maxCoeff() +
+                         (bs.size() > 0 ? bs.cwiseAbs().maxCoeff() : Scalar(0));
     const Scalar tol = Scalar(0.1) * std::sqrt(std::numeric_limits<Scalar>::epsilon()) * scale;
     if (q > 0 && lp.minCoeff() < -tol) return false;
     if (bs.size() > 0 && (bs - As * xp).maxCoeff() > tol) return false;
