@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 #include <set>
 
 #include "loft/core/simplex_mesh.hpp"
@@ -93,4 +94,37 @@ TEST_CASE("enumerate_topologies n=3 on tetrahedra, Dynamic labels", "[topology]"
   o.min_value = 0;
   CHECK_THROWS_AS(loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o),
                   loft::InvalidInput);
+}
+
+TEST_CASE("the region-local topology used by the enumeration equals label_topology", "[topology]") {
+  std::mt19937 rng(2);
+  auto g3 = loft::grid_tetrahedralization<double>(4, 3, 4, Eigen::Vector3d(0, 0, 0),
+                                                  Eigen::Vector3d(1, 1, 1));
+  loft::SimplexMesh<double, 3, 3> m3(g3.V, g3.S);
+  auto g2 = loft::grid_triangulation<double>(6, 7, Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1));
+  loft::SimplexMesh<double, 2, 2> m2(g2.V, g2.S);
+  const loft::SimplicialComplex c3(m3), c2(m2);
+  for (const loft::SimplicialComplex* cx : {&c2, &c3}) {
+    loft::detail::SingleLabelScratch sc;
+    sc.init(*cx);
+    for (int trial = 0; trial < 10; ++trial) {
+      const int n = 2 + trial % 3;
+      Eigen::VectorXi L(cx->num_vertices());
+      for (int v = 0; v < L.size(); ++v) L(v) = static_cast<int>(rng() % n);
+      const auto t = loft::label_topology(*cx, L, n);
+      for (int i = 0; i < n; ++i) {
+        std::vector<int> members;
+        for (int v = 0; v < L.size(); ++v)
+          if (L(v) == i) members.push_back(v);
+        const auto mine = loft::detail::single_label_topology(*cx, L.data(), i, members, sc);
+        REQUIRE(mine.size() == t.labels[i].size());
+        for (std::size_t k = 0; k < mine.size(); ++k) {
+          CHECK(mine[k].euler == t.labels[i][k].euler);
+          CHECK(mine[k].genus == t.labels[i][k].genus);
+          CHECK(mine[k].boundary_loops == t.labels[i][k].boundary_loops);
+          CHECK(mine[k].holes == t.labels[i][k].holes);
+        }
+      }
+    }
+  }
 }

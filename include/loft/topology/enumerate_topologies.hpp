@@ -103,10 +103,357 @@ struct TopologyCandidate {
   int samples = 0;         ///< how many sampled intervals had this topology
 };
 
+namespace detail {
+/// Per-thread state for computing the topology of one label from its vertex list only, in time
+/// proportional to the label's region (stamps avoid clearing mesh-sized arrays).
+struct SingleLabelScratch {
+  std::vector<int> tet_stamp, edge_stamp, edge_local, face_stamp;
+  int stamp = 0;
+  std::vector<int> tets, parent, bparent, vertex_local;
+  std::vector<char> on_boundary;
+  std::vector<std::array<int, 2>> sedges;
+  void init(const SimplicialComplex& cx) {
+    tet_stamp.assign(static_cast<std::size_t>(cx.num_simplices()), 0);
+    edge_stamp.assign(static_cast<std::size_t>(cx.num_edges()), 0);
+    edge_local.assign(static_cast<std::size_t>(cx.num_edges()), -1);
+    face_stamp.assign(static_cast<std::size_t>(cx.simplex_dimension() == 3 ? cx.num_faces() : 0),
+                      0);
+    stamp = 0;
+  }
+  static int find(std::vector<int>& p, int x) {
+    while (p[static_cast<std::size_t>(x)] != x) {
+      p[static_cast<std::size_t>(x)] = p[static_cast<std::size_t>(p[x])];
+      x = p[static_cast<std::size_t>(x)];
+    }
+    return x;
+  }
+};
+
+/// Topology of `label` (components sorted). For K = 2, `members` must list every vertex that
+/// carries `label`; for K = 3 it suffices to list those with a neighbour of another label (the
+/// marching-tetrahedra surface lies in their stars), in time proportional to the surface.
+inline std::vector<TopologyComponent> single_label_topology(const SimplicialComplex& cx,
+                                                            const int* L, int label,
+                                                            const std::vector<int>& members,
+                                                            SingleLabelScratch& sc) {
+  ++sc.stamp;
+  const int st = sc.stamp;
+  std::vector<TopologyComponent> comps;
+  if (cx.simplex_dimension() == 2) {
+    // Region components: union-find over member vertices (local ids via edge_local reuse).
+    sc.parent.resize(members.size());
+    // Vertex -> local id (valid for members only; every member is written before use).
+    if (sc.vertex_local.size() < static_cast<std::size_t>(cx.num_vertices()))
+      sc.vertex_local.assign(static_cast<std::size_t>(cx.num_vertices()), -1);
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      sc.parent[k] = static_cast<int>(k);
+      sc.vertex_local[static_cast<std::size_t>(members[k])] = static_cast<int>(k);
+    }
+    auto local = [&](int v) { return sc.vertex_local[static_cast<std::size_t>(v)]; };
+    sc.sedges.clear();
+    for (int u : members) {
+      const auto star = cx.star(u);
+      for (const int* p = star.first; p != star.second; ++p) {
+        const int s = *p;
+        for (int l = 0; l < 3; ++l) {
+          const int e = cx.simplex_edge(s, l);
+          if (sc.edge_stamp[static_cast<std::size_t>(e)] == st) continue;
+          const int a = cx.edge(e)[0], b = cx.edge(e)[1];
+          if (a != u && b != u) continue;
+          if (L[a] != label || L[b] != label) continue;
+          sc.edge_stamp[static_cast<std::size_t>(e)] = st;
+          sc.sedges.push_back({local(a), local(b)});
+          const int ra = SingleLabelScratch::find(sc.parent, local(a)),
+                    rb = SingleLabelScratch::find(sc.parent, local(b));
+          if (ra != rb) sc.parent[static_cast<std::size_t>(ra)] = rb;
+        }
+      }
+    }
+    // Count per root.
+    std::vector<int> root_comp(members.size(), -1);
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      const int r = SingleLabelScratch::find(sc.parent, static_cast<int>(k));
+      if (root_comp[static_cast<std::size_t>(r)] < 0) {
+        root_comp[static_cast<std::size_t>(r)] = static_cast<int>(comps.size());
+        comps.emplace_back();
+      }
+      ++comps[static_cast<std::size_t>(root_comp[static_cast<std::size_t>(r)])].vertices;
+    }
+    for (const auto& e : sc.sedges)
+      ++comps[static_cast<std::size_t>(
+                  root_comp[static_cast<std::size_t>(SingleLabelScratch::find(sc.parent, e[0]))])]
+            .edges;
+    for (int u : members) {
+      const auto star = cx.star(u);
+      for (const int* p = star.first; p != star.second; ++p) {
+        const int s = *p;
+        int mine = 0, minv = u;
+        for (int k = 0; k < 3; ++k) {
+          const int x = cx.vertex(s, k);
+          mine += L[x] == label;
+          minv = std::min(minv, x);
+        }
+        if (mine == 3 && minv == u)
+          ++comps[static_cast<std::size_t>(root_comp[static_cast<std::size_t>(
+                      SingleLabelScratch::find(sc.parent, local(u)))])]
+                .faces;
+      }
+    }
+    for (auto& k : comps) {
+      k.euler = k.vertices - k.edges + k.faces;
+      k.holes = 1 - k.euler;
+      k.boundary_loops = k.holes + 1;
+    }
+    std::sort(comps.begin(), comps.end());
+    return comps;
+  }
+  // K = 3: the marching-tetrahedra surface of the label's indicator, inside the mixed tets.
+  sc.tets.clear();
+  for (int u : members) {
+    const auto star = cx.star(u);
+    for (const int* p = star.first; p != star.second; ++p) {
+      const int s = *p;
+      if (sc.tet_stamp[static_cast<std::size_t>(s)] == st) continue;
+      sc.tet_stamp[static_cast<std::size_t>(s)] = st;
+      bool mixed = false;
+      for (int k = 0; k < 4; ++k) mixed = mixed || L[cx.vertex(s, k)] != label;
+      if (mixed) sc.tets.push_back(s);
+    }
+  }
+  int nodes = 0;
+  sc.parent.clear();
+  sc.bparent.clear();
+  sc.on_boundary.clear();
+  sc.sedges.clear();
+  auto node_of = [&](int e) {
+    if (sc.edge_stamp[static_cast<std::size_t>(e)] != st) {
+      sc.edge_stamp[static_cast<std::size_t>(e)] = st;
+      sc.edge_local[static_cast<std::size_t>(e)] = nodes++;
+      sc.parent.push_back(nodes - 1);
+      sc.bparent.push_back(nodes - 1);
+      sc.on_boundary.push_back(0);
+    }
+    return sc.edge_local[static_cast<std::size_t>(e)];
+  };
+  std::vector<int> tet_node(sc.tets.size());
+  for (std::size_t q = 0; q < sc.tets.size(); ++q) {
+    const int s = sc.tets[q];
+    bool in[4];
+    for (int k = 0; k < 4; ++k) in[k] = L[cx.vertex(s, k)] == label;
+    int any = -1;
+    for (int le = 0; le < 6; ++le) {
+      const auto ab = SimplicialComplex::local_edge(3, le);
+      if (in[ab[0]] != in[ab[1]]) {
+        const int nd = node_of(cx.simplex_edge(s, le));
+        if (any < 0) any = nd;
+      }
+    }
+    tet_node[q] = any;
+    for (int k = 0; k < 4; ++k) {
+      const int f = cx.simplex_face(s, k);
+      if (sc.face_stamp[static_cast<std::size_t>(f)] == st) continue;
+      int lv[3], m = 0, cnt = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != k) {
+          lv[m++] = j;
+          cnt += in[j];
+        }
+      sc.face_stamp[static_cast<std::size_t>(f)] = st;
+      if (cnt == 0 || cnt == 3) continue;
+      int sep[2], ns = 0;
+      for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b)
+          if (in[lv[a]] != in[lv[b]])
+            sep[ns++] =
+                node_of(cx.simplex_edge(s, SimplicialComplex::local_edge_index3(lv[a], lv[b])));
+      sc.sedges.push_back({sep[0], sep[1]});
+      int ra = SingleLabelScratch::find(sc.parent, sep[0]),
+          rb = SingleLabelScratch::find(sc.parent, sep[1]);
+      if (ra != rb) sc.parent[static_cast<std::size_t>(ra)] = rb;
+      if (cx.face_simplex_count(f) == 1) {
+        sc.on_boundary[static_cast<std::size_t>(sep[0])] = 1;
+        sc.on_boundary[static_cast<std::size_t>(sep[1])] = 1;
+        ra = SingleLabelScratch::find(sc.bparent, sep[0]);
+        rb = SingleLabelScratch::find(sc.bparent, sep[1]);
+        if (ra != rb) sc.bparent[static_cast<std::size_t>(ra)] = rb;
+      }
+    }
+  }
+  std::vector<int> root_comp(static_cast<std::size_t>(nodes), -1);
+  auto comp_of = [&](int nd) -> TopologyComponent& {
+    const int r = SingleLabelScratch::find(sc.parent, nd);
+    if (root_comp[static_cast<std::size_t>(r)] < 0) {
+      root_comp[static_cast<std::size_t>(r)] = static_cast<int>(comps.size());
+      comps.emplace_back();
+    }
+    return comps[static_cast<std::size_t>(root_comp[static_cast<std::size_t>(r)])];
+  };
+  for (int nd = 0; nd < nodes; ++nd) ++comp_of(nd).vertices;
+  for (const auto& e : sc.sedges) ++comp_of(e[0]).edges;
+  for (int nd : tet_node) ++comp_of(nd).faces;
+  std::vector<char> seen(static_cast<std::size_t>(nodes), 0);
+  for (int nd = 0; nd < nodes; ++nd) {
+    if (!sc.on_boundary[static_cast<std::size_t>(nd)]) continue;
+    const int r = SingleLabelScratch::find(sc.bparent, nd);
+    if (seen[static_cast<std::size_t>(r)]) continue;
+    seen[static_cast<std::size_t>(r)] = 1;
+    ++comp_of(nd).boundary_loops;
+  }
+  for (auto& k : comps) {
+    k.euler = k.vertices - k.edges + k.faces;
+    k.genus = (2 - k.euler - k.boundary_loops) / 2;
+  }
+  std::sort(comps.begin(), comps.end());
+  return comps;
+}
+
+/// One sampled interval: its topology signature, score and position.
+struct IntervalSample {
+  LabelTopology topology;
+  double score;
+  int ray, interval;
+};
+
+/// Sweeps one ray, updating labels, per-label vertex lists, score and the topology of the labels
+/// touched by critical events, and appends one sample per interval.
+/// Vertex adjacency (CSR) of a complex, from its edges.
+struct VertexNeighbours {
+  std::vector<int> offsets, list;
+  explicit VertexNeighbours(const SimplicialComplex& cx)
+      : offsets(static_cast<std::size_t>(cx.num_vertices()) + 1, 0) {
+    for (int e = 0; e < cx.num_edges(); ++e) {
+      ++offsets[static_cast<std::size_t>(cx.edge(e)[0]) + 1];
+      ++offsets[static_cast<std::size_t>(cx.edge(e)[1]) + 1];
+    }
+    for (int v = 0; v < cx.num_vertices(); ++v)
+      offsets[static_cast<std::size_t>(v) + 1] += offsets[static_cast<std::size_t>(v)];
+    list.resize(static_cast<std::size_t>(offsets.back()));
+    std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+    for (int e = 0; e < cx.num_edges(); ++e) {
+      const int a = cx.edge(e)[0], b = cx.edge(e)[1];
+      list[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = b;
+      list[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)]++)] = a;
+    }
+  }
+};
+
+/// A family of vertex lists (one per label) with O(1) insertion and removal.
+struct LabelLists {
+  std::vector<std::vector<int>> lists;
+  std::vector<int> pos;  // -1: in no list
+  LabelLists(int n, int nv)
+      : lists(static_cast<std::size_t>(n)), pos(static_cast<std::size_t>(nv), -1) {}
+  void insert(int l, int v) {
+    auto& L = lists[static_cast<std::size_t>(l)];
+    pos[static_cast<std::size_t>(v)] = static_cast<int>(L.size());
+    L.push_back(v);
+  }
+  void erase(int l, int v) {
+    auto& L = lists[static_cast<std::size_t>(l)];
+    const int p = pos[static_cast<std::size_t>(v)];
+    L[static_cast<std::size_t>(p)] = L.back();
+    pos[static_cast<std::size_t>(L.back())] = p;
+    L.pop_back();
+    pos[static_cast<std::size_t>(v)] = -1;
+  }
+  bool contains(int v) const { return pos[static_cast<std::size_t>(v)] >= 0; }
+};
+
+/// Sweeps one ray, updating labels, per-label vertex lists (all members and those on the
+/// label's boundary), the score and the topology of the labels touched by critical events, and
+/// appends one sample per interval.
+template <class DerivedF>
+void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
+               const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w, const Ray& ray,
+               int ray_index, const EnumerationOptions& opts, SingleLabelScratch& sc,
+               std::vector<IntervalSample>& out) {
+  const int nv = cx.num_vertices();
+  const int n = static_cast<int>(F.cols());
+  const bool k3 = cx.simplex_dimension() == 3;
+  std::vector<int> L(static_cast<std::size_t>(nv)), foreign(static_cast<std::size_t>(nv), 0);
+  LabelLists members(n, nv), border(n, nv);
+  auto logf = [&](int v, int i) {
+    return w(v) == 0 ? 0.0
+                     : w(v) * std::log(std::max(opts.min_value, static_cast<double>(F(v, i))));
+  };
+  double score = 0;
+  for (int v = 0; v < nv; ++v) {
+    const int l = start_label(F, ray.direction, v);
+    L[static_cast<std::size_t>(v)] = l;
+    members.insert(l, v);
+    score += logf(v, l);
+  }
+  for (int v = 0; v < nv; ++v) {
+    int c = 0;
+    for (int k = nb.offsets[static_cast<std::size_t>(v)];
+         k < nb.offsets[static_cast<std::size_t>(v) + 1]; ++k)
+      c += L[static_cast<std::size_t>(nb.list[static_cast<std::size_t>(k)])] !=
+           L[static_cast<std::size_t>(v)];
+    foreign[static_cast<std::size_t>(v)] = c;
+    if (c > 0) border.insert(L[static_cast<std::size_t>(v)], v);
+  }
+  auto analyse = [&](int i) {
+    return single_label_topology(cx, L.data(), i,
+                                 (k3 ? border : members).lists[static_cast<std::size_t>(i)], sc);
+  };
+  LabelTopology topo;
+  topo.labels.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) topo.labels[static_cast<std::size_t>(i)] = analyse(i);
+  std::vector<char> dirty(static_cast<std::size_t>(n), 0);
+  std::size_t ev = 0;
+  for (std::size_t k = 0; k < ray.intervals.size(); ++k) {
+    const auto& iv = ray.intervals[k];
+    const double mid = 0.5 * (iv.begin + iv.end);
+    bool any_dirty = false;
+    for (; ev < ray.events.size() && ray.events[ev].t < mid; ++ev) {
+      const RayEvent& e = ray.events[ev];
+      const int v = e.vertex, a = e.from, b = e.to;
+      members.erase(a, v);
+      members.insert(b, v);
+      if (border.contains(v)) border.erase(a, v);
+      L[static_cast<std::size_t>(v)] = b;
+      int c = 0;
+      for (int q = nb.offsets[static_cast<std::size_t>(v)];
+           q < nb.offsets[static_cast<std::size_t>(v) + 1]; ++q) {
+        const int u = nb.list[static_cast<std::size_t>(q)];
+        const int lu = L[static_cast<std::size_t>(u)];
+        c += lu != b;
+        const int delta = (lu != b ? 1 : 0) - (lu != a ? 1 : 0);
+        if (delta == 0) continue;
+        int& fu = foreign[static_cast<std::size_t>(u)];
+        const bool was = fu > 0;
+        fu += delta;
+        if (was && fu == 0) border.erase(lu, u);
+        if (!was && fu > 0) border.insert(lu, u);
+      }
+      foreign[static_cast<std::size_t>(v)] = c;
+      if (c > 0) border.insert(b, v);
+      score += logf(v, b) - logf(v, a);
+      if (e.critical) {
+        dirty[static_cast<std::size_t>(a)] = dirty[static_cast<std::size_t>(b)] = 1;
+        any_dirty = true;
+      }
+    }
+    if (any_dirty)
+      for (int i = 0; i < n; ++i)
+        if (dirty[static_cast<std::size_t>(i)]) {
+          topo.labels[static_cast<std::size_t>(i)] = analyse(i);
+          dirty[static_cast<std::size_t>(i)] = 0;
+        }
+    if (k == 0 && opts.skip_zero_interval) continue;
+    out.push_back({topo, score, ray_index, static_cast<int>(k)});
+  }
+}
+}  // namespace detail
+
 /// Enumerates topologically distinct interface sets of `F` (dissertation 2.4.1): samples the
-/// rays of `opts.rays`, takes the labelling at the midpoint of every interval, computes its
-/// per-label topology (`loft::label_topology`) and its score h (eq. 2.4, weights `w`), and keeps
-/// each distinct topology once with its best score. Returned ranked by decreasing score.
+/// rays of `opts.rays`, takes the labelling at the midpoint of every interval, its per-label
+/// topology (as `loft::label_topology`) and its score h (eq. 2.4, weights `w`), and keeps each
+/// distinct topology once with its best score. Returned ranked by decreasing score.
+///
+/// Along a ray the labelling, the score and the per-label vertex sets are updated event by
+/// event; only the labels touched by a critical event are re-analysed, in time proportional to
+/// their region, so the cost per ray is O(V n² + H log H + H L + Σ critical region sizes).
 ///
 /// \param cx the complex (K = 2 or 3)
 /// \param F `#V × n` vector function, n ≥ 2 (F read as probabilities in the score)
@@ -122,58 +469,55 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
     throw InvalidInput("loft::enumerate_topologies", "weights have " + std::to_string(w.size()) +
                                                          " entries, the complex " +
                                                          std::to_string(cx.num_vertices()));
-  const auto rays = sample_rays(cx, F, opts.rays);
-  const int n = static_cast<int>(F.cols());
-  // Flatten the intervals, then evaluate them in parallel.
-  struct Job {
-    int ray, interval;
-  };
-  std::vector<Job> jobs;
-  for (std::size_t r = 0; r < rays.size(); ++r)
-    for (std::size_t i = (opts.skip_zero_interval ? 1 : 0); i < rays[r].intervals.size(); ++i)
-      jobs.push_back({static_cast<int>(r), static_cast<int>(i)});
-  std::vector<LabelTopology> topo(jobs.size());
-  std::vector<double> score(jobs.size());
+  detail::check_ray_input(cx, F, "loft::enumerate_topologies");
+  const auto dirs = ray_directions(static_cast<int>(F.cols()), opts.rays.b);
   const int threads = opts.rays.threads > 0 ? opts.rays.threads : default_thread_count();
-  const std::ptrdiff_t batch = std::max(1, 8 * threads);
-  for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(jobs.size()); b0 += batch) {
-    report_progress(opts.rays.progress, "topology.enumerate", double(b0) / double(jobs.size()));
-    const std::ptrdiff_t b1 = std::min<std::ptrdiff_t>(b0 + batch, jobs.size());
+  const detail::VertexNeighbours nb(cx);
+  std::vector<std::vector<detail::IntervalSample>> per_ray(dirs.size());
+  std::vector<Ray> rays(dirs.size());
+  const std::ptrdiff_t batch = std::max(1, 4 * threads);
+  for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(dirs.size()); b0 += batch) {
+    report_progress(opts.rays.progress, "topology.enumerate", double(b0) / double(dirs.size()));
+    const std::ptrdiff_t b1 = std::min<std::ptrdiff_t>(b0 + batch, dirs.size());
     parallel_for(
         b0, b1,
         [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
-          for (std::ptrdiff_t j = lo; j < hi; ++j) {
-            const auto& iv = rays[static_cast<std::size_t>(jobs[j].ray)]
-                                 .intervals[static_cast<std::size_t>(jobs[j].interval)];
-            Eigen::VectorXi L(cx.num_vertices());
-            for (int v = 0; v < cx.num_vertices(); ++v) L(v) = detail::label_of(F, iv.offset, v);
-            topo[static_cast<std::size_t>(j)] = cx.simplex_dimension() == 2
-                                                    ? detail::label_topology_2(cx, L.data(), n)
-                                                    : detail::label_topology_3(cx, L.data(), n);
-            score[static_cast<std::size_t>(j)] = labelling_score(F, L, w, opts.min_value);
+          detail::LinkScratch ls;
+          detail::SingleLabelScratch sc;
+          sc.init(cx);
+          std::vector<int> L;
+          for (std::ptrdiff_t r = lo; r < hi; ++r) {
+            auto& ray = rays[static_cast<std::size_t>(r)];
+            ray =
+                detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts.rays, ls, L);
+            detail::sweep_ray(cx, nb, F, w, ray, static_cast<int>(r), opts, sc,
+                              per_ray[static_cast<std::size_t>(r)]);
+            ray.events.clear();
+            ray.events.shrink_to_fit();
           }
         },
         threads, 1);
   }
   report_progress(opts.rays.progress, "topology.enumerate", 1.0);
   std::map<std::vector<std::vector<std::array<int, 3>>>, TopologyCandidate> best;
-  for (std::size_t j = 0; j < jobs.size(); ++j) {
-    auto key = topo[j].signature();
-    auto it = best.find(key);
-    if (it == best.end()) {
-      TopologyCandidate c;
-      c.topology = topo[j];
-      c.score = score[j];
-      c.ray = jobs[j].ray;
-      c.interval = jobs[j].interval;
-      it = best.emplace(std::move(key), std::move(c)).first;
-    } else if (score[j] > it->second.score) {
-      it->second.score = score[j];
-      it->second.ray = jobs[j].ray;
-      it->second.interval = jobs[j].interval;
+  for (const auto& samples : per_ray)
+    for (const auto& smp : samples) {
+      auto key = smp.topology.signature();
+      auto it = best.find(key);
+      if (it == best.end()) {
+        TopologyCandidate c;
+        c.topology = smp.topology;
+        c.score = smp.score;
+        c.ray = smp.ray;
+        c.interval = smp.interval;
+        it = best.emplace(std::move(key), std::move(c)).first;
+      } else if (smp.score > it->second.score) {
+        it->second.score = smp.score;
+        it->second.ray = smp.ray;
+        it->second.interval = smp.interval;
+      }
+      ++it->second.samples;
     }
-    ++it->second.samples;
-  }
   std::vector<TopologyCandidate> out;
   for (auto& kv : best) {
     auto c = std::move(kv.second);

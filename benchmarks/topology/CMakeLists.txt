@@ -1,0 +1,1 @@
+loft_add_benchmark(bench_topology topology.cpp)
