@@ -1,0 +1,403 @@
+/// \file
+/// \brief `loft::CurveNetworkRepair`: the whole repair pipeline of dissertation chapter 3, from
+/// an inconsistent curve network to a consistent one.
+#ifndef LOFT_REPAIR_CURVE_NETWORK_REPAIR_HPP
+#define LOFT_REPAIR_CURVE_NETWORK_REPAIR_HPP
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "loft/core/error.hpp"
+#include "loft/core/info.hpp"
+#include "loft/core/progress.hpp"
+#include "loft/core/simplex_mesh.hpp"
+#include "loft/interface/pl_interface.hpp"
+#include "loft/interface/taubin_fair.hpp"
+#include "loft/repair/curve_network.hpp"
+#include "loft/repair/deformation_energy.hpp"
+#include "loft/repair/discretize_planes.hpp"
+#include "loft/repair/flood_labels.hpp"
+#include "loft/repair/greedy_label_solver.hpp"
+#include "loft/repair/initial_labels.hpp"
+#include "loft/repair/label_problem.hpp"
+#include "loft/repair/qp/active_set_qp.hpp"
+#include "loft/repair/schur_reduction.hpp"
+#include "loft/repair/signed_distances.hpp"
+
+namespace loft {
+
+/// Parameters of `loft::CurveNetworkRepair` (the `fcm` options in brackets).
+template <class Scalar = double>
+struct RepairParams {
+  Scalar lambda = Scalar(0.001);    ///< λ of eq. 3.2 (`-l`), > 0
+  Scalar step = Scalar(0.02);       ///< sampling step along intersection lines (`-s`), > 0
+  Scalar max_area = Scalar(0.001);  ///< largest triangle area (`-t ...a<A>`), <= 0: none
+  Scalar eta = Scalar(0.1);         ///< fraction η of the line vertices added to I (`-p`), [0, 1]
+  int max_iterations = 30;          ///< greedy flips at most per run (`-m`), >= 0
+  Scalar epsilon = Scalar(1e-4);    ///< margin ε of eq. 3.6 and magnitude on curve vertices, > 0
+  int max_reruns = 5;               ///< re-runs with newly inconsistent vertices added to I, >= 0
+  int fairing_iterations = 10;      ///< Taubin fairing steps of the output curves, >= 0
+  Scalar shape_bound = Scalar(0.125);  ///< passed to triangulators that take one (informative)
+  int threads = 0;                     ///< worker threads (0: all cores)
+  ProgressCallback progress;           ///< stages `repair.discretize`, `repair.update`, ...
+
+  /// \throws loft::InvalidInput naming the bad field
+  void check() const {
+    const std::string w = "loft::RepairParams";
+    if (!(lambda > 0) || !std::isfinite(double(lambda)))
+      throw InvalidInput(w, "lambda must be > 0");
+    if (!(step > 0) || !std::isfinite(double(step))) throw InvalidInput(w, "step must be > 0");
+    if (!std::isfinite(double(max_area))) throw InvalidInput(w, "max_area must be finite");
+    if (!(eta >= 0 && eta <= 1)) throw InvalidInput(w, "eta must be in [0, 1]");
+    if (max_iterations < 0) throw InvalidInput(w, "max_iterations must be >= 0");
+    if (!(epsilon > 0)) throw InvalidInput(w, "epsilon must be > 0");
+    if (max_reruns < 0) throw InvalidInput(w, "max_reruns must be >= 0");
+    if (fairing_iterations < 0) throw InvalidInput(w, "fairing_iterations must be >= 0");
+  }
+};
+
+/// Counters and timings of one repair.
+struct RepairStats {
+  int planes = 0;                 ///< number of planes
+  int labels = 0;                 ///< number of labels `n`
+  long vertices = 0;              ///< triangulation vertices over all planes
+  int intersection_vertices = 0;  ///< `|I|` before reduction
+  int reduced_set = 0;            ///< size of the reduced set used in the last run
+  int inconsistent_before = 0;    ///< shared vertices whose planes disagree, in the input
+  int inconsistent_after = 0;     ///< the same after the repair
+  double energy_initial = 0;      ///< energy of the initial labels (first run)
+  double energy_final = 0;        ///< final energy
+  int iterations = 0;             ///< accepted label flips over all runs
+  int qp_solves = 0;              ///< QPs solved by the greedy search
+  int runs = 0;                   ///< greedy runs (1 + re-runs)
+  int unshared_line_points = 0;   ///< Steiner points on lines that could not be shared
+  double time_preprocess = 0;     ///< seconds: discretisation, functions, energies
+  double time_initial = 0;        ///< seconds: initial labels
+  double time_update = 0;         ///< seconds: reductions and greedy updates
+  double time_output = 0;         ///< seconds: interface extraction and fairing
+  double time_total = 0;          ///< seconds: everything
+};
+
+/// Repairs an inconsistent curve network (dissertation ch. 3).
+///
+/// Pipeline: `discretize_planes` (3.3.1) → `flood_labels` + `signed_distances` (3.3.1) →
+/// `plane_energy_matrices` (eq. 3.4) → `initial_labels` (3.4.1) → reduced set `I` (inconsistent
+/// vertices plus the fraction η of the line vertices nearest to them, 3.5) → `SchurReduction`
+/// (eqs. 3.7–3.8) → `GreedyLabelSolver` (3.4.2) → extension to all vertices → re-run with the
+/// newly inconsistent vertices until none is left → `pl_interface` + `taubin_fair` per plane.
+///
+/// \tparam Scalar floating-point type
+/// \tparam Triangulator a model of the triangulator concept (planar_triangulation.hpp)
+/// \tparam QpBackend a model of the `QpBackend` concept (default constructible)
+template <class Scalar, class Triangulator, class QpBackend = ActiveSetQp<Scalar>>
+class CurveNetworkRepair {
+ public:
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+  /// \param triangulate the triangulator
+  explicit CurveNetworkRepair(Triangulator triangulate = Triangulator())
+      : m_triangulate(std::move(triangulate)) {}
+
+  /// Runs the repair.
+  /// \param net a normalised network (`read_contour` or `normalize_curve_network`)
+  /// \param params parameters (checked)
+  /// \return `*this`
+  /// \throws loft::InvalidInput on bad parameters or input (naming the plane);
+  ///         loft::NumericalError if a factorisation or QP fails; loft::Cancelled
+  CurveNetworkRepair& compute(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params) {
+    using clock = std::chrono::steady_clock;
+    auto secs = [](clock::time_point a, clock::time_point b) {
+      return std::chrono::duration<double>(b - a).count();
+    };
+    params.check();
+    m_info = Info::NotComputed;
+    m_stats = RepairStats{};
+    const auto t0 = clock::now();
+    DiscretizationParams<Scalar> dp;
+    dp.step = params.step;
+    dp.max_area = params.max_area;
+    dp.progress = params.progress;
+    m_disc = discretize_planes(net, dp, m_triangulate);
+    const int np = int(m_disc.planes.size());
+    const int n = std::max(net.num_labels(), 1);
+    m_stats.planes = np;
+    m_stats.labels = n;
+    m_stats.unshared_line_points = m_disc.unshared_line_points;
+    m_F.assign(std::size_t(np), Matrix());
+    std::vector<Eigen::SparseMatrix<Scalar>> W(static_cast<std::size_t>(np)),
+        L(static_cast<std::size_t>(np));
+    m_R.assign(std::size_t(np), {});
+    for (int p = 0; p < np; ++p) {
+      const auto& pm = m_disc.planes[std::size_t(p)];
+      SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
+      const auto reg =
+          flood_labels(mesh, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
+      m_F[std::size_t(p)] = signed_distances(mesh, pm.curve_edges, pm.curve_labels, reg, n,
+                                             params.epsilon, params.threads);
+      for (int i = 0; i < n; ++i)
+        if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
+          m_R[std::size_t(p)].push_back(i);
+      plane_energy_matrices(mesh, W[std::size_t(p)], L[std::size_t(p)]);
+      m_stats.vertices += long(pm.vertices.rows());
+    }
+    const int nI = int(m_disc.holders.size());
+    m_stats.intersection_vertices = nI;
+    const auto allowed = allowed_labels(m_disc, m_F);
+    std::vector<char> bad = inconsistent(m_F);
+    for (char b : bad) m_stats.inconsistent_before += b;
+    const auto t1 = clock::now();
+    m_stats.time_preprocess = secs(t0, t1);
+
+    m_labels = initial_labels<Scalar, QpBackend>(m_disc, m_F, params.lambda, params.epsilon);
+    const auto t2 = clock::now();
+    m_stats.time_initial = secs(t1, t2);
+
+    // reduced set: inconsistent vertices + eta |I| nearest others
+    std::vector<char> in_set(std::size_t(nI), 0);
+    std::vector<int> seeds;
+    for (int g = 0; g < nI; ++g)
+      if (bad[std::size_t(g)] && !allowed[std::size_t(g)].empty()) {
+        in_set[std::size_t(g)] = 1;
+        seeds.push_back(g);
+      }
+    if (!seeds.empty()) {
+      std::vector<std::pair<Scalar, int>> dist;
+      for (int g = 0; g < nI; ++g) {
+        if (in_set[std::size_t(g)] || allowed[std::size_t(g)].empty()) continue;
+        Scalar d = std::numeric_limits<Scalar>::max();
+        for (int s : seeds)
+          d = std::min(d, (m_disc.points.row(g) - m_disc.points.row(s)).squaredNorm());
+        dist.push_back({d, g});
+      }
+      std::sort(dist.begin(), dist.end());
+      const std::size_t extra =
+          std::min(dist.size(), std::size_t(std::ceil(double(params.eta) * nI)));
+      for (std::size_t k = 0; k < extra; ++k) in_set[std::size_t(dist[k].second)] = 1;
+    }
+    m_G.assign(std::size_t(np), Matrix());
+    for (int p = 0; p < np; ++p) m_G[std::size_t(p)] = Matrix::Zero(m_F[std::size_t(p)].rows(), n);
+    GreedyParams gp;
+    gp.max_iterations = params.max_iterations;
+    gp.threads = params.threads;
+    gp.progress = params.progress;
+    bool first = true;
+    for (int run = 0; run <= params.max_reruns; ++run) {
+      std::vector<int> S;
+      for (int g = 0; g < nI; ++g)
+        if (in_set[std::size_t(g)]) S.push_back(g);
+      if (S.empty()) break;
+      ++m_stats.runs;
+      m_stats.reduced_set = int(S.size());
+      // the reduced problem
+      LabelProblem<Scalar> lp;
+      lp.epsilon = params.epsilon;
+      lp.entries.assign(S.size(), {});
+      lp.candidates.assign(S.size(), {});
+      std::vector<std::vector<int>> kept(static_cast<std::size_t>(np));
+      std::vector<std::vector<int>> kept_s(static_cast<std::size_t>(np));
+      for (std::size_t s = 0; s < S.size(); ++s)
+        for (const auto& h : m_disc.holders[std::size_t(S[s])]) {
+          kept[std::size_t(h.first)].push_back(h.second);
+          kept_s[std::size_t(h.first)].push_back(int(s));
+        }
+      std::vector<int> block_of(std::size_t(np), -1);
+      std::vector<SchurReduction<Scalar>> red(static_cast<std::size_t>(np));
+      int offset = 0;
+      for (int p = 0; p < np; ++p) {
+        if (kept[std::size_t(p)].empty()) continue;
+        const int m = int(m_R[std::size_t(p)].size());
+        red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)], m, params.lambda,
+                                    kept[std::size_t(p)]);
+        block_of[std::size_t(p)] = int(lp.blocks.size());
+        lp.blocks.push_back(red[std::size_t(p)].reduced());
+        lp.block_offset.push_back(offset);
+        lp.block_labels.push_back(m_R[std::size_t(p)]);
+        for (std::size_t k = 0; k < kept[std::size_t(p)].size(); ++k) {
+          typename LabelProblem<Scalar>::Entry e;
+          e.block = block_of[std::size_t(p)];
+          e.offset = offset + int(k) * m;
+          for (int i : m_R[std::size_t(p)])
+            e.f.push_back(m_F[std::size_t(p)](kept[std::size_t(p)][k], i));
+          lp.entries[std::size_t(kept_s[std::size_t(p)][k])].push_back(std::move(e));
+        }
+        offset += int(kept[std::size_t(p)].size()) * m;
+      }
+      std::vector<int> init(S.size());
+      for (std::size_t s = 0; s < S.size(); ++s) {
+        lp.candidates[s] = allowed[std::size_t(S[s])];
+        init[s] = m_labels[std::size_t(S[s])];
+      }
+      GreedyLabelSolver<Scalar, QpBackend> greedy;
+      greedy.compute(lp, init, gp);
+      if (first) m_stats.energy_initial = double(greedy.initial_energy());
+      first = false;
+      m_stats.energy_final = double(greedy.energy());
+      m_stats.iterations += greedy.iterations();
+      m_stats.qp_solves += greedy.qp_solves();
+      for (std::size_t s = 0; s < S.size(); ++s) m_labels[std::size_t(S[s])] = greedy.labels()[s];
+      // extend to every vertex
+      const Vector& x = greedy.solution();
+      for (int p = 0; p < np; ++p) {
+        m_G[std::size_t(p)].setZero();
+        if (kept[std::size_t(p)].empty()) continue;
+        const int m = int(m_R[std::size_t(p)].size());
+        const int o = lp.block_offset[std::size_t(block_of[std::size_t(p)])];
+        Matrix gK(Eigen::Index(kept[std::size_t(p)].size()), m);
+        for (Eigen::Index k = 0; k < gK.rows(); ++k)
+          for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
+        const Matrix full = red[std::size_t(p)].extend(gK);
+        for (int i = 0; i < m; ++i)
+          m_G[std::size_t(p)].col(m_R[std::size_t(p)][std::size_t(i)]) = full.col(i);
+      }
+      // newly inconsistent vertices
+      std::vector<Matrix> Fm(static_cast<std::size_t>(np));
+      for (int p = 0; p < np; ++p) Fm[std::size_t(p)] = m_F[std::size_t(p)] + m_G[std::size_t(p)];
+      const auto now_bad = inconsistent(Fm);
+      bool added = false;
+      for (int g = 0; g < nI; ++g)
+        if (now_bad[std::size_t(g)] && !in_set[std::size_t(g)] &&
+            !allowed[std::size_t(g)].empty()) {
+          in_set[std::size_t(g)] = 1;
+          added = true;
+          m_labels[std::size_t(g)] = detail::argmax_label(allowed[std::size_t(g)], [&](int i) {
+            Scalar sum = 0;
+            for (const auto& h : m_disc.holders[std::size_t(g)])
+              sum += Fm[std::size_t(h.first)](h.second, i);
+            return sum;
+          });
+        }
+      if (!added) break;
+    }
+    std::vector<Matrix> Fm(static_cast<std::size_t>(np));
+    for (int p = 0; p < np; ++p) Fm[std::size_t(p)] = m_F[std::size_t(p)] + m_G[std::size_t(p)];
+    for (char b : inconsistent(Fm)) m_stats.inconsistent_after += b;
+    const auto t3 = clock::now();
+    m_stats.time_update = secs(t2, t3);
+
+    // output curves
+    m_result = CurveNetwork<Scalar>{};
+    m_result.planes.resize(std::size_t(np));
+    for (int p = 0; p < np; ++p) {
+      report_progress(params.progress, "repair.output", double(p) / np);
+      const auto& pm = m_disc.planes[std::size_t(p)];
+      m_result.planes[std::size_t(p)] =
+          extract_curves(pm, Fm[std::size_t(p)], params.fairing_iterations);
+      m_result.planes[std::size_t(p)].offset = net.planes[std::size_t(p)].offset;
+    }
+    const auto t4 = clock::now();
+    m_stats.time_output = secs(t3, t4);
+    m_stats.time_total = secs(t0, t4);
+    m_info = Info::Success;
+    return *this;
+  }
+
+  /// `Info::Success` after `compute`.
+  Info info() const { return m_info; }
+  /// The repaired network (same planes, in order).
+  const CurveNetwork<Scalar>& result() const {
+    check();
+    return m_result;
+  }
+  /// Counters and timings.
+  const RepairStats& stats() const {
+    check();
+    return m_stats;
+  }
+  /// The discretisation of the planes.
+  const Discretization<Scalar>& discretization() const {
+    check();
+    return m_disc;
+  }
+  /// The initial vector function of plane `p` (`#V × n`, `−∞` for absent labels).
+  const Matrix& initial_function(int p) const {
+    check();
+    return m_F.at(std::size_t(p));
+  }
+  /// The change `g` of plane `p` (`#V × n`, 0 for absent labels).
+  const Matrix& change(int p) const {
+    check();
+    return m_G.at(std::size_t(p));
+  }
+  /// The labels of the shared vertices (`#I`; the final labels on the reduced set).
+  const std::vector<int>& labels() const {
+    check();
+    return m_labels;
+  }
+
+  /// The PL interface of a vector function on a plane mesh, faired, as a curve plane in space
+  /// (`labels(e, 0)` on the left of each edge seen from `+normal`).
+  static CurvePlane<Scalar> extract_curves(const PlaneMesh<Scalar>& pm, const Matrix& F,
+                                           int fairing_iterations) {
+    Matrix Ff = F;
+    Scalar lo = 0;
+    for (Eigen::Index i = 0; i < Ff.size(); ++i)
+      if (std::isfinite(double(Ff.data()[i]))) lo = std::min(lo, -std::abs(Ff.data()[i]));
+    for (Eigen::Index i = 0; i < Ff.size(); ++i)
+      if (!std::isfinite(double(Ff.data()[i]))) Ff.data()[i] = 10 * lo - 1;
+    SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
+    const Vector c = Vector::Zero(Ff.cols());
+    auto iface = pl_interface(mesh, Ff, c);
+    if (fairing_iterations > 0 && iface.vertices.rows() > 0) {
+      FairingOptions fo;
+      fo.iterations = fairing_iterations;
+      taubin_fair(mesh, iface, fo);
+    }
+    CurvePlane<Scalar> out;
+    out.normal = pm.normal;
+    out.vertices.resize(iface.vertices.rows(), 3);
+    for (Eigen::Index i = 0; i < iface.vertices.rows(); ++i) {
+      const Eigen::Matrix<Scalar, 3, 1> x =
+          pm.origin + iface.vertices(i, 0) * pm.axis_u + iface.vertices(i, 1) * pm.axis_v;
+      out.vertices.row(i) = x.transpose();
+    }
+    out.edges = iface.cells;
+    out.labels = iface.cell_labels;
+    out.offset = pm.normal.dot(pm.origin);
+    return out;
+  }
+
+ private:
+  void check() const {
+    if (m_info != Info::Success)
+      throw LogicError("loft::CurveNetworkRepair", "compute() has not run");
+  }
+  // per shared vertex: do the planes holding it disagree on its label?
+  std::vector<char> inconsistent(const std::vector<Matrix>& F) const {
+    std::vector<char> bad(m_disc.holders.size(), 0);
+    for (std::size_t g = 0; g < m_disc.holders.size(); ++g) {
+      int first = -1;
+      for (const auto& h : m_disc.holders[g]) {
+        const auto& Fp = F[std::size_t(h.first)];
+        int best = -1;
+        for (int i : m_R[std::size_t(h.first)])
+          if (best < 0 || Fp(h.second, i) > Fp(h.second, best)) best = i;
+        if (first < 0)
+          first = best;
+        else if (best != first)
+          bad[g] = 1;
+      }
+    }
+    return bad;
+  }
+
+  Triangulator m_triangulate;
+  Info m_info = Info::NotComputed;
+  RepairStats m_stats;
+  Discretization<Scalar> m_disc;
+  std::vector<Matrix> m_F, m_G;
+  std::vector<std::vector<int>> m_R;
+  std::vector<int> m_labels;
+  CurveNetwork<Scalar> m_result;
+};
+
+}  // namespace loft
+
+#endif  // LOFT_REPAIR_CURVE_NETWORK_REPAIR_HPP

@@ -1,0 +1,191 @@
+/// \file
+/// \brief `loft::GreedyLabelSolver`: greedy label updates for the repair problem (dissertation
+/// 3.4.2), with the QP backend as a compile-time policy.
+#ifndef LOFT_REPAIR_GREEDY_LABEL_SOLVER_HPP
+#define LOFT_REPAIR_GREEDY_LABEL_SOLVER_HPP
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "loft/core/error.hpp"
+#include "loft/core/info.hpp"
+#include "loft/core/parallel.hpp"
+#include "loft/core/progress.hpp"
+#include "loft/repair/label_problem.hpp"
+#include "loft/repair/qp/active_set_qp.hpp"
+#include "loft/repair/qp/qp_backend.hpp"
+
+namespace loft {
+
+/// Parameters of `loft::GreedyLabelSolver`.
+struct GreedyParams {
+  int max_iterations = 30;  ///< label flips at most (`fcm -m`), >= 0
+  /// A constraint is tight when its slack is at most `tight_tolerance · (1 + |b|)`.
+  double tight_tolerance = 1e-7;
+  /// A flip is taken only if it lowers the energy by more than this relative amount.
+  double min_decrease = 1e-10;
+  int threads = 0;            ///< threads for the candidate QPs (0: all cores)
+  ProgressCallback progress;  ///< stage `"repair.update"`
+  /// \throws loft::InvalidInput naming the bad field
+  void check() const {
+    if (max_iterations < 0) throw InvalidInput("loft::GreedyParams", "max_iterations must be >= 0");
+    if (!(tight_tolerance > 0))
+      throw InvalidInput("loft::GreedyParams", "tight_tolerance must be > 0");
+    if (!(min_decrease >= 0)) throw InvalidInput("loft::GreedyParams", "min_decrease must be >= 0");
+  }
+};
+
+/// Greedy search over labellings (dissertation 3.4.2): solve the QP of the current labelling
+/// `L_k` (eq. 3.8 with 3.6), flip one vertex to a label of one of its tight constraints, solve
+/// the QP of every such candidate, and move to the best one if it lowers the energy; stop when
+/// no flip does or after `max_iterations` flips.
+///
+/// \tparam Scalar floating-point type
+/// \tparam QpBackend a model of the `QpBackend` concept (qp/qp_backend.hpp), default
+///         constructible; one instance is constructed per thread (backends need not be copyable)
+template <class Scalar = double, class QpBackend = ActiveSetQp<Scalar>>
+class GreedyLabelSolver {
+  LOFT_ASSERT_QP_BACKEND(QpBackend);
+  static_assert(std::is_same_v<typename QpBackend::Scalar, Scalar>,
+                "loft::GreedyLabelSolver: the backend's Scalar must match");
+
+ public:
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+  GreedyLabelSolver() = default;
+
+  /// Runs the greedy search from `initial`.
+  /// \param problem the reduced problem
+  /// \param initial `|I|` initial labels, each in `problem.candidates[v]`
+  /// \param params parameters (checked)
+  /// \return `*this`
+  /// \throws loft::InvalidInput on bad labels or parameters; loft::NumericalError if the QP
+  ///         of the initial labelling fails
+  GreedyLabelSolver& compute(const LabelProblem<Scalar>& problem, const std::vector<int>& initial,
+                             const GreedyParams& params = {}) {
+    params.check();
+    m_info = Info::NotComputed;
+    m_labels = initial;
+    m_iterations = 0;
+    m_qp_solves = 0;
+    m_history.clear();
+    const int nI = problem.num_vertices();
+    if (int(initial.size()) != nI)
+      throw InvalidInput("loft::GreedyLabelSolver::compute",
+                         "expected one initial label per vertex");
+    for (int v = 0; v < nI; ++v) {
+      const auto& c = problem.candidates[std::size_t(v)];
+      if (std::find(c.begin(), c.end(), initial[std::size_t(v)]) == c.end())
+        throw InvalidInput("loft::GreedyLabelSolver::compute",
+                           "initial label of vertex " + std::to_string(v) + " is not allowed");
+    }
+    const auto starts = problem.row_starts();
+    std::vector<std::array<int, 3>> rows;
+    QpProblem<Scalar> qp = problem.qp(m_labels, &rows);
+    m_x = Vector::Zero(problem.num_variables());
+    QpBackend backend0;
+    Info st = backend0.solve(qp, m_x);
+    ++m_qp_solves;
+    if (st != Info::Success)
+      throw NumericalError("loft::GreedyLabelSolver",
+                           std::string("the QP of the initial labels failed: ") + to_string(st),
+                           st);
+    m_energy = problem.energy(m_x);
+    m_initial_energy = m_energy;
+    m_history.push_back(m_energy);
+    const int threads = params.threads <= 0 ? default_thread_count() : params.threads;
+    while (m_iterations < params.max_iterations) {
+      report_progress(params.progress, "repair.update",
+                      double(m_iterations) / params.max_iterations);
+      // candidate flips from the tight constraints
+      std::set<std::pair<int, int>> cand;
+      const Vector slack = qp.A * m_x - qp.b;
+      for (Eigen::Index r = 0; r < slack.size(); ++r) {
+        if (slack(r) > params.tight_tolerance * (1 + std::abs(double(qp.b(r))))) continue;
+        const int v = rows[std::size_t(r)][0], i = rows[std::size_t(r)][2];
+        const auto& c = problem.candidates[std::size_t(v)];
+        if (std::find(c.begin(), c.end(), i) != c.end()) cand.insert({v, i});
+      }
+      if (cand.empty()) break;
+      const std::vector<std::pair<int, int>> cl(cand.begin(), cand.end());
+      std::vector<Scalar> energies(cl.size(), std::numeric_limits<Scalar>::infinity());
+      std::vector<Vector> sols(cl.size());
+      const int nt = std::max(1, std::min<int>(threads, int(cl.size())));
+      std::vector<QpProblem<Scalar>> qps(std::size_t(nt), qp);
+      std::vector<QpBackend> backends(static_cast<std::size_t>(nt));
+      parallel_for(
+          0, nt,
+          [&](std::ptrdiff_t tb, std::ptrdiff_t te) {
+            for (std::ptrdiff_t t = tb; t < te; ++t) {
+              auto& q = qps[std::size_t(t)];
+              auto& be = backends[std::size_t(t)];
+              for (std::size_t k = std::size_t(t); k < cl.size(); k += std::size_t(nt)) {
+                const int v = cl[k].first;
+                problem.set_vertex_constraints(v, cl[k].second, q, starts[std::size_t(v)]);
+                Vector x = m_x;
+                if (be.solve(q, x) == Info::Success) {
+                  energies[k] = problem.energy(x);
+                  sols[k] = std::move(x);
+                }
+                problem.set_vertex_constraints(v, m_labels[std::size_t(v)], q,
+                                               starts[std::size_t(v)]);
+              }
+            }
+          },
+          nt, 1);
+      m_qp_solves += int(cl.size());
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < cl.size(); ++k)
+        if (energies[k] < energies[best]) best = k;
+      if (!(energies[best] <
+            m_energy - Scalar(params.min_decrease) * std::max(Scalar(1), m_energy)))
+        break;
+      const int v = cl[best].first;
+      m_labels[std::size_t(v)] = cl[best].second;
+      problem.fill_constraints(m_labels, qp, &rows);
+      m_x = sols[best];
+      m_energy = energies[best];
+      m_history.push_back(m_energy);
+      ++m_iterations;
+    }
+    m_info = Info::Success;
+    return *this;
+  }
+
+  /// `Info::Success` after `compute`.
+  Info info() const { return m_info; }
+  /// The final labels (`|I|`).
+  const std::vector<int>& labels() const { return m_labels; }
+  /// The changes `x` at the solution (the QP minimiser of the final labels).
+  const Vector& solution() const { return m_x; }
+  /// The final energy `E(L)`.
+  Scalar energy() const { return m_energy; }
+  /// The energy of the initial labels.
+  Scalar initial_energy() const { return m_initial_energy; }
+  /// The energy after each accepted flip (first entry: the initial labels).
+  const std::vector<Scalar>& history() const { return m_history; }
+  /// Number of accepted flips.
+  int iterations() const { return m_iterations; }
+  /// Number of QPs solved.
+  int qp_solves() const { return m_qp_solves; }
+
+ private:
+  Info m_info = Info::NotComputed;
+  std::vector<int> m_labels;
+  Vector m_x;
+  Scalar m_energy = 0, m_initial_energy = 0;
+  std::vector<Scalar> m_history;
+  int m_iterations = 0, m_qp_solves = 0;
+};
+
+}  // namespace loft
+
+#endif  // LOFT_REPAIR_GREEDY_LABEL_SOLVER_HPP

@@ -1,0 +1,13 @@
+# loft-repair: repairs an inconsistent .contour curve network (dissertation ch. 3).
+# Needs the CGAL adapter (GPL-3) for the plane triangulations, CLI11 and nlohmann_json.
+find_package(CLI11 QUIET CONFIG)
+find_package(nlohmann_json QUIET CONFIG)
+if(NOT TARGET loft::cgal OR NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
+  message(STATUS "loft-repair: skipped (needs loft::cgal, CLI11 and nlohmann_json)")
+  return()
+endif()
+add_executable(loft-repair main.cpp)
+target_link_libraries(loft-repair PRIVATE loft::loft loft::cgal loft_dev_flags CLI11::CLI11
+                                          nlohmann_json::nlohmann_json)
+# GCC 12 + Eigen dense products with -march=native: false -Wmaybe-uninitialized (docs/repair.md)
+target_compile_options(loft-repair PRIVATE -Wno-maybe-uninitialized)

@@ -1,0 +1,89 @@
+// loft-repair: repairs an inconsistent curve network on non-parallel planes (dissertation ch. 3).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "loft/adapters/cgal_triangulation.hpp"
+#include "loft/io/contour.hpp"
+#include "loft/repair.hpp"
+#include "loft/repair/qp/admm_qp.hpp"
+
+namespace {
+template <class Backend>
+int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>& params,
+        const std::string& out, const std::string& obj, const std::string& stats_file,
+        const std::string& backend_name) {
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator, Backend> repair;
+  repair.compute(net, params);
+  const auto& s = repair.stats();
+  loft::write_contour(out, repair.result());
+  if (!obj.empty()) loft::write_contour_obj(obj, repair.result());
+  if (!stats_file.empty()) {
+    nlohmann::json j;
+    j["planes"] = s.planes;
+    j["labels"] = s.labels;
+    j["vertices"] = s.vertices;
+    j["intersection_vertices"] = s.intersection_vertices;
+    j["reduced_set"] = s.reduced_set;
+    j["inconsistent_before"] = s.inconsistent_before;
+    j["inconsistent_after"] = s.inconsistent_after;
+    j["energy_initial"] = s.energy_initial;
+    j["energy_final"] = s.energy_final;
+    j["iterations"] = s.iterations;
+    j["qp_solves"] = s.qp_solves;
+    j["runs"] = s.runs;
+    j["unshared_line_points"] = s.unshared_line_points;
+    j["qp_backend"] = backend_name;
+    j["timings_s"] = {{"preprocess", s.time_preprocess},
+                      {"initial", s.time_initial},
+                      {"update", s.time_update},
+                      {"output", s.time_output},
+                      {"total", s.time_total}};
+    std::ofstream f(stats_file);
+    if (!f) throw loft::IoError(stats_file, 0, "cannot open the file for writing");
+    f << j.dump(2) << "\n";
+  }
+  return s.inconsistent_after == 0 ? 0 : 3;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "loft-repair: make curve networks on non-parallel planes consistent (Huang 2019, ch. 3)"};
+  std::string in, out, obj, stats, qp = "active-set";
+  loft::RepairParams<double> params;
+  bool quiet = false;
+  app.add_option("-i,--input", in, "input .contour file")->required();
+  app.add_option("-o,--output", out, "output .contour file")->required();
+  app.add_option("--lambda", params.lambda, "weight lambda of the magnitude term (eq. 3.2)");
+  app.add_option("--step", params.step, "sampling step along intersection lines");
+  app.add_option("--max-area", params.max_area, "largest triangle area (<= 0: none)");
+  app.add_option("--eta", params.eta, "fraction of line vertices added to the reduced set");
+  app.add_option("--max-iter", params.max_iterations, "greedy label flips at most");
+  app.add_option("--threads", params.threads, "worker threads (0: all cores)");
+  app.add_option("--qp", qp, "QP backend")->check(CLI::IsMember({"active-set", "admm"}));
+  app.add_option("--obj", obj, "write the repaired curves as OBJ polylines");
+  app.add_option("--stats", stats, "write counters and timings as JSON");
+  app.add_flag("--quiet", quiet, "no progress on stderr");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (!quiet)
+      params.progress = [](const std::string& stage, double f) {
+        std::fprintf(stderr, "\r%-20s %5.1f%%", stage.c_str(), 100 * f);
+        if (f >= 1) std::fprintf(stderr, "\n");
+        return true;
+      };
+    const auto net = loft::read_contour<double>(in);
+    const int rc = qp == "admm" ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp)
+                                : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp);
+    if (!quiet) std::fprintf(stderr, "\n");
+    if (rc != 0) std::fprintf(stderr, "loft-repair: some vertices are still inconsistent\n");
+    return rc;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nloft-repair: %s\n", e.what());
+    return 1;
+  }
+}
