@@ -4,6 +4,7 @@
 #ifndef LOFT_INTERFACE_HPP
 #define LOFT_INTERFACE_HPP
 
+#include "loft/interface/dual_interface.hpp"
 #include "loft/interface/grid_mesh.hpp"
 #include "loft/interface/labels.hpp"
 #include "loft/interface/pl_interface.hpp"
