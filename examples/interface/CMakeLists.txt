@@ -1,0 +1,1 @@
+loft_add_example(loft-interface-demo interface_demo.cpp)
