@@ -1,0 +1,26 @@
+# loft-vipss: the VIPSS command-line tool (issue 4). Needs loft/vipss.hpp (task "vipss").
+if(NOT EXISTS "${PROJECT_SOURCE_DIR}/include/loft/vipss.hpp")
+  message(STATUS "loft-vipss: include/loft/vipss.hpp not found; the tool is not built")
+  return()
+endif()
+add_executable(loft-vipss main.cpp)
+target_link_libraries(loft-vipss PRIVATE loft::loft loft_dev_flags)
+# GCC 12 with -march=native on AVX-512 machines reports false maybe-uninitialized warnings
+# inside Eigen's AVX-512 packet code (the __Y = __Y idiom of avx512fintrin.h).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(loft-vipss PRIVATE -Wno-maybe-uninitialized)
+endif()
+if(LOFT_INSTALL)
+  install(TARGETS loft-vipss RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+endif()
+
+if(LOFT_BUILD_TESTS)
+  # Exit codes and outputs of the tool on tiny inputs (tools/loft-vipss/tool_test.cmake).
+  add_test(NAME tools.loft_vipss
+    COMMAND ${CMAKE_COMMAND}
+      -DTOOL=$<TARGET_FILE:loft-vipss>
+      -DDATA=${PROJECT_SOURCE_DIR}/data/points
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tool_test
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/tool_test.cmake)
+  set_tests_properties(tools.loft_vipss PROPERTIES TIMEOUT 300)
+endif()
