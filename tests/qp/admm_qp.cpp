@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <limits>
+#include <type_traits>
 
 #include "loft/repair/qp/active_set_qp.hpp"
 #include "loft/repair/qp/admm_qp.hpp"
@@ -146,4 +147,18 @@ TEST_CASE("AdmmQp: warm start from the solution converges at once", "[qp]") {
   REQUIRE(s.solve(qp, xw) == loft::Info::Success);  // hint x and the stored dual
   CHECK(s.iterations() < cold);
   CHECK((xw - x).cwiseAbs().maxCoeff() < 1e-9);
+}
+
+TEST_CASE("AdmmQp: unconstrained problem and copies", "[qp]") {
+  STATIC_REQUIRE(std::is_copy_constructible_v<loft::AdmmQp<double>>);
+  STATIC_REQUIRE(std::is_copy_constructible_v<loft::ActiveSetQp<double>>);
+  auto qp = qptest::random_qp(8, 0, 5);
+  loft::AdmmQp<double> s;
+  Vec x = Vec::Zero(8);
+  REQUIRE(s.solve(qp, x) == loft::Info::Success);
+  CHECK((x + qp.H.llt().solve(qp.g)).cwiseAbs().maxCoeff() < 1e-9);
+  loft::AdmmQp<double> t = s;
+  Vec y = Vec::Zero(8);
+  REQUIRE(t.solve(qp, y) == loft::Info::Success);
+  CHECK((x - y).cwiseAbs().maxCoeff() < 1e-12);
 }

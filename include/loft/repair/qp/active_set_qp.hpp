@@ -107,8 +107,9 @@ class ActiveSetQp {
     std::vector<int> warm;
     if (m_params.warm_start == WarmStart::FromHint && x.allFinite()) {
       const Scalar xn = x.size() > 0 ? x.cwiseAbs().maxCoeff() : Scalar(0);
+      const Vector slack = qp.A * x - qp.b;
       for (Eigen::Index i = 0; i < qp.b.size(); ++i) {
-        const Scalar s = qp.A.row(i).dot(x) - qp.b(i);
+        const Scalar s = slack(i);
         if (std::abs(s) <= m_params.hint_tolerance * scale(qp, i, xn))
           warm.push_back(static_cast<int>(i));
       }
@@ -296,18 +297,24 @@ class ActiveSetQp {
     const int max_it = m_params.max_iterations > 0 ? m_params.max_iterations
                                                    : static_cast<int>(10 * (n + m) + 100);
     const Scalar inf = std::numeric_limits<Scalar>::infinity();
-    Vector rownorm(m);
-    for (Eigen::Index i = 0; i < m; ++i) rownorm(i) = std::max(qp.A.row(i).norm(), Scalar(1e-300));
-    Vector z(n), r;
+    Vector rownorm(m), rowinf(m), slack(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      rownorm(i) = std::max(qp.A.row(i).norm(), Scalar(1e-300));
+      rowinf(i) = qp.A.row(i).cwiseAbs().maxCoeff();
+    }
+    Vector z(n), r, ap(n);
     for (;;) {
       // Step 1: the most violated row (normalised by its norm).
       const Scalar xn = xv.cwiseAbs().maxCoeff();
       int p = -1;
       Scalar worst = 0, sp = 0;
+      slack.noalias() = qp.A * xv;
+      slack -= qp.b;
       for (Eigen::Index i = 0; i < m; ++i) {
         if (is_active[static_cast<std::size_t>(i)]) continue;
-        const Scalar s = qp.A.row(i).dot(xv) - qp.b(i);
-        if (s >= -m_params.feasibility_tolerance * scale(qp, i, xn)) continue;
+        const Scalar s = slack(i);
+        if (s >= -m_params.feasibility_tolerance * (Scalar(1) + std::abs(qp.b(i)) + rowinf(i) * xn))
+          continue;
         const Scalar v = -s / rownorm(i);
         if (v > worst) {
           worst = v;
@@ -316,6 +323,7 @@ class ActiveSetQp {
         }
       }
       if (p < 0) return finish(qp, x, xv, u, Info::Success);
+      ap = qp.A.row(p).transpose();
       u.push_back(Scalar(0));  // u+ = (u, 0)
       // Step 2: move towards satisfying row p.
       for (;;) {
@@ -323,7 +331,7 @@ class ActiveSetQp {
           u.pop_back();
           return finish(qp, x, xv, u, Info::NoConvergence);
         }
-        d.noalias() = m_J.transpose() * qp.A.row(p).transpose();
+        d.noalias() = m_J.transpose() * ap;
         const bool dep = dependent(d);
         if (!dep)
           z.noalias() = m_J.rightCols(n - m_q) * d.tail(n - m_q);
@@ -340,7 +348,7 @@ class ActiveSetQp {
               k = j;
             }
           }
-        const Scalar zn = z.dot(qp.A.row(p).transpose());
+        const Scalar zn = z.dot(ap);
         const Scalar t2 = (dep || !(zn > Scalar(0))) ? inf : std::max(Scalar(0), -sp / zn);
         if (t1 == inf && t2 == inf) {
           u.pop_back();
@@ -359,7 +367,7 @@ class ActiveSetQp {
         is_active[static_cast<std::size_t>(m_work_active[static_cast<std::size_t>(k)])] = 0;
         u.erase(u.begin() + k);
         drop_row(k);
-        sp = qp.A.row(p).dot(xv) - qp.b(p);
+        sp = ap.dot(xv) - qp.b(p);
       }
     }
   }

@@ -44,7 +44,10 @@ struct AdmmQpParams {
   bool adaptive_rho = true;        ///< Rebalance \f$\rho\f$ from the residual ratio.
   int adaptive_rho_interval = 25;  ///< Iterations between \f$\rho\f$ updates, >= 1.
   bool polish = true;              ///< Solve the KKT system of the guessed active set at the end.
-  Scalar polish_delta = Scalar(1e-9);  ///< Regularisation of the polishing KKT system, > 0.
+  /// Polishing is also tried during the iteration, once each time the relative residual
+  /// drops a decade below this value (in (0, 1]); a success ends the solve early.
+  Scalar polish_trigger = Scalar(1e-3);
+  Scalar polish_delta = Scalar(1e-9);  ///< Regularisation of the polishing system, > 0.
   int polish_refine_iterations = 5;    ///< Iterative-refinement steps of polishing, >= 0.
   bool warm_start = true;  ///< Start from the hint `x` (when finite) and the last dual (same `m`).
   AdmmLinearSystem linear_system = AdmmLinearSystem::Auto;  ///< Dense or sparse linear algebra.
@@ -62,6 +65,8 @@ struct AdmmQpParams {
     if (max_iterations < 1) throw InvalidInput(w, "max_iterations must be >= 1");
     if (check_interval < 1) throw InvalidInput(w, "check_interval must be >= 1");
     if (adaptive_rho_interval < 1) throw InvalidInput(w, "adaptive_rho_interval must be >= 1");
+    if (!(polish_trigger > 0 && polish_trigger <= 1))
+      throw InvalidInput(w, "polish_trigger must be in (0, 1]");
     if (!(polish_delta > 0)) throw InvalidInput(w, "polish_delta must be > 0");
     if (polish_refine_iterations < 0)
       throw InvalidInput(w, "polish_refine_iterations must be >= 0");
@@ -128,10 +133,9 @@ class AdmmQp {
     m_active.clear();
     m_multipliers.setZero(m);
     // Positive definiteness (the ADMM system is regularised by sigma, so check H itself).
-    {
-      Eigen::LLT<Matrix> llt(qp.H);
-      if (n > 0 && llt.info() != Eigen::Success) return set(qp, x, Vector(x), Info::NumericalIssue);
-    }
+    Workspace ws;
+    ws.h.compute(qp.H);
+    if (n > 0 && ws.h.info() != Eigen::Success) return set(qp, x, Vector(x), Info::NumericalIssue);
     if (n == 0) {
       for (Eigen::Index i = 0; i < m; ++i)
         if (qp.b(i) > m_params.eps_abs) return set(qp, x, Vector(x), Info::InvalidInput);
@@ -156,23 +160,23 @@ class AdmmQp {
       m_sparse = nnz <= 0.1 * static_cast<double>(n * n + m * n);
     }
     if (m_sparse) {
-      m_Hs = qp.H.sparseView();
-      m_As = As.sparseView();
-      m_Ats = m_As.transpose();
+      ws.Hs = qp.H.sparseView();
+      ws.As = As.sparseView();
+      ws.Ats = ws.As.transpose();
     }
     auto Amul = [&](const Vector& v) -> Vector {
-      return m_sparse ? Vector(m_As * v) : Vector(As * v);
+      return m_sparse ? Vector(ws.As * v) : Vector(As * v);
     };
     auto Atmul = [&](const Vector& v) -> Vector {
-      return m_sparse ? Vector(m_Ats * v) : Vector(As.transpose() * v);
+      return m_sparse ? Vector(ws.Ats * v) : Vector(As.transpose() * v);
     };
     auto Hmul = [&](const Vector& v) -> Vector {
-      return m_sparse ? Vector(m_Hs * v) : Vector(qp.H * v);
+      return m_sparse ? Vector(ws.Hs * v) : Vector(qp.H * v);
     };
 
     Scalar rho = m_params.rho;
     const Scalar sigma = m_params.sigma, alpha = m_params.alpha;
-    if (!factor(qp, As, rho)) return set(qp, x, Vector(x), Info::NumericalIssue);
+    if (!factor(ws, qp, As, rho)) return set(qp, x, Vector(x), Info::NumericalIssue);
 
     Vector xk = Vector::Zero(n), yk = Vector::Zero(m);
     if (m_params.warm_start && x.allFinite()) xk = x;
@@ -180,10 +184,12 @@ class AdmmQp {
     Vector zk = Amul(xk).cwiseMax(bs);
     Vector xt, zt, zhat, ynew, dy, Ax, Hx, Aty;
     Info status = Info::NoConvergence;
+    Scalar next_polish = m_params.polish_trigger;
+    Vector xsol, lambda;
     for (int it = 1; it <= m_params.max_iterations; ++it) {
       m_iterations = it;
       const Vector rhs = sigma * xk - qp.g + Atmul(rho * zk - yk);
-      xt = solve_kkt(rhs);
+      xt = solve_kkt(ws, rhs);
       zt = Amul(xt);
       xk = alpha * xt + (Scalar(1) - alpha) * xk;
       zhat = alpha * zt + (Scalar(1) - alpha) * zk;
@@ -211,7 +217,16 @@ class AdmmQp {
           status = Info::Success;
           break;
         }
-        if (m > 0 && infeasible(As, bs, dy)) {
+        // Early polishing: once per decade of the relative residual below polish_trigger.
+        const Scalar rel = std::max(rp / std::max(np, Scalar(1)), rd / std::max(nd, Scalar(1)));
+        if (m_params.polish && m > 0 && rel <= next_polish) {
+          while (rel <= next_polish) next_polish /= Scalar(10);
+          if (try_polish(ws, qp, As, bs, D, zk, yk, xsol, lambda)) {
+            status = Info::Success;
+            break;
+          }
+        }
+        if (m > 0 && infeasible(ws, As, bs, dy)) {
           m_last_y.resize(0);
           return set(qp, x, xk, Info::InvalidInput);
         }
@@ -222,27 +237,19 @@ class AdmmQp {
         const Scalar rnew = std::clamp(rho * std::sqrt(ratio), Scalar(1e-6), Scalar(1e6));
         if (rnew > Scalar(5) * rho || rnew < rho / Scalar(5)) {
           rho = rnew;
-          if (!factor(qp, As, rho)) return set(qp, x, xk, Info::NumericalIssue);
+          if (!factor(ws, qp, As, rho)) return set(qp, x, xk, Info::NumericalIssue);
         }
       }
     }
     m_rho = rho;
     m_last_y = yk;
-    // Multipliers of the original rows: lambda = -D y.
-    Vector lambda = (-D.cwiseProduct(yk)).cwiseMax(Scalar(0));
-    Vector xsol = xk;
-    if (m_params.polish && (status == Info::Success || status == Info::NoConvergence)) {
-      std::vector<int> act;
-      for (Eigen::Index i = 0; i < m; ++i)
-        if (zk(i) - bs(i) < -yk(i)) act.push_back(static_cast<int>(i));
-      Vector xp, lp;
-      if (polish(qp, As, bs, act, xp, lp)) {
-        xsol = xp;
-        lambda.setZero(m);
-        for (std::size_t k = 0; k < act.size(); ++k) lambda(act[k]) = D(act[k]) * lp(k);
-        m_polished = true;
+    if (!m_polished) {
+      // Multipliers of the original rows: lambda = -D y.
+      lambda = (-D.cwiseProduct(yk)).cwiseMax(Scalar(0));
+      xsol = xk;
+      if (m_params.polish && (status == Info::Success || status == Info::NoConvergence) &&
+          try_polish(ws, qp, As, bs, D, zk, yk, xsol, lambda))
         status = Info::Success;
-      }
     }
     m_multipliers = lambda;
     for (Eigen::Index i = 0; i < m; ++i)
@@ -268,6 +275,14 @@ class AdmmQp {
   Scalar objective() const noexcept { return m_objective; }
 
  private:
+  // Per-solve linear algebra (kept out of the members so that the solver stays copyable).
+  struct Workspace {
+    SparseMatrix Hs, As, Ats;
+    Eigen::LLT<Matrix> dense;
+    Eigen::SimplicialLLT<SparseMatrix> sparse;
+    Eigen::LLT<Matrix> h;  // H itself, for polishing
+  };
+
   Info set(const QpProblem<Scalar>& qp, Eigen::Ref<Vector> x, const Vector& xv, Info info) {
     x = xv;
     m_objective = xv.allFinite() ? qp.objective(xv) : std::numeric_limits<Scalar>::quiet_NaN();
@@ -275,74 +290,86 @@ class AdmmQp {
     return info;
   }
 
-  bool factor(const QpProblem<Scalar>& qp, const Matrix& As, Scalar rho) {
+  bool factor(Workspace& ws, const QpProblem<Scalar>& qp, const Matrix& As, Scalar rho) {
     const Eigen::Index n = qp.g.size();
     if (m_sparse) {
-      SparseMatrix K = m_Hs + SparseMatrix(rho * (m_Ats * m_As));
+      SparseMatrix K = ws.Hs + SparseMatrix(rho * (ws.Ats * ws.As));
       for (Eigen::Index i = 0; i < n; ++i) K.coeffRef(i, i) += m_params.sigma;
-      m_sllt.compute(K);
-      return m_sllt.info() == Eigen::Success;
+      ws.sparse.compute(K);
+      return ws.sparse.info() == Eigen::Success;
     }
     Matrix K = qp.H;
     K.noalias() += rho * As.transpose() * As;
     K.diagonal().array() += m_params.sigma;
-    m_dllt.compute(K);
-    return m_dllt.info() == Eigen::Success;
+    ws.dense.compute(K);
+    return ws.dense.info() == Eigen::Success;
   }
 
-  Vector solve_kkt(const Vector& rhs) const {
-    return m_sparse ? Vector(m_sllt.solve(rhs)) : Vector(m_dllt.solve(rhs));
+  Vector solve_kkt(const Workspace& ws, const Vector& rhs) const {
+    return m_sparse ? Vector(ws.sparse.solve(rhs)) : Vector(ws.dense.solve(rhs));
   }
 
-  bool infeasible(const Matrix& As, const Vector& bs, const Vector& dy) const {
+  bool infeasible(const Workspace& ws, const Matrix& As, const Vector& bs, const Vector& dy) const {
     const Scalar dn = dy.cwiseAbs().maxCoeff();
     if (!(dn > Scalar(0))) return false;
     const Scalar e = m_params.eps_infeasible * dn;
     if (dy.maxCoeff() > e) return false;
-    const Vector Atdy = m_sparse ? Vector(m_Ats * dy) : Vector(As.transpose() * dy);
+    const Vector Atdy = m_sparse ? Vector(ws.Ats * dy) : Vector(As.transpose() * dy);
     if (Atdy.cwiseAbs().maxCoeff() > e) return false;
     return bs.dot(dy.cwiseMin(Scalar(0))) < -e;
   }
 
-  // KKT of the equality-constrained problem on the rows `act`: [H A'; A 0][x; nu] = [-g; b],
-  // solved with regularisation delta and iterative refinement; lambda = -nu must be >= 0.
-  bool polish(const QpProblem<Scalar>& qp, const Matrix& As, const Vector& bs,
+  // Guesses the active rows from (z, y) (OSQP's rule z_i - b_i < -y_i) and polishes; on
+  // success writes the solution and the multipliers of the original rows.
+  bool try_polish(const Workspace& ws, const QpProblem<Scalar>& qp, const Matrix& As,
+                  const Vector& bs, const Vector& D, const Vector& zk, const Vector& yk,
+                  Vector& xsol, Vector& lambda) {
+    std::vector<int> act;
+    for (Eigen::Index i = 0; i < bs.size(); ++i)
+      if (zk(i) - bs(i) < -yk(i)) act.push_back(static_cast<int>(i));
+    Vector xp, lp;
+    if (!polish(ws, qp, As, bs, act, xp, lp)) return false;
+    xsol = xp;
+    lambda.setZero(bs.size());
+    for (std::size_t k = 0; k < act.size(); ++k) lambda(act[k]) = D(act[k]) * lp(k);
+    m_polished = true;
+    return true;
+  }
+
+  // The equality-constrained problem on the rows `act` in reduced form: with H = L L^T,
+  // x = x0 + H^{-1} A_W^T lambda and (A_W H^{-1} A_W^T + delta I) lambda = b_W - A_W x0,
+  // iteratively refined against the unregularised system. Accepted when lambda >= 0 and every
+  // row holds (to ~1e-9 relative).
+  bool polish(const Workspace& ws, const QpProblem<Scalar>& qp, const Matrix& As, const Vector& bs,
               const std::vector<int>& act, Vector& xp, Vector& lp) const {
     const Eigen::Index n = qp.g.size(), q = static_cast<Eigen::Index>(act.size());
-    Matrix K0 = Matrix::Zero(n + q, n + q);
-    K0.topLeftCorner(n, n) = qp.H;
-    Vector rhs(n + q);
-    rhs.head(n) = -qp.g;
+    const Vector x0 = -ws.h.solve(qp.g);
+    Matrix AW(q, n);
+    Vector bW(q);
     for (Eigen::Index k = 0; k < q; ++k) {
-      K0.block(n + k, 0, 1, n) = As.row(act[static_cast<std::size_t>(k)]);
-      K0.block(0, n + k, n, 1) = As.row(act[static_cast<std::size_t>(k)]).transpose();
-      rhs(n + k) = bs(act[static_cast<std::size_t>(k)]);
+      AW.row(k) = As.row(act[static_cast<std::size_t>(k)]);
+      bW(k) = bs(act[static_cast<std::size_t>(k)]);
     }
-    Matrix Kd = K0;
-    Kd.diagonal().head(n).array() += m_params.polish_delta;
-    Kd.diagonal().tail(q).array() -= m_params.polish_delta;
-    Eigen::LDLT<Matrix> ldlt(Kd);
-    if (ldlt.info() != Eigen::Success) return false;
-    Vector sol = ldlt.solve(rhs);
-    for (int r = 0; r < m_params.polish_refine_iterations; ++r) sol += ldlt.solve(rhs - K0 * sol);
-    if (!sol.allFinite()) return false;
-    xp = sol.head(n);
-    lp = -sol.tail(q);
+    xp = x0;
+    lp = Vector::Zero(q);
+    if (q > 0) {
+      const Matrix Y = ws.h.solve(AW.transpose());  // n × q
+      Matrix S = AW * Y;
+      S.diagonal().array() += m_params.polish_delta;
+      Eigen::LLT<Matrix> sl(S);
+      if (sl.info() != Eigen::Success) return false;
+      for (int r = 0; r <= m_params.polish_refine_iterations; ++r) {
+        lp += sl.solve(bW - AW * xp);
+        xp = x0 + Y * lp;
+      }
+    }
+    if (!xp.allFinite() || !lp.allFinite()) return false;
     const Scalar scale = Scalar(1) + qp.g.cwiseAbs().maxCoeff() +
                          (bs.size() > 0 ? bs.cwiseAbs().maxCoeff() : Scalar(0));
     const Scalar tol = Scalar(0.1) * std::sqrt(std::numeric_limits<Scalar>::epsilon()) * scale;
     if (q > 0 && lp.minCoeff() < -tol) return false;
     if (bs.size() > 0 && (bs - As * xp).maxCoeff() > tol) return false;
-    const Scalar stat = (qp.H * xp + qp.g -
-                         As.transpose() *
-                             [&] {
-                               Vector l = Vector::Zero(bs.size());
-                               for (Eigen::Index k = 0; k < q; ++k)
-                                 l(act[static_cast<std::size_t>(k)]) = lp(k);
-                               return l;
-                             }())
-                            .cwiseAbs()
-                            .maxCoeff();
+    const Scalar stat = (qp.H * xp + qp.g - AW.transpose() * lp).cwiseAbs().maxCoeff();
     return stat <= tol;
   }
 
@@ -355,9 +382,6 @@ class AdmmQp {
   Scalar m_objective = Scalar(0);
   std::vector<int> m_active;
   Vector m_multipliers, m_last_y;
-  SparseMatrix m_Hs, m_As, m_Ats;
-  Eigen::LLT<Matrix> m_dllt;
-  Eigen::SimplicialLLT<SparseMatrix> m_sllt;
 };
 
 LOFT_ASSERT_QP_BACKEND(AdmmQp<double>);
