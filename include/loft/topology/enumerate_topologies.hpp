@@ -316,6 +316,26 @@ struct IntervalSample {
 
 /// Sweeps one ray, updating labels, per-label vertex lists, score and the topology of the labels
 /// touched by critical events, and appends one sample per interval.
+/// The component that vertex `v` forms on its own when none of its neighbours shares its label:
+/// K = 3, the marching-tetrahedra sphere (disk on the boundary) around it; K = 2, a point.
+inline TopologyComponent isolated_component(const SimplicialComplex& cx, int v, LinkScratch& ls) {
+  TopologyComponent c;
+  if (cx.simplex_dimension() == 2) {
+    c.vertices = 1;
+    c.euler = 1;
+    c.boundary_loops = 1;
+    return c;
+  }
+  collect_link(cx, v, nullptr, -1, ls);
+  c.vertices = static_cast<int>(ls.verts.size());
+  c.edges = static_cast<int>(ls.edges.size());
+  c.faces = ls.triangles;
+  c.euler = c.vertices - c.edges + c.faces;
+  c.boundary_loops = cx.is_boundary_vertex(v) ? 1 : 0;
+  c.genus = (2 - c.euler - c.boundary_loops) / 2;
+  return c;
+}
+
 /// Vertex adjacency (CSR) of a complex, from its edges.
 struct VertexNeighbours {
   std::vector<int> offsets, list;
@@ -366,7 +386,7 @@ template <class DerivedF>
 void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
                const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w, const Ray& ray,
                int ray_index, const EnumerationOptions& opts, SingleLabelScratch& sc,
-               std::vector<IntervalSample>& out) {
+               LinkScratch& ls, std::vector<IntervalSample>& out) {
   const int nv = cx.num_vertices();
   const int n = static_cast<int>(F.cols());
   const bool k3 = cx.simplex_dimension() == 3;
@@ -429,9 +449,21 @@ void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
       foreign[static_cast<std::size_t>(v)] = c;
       if (c > 0) border.insert(b, v);
       score += logf(v, b) - logf(v, a);
-      if (e.critical) {
-        dirty[static_cast<std::size_t>(a)] = dirty[static_cast<std::size_t>(b)] = 1;
+      if (e.critical_from) {
+        dirty[static_cast<std::size_t>(a)] = 1;
         any_dirty = true;
+      }
+      if (e.critical_to && !dirty[static_cast<std::size_t>(b)]) {
+        if (c == static_cast<int>(nb.offsets[static_cast<std::size_t>(v) + 1] -
+                                  nb.offsets[static_cast<std::size_t>(v)])) {
+          // No neighbour carries b: v becomes an isolated component of b, known locally.
+          auto& comps = topo.labels[static_cast<std::size_t>(b)];
+          comps.push_back(isolated_component(cx, v, ls));
+          std::sort(comps.begin(), comps.end());
+        } else {
+          dirty[static_cast<std::size_t>(b)] = 1;
+          any_dirty = true;
+        }
       }
     }
     if (any_dirty)
@@ -490,7 +522,7 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
             auto& ray = rays[static_cast<std::size_t>(r)];
             ray =
                 detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts.rays, ls, L);
-            detail::sweep_ray(cx, nb, F, w, ray, static_cast<int>(r), opts, sc,
+            detail::sweep_ray(cx, nb, F, w, ray, static_cast<int>(r), opts, sc, ls,
                               per_ray[static_cast<std::size_t>(r)]);
             ray.events.clear();
             ray.events.shrink_to_fit();

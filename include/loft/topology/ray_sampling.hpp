@@ -44,11 +44,13 @@ struct RaySamplingOptions {
 
 /// A vertex label change along a ray: an active offset (eq. 2.3) at parameter `t`.
 struct RayEvent {
-  double t = 0;           ///< ray parameter: the offset is `t * direction`
-  int vertex = -1;        ///< the vertex that changes label
-  int from = -1;          ///< its label just before `t`
-  int to = -1;            ///< its label just after `t`
-  bool critical = false;  ///< the `from`- or `to`-link of the vertex is not contractible
+  double t = 0;                ///< ray parameter: the offset is `t * direction`
+  int vertex = -1;             ///< the vertex that changes label
+  int from = -1;               ///< its label just before `t`
+  int to = -1;                 ///< its label just after `t`
+  bool critical = false;       ///< the `from`- or `to`-link of the vertex is not contractible
+  bool critical_from = false;  ///< the change can alter the topology of label `from`
+  bool critical_to = false;    ///< the change can alter the topology of label `to`
 };
 
 /// An open interval of the ray between consecutive critical events (or the ray's ends) in which
@@ -195,8 +197,9 @@ Ray sample_ray_impl(const SimplicialComplex& cx, const Eigen::MatrixBase<Derived
   });
   std::vector<double> cuts;
   for (auto& e : r.events) {
-    e.critical =
-        is_event(cx, e.vertex, L.data(), e.from, sc) || is_event(cx, e.vertex, L.data(), e.to, sc);
+    e.critical_from = is_event(cx, e.vertex, L.data(), e.from, sc);
+    e.critical_to = is_event(cx, e.vertex, L.data(), e.to, sc);
+    e.critical = e.critical_from || e.critical_to;
     L[static_cast<std::size_t>(e.vertex)] = e.to;
     if (e.critical && (cuts.empty() || cuts.back() != e.t)) cuts.push_back(e.t);
   }
