@@ -1,13 +1,17 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <set>
+#include <type_traits>
+#include <vector>
 
 #include "loft/core/simplex_mesh.hpp"
 #include "loft/interface/grid_mesh.hpp"
 #include "loft/interface/pl_interface.hpp"
+#include "loft/interface/taubin_fair.hpp"
 
 namespace {
 using Mesh2 = loft::SimplexMesh<double, 2, 2>;
@@ -236,4 +240,50 @@ TEST_CASE("pl_interface: bad input throws loft::InvalidInput", "[interface]") {
   CHECK_THROWS_AS(loft::pl_interface(mesh, F, Eigen::Vector3d(0, 0, 0)), loft::InvalidInput);
   F(0, 0) = std::numeric_limits<double>::infinity();
   CHECK_THROWS_AS(loft::pl_interface(mesh, F, Eigen::Vector2d(0, 0)), loft::InvalidInput);
+}
+
+namespace {
+// A user mesh type: float coordinates in an array of structs, triangles as index triples.
+struct MyPoint {
+  float x, y;
+};
+struct MyMesh {
+  std::vector<MyPoint> points;
+  std::vector<std::array<long, 3>> triangles;
+};
+}  // namespace
+
+template <>
+struct loft::mesh_traits<MyMesh> {
+  using Scalar = float;
+  using Index = long;
+  static constexpr int dimension = 2;
+  static constexpr int simplex_dimension = 2;
+  static int ambient_dimension(const MyMesh&) { return 2; }
+  static Index num_vertices(const MyMesh& m) { return static_cast<Index>(m.points.size()); }
+  static Index num_simplices(const MyMesh& m) { return static_cast<Index>(m.triangles.size()); }
+  static Index simplex_vertex(const MyMesh& m, Index s, int k) {
+    return m.triangles[static_cast<std::size_t>(s)][static_cast<std::size_t>(k)];
+  }
+  static Scalar coordinate(const MyMesh& m, Index v, int d) {
+    return d == 0 ? m.points[static_cast<std::size_t>(v)].x
+                  : m.points[static_cast<std::size_t>(v)].y;
+  }
+};
+
+TEST_CASE("pl_interface and taubin_fair on a user mesh type (mesh_traits)", "[interface]") {
+  // Two triangles forming the unit square; labels 0 on the left column, 1 on the right.
+  MyMesh m;
+  m.points = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  Eigen::Matrix<float, Eigen::Dynamic, 2> F(4, 2);
+  F << 1, 0, 0, 1, 0, 1, 1, 0;
+  auto I = loft::pl_interface(m, F, Eigen::Vector2f(0, 0));
+  static_assert(std::is_same<decltype(I), loft::PLInterface<float, 2, 2>>::value, "type");
+  // The interface is the vertical segment x = 0.5 through three edge points.
+  REQUIRE(I.vertices.rows() == 3);
+  for (int q = 0; q < 3; ++q) CHECK(I.vertices(q, 0) == Approx(0.5f));
+  CHECK(I.cells.rows() == 2);
+  loft::taubin_fair(m, I);
+  for (int q = 0; q < 3; ++q) CHECK(I.vertices(q, 0) == Approx(0.5f));
 }
