@@ -54,6 +54,7 @@ TEST_CASE("marching cubes: sphere is closed, genus 0, outward, on the surface", 
   const Eigen::MatrixXd seeds = sphere_points(50, c, r);
   loft::SurfaceParams<double> p;
   p.resolution = 30;
+  p.refine_iterations = 2;
   loft::SurfaceStats st;
   const Mesh m = loft::marching_cubes(f, seeds, p, &st);
   check_clean(m);
@@ -98,6 +99,7 @@ TEST_CASE("marching cubes: torus has genus 1", "[surface]") {
       [&](const Eigen::Vector3d& x) { return torus_sdf(x, c, 1.0, 0.35); });
   loft::SurfaceParams<double> p;
   p.resolution = 40;
+  p.refine_iterations = 2;
   const Mesh m = loft::marching_cubes(f, torus_points(60, c, 1.0, 0.35), p);
   check_clean(m);
   const auto T = loft::mesh_topology(m.vertices, m.faces);
@@ -253,5 +255,7 @@ TEST_CASE("marching cubes: a threaded evaluate gets one call per batch", "[surfa
   const Mesh m = loft::marching_cubes(f, s, p, &st);
   check_clean(m);
   CHECK(f.last_threads == 2);
-  CHECK(static_cast<std::size_t>(f.calls) == st.layers + 2);  // + 2 refinement batches
+  // One call per walk layer plus one per refinement step.
+  CHECK(static_cast<std::size_t>(f.calls) ==
+        st.layers + static_cast<std::size_t>(p.refine_iterations));
 }

@@ -23,6 +23,7 @@ TEST_CASE("marching squares: circle is one closed counter-clockwise loop on the 
   seeds << 1, 0;
   loft::SurfaceParams<double> p;
   p.resolution = 20;
+  p.refine_iterations = 2;
   p.box_min = Eigen::VectorXd::Constant(2, -1.2);
   p.box_max = Eigen::VectorXd::Constant(2, 1.2);
   const auto c = loft::marching_squares(f, seeds, p);

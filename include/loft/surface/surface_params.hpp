@@ -38,8 +38,10 @@ struct SurfaceParams {
   /// `FollowSeeds` (default) or `FullGrid`.
   SurfaceMode mode = SurfaceMode::FollowSeeds;
   /// Regula-falsi (Illinois) steps that move each vertex along its grid edge towards the zero set
-  /// after linear interpolation; each step costs one evaluation per vertex. 0 = linear only.
-  int refine_iterations = 2;
+  /// after linear interpolation; each step costs one evaluation per vertex (there are about 1.5
+  /// vertices per lattice point the walk evaluates, so one step more than doubles the cost of a
+  /// run). 0 = linear only; 1 (default) cuts the mean distance to the zero set about 20-fold.
+  int refine_iterations = 1;
   /// `FollowSeeds`: a seed whose cell the surface does not cross looks for crossed cells up to
   /// this many cells away (Chebyshev distance).
   int seed_search_radius = 2;
