@@ -14,7 +14,7 @@ if(LOFT_INSTALL)
   install(TARGETS loft-vipss RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 endif()
 
-if(LOFT_BUILD_TESTS)
+if(LOFT_BUILD_TESTS AND EXISTS "${PROJECT_SOURCE_DIR}/data/points/torus_n50.xyz")
   # Exit codes and outputs of the tool on tiny inputs (tools/loft-vipss/tool_test.cmake).
   add_test(NAME tools.loft_vipss
     COMMAND ${CMAKE_COMMAND}
