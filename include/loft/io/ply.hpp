@@ -288,7 +288,7 @@ inline PlyData read_ply(const std::string& file) {
           const auto& p = e.properties[k];
           if (p.is_list()) {
             const double c = take(p.name + " count");
-            if (c < 0 || c != static_cast<double>(static_cast<long>(c)))
+            if (c < 0 || c > 1e6 || c != static_cast<double>(static_cast<long>(c)))
               throw IoError(file, lineno, "bad list count for " + p.name);
             for (long j = 0; j < static_cast<long>(c); ++j) lists[k].push_back(take(p.name));
           } else {
