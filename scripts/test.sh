@@ -6,6 +6,8 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh || exit 1
 JOBS=${LOFT_JOBS:-2}
+# ccache (when installed) then shares objects between clones of the tree.
+export CCACHE_BASEDIR="$(pwd)"
 status=0
 
 echo "== build (Release)"
