@@ -9,6 +9,7 @@ JOBS=${LOFT_JOBS:-2}
 # ccache (when installed) then shares objects between clones of the tree.
 export CCACHE_BASEDIR="$(pwd)"
 status=0
+mkdir -p build
 
 echo "== build (Release)"
 cmake -S . -B build/test -DCMAKE_BUILD_TYPE=Release -DLOFT_BUILD_BENCHMARKS=ON >build/test.configure.log 2>&1 \
