@@ -120,6 +120,9 @@ class CurveNetworkRepair {
     params.check();
     m_info = Info::NotComputed;
     m_stats = RepairStats{};
+    m_lp = LabelProblem<Scalar>{};
+    m_reduced.clear();
+    m_initial_reduced.clear();
     const auto t0 = clock::now();
     DiscretizationParams<Scalar> dp;
     dp.step = params.step;
@@ -218,6 +221,7 @@ class CurveNetworkRepair {
                                     kept[std::size_t(p)]);
         block_of[std::size_t(p)] = int(lp.blocks.size());
         lp.blocks.push_back(red[std::size_t(p)].reduced());
+        lp.block_inverses.push_back(red[std::size_t(p)].reduced_inverse());
         lp.block_offset.push_back(offset);
         lp.block_labels.push_back(m_R[std::size_t(p)]);
         for (std::size_t k = 0; k < kept[std::size_t(p)].size(); ++k) {
@@ -237,12 +241,15 @@ class CurveNetworkRepair {
       }
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       greedy.compute(lp, init, gp);
+      m_initial_reduced = init;
+      m_reduced = S;
       if (first) m_stats.energy_initial = double(greedy.initial_energy());
       first = false;
       m_stats.energy_final = double(greedy.energy());
       m_stats.iterations += greedy.iterations();
       m_stats.qp_solves += greedy.qp_solves();
       for (std::size_t s = 0; s < S.size(); ++s) m_labels[std::size_t(S[s])] = greedy.labels()[s];
+      m_lp = lp;
       // extend to every vertex
       const Vector& x = greedy.solution();
       for (int p = 0; p < np; ++p) {
@@ -326,6 +333,21 @@ class CurveNetworkRepair {
     check();
     return m_G.at(std::size_t(p));
   }
+  /// The reduced problem of the last greedy run (for checks against `BranchAndBoundLabels`).
+  const LabelProblem<Scalar>& label_problem() const {
+    check();
+    return m_lp;
+  }
+  /// The shared vertices of the reduced set of the last run (indices into the discretisation).
+  const std::vector<int>& reduced_set() const {
+    check();
+    return m_reduced;
+  }
+  /// The labels the last greedy run started from (one per vertex of `reduced_set()`).
+  const std::vector<int>& initial_reduced_labels() const {
+    check();
+    return m_initial_reduced;
+  }
   /// The labels of the shared vertices (`#I`; the final labels on the reduced set).
   const std::vector<int>& labels() const {
     check();
@@ -394,7 +416,8 @@ class CurveNetworkRepair {
   Discretization<Scalar> m_disc;
   std::vector<Matrix> m_F, m_G;
   std::vector<std::vector<int>> m_R;
-  std::vector<int> m_labels;
+  std::vector<int> m_labels, m_reduced, m_initial_reduced;
+  LabelProblem<Scalar> m_lp;
   CurveNetwork<Scalar> m_result;
 };
 

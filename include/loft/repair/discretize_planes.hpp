@@ -481,7 +481,23 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
       }
       PlanarTriangulation<Scalar> tri = triangulate(PM, SM, params.max_area);
       m.vertices = tri.vertices;
-      m.triangles = tri.triangles;
+      {
+        // drop slivers: points of one intersection line are collinear in space but only up to
+        // rounding in the plane frame, which can leave triangles of area ~1e-17 between them
+        std::vector<int> keep;
+        for (Eigen::Index t = 0; t < tri.triangles.rows(); ++t) {
+          const Vec2 a = tri.vertices.row(tri.triangles(t, 0)).transpose();
+          const Vec2 b = tri.vertices.row(tri.triangles(t, 1)).transpose();
+          const Vec2 c = tri.vertices.row(tri.triangles(t, 2)).transpose();
+          const Scalar area2 = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+          const Scalar e2 =
+              std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+          if (area2 > Scalar(1e-8) * e2) keep.push_back(int(t));
+        }
+        m.triangles.resize(Eigen::Index(keep.size()), 3);
+        for (std::size_t k = 0; k < keep.size(); ++k)
+          m.triangles.row(Eigen::Index(k)) = tri.triangles.row(keep[k]);
+      }
       m.shared.assign(std::size_t(tri.vertices.rows()), -1);
       std::vector<char> is_input(std::size_t(tri.vertices.rows()), 0);
       for (std::size_t i = 0; i < P.size(); ++i) {

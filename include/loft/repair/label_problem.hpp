@@ -36,7 +36,10 @@ struct LabelProblem {
     std::vector<Scalar> f;  ///< `|R_p|` initial values `f_p(v, R_p[k])`
   };
 
-  std::vector<Matrix> blocks;                  ///< `N_p`, `(|I_p| |R_p|)²` each
+  std::vector<Matrix> blocks;  ///< `N_p`, `(|I_p| |R_p|)²` each
+  /// Optional `N_p^{-1}` per block (e.g. `SchurReduction::reduced_inverse`); when empty the
+  /// solvers invert the blocks themselves.
+  std::vector<Matrix> block_inverses;
   std::vector<int> block_offset;               ///< first index of each block in `x`
   std::vector<std::vector<int>> block_labels;  ///< `R_p`, increasing, per block
   std::vector<std::vector<Entry>> entries;     ///< per vertex of `I`: the planes `P_v`

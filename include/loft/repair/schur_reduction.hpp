@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 
@@ -94,6 +95,29 @@ class SchurReduction {
     for (int a = 0; a < nk; ++a)
       for (int b = 0; b < nk; ++b)
         N.block(a * m, b * m, m, m) = m_S[0](a, b) * P0 + m_S[1](a, b) * P1;
+    return N;
+  }
+
+  /// The inverse of `reduced()`, \f$ N^{-1} = S(K_0)^{-1} \otimes P_0 + S(K_1)^{-1} \otimes P_1
+  /// \f$, computed from the two scalar complements (better conditioned than inverting `N`). \throws
+  /// loft::NumericalError if a complement is not positive definite
+  Matrix reduced_inverse() const {
+    check_computed();
+    const int nk = int(m_kept.size()), m = m_m;
+    Matrix Si[2];
+    for (int c = 0; c < 2; ++c) {
+      Eigen::LDLT<Matrix> ldlt(m_S[c]);
+      if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0))
+        throw NumericalError("loft::SchurReduction::reduced_inverse",
+                             "a Schur complement is not positive definite");
+      Si[c] = ldlt.solve(Matrix::Identity(nk, nk));
+    }
+    const Matrix P0 = Matrix::Constant(m, m, Scalar(1) / Scalar(m));
+    const Matrix P1 = Matrix::Identity(m, m) - P0;
+    Matrix N(nk * m, nk * m);
+    for (int a = 0; a < nk; ++a)
+      for (int b = 0; b < nk; ++b)
+        N.block(a * m, b * m, m, m) = Si[0](a, b) * P0 + Si[1](a, b) * P1;
     return N;
   }
 
