@@ -98,3 +98,4 @@ BENCHMARK(BM_CholeskyFactor)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 }  // namespace
+BENCHMARK_MAIN();
