@@ -1,0 +1,64 @@
+// Full repair of the shipped EG2018 inputs with the parameters of the formats note.
+// The published program took 1.7 s (Bermano) and 10 s (newliver) on this machine.
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <string>
+
+#include "loft/adapters/cgal_triangulation.hpp"
+#include "loft/io/contour.hpp"
+#include "loft/repair.hpp"
+
+namespace {
+void run(benchmark::State& state, const char* rel, double step, double area, double shape) {
+  const std::string file = std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/EG2018/data/" + rel;
+  std::ifstream probe(file);
+  if (!probe) {
+    state.SkipWithError(("shipped data absent: " + file).c_str());
+    return;
+  }
+  const auto net = loft::read_contour<double>(file);
+  loft::RepairParams<double> p;
+  p.step = step;
+  p.max_area = area;
+  p.lambda = 0.005;
+  p.eta = 0.1;
+  p.max_iterations = 30;
+  p.threads = int(state.range(0));
+  loft::RepairStats s;
+  for (auto _ : state) {
+    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair(loft::CgalTriangulator{shape});
+    repair.compute(net, p);
+    s = repair.stats();
+    benchmark::DoNotOptimize(s.energy_final);
+  }
+  state.counters["vertices"] = double(s.vertices);
+  state.counters["intersection_vertices"] = s.intersection_vertices;
+  state.counters["inconsistent_before"] = s.inconsistent_before;
+  state.counters["inconsistent_after"] = s.inconsistent_after;
+  state.counters["iterations"] = s.iterations;
+  state.counters["preprocess_s"] = s.time_preprocess;
+  state.counters["update_s"] = s.time_update;
+}
+// Bermano: fcm -s 0.5 -t pzQYYa1 (no quality bound); newliver: -s 0.03 -t pqzYYa0.001
+void BM_RepairBermano(benchmark::State& st) {
+  run(st, "Bermano/Bermano.contour", 0.5, 1.0, 0.0);
+}
+void BM_RepairNewliver(benchmark::State& st) {
+  run(st, "newliver/newliver.contour", 0.03, 0.001, 0.125);
+}
+}  // namespace
+
+BENCHMARK(BM_RepairBermano)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_RepairNewliver)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK_MAIN();
