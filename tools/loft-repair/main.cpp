@@ -15,8 +15,9 @@ namespace {
 template <class Backend>
 int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>& params,
         const std::string& out, const std::string& obj, const std::string& stats_file,
-        const std::string& backend_name) {
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator, Backend> repair;
+        const std::string& backend_name, double shape_bound) {
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator, Backend> repair(
+      loft::CgalTriangulator{shape_bound});
   repair.compute(net, params);
   const auto& s = repair.stats();
   loft::write_contour(out, repair.result());
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
   std::string in, out, obj, stats, qp = "active-set";
   loft::RepairParams<double> params;
   bool quiet = false;
+  double shape_bound = 0.125;
   app.add_option("-i,--input", in, "input .contour file")->required();
   app.add_option("-o,--output", out, "output .contour file")->required();
   app.add_option("--lambda", params.lambda, "weight lambda of the magnitude term (eq. 3.2)");
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--qp", qp, "QP backend")->check(CLI::IsMember({"active-set", "admm"}));
   app.add_option("--obj", obj, "write the repaired curves as OBJ polylines");
   app.add_option("--stats", stats, "write counters and timings as JSON");
+  app.add_option("--shape-bound", shape_bound,
+                 "CGAL mesh shape bound (0.125 ~ 20.7 degrees; 0: no quality refinement)");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -77,8 +81,10 @@ int main(int argc, char** argv) {
         return true;
       };
     const auto net = loft::read_contour<double>(in);
-    const int rc = qp == "admm" ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp)
-                                : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp);
+    const int rc =
+        qp == "admm"
+            ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp, shape_bound)
+            : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp, shape_bound);
     if (!quiet) std::fprintf(stderr, "\n");
     if (rc != 0) std::fprintf(stderr, "loft-repair: some vertices are still inconsistent\n");
     return rc;
