@@ -4,6 +4,7 @@
 #ifndef LOFT_IO_HPP
 #define LOFT_IO_HPP
 
+#include "loft/io/contour.hpp"
 #include "loft/io/obj.hpp"
 #include "loft/io/ply.hpp"
 #include "loft/io/svg.hpp"
