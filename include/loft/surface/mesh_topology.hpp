@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "loft/core/detail/union_find.hpp"
 #include "loft/core/error.hpp"
 
 namespace loft {
@@ -36,20 +37,6 @@ struct MeshTopology {
   bool manifold = false;              ///< edge- and vertex-manifold, no degenerate face
   bool oriented = false;              ///< consistently oriented (no misoriented edge)
 };
-
-namespace detail {
-struct UnionFind {
-  std::vector<int> p;
-  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
-  int find(int x) {
-    while (p[static_cast<std::size_t>(x)] != x)
-      x = p[static_cast<std::size_t>(x)] =
-          p[static_cast<std::size_t>(p[static_cast<std::size_t>(x)])];
-    return x;
-  }
-  void unite(int a, int b) { p[static_cast<std::size_t>(find(a))] = find(b); }
-};
-}  // namespace detail
 
 /// Counts components, Euler characteristic and genus per component, boundary loops, and checks
 /// that the mesh is closed, manifold and consistently oriented. The genus is computed per

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "loft/core/detail/union_find.hpp"
 #include "loft/core/error.hpp"
 #include "loft/topology/simplicial_complex.hpp"
 
@@ -92,24 +93,6 @@ struct LabelTopology {
 };
 
 namespace detail {
-struct UnionFind {
-  std::vector<int> p;
-  explicit UnionFind(std::size_t n = 0) : p(n) {
-    for (std::size_t i = 0; i < n; ++i) p[i] = static_cast<int>(i);
-  }
-  int find(int x) {
-    while (p[static_cast<std::size_t>(x)] != x) {
-      p[static_cast<std::size_t>(x)] = p[static_cast<std::size_t>(p[x])];
-      x = p[static_cast<std::size_t>(x)];
-    }
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) p[static_cast<std::size_t>(a)] = b;
-  }
-};
 
 inline void finish_components(std::vector<std::vector<TopologyComponent>>& out) {
   for (auto& v : out) std::sort(v.begin(), v.end());
