@@ -72,6 +72,11 @@ include(LoftAdapters)
 # Flags for loft's own targets only (never in the INTERFACE of loft::loft).
 add_library(loft_dev_flags INTERFACE)
 target_compile_options(loft_dev_flags INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wmaybe-uninitialized inside Eigen's vectorised kernels (products,
+# reductions; AVX-512 with -march=native). Off for loft's own targets only, never for consumers.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(loft_dev_flags INTERFACE -Wno-maybe-uninitialized)
+endif()
 if(LOFT_WERROR)
   target_compile_options(loft_dev_flags INTERFACE -Werror)
 endif()

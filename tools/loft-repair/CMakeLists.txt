@@ -9,5 +9,3 @@ endif()
 add_executable(loft-repair main.cpp)
 target_link_libraries(loft-repair PRIVATE loft::loft loft::cgal loft_dev_flags CLI11::CLI11
                                           nlohmann_json::nlohmann_json)
-# GCC 12 + Eigen dense products with -march=native: false -Wmaybe-uninitialized (docs/repair.md)
-target_compile_options(loft-repair PRIVATE -Wno-maybe-uninitialized)

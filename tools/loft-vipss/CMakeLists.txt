@@ -5,11 +5,6 @@ if(NOT EXISTS "${PROJECT_SOURCE_DIR}/include/loft/vipss.hpp")
 endif()
 add_executable(loft-vipss main.cpp)
 target_link_libraries(loft-vipss PRIVATE loft::loft loft_dev_flags)
-# GCC 12 with -march=native on AVX-512 machines reports false maybe-uninitialized warnings
-# inside Eigen's AVX-512 packet code (the __Y = __Y idiom of avx512fintrin.h).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(loft-vipss PRIVATE -Wno-maybe-uninitialized)
-endif()
 if(LOFT_INSTALL)
   install(TARGETS loft-vipss RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 endif()
