@@ -68,6 +68,7 @@ endif()
 
 # Optional adapters: loft::<name> exists only when its package is found.
 include(LoftAdapters)
+include(LoftDev)
 
 # Flags for loft's own targets only (never in the INTERFACE of loft::loft).
 add_library(loft_dev_flags INTERFACE)

@@ -8,17 +8,9 @@ endif()
 # Run with: <name> --benchmark_out=<name>.json --benchmark_out_format=json (scripts/bench.sh).
 function(loft_add_benchmark name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE loft::loft loft_dev_flags benchmark::benchmark ${ARG_LIBS})
-  target_compile_definitions(${name} PRIVATE
-    LOFT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-    LOFT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  loft_dev_executable(${name} SOURCES ${ARG_UNPARSED_ARGUMENTS} LIBS benchmark::benchmark ${ARG_LIBS}
+                      DATA_DIRS)
 endfunction()
 
-file(GLOB _dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
-list(SORT _dirs)
-foreach(_d IN LISTS _dirs)
-  if(IS_DIRECTORY "${_d}" AND EXISTS "${_d}/CMakeLists.txt")
-    add_subdirectory("${_d}")
-  endif()
-endforeach()
+# Each module has <dir>/<module>/CMakeLists.txt; adding one needs no edit here.
+loft_add_subdirectories()

@@ -1,16 +1,10 @@
 # loft_add_example(<name> <sources...> [LIBS <targets...>])
 function(loft_add_example name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE loft::loft loft_dev_flags ${ARG_LIBS})
+  loft_dev_executable(${name} SOURCES ${ARG_UNPARSED_ARGUMENTS} LIBS ${ARG_LIBS})
 endfunction()
 
 loft_add_example(loft-core-demo core_demo.cpp)
 
-file(GLOB _dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
-list(SORT _dirs)
-foreach(_d IN LISTS _dirs)
-  if(IS_DIRECTORY "${_d}" AND EXISTS "${_d}/CMakeLists.txt")
-    add_subdirectory("${_d}")
-  endif()
-endforeach()
+# Each module has <dir>/<module>/CMakeLists.txt; adding one needs no edit here.
+loft_add_subdirectories()

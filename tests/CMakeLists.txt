@@ -5,19 +5,9 @@ include(Catch)
 # One Catch2 executable per module; ctest sees each TEST_CASE through catch_discover_tests.
 function(loft_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE loft::loft loft_dev_flags Catch2::Catch2WithMain ${ARG_LIBS})
-  target_compile_definitions(${name} PRIVATE
-    LOFT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-    LOFT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  loft_dev_executable(${name} SOURCES ${ARG_SOURCES} LIBS Catch2::Catch2WithMain ${ARG_LIBS} DATA_DIRS)
   catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES TIMEOUT 600)
 endfunction()
 
-# Each module has tests/<module>/CMakeLists.txt; adding a module needs no edit here.
-file(GLOB _loft_test_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
-list(SORT _loft_test_dirs)
-foreach(_d IN LISTS _loft_test_dirs)
-  if(IS_DIRECTORY "${_d}" AND EXISTS "${_d}/CMakeLists.txt")
-    add_subdirectory("${_d}")
-  endif()
-endforeach()
+# Each module has <dir>/<module>/CMakeLists.txt; adding one needs no edit here.
+loft_add_subdirectories()

@@ -95,6 +95,19 @@ inline ObjData read_obj(const std::string& file) {
   return data;
 }
 
+namespace detail {
+/// Writes `v x y z` records (17 significant digits; 2D positions with z = 0).
+template <class DerivedV>
+void write_obj_vertices(std::ostream& out, const Eigen::MatrixBase<DerivedV>& V) {
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    out << 'v';
+    for (int d = 0; d < 3; ++d)
+      out << ' ' << format_double(d < V.cols() ? static_cast<double>(V(i, d)) : 0.0);
+    out << '\n';
+  }
+}
+}  // namespace detail
+
 /// Writes a triangle mesh as OBJ (`v` with 17 significant digits, 1-based `f`).
 /// \param file path to write
 /// \param V `#V × 3` (or `#V × 2`, written with z = 0) positions
@@ -113,12 +126,7 @@ void write_obj(const std::string& file, const Eigen::MatrixBase<DerivedV>& V,
         throw InvalidInput("loft::write_obj",
                            "face " + std::to_string(t) + " has an out-of-range vertex index");
   std::ofstream out = detail::open_output(file, false);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) {
-    out << 'v';
-    for (int d = 0; d < 3; ++d)
-      out << ' ' << detail::format_double(d < V.cols() ? static_cast<double>(V(i, d)) : 0.0);
-    out << '\n';
-  }
+  detail::write_obj_vertices(out, V);
   for (Eigen::Index t = 0; t < F.rows(); ++t)
     out << "f " << F(t, 0) + 1 << ' ' << F(t, 1) + 1 << ' ' << F(t, 2) + 1 << '\n';
   if (!out) throw IoError(file, 0, "write error");
@@ -146,12 +154,7 @@ void write_obj_lines(const std::string& file, const Eigen::MatrixBase<DerivedV>&
                            "line " + std::to_string(l) + " has an out-of-range vertex index");
   }
   std::ofstream out = detail::open_output(file, false);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) {
-    out << 'v';
-    for (int d = 0; d < 3; ++d)
-      out << ' ' << detail::format_double(d < V.cols() ? static_cast<double>(V(i, d)) : 0.0);
-    out << '\n';
-  }
+  detail::write_obj_vertices(out, V);
   for (const auto& l : lines) {
     out << 'l';
     for (int i : l) out << ' ' << i + 1;

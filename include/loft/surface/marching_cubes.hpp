@@ -71,15 +71,7 @@ TriangleMesh<typename DerivedS::Scalar> marching_cubes(
                 "Eigen::Dynamic, 1>>) const (see loft/surface/implicit_function.hpp)");
   const std::string where = "loft::marching_cubes";
   params.check();
-  if (seeds.rows() > 0 && seeds.cols() != 3)
-    throw InvalidInput(where,
-                       "seeds must be #S x 3, got " + std::to_string(seeds.cols()) + " columns");
-  for (Eigen::Index i = 0; i < seeds.rows(); ++i)
-    for (Eigen::Index d = 0; d < seeds.cols(); ++d)
-      if (!std::isfinite(static_cast<double>(seeds(i, d))))
-        throw InvalidInput(where, "seed " + std::to_string(i) + " is not finite");
-  if (params.mode == SurfaceMode::FollowSeeds && seeds.rows() == 0)
-    throw InvalidInput(where, "FollowSeeds mode needs at least one seed point");
+  detail::check_seeds<3>(seeds, params, where);
   const auto t0 = std::chrono::steady_clock::now();
   SurfaceStats local;
   SurfaceStats& st = stats ? *stats : local;

@@ -223,6 +223,38 @@ unsigned inside_mask(const Sampler& s, const LatticePoint<Dim>& c) {
 
 /// Finds the cells the surface crosses: by walking from the seeds (FollowSeeds) or by scanning
 /// the box (FullGrid). Returns the crossed cells (keys of their lowest corner).
+/// The `t`-th cell of the `(2r+1)^Dim` block centred on `centre`, written to `c`; true when it
+/// lies on the block's shell (every cell for r = 0), i.e. at Chebyshev distance exactly r.
+template <int Dim>
+bool shell_cell(const LatticePoint<Dim>& centre, int r, int t, LatticePoint<Dim>& c) {
+  const int side = 2 * r + 1;
+  c = centre;
+  bool shell = r == 0;
+  for (int d = 0; d < Dim; ++d) {
+    const int o = t % side - r;
+    t /= side;
+    c[static_cast<std::size_t>(d)] += o;
+    if (o == r || o == -r) shell = true;
+  }
+  return shell;
+}
+
+/// Checks the seed matrix of marching squares / cubes: `#S × Dim`, finite, and non-empty in
+/// FollowSeeds mode; throws loft::InvalidInput naming `where` otherwise.
+template <int Dim, class DerivedS, class Params>
+void check_seeds(const Eigen::MatrixBase<DerivedS>& seeds, const Params& params,
+                 const std::string& where) {
+  if (seeds.rows() > 0 && seeds.cols() != Dim)
+    throw InvalidInput(where, "seeds must be #S x " + std::to_string(Dim) + ", got " +
+                                  std::to_string(seeds.cols()) + " columns");
+  for (Eigen::Index i = 0; i < seeds.rows(); ++i)
+    for (Eigen::Index d = 0; d < seeds.cols(); ++d)
+      if (!std::isfinite(static_cast<double>(seeds(i, d))))
+        throw InvalidInput(where, "seed " + std::to_string(i) + " is not finite");
+  if (params.mode == SurfaceMode::FollowSeeds && seeds.rows() == 0)
+    throw InvalidInput(where, "FollowSeeds mode needs at least one seed point");
+}
+
 template <int Dim, class Scalar, class Function, class DerivedS>
 std::vector<std::uint64_t> find_crossed_cells(LatticeSampler<Dim, Scalar, Function>& S,
                                               const LatticeGrid<Dim, Scalar>& g,
@@ -290,16 +322,8 @@ std::vector<std::uint64_t> find_crossed_cells(LatticeSampler<Dim, Scalar, Functi
     for (int d = 0; d < Dim; ++d) total *= side;
     for (const auto& sc : unresolved)
       for (int t = 0; t < total; ++t) {
-        LatticePoint<Dim> c = sc;
-        int rest = t;
-        bool shell = false;
-        for (int d = 0; d < Dim; ++d) {
-          const int o = rest % side - r;
-          rest /= side;
-          c[static_cast<std::size_t>(d)] += o;
-          if (o == r || o == -r) shell = true;
-        }
-        if ((r == 0 || shell) && g.cell_allowed(c)) cand.push_back(c);
+        LatticePoint<Dim> c;
+        if (shell_cell<Dim>(sc, r, t, c) && g.cell_allowed(c)) cand.push_back(c);
       }
     for (const auto& c : cand) push_corners<Dim>(c, keys);
     S.ensure(keys);
@@ -307,16 +331,8 @@ std::vector<std::uint64_t> find_crossed_cells(LatticeSampler<Dim, Scalar, Functi
     for (const auto& sc : unresolved) {
       bool found = false;
       for (int t = 0; t < total; ++t) {
-        LatticePoint<Dim> c = sc;
-        int rest = t;
-        bool shell = false;
-        for (int d = 0; d < Dim; ++d) {
-          const int o = rest % side - r;
-          rest /= side;
-          c[static_cast<std::size_t>(d)] += o;
-          if (o == r || o == -r) shell = true;
-        }
-        if (!(r == 0 || shell) || !g.cell_allowed(c)) continue;
+        LatticePoint<Dim> c;
+        if (!shell_cell<Dim>(sc, r, t, c) || !g.cell_allowed(c)) continue;
         const unsigned m = inside_mask<Dim>(S, c);
         if (m != 0 && m != full) {
           found = true;

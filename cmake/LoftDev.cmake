@@ -1,0 +1,27 @@
+# Helpers for loft's own tests, examples, benchmarks and tools (not installed).
+
+# loft_dev_executable(<name> SOURCES <files...> [LIBS <targets...>] [DATA_DIRS])
+# An executable linked to loft::loft with loft's warning flags; DATA_DIRS defines
+# LOFT_TEST_DATA_DIR (the shipped data/) and LOFT_SHARED_DIR (../shared, may be absent).
+function(loft_dev_executable name)
+  cmake_parse_arguments(ARG "DATA_DIRS" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE loft::loft loft_dev_flags ${ARG_LIBS})
+  if(ARG_DATA_DIRS)
+    target_compile_definitions(${name} PRIVATE
+      LOFT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+      LOFT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  endif()
+endfunction()
+
+# loft_add_subdirectories(): add_subdirectory() for every direct subfolder of the current source
+# folder that has a CMakeLists.txt, in sorted order (adding a module needs no edit of the parent).
+function(loft_add_subdirectories)
+  file(GLOB _dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
+  list(SORT _dirs)
+  foreach(_d IN LISTS _dirs)
+    if(IS_DIRECTORY "${_d}" AND EXISTS "${_d}/CMakeLists.txt")
+      add_subdirectory("${_d}")
+    endif()
+  endforeach()
+endfunction()
