@@ -18,4 +18,12 @@ if(LOFT_BUILD_TESTS AND EXISTS "${PROJECT_SOURCE_DIR}/data/points/torus_n50.xyz"
       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tool_test
       -P ${CMAKE_CURRENT_SOURCE_DIR}/tool_test.cmake)
   set_tests_properties(tools.loft_vipss PROPERTIES TIMEOUT 300)
+  # The shipped anchor point sets give closed manifold meshes of the sampled genus.
+  add_test(NAME tools.loft_vipss_anchors
+    COMMAND ${CMAKE_COMMAND}
+      -DTOOL=$<TARGET_FILE:loft-vipss>
+      -DDATA=${PROJECT_SOURCE_DIR}/data/points
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/anchors_test
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/anchors_test.cmake)
+  set_tests_properties(tools.loft_vipss_anchors PROPERTIES TIMEOUT 600)
 endif()

@@ -188,6 +188,7 @@ struct SurfaceSummary {
   long vertices = 0, faces = 0, polylines = 0;
   int components = 0;
   std::vector<int> genus;
+  std::vector<long> component_faces;
   bool closed = false, manifold = false, oriented = false, hit_limit = false;
   std::size_t evaluations = 0;
   double seconds = 0;
@@ -234,6 +235,7 @@ int run(const Options& o, const loft::PointSet& ps, bool show_bar) {
       sum.faces = static_cast<long>(mesh.faces.rows());
       sum.components = T.components;
       sum.genus = T.genus;
+      sum.component_faces = T.component_faces;
       sum.closed = T.closed;
       sum.manifold = T.manifold;
       sum.oriented = T.oriented;
@@ -281,7 +283,14 @@ int run(const Options& o, const loft::PointSet& ps, bool show_bar) {
         j << ", \"polylines\": " << sum.polylines;
       j << ", \"components\": " << sum.components << ", \"genus\": [";
       for (std::size_t c = 0; c < sum.genus.size(); ++c) j << (c ? ", " : "") << sum.genus[c];
-      j << "], \"closed\": " << (sum.closed ? "true" : "false")
+      j << "]";
+      if (Dim == 3) {
+        j << ", \"component_faces\": [";
+        for (std::size_t c = 0; c < sum.component_faces.size(); ++c)
+          j << (c ? ", " : "") << sum.component_faces[c];
+        j << "]";
+      }
+      j << ", \"closed\": " << (sum.closed ? "true" : "false")
         << ", \"manifold\": " << (sum.manifold ? "true" : "false")
         << ", \"oriented\": " << (sum.oriented ? "true" : "false")
         << ", \"walk_hit_limit\": " << (sum.hit_limit ? "true" : "false")
