@@ -8,6 +8,8 @@
 #include <type_traits>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "loft/core/simplex_mesh.hpp"
 #include "loft/interface/grid_mesh.hpp"
 #include "loft/interface/pl_interface.hpp"
@@ -286,4 +288,98 @@ TEST_CASE("pl_interface and taubin_fair on a user mesh type (mesh_traits)", "[in
   CHECK(I.cells.rows() == 2);
   loft::taubin_fair(m, I);
   for (int q = 0; q < 3; ++q) CHECK(I.vertices(q, 0) == Approx(0.5f));
+}
+
+namespace {
+// Signed volume enclosed by the triangles of I whose labels include `label`, each flipped
+// where `label` is the larger of its two labels, so that normals point out of the label's region
+// (the K = 3 orientation convention); also counts directed edges that are not matched by their
+// reverse (0 for a closed, consistently oriented surface).
+template <class I3>
+double oriented_volume(const I3& I, int label, int& unmatched) {
+  std::map<std::pair<int, int>, int> directed;
+  double vol = 0;
+  for (int c = 0; c < I.cells.rows(); ++c) {
+    if (I.cell_labels(c, 0) != label && I.cell_labels(c, 1) != label) continue;
+    int q[3] = {I.cells(c, 0), I.cells(c, 1), I.cells(c, 2)};
+    if (I.cell_labels(c, 1) == label) std::swap(q[1], q[2]);
+    const Eigen::Vector3d a = I.vertices.row(q[0]), b = I.vertices.row(q[1]),
+                          d = I.vertices.row(q[2]);
+    vol += a.dot(b.cross(d)) / 6;
+    for (int k = 0; k < 3; ++k) ++directed[{q[k], q[(k + 1) % 3]}];
+  }
+  unmatched = 0;
+  for (const auto& kv : directed) {
+    auto it = directed.find({kv.first.second, kv.first.first});
+    if (it == directed.end() || it->second != kv.second) ++unmatched;
+  }
+  return vol;
+}
+}  // namespace
+
+TEST_CASE("pl_interface K=3 orientation: normals point from the smaller label to the larger",
+          "[interface]") {
+  auto g = loft::grid_tetrahedralization<double>(10, 10, 10, Eigen::Vector3d(-1, -1, -1),
+                                                 Eigen::Vector3d(1, 1, 1));
+  Mesh3 mesh(g.V, g.S);
+  SECTION("sphere: label 0 inside, label 1 outside; outward normals, volume of the ball") {
+    Eigen::Matrix<double, Eigen::Dynamic, 2> F(g.V.rows(), 2);
+    for (int v = 0; v < g.V.rows(); ++v) {
+      F(v, 0) = 0.61 - g.V.row(v).norm();
+      F(v, 1) = 0;
+    }
+    const auto I = loft::pl_interface(mesh, F, Eigen::Vector2d(0, 0));
+    REQUIRE(I.cells.rows() > 100);
+    int outward = 0;
+    for (int c = 0; c < I.cells.rows(); ++c) {
+      REQUIRE(I.cell_labels(c, 0) == 0);
+      REQUIRE(I.cell_labels(c, 1) == 1);
+      const Eigen::Vector3d a = I.vertices.row(I.cells(c, 0)), b = I.vertices.row(I.cells(c, 1)),
+                            d = I.vertices.row(I.cells(c, 2));
+      outward += (b - a).cross(d - a).dot((a + b + d) / 3) > 0;
+    }
+    CHECK(outward == I.cells.rows());  // a star-shaped surface: every normal points away from 0
+    int unmatched = -1;
+    const double vol = oriented_volume(I, 0, unmatched);
+    CHECK(unmatched == 0);
+    CHECK(vol == Approx(4.0 / 3.0 * M_PI * 0.61 * 0.61 * 0.61).epsilon(0.1));
+    // Swapping the roles of the labels (label 1 inside) turns every normal inwards.
+    Eigen::Matrix<double, Eigen::Dynamic, 2> G(g.V.rows(), 2);
+    G.col(0) = F.col(1);
+    G.col(1) = F.col(0);
+    const auto J = loft::pl_interface(mesh, G, Eigen::Vector2d(0, 0));
+    CHECK(oriented_volume(J, 0, unmatched) == Approx(-vol));
+    CHECK(oriented_volume(J, 1, unmatched) == Approx(vol));
+  }
+  SECTION("three and four labels: every inner label's region has a closed outward boundary") {
+    for (int n : {3, 4}) {
+      Eigen::MatrixXd F = Eigen::MatrixXd::Constant(g.V.rows(), n, -10);
+      for (int v = 0; v < g.V.rows(); ++v) {
+        const Eigen::Vector3d p = g.V.row(v);
+        if (p.norm() > 0.7) {
+          F(v, 0) = 1;
+          continue;
+        }
+        const double ang = std::atan2(p.y() + 0.01, p.x() + 0.013) + M_PI;
+        const int sector = std::min(n - 2, static_cast<int>(ang / (2 * M_PI) * (n - 1)));
+        F(v, 1 + sector) = 1;
+      }
+      const auto I = loft::pl_interface(mesh, F, Eigen::VectorXd::Zero(n));
+      for (int c = 0; c < I.cells.rows(); ++c) CHECK(I.cell_labels(c, 0) < I.cell_labels(c, 1));
+      double sum = 0;
+      for (int i = 1; i < n; ++i) {
+        int unmatched = -1;
+        const double vol = oriented_volume(I, i, unmatched);
+        CHECK(unmatched == 0);
+        CHECK(vol > 0.2);
+        sum += vol;
+      }
+      // The sectors fill the ball bounded by the 0-sheets, whose normals point inwards.
+      int unmatched = -1;
+      const double outer = oriented_volume(I, 0, unmatched);
+      CHECK(unmatched == 0);
+      CHECK(sum == Approx(-outer).epsilon(1e-9));
+      CHECK(sum == Approx(4.0 / 3.0 * M_PI * 0.343).epsilon(0.1));
+    }
+  }
 }

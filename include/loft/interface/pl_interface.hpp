@@ -49,9 +49,16 @@ struct PLInterface {
   Eigen::Matrix<Scalar, Eigen::Dynamic, Dim> vertices;
   /// K = 2: `#C × 2` segments; K = 3: `#C × 3` triangles (indices into `vertices`).
   Eigen::Matrix<int, Eigen::Dynamic, K> cells;
-  /// `#C × 2`: the two labels each cell separates. For K = 2 in Dim = 2 (planar triangulations
-  /// with the orientation of each triangle taken into account) label `cell_labels(c, 0)` lies to
-  /// the LEFT of the segment `cells(c,0) -> cells(c,1)`.
+  /// `#C × 2`: the two labels each cell separates. Orientation conventions:
+  /// - K = 2 in Dim = 2 (planar triangulations, the orientation of each triangle taken into
+  ///   account): label `cell_labels(c, 0)` lies to the LEFT of the segment
+  ///   `cells(c,0) -> cells(c,1)`.
+  /// - K = 3 in Dim = 3: `cell_labels(c, 0) < cell_labels(c, 1)`, and the normal
+  ///   \f$(x_1 - x_0) \times (x_2 - x_0)\f$ of triangle `c` points from the region of the
+  ///   smaller label `cell_labels(c, 0)` into the region of the larger one. So the triangles
+  ///   with label i, flipped where i is the larger label, bound the region of i with outward
+  ///   normals. (In other ambient dimensions the labels are still sorted; the vertex order is
+  ///   not oriented.)
   Eigen::Matrix<int, Eigen::Dynamic, 2> cell_labels;
   /// `#I` records: the primal simplex each interface vertex lies on.
   std::vector<PrimalSimplex> primal;
@@ -220,6 +227,30 @@ pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
       }
     }
   } else {
+    // Orientation (dim == 3): the triangle's normal (q1 - q0) x (q2 - q0) points from the region
+    // of the smaller label to the region of the larger one, stored as cell_labels(c, 0) <
+    // cell_labels(c, 1). The triangle crosses the primal edge (va, vb) (labels L(va) != L(vb)) at
+    // its edge point, so the side of the larger label is the side of that edge's endpoint.
+    auto emit3 = [&](int q0, int q1, int q2, int va, int vb) {
+      int la = L(va), lb = L(vb);
+      if (la > lb) {
+        std::swap(la, lb);
+        std::swap(va, vb);
+      }
+      if (dim == 3) {
+        const Scalar* x0 = b.point(q0);
+        const Scalar* x1 = b.point(q1);
+        const Scalar* x2 = b.point(q2);
+        const Scalar u[3] = {x1[0] - x0[0], x1[1] - x0[1], x1[2] - x0[2]};
+        const Scalar w[3] = {x2[0] - x0[0], x2[1] - x0[1], x2[2] - x0[2]};
+        const Scalar n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                             u[0] * w[1] - u[1] * w[0]};
+        Scalar dot = 0;
+        for (int d = 0; d < 3; ++d) dot += n[d] * (pos(vb, d) - pos(va, d));
+        if (dot < Scalar(0)) std::swap(q1, q2);
+      }
+      emit({q0, q1, q2}, la, lb);
+    };
     std::vector<int> face_point(static_cast<std::size_t>(cx.num_faces()), -1);
     for (int s = 0; s < cx.num_simplices(); ++s) {
       const int v[4] = {cx.vertex(s, 0), cx.vertex(s, 1), cx.vertex(s, 2), cx.vertex(s, 3)};
@@ -247,11 +278,11 @@ pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
           int o[3], no = 0;
           for (int a = 0; a < 4; ++a)
             if (a != w) o[no++] = a;
-          emit({EP(w, o[0]), EP(w, o[1]), EP(w, o[2])}, l[w], l[o[0]]);
+          emit3(EP(w, o[0]), EP(w, o[1]), EP(w, o[2]), v[w], v[o[0]]);
         } else {
           const int a0 = inA[0], a1 = inA[1], b0 = inB[0], b1 = inB[1];
-          emit({EP(a0, b0), EP(a0, b1), EP(a1, b1)}, l[a0], l[b0]);
-          emit({EP(a0, b0), EP(a1, b1), EP(a1, b0)}, l[a0], l[b0]);
+          emit3(EP(a0, b0), EP(a0, b1), EP(a1, b1), v[a0], v[b0]);
+          emit3(EP(a0, b0), EP(a1, b1), EP(a1, b0), v[a0], v[b0]);
         }
         continue;
       }
@@ -274,9 +305,9 @@ pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
             const int e3[3] = {EP(fv[0], fv[1]), EP(fv[1], fv[2]), EP(fv[0], fv[2])};
             fp = centroid_point(e3, 3, sorted_primal(2, {{v[fv[0]], v[fv[1]], v[fv[2]], -1}}, s));
           }
-          emit({EP(fv[0], fv[1]), fp, cp}, l[fv[0]], l[fv[1]]);
-          emit({EP(fv[1], fv[2]), fp, cp}, l[fv[1]], l[fv[2]]);
-          emit({EP(fv[0], fv[2]), fp, cp}, l[fv[0]], l[fv[2]]);
+          emit3(EP(fv[0], fv[1]), fp, cp, v[fv[0]], v[fv[1]]);
+          emit3(EP(fv[1], fv[2]), fp, cp, v[fv[1]], v[fv[2]]);
+          emit3(EP(fv[0], fv[2]), fp, cp, v[fv[0]], v[fv[2]]);
         } else {
           // Two labels on the face: the lone vertex and its two bichromatic edges.
           int lone = 0;
@@ -285,7 +316,7 @@ pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
           else if (lc != la && lc != lb)
             lone = 2;
           const int x = (lone + 1) % 3, y = (lone + 2) % 3;
-          emit({EP(fv[lone], fv[x]), EP(fv[lone], fv[y]), cp}, l[fv[lone]], l[fv[x]]);
+          emit3(EP(fv[lone], fv[x]), EP(fv[lone], fv[y]), cp, v[fv[lone]], v[fv[x]]);
         }
       }
     }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "loft/core/mesh_traits.hpp"
 #include "loft/core/progress.hpp"
 #include "loft/interface/labels.hpp"
+#include "loft/topology/detail/incremental_topology.hpp"
 #include "loft/topology/label_topology.hpp"
 #include "loft/topology/ray_sampling.hpp"
 #include "loft/topology/simplicial_complex.hpp"
@@ -78,6 +80,25 @@ double labelling_score(const Eigen::MatrixBase<DerivedF>& F, const Eigen::Vector
   return h;
 }
 
+/// What `loft::enumerate_topologies` did (filled when `EnumerationOptions::stats` is set).
+struct EnumerationStats {
+  long long rays = 0;            ///< rays swept
+  long long events = 0;          ///< label changes swept (all rays)
+  long long critical_sides = 0;  ///< (event, label) pairs whose link test was critical
+  long long local_updates = 0;   ///< critical sides updated from the star alone (Euler delta)
+  long long flood_updates = 0;   ///< critical sides updated by flooding the components at v
+  long long reanalyses = 0;      ///< labels re-analysed from scratch (a flood over its budget)
+  /// Adds the counters of `o`.
+  void add(const EnumerationStats& o) {
+    rays += o.rays;
+    events += o.events;
+    critical_sides += o.critical_sides;
+    local_updates += o.local_updates;
+    flood_updates += o.flood_updates;
+    reanalyses += o.reanalyses;
+  }
+};
+
 /// Options of `loft::enumerate_topologies`.
 struct EnumerationOptions {
   RaySamplingOptions rays;   ///< rays (b, box, threads, progress)
@@ -85,6 +106,8 @@ struct EnumerationOptions {
   /// Drop the first interval of each ray (the one whose closure holds the zero offset), as
   /// 2.4.1 does; the default keeps it so that the zero-offset topology is a candidate too.
   bool skip_zero_interval = false;
+  /// If not null, receives the counters of the run (overwritten, not accumulated).
+  EnumerationStats* stats = nullptr;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     rays.check();
@@ -314,28 +337,6 @@ struct IntervalSample {
   int ray, interval;
 };
 
-/// Sweeps one ray, updating labels, per-label vertex lists, score and the topology of the labels
-/// touched by critical events, and appends one sample per interval.
-/// The component that vertex `v` forms on its own when none of its neighbours shares its label:
-/// K = 3, the marching-tetrahedra sphere (disk on the boundary) around it; K = 2, a point.
-inline TopologyComponent isolated_component(const SimplicialComplex& cx, int v, LinkScratch& ls) {
-  TopologyComponent c;
-  if (cx.simplex_dimension() == 2) {
-    c.vertices = 1;
-    c.euler = 1;
-    c.boundary_loops = 1;
-    return c;
-  }
-  collect_link(cx, v, nullptr, -1, ls);
-  c.vertices = static_cast<int>(ls.verts.size());
-  c.edges = static_cast<int>(ls.edges.size());
-  c.faces = ls.triangles;
-  c.euler = c.vertices - c.edges + c.faces;
-  c.boundary_loops = cx.is_boundary_vertex(v) ? 1 : 0;
-  c.genus = (2 - c.euler - c.boundary_loops) / 2;
-  return c;
-}
-
 /// Vertex adjacency (CSR) of a complex, from its edges.
 struct VertexNeighbours {
   std::vector<int> offsets, list;
@@ -386,7 +387,8 @@ template <class DerivedF>
 void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
                const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w, const Ray& ray,
                int ray_index, const EnumerationOptions& opts, SingleLabelScratch& sc,
-               LinkScratch& ls, std::vector<IntervalSample>& out) {
+               IncrementalTopology& inc, EnumerationStats& stats,
+               std::vector<IntervalSample>& out) {
   const int nv = cx.num_vertices();
   const int n = static_cast<int>(F.cols());
   const bool k3 = cx.simplex_dimension() == 3;
@@ -428,6 +430,23 @@ void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
     for (; ev < ray.events.size() && ray.events[ev].t < mid; ++ev) {
       const RayEvent& e = ray.events[ev];
       const int v = e.vertex, a = e.from, b = e.to;
+      ++stats.events;
+      // Topology first, while v still carries a: only the components of a and b through the
+      // star of v can change, and only on a critical side (the link test).
+      for (int side = 0; side < 2; ++side) {
+        const int i = side == 0 ? a : b;
+        if (!(side == 0 ? e.critical_from : e.critical_to)) continue;
+        ++stats.critical_sides;
+        if (dirty[static_cast<std::size_t>(i)]) continue;
+        const int budget = std::max(
+            64,
+            static_cast<int>((k3 ? border : members).lists[static_cast<std::size_t>(i)].size()) /
+                2);
+        if (!inc.update(L.data(), v, a, b, i, topo.labels[static_cast<std::size_t>(i)], budget)) {
+          dirty[static_cast<std::size_t>(i)] = 1;
+          any_dirty = true;
+        }
+      }
       members.erase(a, v);
       members.insert(b, v);
       if (border.contains(v)) border.erase(a, v);
@@ -449,26 +468,11 @@ void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
       foreign[static_cast<std::size_t>(v)] = c;
       if (c > 0) border.insert(b, v);
       score += logf(v, b) - logf(v, a);
-      if (e.critical_from) {
-        dirty[static_cast<std::size_t>(a)] = 1;
-        any_dirty = true;
-      }
-      if (e.critical_to && !dirty[static_cast<std::size_t>(b)]) {
-        if (c == static_cast<int>(nb.offsets[static_cast<std::size_t>(v) + 1] -
-                                  nb.offsets[static_cast<std::size_t>(v)])) {
-          // No neighbour carries b: v becomes an isolated component of b, known locally.
-          auto& comps = topo.labels[static_cast<std::size_t>(b)];
-          comps.push_back(isolated_component(cx, v, ls));
-          std::sort(comps.begin(), comps.end());
-        } else {
-          dirty[static_cast<std::size_t>(b)] = 1;
-          any_dirty = true;
-        }
-      }
     }
     if (any_dirty)
       for (int i = 0; i < n; ++i)
         if (dirty[static_cast<std::size_t>(i)]) {
+          ++stats.reanalyses;
           topo.labels[static_cast<std::size_t>(i)] = analyse(i);
           dirty[static_cast<std::size_t>(i)] = 0;
         }
@@ -506,6 +510,8 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
   const int threads = opts.rays.threads > 0 ? opts.rays.threads : default_thread_count();
   const detail::VertexNeighbours nb(cx);
   std::vector<std::vector<detail::IntervalSample>> per_ray(dirs.size());
+  EnumerationStats total;
+  std::mutex stats_mutex;
   std::vector<Ray> rays(dirs.size());
   const std::ptrdiff_t batch = std::max(1, 4 * threads);
   for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(dirs.size()); b0 += batch) {
@@ -517,20 +523,28 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
           detail::LinkScratch ls;
           detail::SingleLabelScratch sc;
           sc.init(cx);
+          detail::IncrementalTopology inc(cx);
+          EnumerationStats st;
           std::vector<int> L;
           for (std::ptrdiff_t r = lo; r < hi; ++r) {
             auto& ray = rays[static_cast<std::size_t>(r)];
             ray =
                 detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts.rays, ls, L);
-            detail::sweep_ray(cx, nb, F, w, ray, static_cast<int>(r), opts, sc, ls,
+            detail::sweep_ray(cx, nb, F, w, ray, static_cast<int>(r), opts, sc, inc, st,
                               per_ray[static_cast<std::size_t>(r)]);
+            ++st.rays;
             ray.events.clear();
             ray.events.shrink_to_fit();
           }
+          st.local_updates = inc.stats.local;
+          st.flood_updates = inc.stats.flooded;
+          std::lock_guard<std::mutex> lock(stats_mutex);
+          total.add(st);
         },
         threads, 1);
   }
   report_progress(opts.rays.progress, "topology.enumerate", 1.0);
+  if (opts.stats) *opts.stats = total;
   std::map<std::vector<std::vector<std::array<int, 3>>>, TopologyCandidate> best;
   for (const auto& samples : per_ray)
     for (const auto& smp : samples) {

@@ -1,0 +1,192 @@
+// Brute force for the incremental per-label topology of the enumeration: every update after a
+// vertex flip, and every interval a ray sweep records, must equal loft::label_topology computed
+// from scratch on the same labelling.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <tuple>
+
+#include "loft/core/simplex_mesh.hpp"
+#include "loft/interface/grid_mesh.hpp"
+#include "loft/interface/labels.hpp"
+#include "loft/topology/detail/incremental_topology.hpp"
+#include "loft/topology/enumerate_topologies.hpp"
+#include "loft/topology/label_topology.hpp"
+
+namespace {
+using Key = std::tuple<int, int, int, int>;  // genus, boundary loops, holes, euler
+
+std::vector<Key> keys(const std::vector<loft::TopologyComponent>& comps) {
+  std::vector<Key> k;
+  for (const auto& c : comps) k.emplace_back(c.genus, c.boundary_loops, c.holes, c.euler);
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+// Blobby labels: argmax of n random bumps plus a little noise, so that labels have few,
+// large components (the local path) and some small ones (the flood path).
+Eigen::VectorXi blob_labels(const Eigen::MatrixXd& V, int n, double noise, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::vector<Eigen::VectorXd> c(static_cast<std::size_t>(n));
+  for (auto& x : c) {
+    x.resize(V.cols());
+    for (int k = 0; k < V.cols(); ++k) x(k) = 0.8 * U(rng);
+  }
+  Eigen::VectorXi L(V.rows());
+  for (int v = 0; v < V.rows(); ++v) {
+    int best = 0;
+    double bv = -1e300;
+    for (int i = 0; i < n; ++i) {
+      const double f =
+          -(V.row(v).transpose() - c[static_cast<std::size_t>(i)]).squaredNorm() + noise * U(rng);
+      if (f > bv) bv = f, best = i;
+    }
+    L(v) = best;
+  }
+  return L;
+}
+
+// Flips random vertices to a random neighbour's label (or a random label) and checks the
+// incremental update of both labels against the from-scratch topology.
+void check_random_flips(const loft::SimplicialComplex& cx, Eigen::VectorXi L, int n, int flips,
+                        std::mt19937& rng, loft::detail::IncrementalStats& stats) {
+  loft::detail::IncrementalTopology inc(cx);
+  loft::LabelTopology topo = loft::label_topology(cx, L, n);
+  for (int f = 0; f < flips; ++f) {
+    const int v = static_cast<int>(rng() % static_cast<unsigned>(cx.num_vertices()));
+    const auto star = cx.star(v);
+    const int s = star.first[rng() % static_cast<unsigned>(star.second - star.first)];
+    int b = L(cx.vertex(s, static_cast<int>(rng() % (cx.simplex_dimension() + 1))));
+    if (rng() % 10 == 0) b = static_cast<int>(rng() % static_cast<unsigned>(n));
+    const int a = L(v);
+    if (a == b) continue;
+    // A small budget sometimes: the update must then say so and leave the caller to recompute.
+    const int budget = rng() % 5 == 0 ? 8 : 1 << 30;
+    bool ok[2];
+    for (int side = 0; side < 2; ++side) {
+      const int i = side == 0 ? a : b;
+      ok[side] = inc.update(L.data(), v, a, b, i, topo.labels[static_cast<std::size_t>(i)], budget);
+      REQUIRE(L(v) == a);  // restored
+      // With an unbounded budget, a full flood of the components at v always succeeds.
+      std::vector<loft::TopologyComponent> comps;
+      if (budget > 1000) REQUIRE(inc.flood(L.data(), v, i, budget, comps));
+    }
+    L(v) = b;
+    const auto fresh = loft::label_topology(cx, L, n);
+    for (int side = 0; side < 2; ++side) {
+      const int i = side == 0 ? a : b;
+      if (!ok[side]) {
+        topo.labels[static_cast<std::size_t>(i)] = fresh.labels[static_cast<std::size_t>(i)];
+        continue;
+      }
+      REQUIRE(keys(topo.labels[static_cast<std::size_t>(i)]) ==
+              keys(fresh.labels[static_cast<std::size_t>(i)]));
+    }
+    REQUIRE(topo == fresh);
+  }
+  stats.local += inc.stats.local;
+  stats.flooded += inc.stats.flooded;
+  stats.overflow += inc.stats.overflow;
+}
+}  // namespace
+
+TEST_CASE("incremental topology K=3: every flip equals label_topology from scratch", "[topology]") {
+  std::mt19937 rng(11);
+  const bool asan = std::getenv("LOFT_SANITIZER_BUILD") != nullptr;
+  auto g = loft::grid_tetrahedralization<double>(7, 6, 7, Eigen::Vector3d(-1, -1, -1),
+                                                 Eigen::Vector3d(1, 1, 1));
+  loft::SimplexMesh<double, 3, 3> mesh(g.V, g.S);
+  const loft::SimplicialComplex cx(mesh);
+  loft::detail::IncrementalStats stats;
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 2 + trial % 3;
+    const double noise = trial < 3 ? 0.0 : 0.3;
+    check_random_flips(cx, blob_labels(g.V, n, noise, rng), n, asan ? 60 : 300, rng, stats);
+  }
+  // Uniformly random labels: many tiny components.
+  Eigen::VectorXi L(cx.num_vertices());
+  for (int v = 0; v < L.size(); ++v) L(v) = static_cast<int>(rng() % 3);
+  check_random_flips(cx, L, 3, asan ? 60 : 300, rng, stats);
+  CHECK(stats.local > 10);
+  CHECK(stats.flooded > 50);
+  CHECK(stats.overflow > 0);
+}
+
+TEST_CASE("incremental topology K=2: every flip equals label_topology from scratch", "[topology]") {
+  std::mt19937 rng(12);
+  auto g = loft::grid_triangulation<double>(14, 11, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+  loft::SimplexMesh<double, 2, 2> mesh(g.V, g.S);
+  const loft::SimplicialComplex cx(mesh);
+  loft::detail::IncrementalStats stats;
+  for (int trial = 0; trial < 4; ++trial) {
+    const int n = 2 + trial % 3;
+    check_random_flips(cx, blob_labels(g.V, n, trial < 2 ? 0.0 : 0.4, rng), n, 300, rng, stats);
+  }
+  CHECK(stats.flooded > 100);
+}
+
+namespace {
+Eigen::MatrixXd wavy_field(const Eigen::MatrixXd& V, int n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  Eigen::MatrixXd F(V.rows(), n);
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd w(V.cols());
+    for (int k = 0; k < V.cols(); ++k) w(k) = 4 * U(rng);
+    const double ph = 3 * U(rng);
+    for (int v = 0; v < V.rows(); ++v) F(v, i) = 0.5 + 0.3 * std::sin(V.row(v).dot(w) + ph);
+  }
+  return F;
+}
+
+// Sweeps every ray with the enumeration's incremental machinery and compares each recorded
+// interval with label_topology of the labelling at the interval's offset.
+template <class Mesh>
+void check_sweeps(const Mesh& mesh, const Eigen::MatrixXd& F, loft::EnumerationStats& st) {
+  const loft::SimplicialComplex cx(mesh);
+  const int n = static_cast<int>(F.cols());
+  const Eigen::VectorXd w = loft::vertex_weights(mesh);
+  const loft::detail::VertexNeighbours nb(cx);
+  loft::detail::SingleLabelScratch sc;
+  sc.init(cx);
+  loft::detail::IncrementalTopology inc(cx);
+  loft::EnumerationOptions opts;
+  int intervals = 0;
+  for (const auto& d : loft::ray_directions(n, 1)) {
+    const loft::Ray ray = loft::sample_ray(cx, F, d);
+    std::vector<loft::detail::IntervalSample> out;
+    loft::detail::sweep_ray(cx, nb, F, w, ray, 0, opts, sc, inc, st, out);
+    REQUIRE(out.size() == ray.intervals.size());
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const Eigen::VectorXi L = loft::labels(F, ray.intervals[k].offset);
+      const auto fresh = loft::label_topology(cx, L, n);
+      REQUIRE(out[k].topology == fresh);
+      for (int i = 0; i < n; ++i)
+        REQUIRE(keys(out[k].topology.labels[static_cast<std::size_t>(i)]) ==
+                keys(fresh.labels[static_cast<std::size_t>(i)]));
+      ++intervals;
+    }
+  }
+  st.local_updates += inc.stats.local;
+  st.flood_updates += inc.stats.flooded;
+  CHECK(intervals > 10);
+}
+}  // namespace
+
+TEST_CASE("ray sweeps with incremental topology match label_topology on every interval",
+          "[topology]") {
+  std::mt19937 rng(21);
+  loft::EnumerationStats st;
+  auto g3 = loft::grid_tetrahedralization<double>(6, 6, 6, Eigen::Vector3d(-1, -1, -1),
+                                                  Eigen::Vector3d(1, 1, 1));
+  loft::SimplexMesh<double, 3, 3> m3(g3.V, g3.S);
+  for (int n : {2, 3}) check_sweeps(m3, wavy_field(g3.V, n, rng), st);
+  auto g2 =
+      loft::grid_triangulation<double>(12, 12, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+  loft::SimplexMesh<double, 2, 2> m2(g2.V, g2.S);
+  for (int n : {2, 3, 4}) check_sweeps(m2, wavy_field(g2.V, n, rng), st);
+  CHECK(st.critical_sides > 50);
+  CHECK(st.local_updates > 0);
+  CHECK(st.flood_updates > 0);
+}
