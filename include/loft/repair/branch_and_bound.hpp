@@ -18,6 +18,8 @@
 #include "loft/core/error.hpp"
 #include "loft/core/info.hpp"
 #include "loft/core/progress.hpp"
+#include "loft/repair/label_problem.hpp"
+#include "loft/repair/label_qp.hpp"
 #include "loft/repair/qp/active_set_qp.hpp"
 #include "loft/repair/qp/qp_backend.hpp"
 #include "loft/repair/qp/qp_problem.hpp"
@@ -161,6 +163,49 @@ class BranchAndBoundLabels {
     return *this;
   }
 
+  /// Runs the search on the repair's own problem (the fast path used by the tests): the QPs
+  /// are solved in their dual by `loft::LabelQpSolver` (block inverses factorised once, each
+  /// child warm-started from its parent's working set), and the branching is dynamic: a node
+  /// whose relaxed solution already satisfies, for every undecided vertex, all constraints of
+  /// one of its candidate labels is solved (that labelling is feasible at the bound, so its
+  /// energy is re-computed exactly and the subtree is closed); otherwise the search branches on
+  /// the undecided vertex whose constraints are violated most. Children are explored depth
+  /// first in order of their bounds. Same results, statuses and statistics as the generic
+  /// `compute`.
+  /// \param problem the reduced repair problem (`CurveNetworkRepair::label_problem()`)
+  /// \param params the parameters
+  /// \param initial optional `|I|` labels (e.g. the greedy result) giving the first incumbent
+  /// \return `*this`
+  /// \throws loft::InvalidInput for a vertex without candidates, a bad `initial` or bad
+  ///         `params`; loft::NumericalError if a block is not positive definite;
+  ///         loft::Cancelled if the progress callback cancels
+  BranchAndBoundLabels& compute(const LabelProblem<Scalar>& problem,
+                                const Params& params = Params(),
+                                const std::vector<int>& initial = {}) {
+    start(problem.candidates, params, initial);
+    const std::size_t N = problem.candidates.size();
+    m_lqp.set_tolerance(Scalar(1e-7));
+    m_lqp.prepare(problem);
+    std::vector<int> assign(N, -1);
+    Result root;
+    if (!lsolve(problem, assign, {}, root)) {
+      finish();
+      return *this;
+    }
+    m_root_bound = root.energy;
+    if (!initial.empty()) {
+      Result r;
+      if (lsolve(problem, initial, root.working, r) && r.energy < m_best) {
+        m_best = r.energy;
+        m_labels = initial;
+        m_solution = r.x;
+      }
+    }
+    if (!m_failed && !m_stopped) lsearch(problem, assign, root, 1.0);
+    finish();
+    return *this;
+  }
+
   /// Status of the last `compute`.
   Info info() const noexcept { return m_info; }
   /// True when the last search closed the whole tree (the result is optimal within the gap).
@@ -273,8 +318,152 @@ class BranchAndBoundLabels {
     report_progress(m_params.progress, "repair.branch_and_bound", std::min(1.0, m_closed));
   }
 
+  using Result = typename LabelQpSolver<Scalar, QpBackend>::Result;
+
+  void start(const std::vector<std::vector<int>>& candidates, const Params& params,
+             const std::vector<int>& initial) {
+    params.check();
+    const char* where = "loft::BranchAndBoundLabels::compute";
+    const std::size_t N = candidates.size();
+    for (std::size_t k = 0; k < N; ++k)
+      if (candidates[k].empty())
+        throw InvalidInput(where, "vertex " + std::to_string(k) + " has no candidate label");
+    if (!initial.empty()) {
+      if (initial.size() != N)
+        throw InvalidInput(where, "initial has " + std::to_string(initial.size()) +
+                                      " labels, expected " + std::to_string(N));
+      for (std::size_t k = 0; k < N; ++k)
+        if (std::find(candidates[k].begin(), candidates[k].end(), initial[k]) ==
+            candidates[k].end())
+          throw InvalidInput(where, "initial label " + std::to_string(initial[k]) + " of vertex " +
+                                        std::to_string(k) + " is not one of its candidates");
+    }
+    m_params = params;
+    m_candidates = candidates;
+    m_info = Info::NotComputed;
+    m_nodes = 0;
+    m_qp_solves = 0;
+    m_stopped = false;
+    m_failed = false;
+    m_best = std::numeric_limits<Scalar>::infinity();
+    m_labels.clear();
+    m_solution.resize(0);
+    m_closed = 0.0;
+    m_root_bound = Scalar(0);
+  }
+
+  void finish() {
+    if (m_failed)
+      m_info = Info::NumericalIssue;
+    else if (m_stopped)
+      m_info = Info::NoConvergence;
+    else
+      m_info = std::isfinite(static_cast<double>(m_best)) ? Info::Success : Info::InvalidInput;
+  }
+
+  // the label QP of a partial assignment; false if failed or over the solve budget
+  bool lsolve(const LabelProblem<Scalar>& pb, const std::vector<int>& a,
+              const std::vector<long>& warm, Result& r) {
+    if (m_qp_solves >= m_params.max_qp_solves) {
+      m_stopped = true;
+      return false;
+    }
+    ++m_qp_solves;
+    if (m_lqp.solve(pb, a, warm, m_backend, r) != Info::Success) {
+      m_failed = true;
+      return false;
+    }
+    return true;
+  }
+
+  // Largest violation, at x, of the constraints of `label` at vertex v (<= 0: all satisfied
+  // within the tolerance).
+  Scalar violation(const LabelProblem<Scalar>& pb, int v, int label, const Vector& x) const {
+    Scalar worst = -std::numeric_limits<Scalar>::infinity();
+    for (const auto& e : pb.entries[std::size_t(v)]) {
+      const int li = pb.local_label(e.block, label);
+      if (li < 0) return std::numeric_limits<Scalar>::infinity();
+      const Scalar top = e.f[std::size_t(li)] + x(e.offset + li);
+      for (int i = 0; i < int(e.f.size()); ++i) {
+        if (i == li) continue;
+        const Scalar b = e.f[std::size_t(i)] - e.f[std::size_t(li)] + pb.epsilon;
+        const Scalar viol = e.f[std::size_t(i)] + x(e.offset + i) + pb.epsilon - top -
+                            m_lqp.tolerance() * (1 + std::abs(b));
+        worst = std::max(worst, viol);
+      }
+    }
+    return worst;
+  }
+
+  void lsearch(const LabelProblem<Scalar>& pb, std::vector<int>& assign, const Result& node,
+               double weight) {
+    ++m_nodes;
+    // complete the undecided vertices whose constraints the relaxed solution already meets
+    std::vector<int> full = assign;
+    int branch = -1;
+    Scalar branch_viol = 0;
+    for (std::size_t v = 0; v < assign.size(); ++v) {
+      if (assign[v] >= 0) continue;
+      Scalar least = std::numeric_limits<Scalar>::infinity();
+      int arg = -1;
+      for (int l : m_candidates[v]) {
+        const Scalar viol = violation(pb, int(v), l, node.x);
+        if (viol < least) {
+          least = viol;
+          arg = l;
+        }
+      }
+      if (least <= 0) {
+        full[v] = arg;
+      } else if (branch < 0 || least > branch_viol) {
+        branch = int(v);
+        branch_viol = least;
+      }
+    }
+    if (branch < 0) {  // feasible at the bound: the subtree's optimum is this labelling
+      Result r;
+      const bool done = full == assign;
+      if (done || lsolve(pb, full, node.working, r)) {
+        const Result& leaf = done ? node : r;
+        if (leaf.energy < m_best) {
+          m_best = leaf.energy;
+          m_labels = full;
+          m_solution = leaf.x;
+        }
+      }
+      m_closed += weight;
+      report_progress(m_params.progress, "repair.branch_and_bound", std::min(1.0, m_closed));
+      return;
+    }
+    const auto& cand = m_candidates[std::size_t(branch)];
+    std::vector<std::pair<Result, int>> children(cand.size());
+    for (std::size_t c = 0; c < cand.size(); ++c) {
+      assign[std::size_t(branch)] = cand[c];
+      children[c].second = cand[c];
+      if (!lsolve(pb, assign, node.working, children[c].first)) {
+        assign[std::size_t(branch)] = -1;
+        return;
+      }
+    }
+    std::stable_sort(children.begin(), children.end(),
+                     [](const auto& a, const auto& b) { return a.first.energy < b.first.energy; });
+    const double w = weight / static_cast<double>(cand.size());
+    for (std::size_t i = 0; i < children.size(); ++i) {
+      if (pruned(children[i].first.energy)) {
+        m_closed += w * static_cast<double>(children.size() - i);
+        break;
+      }
+      assign[std::size_t(branch)] = children[i].second;
+      lsearch(pb, assign, children[i].first, w);
+      if (m_failed || m_stopped) break;
+    }
+    assign[std::size_t(branch)] = -1;
+    report_progress(m_params.progress, "repair.branch_and_bound", std::min(1.0, m_closed));
+  }
+
   QpBackend m_backend;
   Params m_params;
+  LabelQpSolver<Scalar, QpBackend> m_lqp;
   std::vector<std::vector<int>> m_candidates;
   QpProblem<Scalar> m_qp;
   Info m_info = Info::NotComputed;

@@ -21,6 +21,7 @@
 #include "loft/core/parallel.hpp"
 #include "loft/core/progress.hpp"
 #include "loft/repair/label_problem.hpp"
+#include "loft/repair/label_qp.hpp"
 #include "loft/repair/qp/active_set_qp.hpp"
 #include "loft/repair/qp/qp_backend.hpp"
 
@@ -164,19 +165,8 @@ class GreedyLabelSolver {
   /// Factorises the blocks of `problem` (called by `compute`).
   /// \throws loft::NumericalError if a block is not positive definite
   void prepare(const LabelProblem<Scalar>& problem) {
-    m_ninv.clear();
-    for (const auto& B : problem.blocks) {
-      Eigen::LLT<Matrix> llt(B);
-      if (llt.info() != Eigen::Success)
-        throw NumericalError("loft::GreedyLabelSolver",
-                             "a reduced energy block is not positive definite");
-      m_ninv.push_back(llt.solve(Matrix::Identity(B.rows(), B.cols())));
-    }
-    m_block_of.assign(std::size_t(problem.num_variables()), -1);
-    for (std::size_t b = 0; b < problem.blocks.size(); ++b)
-      for (Eigen::Index k = 0; k < problem.blocks[b].rows(); ++k)
-        m_block_of[std::size_t(problem.block_offset[b] + k)] = int(b);
-    m_off = problem.block_offset;
+    m_qp.set_tolerance(m_tol);
+    m_qp.prepare(problem);
   }
 
   /// `Info::Success` after `compute`.
@@ -198,135 +188,25 @@ class GreedyLabelSolver {
 
  private:
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  struct Row {
-    int plus, minus;  // columns with +1 and -1
-    Scalar b;
-    long key;  // identifies (vertex, entry, label) across labellings
-  };
-  struct Solution {
-    Info info = Info::NotComputed;
-    Vector x;
-    Scalar energy = std::numeric_limits<Scalar>::infinity();
-    std::vector<long> working;  // keys of the rows with positive multipliers
-  };
+  using Solution = typename LabelQpSolver<Scalar, QpBackend>::Result;
 
-  // calls fn(v, entry, label, plus, minus, b) for every constraint row of a labelling
   template <class Fn>
   static void for_each_row(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
                            Fn&& fn) {
-    for (int v = 0; v < pb.num_vertices(); ++v) {
-      const auto& ents = pb.entries[std::size_t(v)];
-      for (int k = 0; k < int(ents.size()); ++k) {
-        const auto& e = ents[std::size_t(k)];
-        const int li = pb.local_label(e.block, labels[std::size_t(v)]);
-        if (li < 0)
-          throw InvalidInput("loft::GreedyLabelSolver",
-                             "label " + std::to_string(labels[std::size_t(v)]) +
-                                 " is not present on a plane of vertex " + std::to_string(v));
-        for (int i = 0; i < int(e.f.size()); ++i) {
-          if (i == li) continue;
-          fn(v, k, pb.block_labels[std::size_t(e.block)][std::size_t(i)], e.offset + li,
-             e.offset + i, e.f[std::size_t(i)] - e.f[std::size_t(li)] + pb.epsilon);
-        }
-      }
-    }
+    LabelQpSolver<Scalar, QpBackend>::for_each_row(pb, labels, std::forward<Fn>(fn));
   }
 
-  Scalar ninv(int r, int c) const {
-    const int b = m_block_of[std::size_t(r)];
-    if (b != m_block_of[std::size_t(c)]) return Scalar(0);
-    const int o = m_off[std::size_t(b)];
-    return m_ninv[std::size_t(b)](r - o, c - o);
-  }
-
-  // The label-fixed QP  min x^T N x  s.t.  A x >= b  solved in its dual by constraint generation:
-  // the backend solves  min 1/2 mu^T Q mu - b_W^T mu, mu >= 0  with  Q = 1/2 A_W N^-1 A_W^T  on a
-  // working set W of rows; x = 1/2 N^-1 A_W^T mu; violated rows are added until none is left.
-  // At the end x is the exact minimiser of the full QP (KKT with zero multipliers off W).
   Solution solve(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
                  const std::vector<long>& warm) const {
     Solution out;
-    std::vector<Row> rows;
-    for_each_row(pb, labels, [&](int v, int k, int i, int plus, int minus, Scalar b) {
-      rows.push_back({plus, minus, b, (long(v) * 64 + k) * 4096 + i});
-    });
-    const int n = pb.num_variables();
-    std::vector<int> W;
-    {
-      std::vector<long> keys(warm);
-      std::sort(keys.begin(), keys.end());
-      for (int r = 0; r < int(rows.size()); ++r)
-        if (std::binary_search(keys.begin(), keys.end(), rows[std::size_t(r)].key)) W.push_back(r);
-    }
-    Vector x = Vector::Zero(n);
-    Vector mu;
     QpBackend backend;
-    for (int round = 0; round < 4 * int(rows.size()) + 10; ++round) {
-      // violated rows
-      std::vector<std::pair<Scalar, int>> viol;
-      for (int r = 0; r < int(rows.size()); ++r) {
-        const Row& rw = rows[std::size_t(r)];
-        const Scalar s = x(rw.plus) - x(rw.minus) - rw.b;
-        if (s < -m_tol * (1 + std::abs(rw.b))) viol.push_back({s, r});
-      }
-      if (viol.empty() && round > 0) break;
-      if (viol.empty() && W.empty()) break;
-      std::sort(viol.begin(), viol.end());
-      std::vector<char> inW(rows.size(), 0);
-      for (int r : W) inW[std::size_t(r)] = 1;
-      const std::size_t add = std::max<std::size_t>(1, viol.size() / 2 + 1);
-      for (std::size_t k = 0; k < viol.size() && k < add; ++k)
-        if (!inW[std::size_t(viol[k].second)]) W.push_back(viol[k].second);
-      const int nw = int(W.size());
-      QpProblem<Scalar> dual;
-      dual.H.resize(nw, nw);
-      dual.g.resize(nw);
-      for (int a = 0; a < nw; ++a) {
-        const Row& ra = rows[std::size_t(W[std::size_t(a)])];
-        dual.g(a) = -ra.b;
-        for (int c = 0; c <= a; ++c) {
-          const Row& rc = rows[std::size_t(W[std::size_t(c)])];
-          const Scalar q = (ninv(ra.plus, rc.plus) - ninv(ra.plus, rc.minus) -
-                            ninv(ra.minus, rc.plus) + ninv(ra.minus, rc.minus)) /
-                           2;
-          dual.H(a, c) = dual.H(c, a) = q;
-        }
-      }
-      dual.A = Matrix::Identity(nw, nw);
-      dual.b = Vector::Zero(nw);
-      Vector m0 = Vector::Zero(nw);
-      for (int a = 0; a < std::min<int>(nw, int(mu.size())); ++a) m0(a) = mu(a);
-      const Info st = backend.solve(dual, m0);
-      if (st != Info::Success) {
-        out.info = st;
-        return out;
-      }
-      mu = m0;
-      x.setZero();
-      for (int a = 0; a < nw; ++a) {
-        const Scalar w = std::max(Scalar(0), mu(a)) / 2;
-        if (w == 0) continue;
-        const Row& ra = rows[std::size_t(W[std::size_t(a)])];
-        const int b = m_block_of[std::size_t(ra.plus)];
-        const int o = m_off[std::size_t(b)];
-        x.segment(o, m_ninv[std::size_t(b)].rows()) +=
-            w *
-            (m_ninv[std::size_t(b)].col(ra.plus - o) - m_ninv[std::size_t(b)].col(ra.minus - o));
-      }
-    }
-    out.info = Info::Success;
-    out.x = x;
-    out.energy = pb.energy(x);
-    for (int a = 0; a < int(W.size()); ++a)
-      if (a < mu.size() && mu(a) > 0)
-        out.working.push_back(rows[std::size_t(W[std::size_t(a)])].key);
+    m_qp.solve(pb, labels, warm, backend, out);
     return out;
   }
 
   Info m_info = Info::NotComputed;
   Scalar m_tol = Scalar(1e-7);
-  std::vector<Matrix> m_ninv;
-  std::vector<int> m_block_of, m_off;
+  LabelQpSolver<Scalar, QpBackend> m_qp;
   std::vector<int> m_labels;
   Vector m_x;
   Scalar m_energy = 0, m_initial_energy = 0;

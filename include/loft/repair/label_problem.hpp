@@ -91,7 +91,7 @@ struct LabelProblem {
   }
 
   /// Replaces the constraints of `q` (built by `qp`) by those of another labelling.
-  /// 	hrows loft::InvalidInput if a label is not allowed at its vertex
+  /// \throws loft::InvalidInput if a label is not allowed at its vertex
   void fill_constraints(const std::vector<int>& labels, QpProblem<Scalar>& q,
                         std::vector<std::array<int, 3>>* rows = nullptr) const {
     if (int(labels.size()) != num_vertices())
@@ -115,7 +115,7 @@ struct LabelProblem {
   }
 
   /// Writes the constraints of vertex `v` with label `label` into rows `row0...` of `q`.
-  /// 	hrows loft::InvalidInput if `label` is not present on a plane of `v`
+  /// \throws loft::InvalidInput if `label` is not present on a plane of `v`
   void set_vertex_constraints(int v, int label, QpProblem<Scalar>& q, int row0) const {
     int r = row0;
     for (const auto& e : entries[std::size_t(v)]) {

@@ -1,0 +1,234 @@
+/// \file
+/// \brief `loft::LabelQpSolver`: the label-fixed QP of the repair (dissertation eq. 3.8 with the
+/// constraints 3.6) solved in its dual by constraint generation; shared by the greedy label
+/// updates (3.4.2) and the exact branch and bound.
+#ifndef LOFT_REPAIR_LABEL_QP_HPP
+#define LOFT_REPAIR_LABEL_QP_HPP
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "loft/core/error.hpp"
+#include "loft/core/info.hpp"
+#include "loft/repair/label_problem.hpp"
+#include "loft/repair/qp/qp_backend.hpp"
+#include "loft/repair/qp/qp_problem.hpp"
+
+namespace loft {
+
+/// Solves \f$E(L) = \min_x x^T N x\f$ s.t. the constraints (3.6) of a (partial) labelling `L`
+/// of a `loft::LabelProblem`, where `N = blockdiag(N_p)`.
+///
+/// Every constraint row has the form \f$x_{+} - x_{-} \ge b\f$ inside one block, so the dual
+/// \f$\min_{\mu \ge 0} \tfrac12 \mu^T Q \mu - b_W^T \mu\f$ with
+/// \f$Q = \tfrac12 A_W N^{-1} A_W^T\f$ over a working set `W` of rows is small (only rows that
+/// can become active enter it) and needs only entries of the block inverses
+/// \f$N_p^{-1}\f$, factorised once by `prepare`. The backend (a `QpBackend`) solves this
+/// bound-constrained dual; \f$x = \tfrac12 N^{-1} A_W^T \mu\f$; violated rows are added (the
+/// most violated half each round) until none is left, so the final `x` is the exact minimiser
+/// of the full QP (KKT with zero multipliers off `W`). A warm start is a list of row keys
+/// (`Result::working` of a related solve) that seed `W`.
+///
+/// `solve` is `const` and takes the backend by reference, so one prepared solver serves several
+/// threads, each with its own backend.
+///
+/// \tparam Scalar floating-point type
+/// \tparam QpBackend a model of the `QpBackend` concept (qp/qp_backend.hpp)
+template <class Scalar, class QpBackend>
+class LabelQpSolver {
+ public:
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< Dense vector.
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< Dense matrix.
+
+  /// The outcome of one `solve`.
+  struct Result {
+    Info info = Info::NotComputed;                            ///< status of the solve
+    Vector x;                                                 ///< the minimiser (`n`)
+    Scalar energy = std::numeric_limits<Scalar>::infinity();  ///< \f$x^T N x\f$
+    std::vector<long> working;  ///< keys of the rows with positive multipliers (a warm start)
+  };
+
+  /// A constraint row \f$x_{plus} - x_{minus} \ge b\f$ of eq. 3.6.
+  struct Row {
+    int plus = 0;   ///< column with coefficient +1 (the vertex's label on the plane)
+    int minus = 0;  ///< column with coefficient -1 (the competing label)
+    Scalar b = 0;   ///< right-hand side \f$f_i - f_{L(v)} + \varepsilon\f$
+    long key = 0;   ///< identifies (vertex, plane entry, competing label) across labellings
+  };
+
+  /// \param tight_tolerance a row counts as satisfied when its slack is at least
+  ///        `-tight_tolerance · (1 + |b|)` (> 0)
+  explicit LabelQpSolver(Scalar tight_tolerance = Scalar(1e-7)) : m_tol(tight_tolerance) {}
+
+  /// The feasibility tolerance (see the constructor).
+  Scalar tolerance() const noexcept { return m_tol; }
+  /// Sets the feasibility tolerance (> 0).
+  void set_tolerance(Scalar t) noexcept { m_tol = t; }
+
+  /// Inverts the blocks of `problem` (using `problem.block_inverses` when it holds one inverse
+  /// of the right size per block, else a Cholesky factorisation of each block).
+  /// \throws loft::NumericalError if a block is not positive definite
+  void prepare(const LabelProblem<Scalar>& problem) {
+    m_ninv.clear();
+    const bool given = problem.block_inverses.size() == problem.blocks.size();
+    for (std::size_t b = 0; b < problem.blocks.size(); ++b) {
+      const Matrix& B = problem.blocks[b];
+      if (given && problem.block_inverses[b].rows() == B.rows() &&
+          problem.block_inverses[b].cols() == B.cols()) {
+        m_ninv.push_back(problem.block_inverses[b]);
+        continue;
+      }
+      Eigen::LLT<Matrix> llt(B);
+      if (llt.info() != Eigen::Success)
+        throw NumericalError("loft::LabelQpSolver", "reduced energy block " + std::to_string(b) +
+                                                        " is not positive definite");
+      m_ninv.push_back(llt.solve(Matrix::Identity(B.rows(), B.cols())));
+    }
+    m_block_of.assign(std::size_t(problem.num_variables()), -1);
+    for (std::size_t b = 0; b < problem.blocks.size(); ++b)
+      for (Eigen::Index k = 0; k < problem.blocks[b].rows(); ++k)
+        m_block_of[std::size_t(problem.block_offset[b] + k)] = int(b);
+    m_off = problem.block_offset;
+  }
+
+  /// The key of the row (vertex `v`, entry `k` of `v`, competing label `label`).
+  static long row_key(int v, int k, int label) { return (long(v) * 64 + k) * 4096 + label; }
+
+  /// Calls `fn(v, entry, label, plus, minus, b)` for every constraint row of `labels`; vertices
+  /// with a negative label have no rows (they are unconstrained).
+  /// \throws loft::InvalidInput if a label is not present on a plane of its vertex
+  template <class Fn>
+  static void for_each_row(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
+                           Fn&& fn) {
+    for (int v = 0; v < pb.num_vertices(); ++v) {
+      if (labels[std::size_t(v)] < 0) continue;
+      const auto& ents = pb.entries[std::size_t(v)];
+      for (int k = 0; k < int(ents.size()); ++k) {
+        const auto& e = ents[std::size_t(k)];
+        const int li = pb.local_label(e.block, labels[std::size_t(v)]);
+        if (li < 0)
+          throw InvalidInput("loft::LabelQpSolver",
+                             "label " + std::to_string(labels[std::size_t(v)]) +
+                                 " is not present on a plane of vertex " + std::to_string(v));
+        for (int i = 0; i < int(e.f.size()); ++i) {
+          if (i == li) continue;
+          fn(v, k, pb.block_labels[std::size_t(e.block)][std::size_t(i)], e.offset + li,
+             e.offset + i, e.f[std::size_t(i)] - e.f[std::size_t(li)] + pb.epsilon);
+        }
+      }
+    }
+  }
+
+  /// Solves the QP of `labels` (`|I|` entries; a negative entry leaves its vertex
+  /// unconstrained, which gives the relaxation used by the branch and bound).
+  /// \param pb the problem passed to `prepare`
+  /// \param labels the (partial) labelling
+  /// \param warm row keys seeding the working set (may be empty)
+  /// \param backend the QP backend for the dual
+  /// \param out receives the result (its storage is reused)
+  /// \return `out.info`: `Success`, or the backend's failure status
+  Info solve(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
+             const std::vector<long>& warm, QpBackend& backend, Result& out) const {
+    out.info = Info::NotComputed;
+    out.working.clear();
+    std::vector<Row> rows;
+    for_each_row(pb, labels, [&](int v, int k, int i, int plus, int minus, Scalar b) {
+      rows.push_back({plus, minus, b, row_key(v, k, i)});
+    });
+    const int n = pb.num_variables();
+    std::vector<int> W;
+    if (!warm.empty()) {
+      std::vector<long> keys(warm);
+      std::sort(keys.begin(), keys.end());
+      for (int r = 0; r < int(rows.size()); ++r)
+        if (std::binary_search(keys.begin(), keys.end(), rows[std::size_t(r)].key)) W.push_back(r);
+    }
+    Vector& x = out.x;
+    x.setZero(n);
+    Vector mu;
+    std::vector<std::pair<Scalar, int>> viol;
+    std::vector<char> inW(rows.size(), 0);
+    QpProblem<Scalar> dual;
+    for (int round = 0; round < 4 * int(rows.size()) + 10; ++round) {
+      viol.clear();
+      for (int r = 0; r < int(rows.size()); ++r) {
+        const Row& rw = rows[std::size_t(r)];
+        const Scalar s = x(rw.plus) - x(rw.minus) - rw.b;
+        if (s < -m_tol * (1 + std::abs(rw.b))) viol.push_back({s, r});
+      }
+      if (viol.empty() && round > 0) break;
+      if (viol.empty() && W.empty()) break;
+      std::sort(viol.begin(), viol.end());
+      std::fill(inW.begin(), inW.end(), char(0));
+      for (int r : W) inW[std::size_t(r)] = 1;
+      const std::size_t add = std::max<std::size_t>(1, viol.size() / 2 + 1);
+      for (std::size_t k = 0; k < viol.size() && k < add; ++k)
+        if (!inW[std::size_t(viol[k].second)]) W.push_back(viol[k].second);
+      const int nw = int(W.size());
+      dual.H.resize(nw, nw);
+      dual.g.resize(nw);
+      for (int a = 0; a < nw; ++a) {
+        const Row& ra = rows[std::size_t(W[std::size_t(a)])];
+        dual.g(a) = -ra.b;
+        for (int c = 0; c <= a; ++c) {
+          const Row& rc = rows[std::size_t(W[std::size_t(c)])];
+          const Scalar q = (ninv(ra.plus, rc.plus) - ninv(ra.plus, rc.minus) -
+                            ninv(ra.minus, rc.plus) + ninv(ra.minus, rc.minus)) /
+                           2;
+          dual.H(a, c) = dual.H(c, a) = q;
+        }
+      }
+      dual.A.setIdentity(nw, nw);
+      dual.b.setZero(nw);
+      Vector m0 = Vector::Zero(nw);
+      for (int a = 0; a < std::min<int>(nw, int(mu.size())); ++a) m0(a) = mu(a);
+      const Info st = backend.solve(dual, m0);
+      if (st != Info::Success) {
+        out.info = st;
+        return st;
+      }
+      mu = m0;
+      x.setZero();
+      for (int a = 0; a < nw; ++a) {
+        const Scalar w = std::max(Scalar(0), mu(a)) / 2;
+        if (w == 0) continue;
+        const Row& ra = rows[std::size_t(W[std::size_t(a)])];
+        const int b = m_block_of[std::size_t(ra.plus)];
+        const int o = m_off[std::size_t(b)];
+        x.segment(o, m_ninv[std::size_t(b)].rows()) +=
+            w *
+            (m_ninv[std::size_t(b)].col(ra.plus - o) - m_ninv[std::size_t(b)].col(ra.minus - o));
+      }
+    }
+    out.info = Info::Success;
+    out.energy = pb.energy(x);
+    for (int a = 0; a < int(W.size()); ++a)
+      if (a < mu.size() && mu(a) > 0)
+        out.working.push_back(rows[std::size_t(W[std::size_t(a)])].key);
+    return out.info;
+  }
+
+ private:
+  Scalar ninv(int r, int c) const {
+    const int b = m_block_of[std::size_t(r)];
+    if (b != m_block_of[std::size_t(c)]) return Scalar(0);
+    const int o = m_off[std::size_t(b)];
+    return m_ninv[std::size_t(b)](r - o, c - o);
+  }
+
+  Scalar m_tol;
+  std::vector<Matrix> m_ninv;
+  std::vector<int> m_block_of, m_off;
+};
+
+}  // namespace loft
+
+#endif  // LOFT_REPAIR_LABEL_QP_HPP
