@@ -9,3 +9,14 @@ endif()
 add_executable(loft-repair main.cpp)
 target_link_libraries(loft-repair PRIVATE loft::loft loft::cgal loft_dev_flags CLI11::CLI11
                                           nlohmann_json::nlohmann_json)
+
+if(LOFT_BUILD_TESTS)
+  # Exit codes, one-line errors and STATS.json fields on a synthetic network (tool_test.cpp).
+  add_executable(loft-repair-tool-test tool_test.cpp)
+  target_link_libraries(loft-repair-tool-test PRIVATE loft::loft loft_dev_flags
+                                                      nlohmann_json::nlohmann_json)
+  add_test(NAME tools.loft_repair
+           COMMAND loft-repair-tool-test $<TARGET_FILE:loft-repair>
+                   ${CMAKE_CURRENT_BINARY_DIR}/tool_test)
+  set_tests_properties(tools.loft_repair PROPERTIES TIMEOUT 600)
+endif()

@@ -1,5 +1,7 @@
 // loft-repair: repairs an inconsistent curve network on non-parallel planes (dissertation ch. 3).
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -10,8 +12,20 @@
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
 #include "loft/repair/qp/admm_qp.hpp"
+#include "loft/repair/repair_report.hpp"
 
 namespace {
+// per label, the hole counts of its components (sorted)
+nlohmann::json topology_json(const loft::LabelTopology& t) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& comps : t.labels) {
+    nlohmann::json l = nlohmann::json::array();
+    for (const auto& c : comps) l.push_back(c.holes);
+    j.push_back(l);
+  }
+  return j;
+}
+
 template <class Backend>
 int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>& params,
         const std::string& out, const std::string& obj, const std::string& stats_file,
@@ -23,6 +37,10 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
   loft::write_contour(out, repair.result());
   if (!obj.empty()) loft::write_contour_obj(obj, repair.result());
   if (!stats_file.empty()) {
+    const auto r0 = std::chrono::steady_clock::now();
+    const auto report = loft::repair_report(net, repair.result(), s.labels);
+    const double time_report =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     nlohmann::json j;
     j["planes"] = s.planes;
     j["labels"] = s.labels;
@@ -38,11 +56,22 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
     j["runs"] = s.runs;
     j["unshared_line_points"] = s.unshared_line_points;
     j["qp_backend"] = backend_name;
-    j["timings_s"] = {{"preprocess", s.time_preprocess},
-                      {"initial", s.time_initial},
-                      {"update", s.time_update},
-                      {"output", s.time_output},
-                      {"total", s.time_total}};
+    j["topology_changes"] = report.topology_changes;
+    j["max_hausdorff"] = report.max_hausdorff;
+    nlohmann::json planes = nlohmann::json::array();
+    for (std::size_t k = 0; k < report.planes.size(); ++k) {
+      const auto& pr = report.planes[k];
+      planes.push_back({{"plane", k},
+                        {"hausdorff", pr.hausdorff},
+                        {"topology_before", topology_json(pr.before)},
+                        {"topology_after", topology_json(pr.after)},
+                        {"changed", pr.changed()},
+                        {"changed_labels", pr.changed_labels}});
+    }
+    j["planes_report"] = planes;
+    j["timings_s"] = {{"preprocess", s.time_preprocess}, {"initial", s.time_initial},
+                      {"update", s.time_update},         {"output", s.time_output},
+                      {"total", s.time_total},           {"report", time_report}};
     std::ofstream f(stats_file);
     if (!f) throw loft::IoError(stats_file, 0, "cannot open the file for writing");
     f << j.dump(2) << "\n";
@@ -72,12 +101,25 @@ int main(int argc, char** argv) {
   app.add_option("--shape-bound", shape_bound,
                  "CGAL mesh shape bound (0.125 ~ 20.7 degrees; 0: no quality refinement)");
   app.add_flag("--quiet", quiet, "no progress on stderr");
-  CLI11_PARSE(app, argc, argv);
   try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "loft-repair: %s (see --help)\n", e.what());
+    return 2;
+  }
+  static bool line_open = false;  // a progress line without its newline is on stderr
+  try {
+    params.check();
+    if (!(shape_bound >= 0) || !std::isfinite(shape_bound))
+      throw loft::InvalidInput("--shape-bound", "must be >= 0 and finite");
+    if (params.threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
     if (!quiet)
       params.progress = [](const std::string& stage, double f) {
         std::fprintf(stderr, "\r%-20s %5.1f%%", stage.c_str(), 100 * f);
-        if (f >= 1) std::fprintf(stderr, "\n");
+        line_open = f < 1;
+        if (!line_open) std::fprintf(stderr, "\n");
         return true;
       };
     const auto net = loft::read_contour<double>(in);
@@ -85,11 +127,11 @@ int main(int argc, char** argv) {
         qp == "admm"
             ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp, shape_bound)
             : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp, shape_bound);
-    if (!quiet) std::fprintf(stderr, "\n");
+    if (line_open) std::fprintf(stderr, "\n");
     if (rc != 0) std::fprintf(stderr, "loft-repair: some vertices are still inconsistent\n");
     return rc;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "\nloft-repair: %s\n", e.what());
+    std::fprintf(stderr, "%sloft-repair: %s\n", line_open ? "\n" : "", e.what());
     return 1;
   }
 }

@@ -1,0 +1,186 @@
+// ctest tools.loft_repair: runs the loft-repair executable on a synthetic inconsistent network it
+// writes itself (loft::synthetic_sphere_network), checks the exit codes, the one-line errors on
+// bad input and options, the output file and the fields of STATS.json.
+//
+// usage: loft-repair-tool-test <path to loft-repair> <work folder>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "loft/io/contour.hpp"
+#include "loft/repair/curve_distance.hpp"
+#include "loft/repair/repair_report.hpp"
+#include "loft/repair/synthetic_network.hpp"
+
+namespace {
+int failures = 0;
+
+void check(bool ok, const std::string& what) {
+  if (!ok) {
+    ++failures;
+    std::cerr << "FAILED: " << what << "\n";
+  }
+}
+
+struct Run {
+  int code = -1;
+  std::string err;
+};
+
+std::string read_all(const std::string& file) {
+  std::ifstream f(file);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+Run run(const std::string& tool, const std::string& dir, const std::string& args) {
+  const std::string err = dir + "/stderr.txt";
+  const std::string cmd = "\"" + tool + "\" " + args + " > /dev/null 2> \"" + err + "\"";
+  const int st = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.err = read_all(err);
+  return r;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// A failing run: non-zero exit code `expect` (or any non-zero if expect < 0), one stderr line
+// naming the tool.
+void expect_error(const std::string& tool, const std::string& dir, const std::string& args,
+                  int expect, const std::string& what) {
+  const Run r = run(tool, dir, args);
+  check(expect < 0 ? r.code > 0 : r.code == expect,
+        what + ": exit code " + std::to_string(r.code) + " (expected " +
+            (expect < 0 ? std::string("non-zero") : std::to_string(expect)) + ")");
+  check(lines(r.err) == 1 && r.err.rfind("loft-repair: ", 0) == 0,
+        what + ": stderr should be one 'loft-repair: ...' line, got [" + r.err + "]");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::cerr << "usage: " << argv[0] << " <loft-repair> <work folder>\n";
+    return 2;
+  }
+  const std::string tool = argv[1], dir = argv[2];
+  std::system(("mkdir -p \"" + dir + "\"").c_str());
+  // the input: nested spheres (shell label 1, core label 2) cut by three planes, each plane's
+  // circles perturbed independently
+  const std::vector<loft::SyntheticSphere> shape = {{Eigen::Vector3d(0, 0, 0), 1.0, 1, 0},
+                                                    {Eigen::Vector3d(0.1, 0, 0), 0.5, 2, 1}};
+  const std::vector<loft::SyntheticPlane> planes = {{Eigen::Vector3d(0, 0, 1), 0.1},
+                                                    {Eigen::Vector3d(1, 0, 0.1), -0.05},
+                                                    {Eigen::Vector3d(0, 1, 1), 0.05}};
+  const auto net = loft::synthetic_sphere_network(shape, planes, 0.06, 1);
+  const std::string in = dir + "/synthetic.contour", out = dir + "/repaired.contour",
+                    stats = dir + "/stats.json", obj = dir + "/repaired.obj";
+  loft::write_contour(in, net);
+  const std::string params = " --step 0.15 --max-area 0.02 --lambda 0.005 --threads 1";
+
+  // a good run
+  std::remove(stats.c_str());
+  const Run ok = run(tool, dir,
+                     "-i \"" + in + "\" -o \"" + out + "\" --stats \"" + stats + "\" --obj \"" +
+                         obj + "\" --quiet" + params);
+  check(ok.code == 0,
+        "good run: exit code " + std::to_string(ok.code) + ", stderr [" + ok.err + "]");
+  check(ok.err.empty(), "good run with --quiet: stderr should be empty, got [" + ok.err + "]");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_all(stats));
+  } catch (const std::exception& e) {
+    check(false, std::string("STATS.json does not parse: ") + e.what());
+  }
+  for (const char* key :
+       {"planes", "labels", "vertices", "intersection_vertices", "reduced_set",
+        "inconsistent_before", "inconsistent_after", "energy_initial", "energy_final", "iterations",
+        "timings_s", "planes_report", "topology_changes", "max_hausdorff"})
+    check(j.contains(key), std::string("STATS.json lacks ") + key);
+  if (j.contains("timings_s"))
+    for (const char* key : {"preprocess", "initial", "update", "total"})
+      check(j["timings_s"].contains(key) && j["timings_s"][key].get<double>() >= 0,
+            std::string("timings_s lacks ") + key);
+  if (failures == 0) {
+    check(j["planes"] == 3 && j["labels"] == 3, "planes = 3 and labels = 3");
+    check(j["inconsistent_before"].get<int>() > 0, "the synthetic input is inconsistent");
+    check(j["inconsistent_after"] == 0, "the output is consistent");
+    check(j["vertices"].get<long>() > j["intersection_vertices"].get<long>(),
+          "more vertices than intersection vertices");
+    check(j["reduced_set"].get<int>() <= j["intersection_vertices"].get<int>(),
+          "the reduced set is a subset of I");
+    check(j["planes_report"].size() == 3, "planes_report has one entry per plane");
+    // the output file parses, is a valid network, and matches the per-plane report
+    const auto input = loft::read_contour<double>(in);
+    const auto output = loft::read_contour<double>(out);
+    check(output.planes.size() == 3, "the output has 3 planes");
+    int changes = 0;
+    for (std::size_t k = 0; k < 3 && k < j["planes_report"].size(); ++k) {
+      const auto& pr = j["planes_report"][k];
+      const double h = pr["hausdorff"].get<double>();
+      const double hk = loft::curve_hausdorff(input.planes[k], output.planes[k]);
+      check(std::isfinite(h) && h > 0 && h < 0.3,
+            "plane " + std::to_string(k) + ": Hausdorff " + std::to_string(h));
+      // the file stores 17 digits: the distance of the files equals the reported one
+      check(std::abs(h - hk) <= 1e-5, "plane " + std::to_string(k) + ": reported Hausdorff " +
+                                          std::to_string(h) + ", from the files " +
+                                          std::to_string(hk));
+      // the input topology of every plane: the shell is an annulus around the core
+      check(pr["topology_before"] == nlohmann::json::parse("[[1],[1],[0]]"),
+            "plane " + std::to_string(k) + ": topology before " + pr["topology_before"].dump());
+      const bool changed = pr["topology_before"] != pr["topology_after"];
+      check(pr["changed"].get<bool>() == changed, "plane " + std::to_string(k) + ": changed flag");
+      changes += int(pr["changed_labels"].size());
+    }
+    check(j["topology_changes"] == changes, "topology_changes = sum of changed labels");
+    check(read_all(obj).find("\nl ") != std::string::npos || read_all(obj).rfind("l ", 0) == 0,
+          "the OBJ has polylines");
+  }
+
+  // progress goes to stderr without --quiet
+  const Run loud = run(tool, dir, "-i \"" + in + "\" -o \"" + out + "\"" + params);
+  check(loud.code == 0 && !loud.err.empty(), "without --quiet: exit 0 and progress on stderr");
+
+  // bad input and options: one line, non-zero exit code
+  expect_error(tool, dir, "-i \"" + dir + "/missing.contour\" -o \"" + out + "\"", 1,
+               "missing input file");
+  {
+    std::ofstream f(dir + "/malformed.contour");
+    f << "2\n0 0 1 0\n4 4\n0 0 0\n1 0 0\n1 x 0\n";
+  }
+  expect_error(tool, dir, "-i \"" + dir + "/malformed.contour\" -o \"" + out + "\"", 1,
+               "malformed input file");
+  {
+    std::ofstream f(dir + "/open.contour");  // an open curve: two edges of a triangle
+    f << "1\n0 0 1 0\n3 2\n0 0 0\n1 0 0\n0 1 0\n0 1 1 0\n1 2 1 0\n";
+  }
+  expect_error(tool, dir, "-i \"" + dir + "/open.contour\" -o \"" + out + "\"", 1, "open curve");
+  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --lambda abc", 2,
+               "non-numeric --lambda");
+  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --lambda -1", -1,
+               "negative --lambda");
+  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --eta 2", -1, "--eta 2");
+  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --step 0", -1, "--step 0");
+  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --shape-bound -1", -1,
+               "--shape-bound -1");
+  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --qp simplex", 2, "--qp simplex");
+  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --bogus", 2, "unknown option");
+  expect_error(tool, dir, "-o \"" + out + "\"", 2, "no input");
+  expect_error(tool, dir,
+               "-i \"" + in + "\" -o \"" + dir + "/no/such/dir/out.contour\" --quiet" + params, 1,
+               "unwritable output");
+  if (failures == 0) std::cout << "tools.loft_repair: all checks passed\n";
+  return failures == 0 ? 0 : 1;
+}
