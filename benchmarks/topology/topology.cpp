@@ -204,6 +204,9 @@ void BM_Enumeration(benchmark::State& state) {
   state.counters["local_updates"] = static_cast<double>(st.local_updates);
   state.counters["flood_updates"] = static_cast<double>(st.flood_updates);
   state.counters["reanalyses"] = static_cast<double>(st.reanalyses);
+  state.counters["gave_up_budget"] = static_cast<double>(st.over_budget);
+  state.counters["gave_up_boundary"] = static_cast<double>(st.at_boundary);
+  state.counters["gave_up_ambiguous"] = static_cast<double>(st.ambiguous);
   state.counters["rays"] =
       static_cast<double>(loft::ray_directions(static_cast<int>(p.F.cols())).size());
   state.counters["topologies"] = static_cast<double>(found);

@@ -87,7 +87,10 @@ struct EnumerationStats {
   long long critical_sides = 0;  ///< (event, label) pairs whose link test was critical
   long long local_updates = 0;   ///< critical sides updated from the star alone (Euler delta)
   long long flood_updates = 0;   ///< critical sides updated by flooding the components at v
-  long long reanalyses = 0;      ///< labels re-analysed from scratch (a flood over its budget)
+  long long reanalyses = 0;      ///< labels re-analysed from scratch (an update given up)
+  long long over_budget = 0;     ///< updates given up: two growing components over the budget
+  long long at_boundary = 0;     ///< updates given up: open component, v on the boundary
+  long long ambiguous = 0;       ///< updates given up: open component not identified
   /// Adds the counters of `o`.
   void add(const EnumerationStats& o) {
     rays += o.rays;
@@ -96,6 +99,9 @@ struct EnumerationStats {
     local_updates += o.local_updates;
     flood_updates += o.flood_updates;
     reanalyses += o.reanalyses;
+    over_budget += o.over_budget;
+    at_boundary += o.at_boundary;
+    ambiguous += o.ambiguous;
   }
 };
 
@@ -538,6 +544,9 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
           }
           st.local_updates = inc.stats.local;
           st.flood_updates = inc.stats.flooded;
+          st.over_budget = inc.stats.over_budget;
+          st.at_boundary = inc.stats.at_boundary;
+          st.ambiguous = inc.stats.ambiguous;
           std::lock_guard<std::mutex> lock(stats_mutex);
           total.add(st);
         },

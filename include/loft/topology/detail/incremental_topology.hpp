@@ -18,9 +18,12 @@ namespace detail {
 
 /// Counters of the incremental updates (for benchmarks and tests).
 struct IncrementalStats {
-  long long local = 0;     ///< updates done from the star alone (Euler characteristic delta)
-  long long flooded = 0;   ///< updates done by flooding the components through the star
-  long long overflow = 0;  ///< floods that exceeded their budget (label re-analysed later)
+  long long local = 0;        ///< updates done from the star alone (Euler characteristic delta)
+  long long flooded = 0;      ///< updates done by flooding the components through the star
+  long long overflow = 0;     ///< updates given up (label re-analysed later): all reasons
+  long long over_budget = 0;  ///< ... because two growing components exceeded the budget
+  long long at_boundary = 0;  ///< ... because v is on the boundary and a component stayed open
+  long long ambiguous = 0;    ///< ... because the open component was not identified
 };
 
 /// Incremental per-label topology (the definitions of `loft::TopologyComponent`).
@@ -60,6 +63,12 @@ class IncrementalTopology {
   /// (or the open component could not be identified); `comps` is then unchanged but stale.
   bool update(int* L, int v, int old_label, int new_label, int i,
               std::vector<TopologyComponent>& comps, int budget) {
+    return update_open(L, v, old_label, new_label, i, comps, budget);
+  }
+
+ private:
+  bool update_open(int* L, int v, int old_label, int new_label, int i,
+                   std::vector<TopologyComponent>& comps, int budget) {
     std::vector<TopologyComponent>& gone = m_gone;
     std::vector<TopologyComponent>& born = m_born;
     L[v] = old_label;
@@ -71,7 +80,10 @@ class IncrementalTopology {
     if (ok_after && (open_before || open_after)) local_star(L, v, i, after);
     L[v] = old_label;
     if (ok_after && (open_before || open_after)) local_star(L, v, i, before);
-    if (!ok_after) return fail();
+    if (!ok_after) {
+      ++stats.over_budget;
+      return fail();
+    }
     // Remove the finished components of the old state (matched by signature; the stored counts
     // may be stale, the invariants are not).
     m_rest = comps;
@@ -89,13 +101,19 @@ class IncrementalTopology {
       // chi(U') = chi(U) + sum chi(finished before) - sum chi(finished after) + local delta,
       // and likewise for the cell counts; boundary loops are conserved when v is interior (no
       // boundary face contains v).
-      if (m_cx->is_boundary_vertex(v)) return fail();
+      if (m_cx->is_boundary_vertex(v)) {
+        ++stats.at_boundary;
+        return fail();
+      }
       TopologyComponent u;
       if (open_before) {
-        if (m_rest.empty()) return fail();
+        bool same = !m_rest.empty();
         for (const auto& c : m_rest)
-          if (c.euler != m_rest[0].euler || c.boundary_loops != m_rest[0].boundary_loops)
-            return fail();  // U is not identified by its invariants
+          same = same && c.euler == m_rest[0].euler && c.boundary_loops == m_rest[0].boundary_loops;
+        if (!same) {  // U is not identified by its invariants
+          ++stats.ambiguous;
+          return fail();
+        }
         u = m_rest[0];
         m_rest.erase(m_rest.begin());
       }
@@ -131,6 +149,7 @@ class IncrementalTopology {
     return true;
   }
 
+ public:
   /// The components of label `i` that meet the star of `v` (K = 3: surface components through
   /// an edge at v that separates i; K = 2: region components containing v or a neighbour), with
   /// fresh counts. \return false if more than `budget` vertices were visited.
