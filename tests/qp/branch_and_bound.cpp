@@ -83,6 +83,29 @@ struct Toy {
     for (int l = 0; l < L; ++l) all[l] = l;
     return std::vector<std::vector<int>>(V, all);
   }
+  // The same problem as a loft::LabelProblem (for the repair's fast path).
+  loft::LabelProblem<double> label_problem() const {
+    loft::LabelProblem<double> lp;
+    lp.epsilon = eps;
+    std::vector<int> labels(L);
+    for (int l = 0; l < L; ++l) labels[l] = l;
+    for (int p = 0; p < P; ++p) {
+      lp.blocks.push_back(N[p]);
+      lp.block_offset.push_back(p * V * L);
+      lp.block_labels.push_back(labels);
+    }
+    lp.entries.resize(std::size_t(V));
+    for (int v = 0; v < V; ++v)
+      for (int p = 0; p < P; ++p) {
+        loft::LabelProblem<double>::Entry e;
+        e.block = p;
+        e.offset = index(p, v, 0);
+        for (int l = 0; l < L; ++l) e.f.push_back(f[p](v, l));
+        lp.entries[std::size_t(v)].push_back(e);
+      }
+    lp.candidates = candidates();
+    return lp;
+  }
   // The energy sum_p g_p^T N_p g_p of x.
   double energy(const Vec& x) const {
     double e = 0;
@@ -144,6 +167,45 @@ TEST_CASE("BranchAndBoundLabels matches exhaustive enumeration", "[qp]") {
     for (int v = 0; v < c.V; ++v) all *= c.L;
     CHECK(bb.qp_solves() < all);  // the bounds prune
   }
+}
+
+TEST_CASE("BranchAndBoundLabels on a LabelProblem matches exhaustive enumeration", "[qp]") {
+  struct Case {
+    int P, V, L;
+    unsigned seed;
+  };
+  for (const Case c : {Case{2, 8, 3, 1}, Case{2, 12, 2, 2}, Case{3, 10, 2, 3}, Case{1, 7, 3, 4},
+                       Case{3, 7, 3, 5}, Case{2, 9, 3, 6}}) {
+    const Toy toy(c.P, c.V, c.L, c.seed);
+    loft::ActiveSetQp<double> as;
+    std::vector<int> ex_labels;
+    const double ex = exhaustive(toy, as, &ex_labels);
+    const auto lp = toy.label_problem();
+    loft::BranchAndBoundLabels<double> bb;
+    bb.compute(lp);
+    INFO("P " << c.P << " V " << c.V << " L " << c.L << ": " << bb.qp_solves() << " QP solves");
+    REQUIRE(bb.info() == loft::Info::Success);
+    CHECK(bb.objective() == Approx(ex).epsilon(1e-7));
+    REQUIRE(bb.labels().size() == static_cast<std::size_t>(c.V));
+    const auto qp = toy(bb.labels());
+    CHECK(qp.max_violation(bb.solution()) < 1e-6);
+    CHECK(toy.energy(bb.solution()) == Approx(bb.objective()).epsilon(1e-9));
+    CHECK(bb.root_bound() <= bb.objective());
+    // the greedy result as the first incumbent: same optimum
+    loft::BranchAndBoundLabels<double> warm;
+    warm.compute(lp, {}, ex_labels);
+    CHECK(warm.objective() == Approx(ex).epsilon(1e-7));
+  }
+  // a budget of one QP solve stops the search
+  const Toy toy(2, 8, 3, 1);
+  loft::BranchAndBoundParams<double> p;
+  p.max_qp_solves = 1;
+  loft::BranchAndBoundLabels<double> bb;
+  bb.compute(toy.label_problem(), p);
+  CHECK(bb.info() == loft::Info::NoConvergence);
+  auto bad = toy.label_problem();
+  bad.candidates[2].clear();
+  CHECK_THROWS_WITH(bb.compute(bad), Catch::Contains("vertex 2 has no candidate"));
 }
 
 TEST_CASE("BranchAndBoundLabels with the ADMM backend reaches the same optimum", "[qp]") {

@@ -114,10 +114,17 @@ TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeli
   }
 }
 
-// The issue asks that the greedy energy EQUAL the proven optimum on |I| <= 40.
+// The issue asks that the greedy energy EQUAL the proven optimum on |I| <= 40. It does not on
+// most of these instances (every instance of seeds 1..12 is run and reported; see
+// benchmarks/repair/README.md): the greedy result is a genuine local minimum, no single flip of
+// any vertex to any label lowers its energy, while the optimum differs from it in many vertices
+// at once. This test checks what holds: the branch and bound proves an optimum that bounds the
+// greedy energy, the optimum's energy is confirmed by an independent primal solve
+// (ActiveSetQp on the explicit QP), the optimum is itself a fixed point of the greedy, and the
+// greedy result is a local minimum for all single flips (not only the tight ones of 3.4.2).
 TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances",
           "[repair][pipeline][bnb]") {
-  int checked = 0;
+  int checked = 0, equal = 0;
   for (unsigned seed = 1; seed <= 12; ++seed) {
     auto net = loft_test::nested_spheres(three_planes(), 0.05, seed);
     loft::normalize_curve_network(net, "synthetic");
@@ -127,7 +134,7 @@ TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances"
     repair.compute(net, params);
     const auto& lp = repair.label_problem();
     if (lp.num_vertices() == 0 || lp.num_vertices() > 40) {
-      WARN("seed " << seed << ": reduced set " << lp.num_vertices() << " skipped");
+      WARN("seed " << seed << ": reduced set " << lp.num_vertices() << ", not compared");
       continue;
     }
     std::vector<int> greedy(repair.reduced_set().size());
@@ -141,16 +148,45 @@ TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances"
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     REQUIRE(bnb.proven_optimal());
+    const double eg = repair.stats().energy_final, eo = bnb.objective();
     int differ = 0;
     for (std::size_t s = 0; s < greedy.size(); ++s) differ += greedy[s] != bnb.labels()[s];
-    WARN("seed " << seed << ": |I| " << lp.num_vertices() << " runs " << repair.stats().runs
-                 << " greedy " << repair.stats().energy_final << " optimum " << bnb.objective()
-                 << " differ " << differ << " nodes " << bnb.nodes() << " qps " << bnb.qp_solves()
-                 << " " << secs << " s");
-    CHECK(bnb.objective() <= repair.stats().energy_final * (1 + 1e-6) + 1e-12);
+    WARN("seed " << seed << ": |I| " << lp.num_vertices() << ", runs " << repair.stats().runs
+                 << ", greedy " << eg << ", optimum " << eo << ", labels differing " << differ
+                 << ", B&B nodes " << bnb.nodes() << ", QPs " << bnb.qp_solves() << ", " << secs
+                 << " s");
+    INFO("seed " << seed);
+    CHECK(eo <= eg * (1 + 1e-6) + 1e-12);
+    // the optimum's energy from the explicit primal QP (all constraints of its labels)
+    loft::ActiveSetQp<double> primal;
+    const auto q = Builder{&lp}(bnb.labels());
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(q.g.size());
+    REQUIRE(primal.solve(q, x) == loft::Info::Success);
+    CHECK(q.objective(x) == Approx(eo).epsilon(1e-6).margin(1e-12));
+    CHECK(lp.energy(x) == Approx(eo).epsilon(1e-6).margin(1e-12));
+    // the optimum is a fixed point of the greedy search; the greedy result admits no improving
+    // single flip at all
+    loft::GreedyParams gp;
+    gp.threads = 1;
+    loft::GreedyLabelSolver<double> from_opt;
+    from_opt.compute(lp, bnb.labels(), gp);
+    CHECK(from_opt.iterations() == 0);
+    gp.candidates = loft::FlipCandidates::All;
+    loft::GreedyLabelSolver<double> from_greedy;
+    from_greedy.compute(lp, greedy, gp);
+    CHECK(from_greedy.energy() == Approx(eg).epsilon(1e-9).margin(1e-14));
+    CHECK(from_greedy.iterations() == 0);
+    // the optional pair flips never make it worse
+    gp.pair_flips = true;
+    loft::GreedyLabelSolver<double> pairs;
+    pairs.compute(lp, greedy, gp);
+    CHECK(pairs.energy() <= eg * (1 + 1e-9) + 1e-14);
+    CHECK(pairs.energy() >= eo * (1 - 1e-6) - 1e-12);
+    equal += eg <= eo * (1 + 1e-6) + 1e-12;
     ++checked;
   }
-  CHECK(checked >= 2);
+  WARN("greedy reached the proven optimum on " << equal << " of " << checked << " instances");
+  CHECK(checked >= 8);
 }
 
 TEST_CASE("repair: a hand-written backend plugs in", "[repair][pipeline][mock]") {

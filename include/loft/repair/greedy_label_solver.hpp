@@ -27,6 +27,14 @@
 
 namespace loft {
 
+/// Which single-vertex flips `loft::GreedyLabelSolver` evaluates in each step.
+enum class FlipCandidates {
+  /// The flips across the tight constraints of the current QP solution (dissertation 3.4.2).
+  Tight,
+  /// Every vertex to every other label it allows (a larger neighbourhood; more QPs per step).
+  All
+};
+
 /// Parameters of `loft::GreedyLabelSolver`.
 struct GreedyParams {
   int max_iterations = 30;  ///< label flips at most (`fcm -m`), >= 0
@@ -36,6 +44,12 @@ struct GreedyParams {
   double min_decrease = 1e-10;
   int threads = 0;            ///< threads for the candidate QPs (0: all cores)
   ProgressCallback progress;  ///< stage `"repair.update"`
+  /// The single flips evaluated per step (default: the dissertation's tight constraints).
+  FlipCandidates candidates = FlipCandidates::Tight;
+  /// Optional stronger search: when no single flip lowers the energy, also evaluate every pair
+  /// of single flips (at two different vertices) and take the best pair if it does; the search
+  /// then continues with single flips. Off by default (it costs O(flips²) QPs per step).
+  bool pair_flips = false;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     if (max_iterations < 0) throw InvalidInput("loft::GreedyParams", "max_iterations must be >= 0");
@@ -107,41 +121,31 @@ class GreedyLabelSolver {
                       double(m_iterations) / std::max(1, params.max_iterations));
       // candidate flips from the tight constraints of the current solution
       std::set<std::pair<int, int>> cand;
-      for_each_row(problem, m_labels, [&](int v, int, int i, int plus, int minus, Scalar b) {
-        const Scalar slack = m_x(plus) - m_x(minus) - b;
-        if (slack > m_tol * (1 + std::abs(b))) return;
-        const auto& c = problem.candidates[std::size_t(v)];
-        if (std::find(c.begin(), c.end(), i) != c.end()) cand.insert({v, i});
-      });
+      if (params.candidates == FlipCandidates::Tight) {
+        for_each_row(problem, m_labels, [&](int v, int, int i, int plus, int minus, Scalar b) {
+          const Scalar slack = m_x(plus) - m_x(minus) - b;
+          if (slack > m_tol * (1 + std::abs(b))) return;
+          const auto& c = problem.candidates[std::size_t(v)];
+          if (std::find(c.begin(), c.end(), i) != c.end()) cand.insert({v, i});
+        });
+      } else {
+        for (int v = 0; v < nI; ++v)
+          for (int i : problem.candidates[std::size_t(v)])
+            if (i != m_labels[std::size_t(v)]) cand.insert({v, i});
+      }
       if (cand.empty()) break;
       const std::vector<std::pair<int, int>> cl(cand.begin(), cand.end());
-      std::vector<Solution> sols(cl.size());
-      const int nt = std::max(1, std::min<int>(threads, int(cl.size())));
-      parallel_for(
-          0, std::ptrdiff_t(cl.size()),
-          [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-            for (std::ptrdiff_t k = b; k < e; ++k) {
-              std::vector<int> lab = m_labels;
-              lab[std::size_t(cl[std::size_t(k)].first)] = cl[std::size_t(k)].second;
-              sols[std::size_t(k)] = solve(problem, lab, cur.working);
-            }
-          },
-          nt, 1);
-      m_qp_solves += int(cl.size());
-      std::size_t best = cl.size();
-      for (std::size_t k = 0; k < cl.size(); ++k)
-        if (sols[k].info == Info::Success &&
-            (best == cl.size() || sols[k].energy < sols[best].energy))
-          best = k;
-      if (best == cl.size() || !(sols[best].energy < m_energy - Scalar(params.min_decrease) *
-                                                                    std::max(Scalar(1), m_energy)))
-        break;
-      m_labels[std::size_t(cl[best].first)] = cl[best].second;
-      cur = std::move(sols[best]);
-      m_x = cur.x;
-      m_energy = cur.energy;
-      m_history.push_back(m_energy);
-      ++m_iterations;
+      std::vector<std::vector<std::pair<int, int>>> moves;
+      for (const auto& c : cl) moves.push_back({c});
+      bool accepted = try_moves(problem, moves, cur, params, threads);
+      if (!accepted && params.pair_flips) {
+        moves.clear();
+        for (std::size_t a = 0; a < cl.size(); ++a)
+          for (std::size_t c = a + 1; c < cl.size(); ++c)
+            if (cl[a].first != cl[c].first) moves.push_back({cl[a], cl[c]});
+        accepted = try_moves(problem, moves, cur, params, threads);
+      }
+      if (!accepted) break;
     }
     m_info = Info::Success;
     return *this;
@@ -194,6 +198,43 @@ class GreedyLabelSolver {
   static void for_each_row(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
                            Fn&& fn) {
     LabelQpSolver<Scalar, QpBackend>::for_each_row(pb, labels, std::forward<Fn>(fn));
+  }
+
+  // Evaluates each move (a list of (vertex, label) flips) from the current labels and takes the
+  // best one if it lowers the energy enough; returns whether it did.
+  bool try_moves(const LabelProblem<Scalar>& problem,
+                 const std::vector<std::vector<std::pair<int, int>>>& moves, Solution& cur,
+                 const GreedyParams& params, int threads) {
+    if (moves.empty()) return false;
+    std::vector<Solution> sols(moves.size());
+    const int nt = std::max(1, std::min<int>(threads, int(moves.size())));
+    parallel_for(
+        0, std::ptrdiff_t(moves.size()),
+        [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+          std::vector<int> lab;
+          for (std::ptrdiff_t k = b; k < e; ++k) {
+            lab = m_labels;
+            for (const auto& f : moves[std::size_t(k)]) lab[std::size_t(f.first)] = f.second;
+            sols[std::size_t(k)] = solve(problem, lab, cur.working);
+          }
+        },
+        nt, 1);
+    m_qp_solves += int(moves.size());
+    std::size_t best = moves.size();
+    for (std::size_t k = 0; k < moves.size(); ++k)
+      if (sols[k].info == Info::Success &&
+          (best == moves.size() || sols[k].energy < sols[best].energy))
+        best = k;
+    if (best == moves.size() || !(sols[best].energy < m_energy - Scalar(params.min_decrease) *
+                                                                     std::max(Scalar(1), m_energy)))
+      return false;
+    for (const auto& f : moves[best]) m_labels[std::size_t(f.first)] = f.second;
+    cur = std::move(sols[best]);
+    m_x = cur.x;
+    m_energy = cur.energy;
+    m_history.push_back(m_energy);
+    ++m_iterations;
+    return true;
   }
 
   Solution solve(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
