@@ -1,7 +1,7 @@
 set(_repair_srcs contour.cpp energy.cpp)
 set(_repair_libs "")
 if(TARGET loft::cgal)
-  list(APPEND _repair_srcs discretize.cpp pipeline.cpp)
+  list(APPEND _repair_srcs discretize.cpp pipeline.cpp report.cpp)
   list(APPEND _repair_libs loft::cgal)
 endif()
 loft_add_test(test_repair SOURCES ${_repair_srcs} LIBS ${_repair_libs})

@@ -1,0 +1,346 @@
+// Tests of the repair report: certified Hausdorff distances between curve sets (analytic cases,
+// dense sampling), per-label region topology from curves (hand-made planes, and an independent
+// raster count through loft::label_topology), and repair_report on synthetic networks.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "loft/adapters/cgal_triangulation.hpp"
+#include "loft/core/simplex_mesh.hpp"
+#include "loft/repair.hpp"
+#include "loft/repair/curve_distance.hpp"
+#include "loft/repair/repair_report.hpp"
+#include "loft/repair/synthetic_network.hpp"
+#include "loft/topology/label_topology.hpp"
+#include "loft/topology/simplicial_complex.hpp"
+
+namespace {
+using Plane = loft::CurvePlane<double>;
+
+// A plane z = 0 from 2D points and (a, b, left, right) edges.
+Plane plane_z(const std::vector<Eigen::Vector2d>& pts, const std::vector<Eigen::Vector4i>& e) {
+  Plane p;
+  p.vertices.resize(Eigen::Index(pts.size()), 3);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    p.vertices.row(Eigen::Index(i)) << pts[i](0), pts[i](1), 0;
+  p.edges.resize(Eigen::Index(e.size()), 2);
+  p.labels.resize(Eigen::Index(e.size()), 2);
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    p.edges.row(Eigen::Index(k)) << e[k](0), e[k](1);
+    p.labels.row(Eigen::Index(k)) << e[k](2), e[k](3);
+  }
+  return p;
+}
+
+// Appends a closed polygon (counter-clockwise if ccw) with `inside` on its inner side.
+void add_polygon(std::vector<Eigen::Vector2d>& pts, std::vector<Eigen::Vector4i>& e,
+                 const std::vector<Eigen::Vector2d>& poly, int inside, int outside) {
+  const int base = int(pts.size()), m = int(poly.size());
+  double area = 0;
+  for (int i = 0; i < m; ++i) {
+    const auto& a = poly[std::size_t(i)];
+    const auto& b = poly[std::size_t((i + 1) % m)];
+    area += a(0) * b(1) - b(0) * a(1);
+  }
+  for (const auto& q : poly) pts.push_back(q);
+  for (int i = 0; i < m; ++i)  // left of a -> b is the inside of a ccw polygon
+    e.push_back(area > 0 ? Eigen::Vector4i(base + i, base + (i + 1) % m, inside, outside)
+                         : Eigen::Vector4i(base + i, base + (i + 1) % m, outside, inside));
+}
+
+std::vector<Eigen::Vector2d> circle(double cx, double cy, double r, int n, double phase = 0) {
+  std::vector<Eigen::Vector2d> c;
+  for (int i = 0; i < n; ++i) {
+    const double t = phase + 2 * M_PI * i / n;
+    c.emplace_back(cx + r * std::cos(t), cy + r * std::sin(t));
+  }
+  return c;
+}
+
+std::vector<Eigen::Vector2d> square(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+// Dense sampling estimate of the directed distance (a lower bound of the true one).
+double sampled_directed(const Plane& a, const Plane& b, int samples) {
+  double worst = 0;
+  for (Eigen::Index e = 0; e < a.edges.rows(); ++e)
+    for (int s = 0; s <= samples; ++s) {
+      const double t = double(s) / samples;
+      const Eigen::Vector3d x = (1 - t) * a.vertices.row(a.edges(e, 0)).transpose() +
+                                t * a.vertices.row(a.edges(e, 1)).transpose();
+      double best = 1e300;
+      for (Eigen::Index f = 0; f < b.edges.rows(); ++f)
+        best = std::min(best, loft::detail::point_segment_distance3<double>(
+                                  x, b.vertices.row(b.edges(f, 0)).transpose(),
+                                  b.vertices.row(b.edges(f, 1)).transpose()));
+      worst = std::max(worst, best);
+    }
+  return worst;
+}
+
+// Independent region count: label grid points by casting a ray and taking the side of the
+// first edge hit (label 0 if none), triangulate the grid, and count with loft::label_topology.
+loft::LabelTopology raster_topology(const Plane& p, int n, int res) {
+  Eigen::Vector3d nn = p.normal.normalized();
+  const Eigen::Vector3d ax =
+      std::abs(nn(0)) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d fu = nn.cross(ax).normalized(), fv = nn.cross(fu);
+  std::vector<Eigen::Vector2d> q(std::size_t(p.vertices.rows()));
+  Eigen::Vector2d lo(1e300, 1e300), hi = -lo;
+  for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+    const Eigen::Vector3d x = p.vertices.row(i).transpose();
+    q[std::size_t(i)] = Eigen::Vector2d(x.dot(fu), x.dot(fv));
+    lo = lo.cwiseMin(q[std::size_t(i)]);
+    hi = hi.cwiseMax(q[std::size_t(i)]);
+  }
+  const Eigen::Vector2d pad = 0.1 * (hi - lo) + Eigen::Vector2d(1e-3, 1e-3);
+  lo -= pad;
+  hi += pad;
+  const Eigen::Vector2d dir(1, 0.0137);
+  Eigen::MatrixXd V(res * res, 2);
+  Eigen::VectorXi L(res * res);
+  for (int j = 0; j < res; ++j)
+    for (int i = 0; i < res; ++i) {
+      const Eigen::Vector2d x(lo(0) + (hi(0) - lo(0)) * (i + 0.31) / res,
+                              lo(1) + (hi(1) - lo(1)) * (j + 0.47) / res);
+      V.row(j * res + i) = x.transpose();
+      double tbest = 1e300;
+      int label = 0;
+      for (Eigen::Index e = 0; e < p.edges.rows(); ++e) {
+        const Eigen::Vector2d a = q[std::size_t(p.edges(e, 0))], b = q[std::size_t(p.edges(e, 1))];
+        const Eigen::Vector2d ab = b - a;
+        const double den = dir(0) * (-ab(1)) - dir(1) * (-ab(0));
+        if (std::abs(den) < 1e-300) continue;
+        const Eigen::Vector2d r = a - x;
+        const double t = (r(0) * (-ab(1)) - r(1) * (-ab(0))) / den;
+        const double s = (dir(0) * r(1) - dir(1) * r(0)) / den;
+        if (t > 0 && s >= 0 && s <= 1 && t < tbest) {
+          tbest = t;
+          const double side = ab(0) * (x(1) - a(1)) - ab(1) * (x(0) - a(0));
+          label = side > 0 ? p.labels(e, 0) : p.labels(e, 1);
+        }
+      }
+      L(j * res + i) = label;
+    }
+  Eigen::MatrixXi T(2 * (res - 1) * (res - 1), 3);
+  int t = 0;
+  for (int j = 0; j + 1 < res; ++j)
+    for (int i = 0; i + 1 < res; ++i) {
+      const int a = j * res + i, b = a + 1, c = a + res, d = c + 1;
+      T.row(t++) << a, b, d;
+      T.row(t++) << a, d, c;
+    }
+  loft::SimplexMesh<double, 2, 2> mesh(V, T);
+  return loft::label_topology(loft::SimplicialComplex(mesh), L, n);
+}
+
+std::vector<loft::SyntheticSphere> nested_shape() {
+  return {{Eigen::Vector3d(0, 0, 0), 1.0, 1, 0}, {Eigen::Vector3d(0.1, 0, 0), 0.5, 2, 1}};
+}
+
+std::vector<loft::SyntheticPlane> three_planes() {
+  return {{Eigen::Vector3d(0, 0, 1), 0.1},
+          {Eigen::Vector3d(1, 0, 0.1), -0.05},
+          {Eigen::Vector3d(0, 1, 1), 0.05}};
+}
+
+loft::RepairParams<double> small_params() {
+  loft::RepairParams<double> p;
+  p.step = 0.15;
+  p.max_area = 0.02;
+  p.lambda = 0.005;
+  p.threads = 1;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("report: Hausdorff distance on analytic cases", "[repair][report]") {
+  std::vector<Eigen::Vector2d> pa, pb;
+  std::vector<Eigen::Vector4i> ea, eb;
+  SECTION("parallel segments") {
+    const Plane a = plane_z({{0, 0}, {3, 0}}, {{0, 1, 1, 0}});
+    const Plane b = plane_z({{0, 0.25}, {3, 0.25}}, {{0, 1, 1, 0}});
+    CHECK(loft::curve_hausdorff(a, b) == Approx(0.25).epsilon(1e-5));
+  }
+  SECTION("a gap in the middle of an edge: vertices alone see distance 0") {
+    // a = [0, 10] on the x axis, b = [0, 4] and [6, 10]: every vertex of one lies on the other,
+    // the true distance is 1 (from x = 5 to the nearest end of b).
+    const Plane a = plane_z({{0, 0}, {10, 0}}, {{0, 1, 1, 0}});
+    const Plane b = plane_z({{0, 0}, {4, 0}, {6, 0}, {10, 0}}, {{0, 1, 1, 0}, {2, 3, 1, 0}});
+    const double h = loft::curve_hausdorff(a, b);
+    CHECK(h == Approx(1.0).epsilon(1e-5));
+    CHECK(h <= 1.0);  // certified lower end
+    CHECK(loft::curve_hausdorff(b, a) == Approx(h));
+  }
+  SECTION("square inscribed in a circle") {
+    // a unit circle (fine polygon) and its inscribed square: both directed distances are
+    // 1 − cos(π/4) (edge midpoint of the square, and the circle point above it).
+    add_polygon(pa, ea, circle(0, 0, 1, 4000), 1, 0);
+    add_polygon(pb, eb, circle(0, 0, 1, 4), 1, 0);
+    const double expect = 1 - std::cos(M_PI / 4);
+    const double h = loft::curve_hausdorff(plane_z(pa, ea), plane_z(pb, eb));
+    CHECK(h == Approx(expect).epsilon(1e-4));
+    // square to circle only: the maximum is at the midpoint of each square edge (not a vertex)
+    const double d = loft::detail::directed_curve_distance(plane_z(pb, eb), plane_z(pa, ea), 1e-9);
+    CHECK(d == Approx(expect).epsilon(1e-4));
+  }
+  SECTION("concentric squares") {
+    // side 1 inside side 2, same centre: outer corner to inner corner sqrt(0.5)
+    add_polygon(pa, ea, square(0, 0, 1, 1), 1, 0);
+    add_polygon(pb, eb, square(-0.5, -0.5, 1.5, 1.5), 1, 0);
+    CHECK(loft::curve_hausdorff(plane_z(pa, ea), plane_z(pb, eb)) ==
+          Approx(std::sqrt(0.5)).epsilon(1e-5));
+  }
+  SECTION("empty sets and bad tolerance") {
+    const Plane a = plane_z({{0, 0}, {1, 0}}, {{0, 1, 1, 0}});
+    const Plane empty;
+    CHECK(loft::curve_hausdorff(empty, empty) == 0);
+    CHECK(std::isinf(loft::curve_hausdorff(a, empty)));
+    CHECK_THROWS_AS(loft::curve_hausdorff(a, a, 0.0), loft::InvalidInput);
+    CHECK(loft::curve_hausdorff(a, a) == 0);
+  }
+}
+
+TEST_CASE("report: Hausdorff distance against dense sampling on random polylines",
+          "[repair][report]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Eigen::Vector2d> pa, pb;
+    for (int i = 0; i < 6; ++i) pa.emplace_back(u(rng), u(rng));
+    for (int i = 0; i < 9; ++i) pb.emplace_back(u(rng), u(rng));
+    std::vector<Eigen::Vector4i> ea, eb;
+    for (int i = 0; i + 1 < 6; ++i) ea.push_back({i, i + 1, 1, 0});
+    for (int i = 0; i + 1 < 9; ++i) eb.push_back({i, i + 1, 1, 0});
+    const Plane a = plane_z(pa, ea), b = plane_z(pb, eb);
+    const double rel = 1e-7;
+    const double h = loft::curve_hausdorff(a, b, rel);
+    const int samples = 4000;  // edges are at most 2 sqrt(2) long: sampling error <= 3.6e-4
+    const double s = std::max(sampled_directed(a, b, samples), sampled_directed(b, a, samples));
+    CHECK(h >= s - 1e-9);           // the branch and bound finds at least what sampling finds
+    CHECK(h <= s + 3.6e-4 + 1e-6);  // and no more than sampling's error above it
+    CHECK(loft::curve_hausdorff(b, a, rel) == Approx(h).margin(1e-6));
+  }
+}
+
+TEST_CASE("report: region topology from curves, hand-made planes", "[repair][report]") {
+  std::vector<Eigen::Vector2d> pts;
+  std::vector<Eigen::Vector4i> e;
+  SECTION("one disk") {
+    add_polygon(pts, e, circle(0, 0, 1, 12), 1, 0);
+    const auto t = loft::curve_plane_topology(plane_z(pts, e), 2);
+    CHECK(t.to_string(2) == "0:[h1] 1:[h0]");
+  }
+  SECTION("clockwise loops are read with their stored labels") {
+    auto c = circle(0, 0, 1, 12);
+    std::reverse(c.begin(), c.end());
+    add_polygon(pts, e, c, 1, 0);  // add_polygon puts label 1 inside whatever the orientation
+    CHECK(loft::curve_plane_topology(plane_z(pts, e), 2).to_string(2) == "0:[h1] 1:[h0]");
+  }
+  SECTION("annulus with a core and a second ring") {
+    // label 1 ring around a label-0 hole that holds a label-2 disk; a separate label-1 disk with
+    // two label-0 holes
+    add_polygon(pts, e, circle(0, 0, 2, 16), 1, 0);
+    add_polygon(pts, e, circle(0, 0, 1, 16), 0, 1);
+    add_polygon(pts, e, circle(0, 0, 0.5, 16), 2, 0);
+    add_polygon(pts, e, square(4, -1, 8, 1), 1, 0);
+    add_polygon(pts, e, square(4.5, -0.5, 5.5, 0.5), 0, 1);
+    add_polygon(pts, e, square(6.5, -0.5, 7.5, 0.5), 0, 1);
+    const auto t = loft::curve_plane_topology(plane_z(pts, e), 3);
+    // label 0: the unbounded part (2 holes), the ring's hole (1 hole: the core), two square holes
+    CHECK(t.to_string(2) == "0:[h0 h0 h1 h2] 1:[h1 h2] 2:[h0]");
+    CHECK(t == raster_topology(plane_z(pts, e), 3, 300));
+  }
+  SECTION("a disk split in two labels (junctions of degree 3)") {
+    // square [0,2]x[0,1] split at x = 1: left half label 1, right half label 2
+    pts = {{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}};
+    e = {{0, 1, 1, 0}, {1, 2, 2, 0}, {2, 3, 2, 0}, {3, 4, 2, 0},
+         {4, 5, 1, 0}, {5, 0, 1, 0}, {1, 4, 1, 2}};
+    const auto t = loft::curve_plane_topology(plane_z(pts, e), 3);
+    CHECK(t.to_string(2) == "0:[h1] 1:[h0] 2:[h0]");
+    CHECK(t == raster_topology(plane_z(pts, e), 3, 200));
+  }
+  SECTION("bad input") {
+    add_polygon(pts, e, circle(0, 0, 1, 12), 1, 0);
+    CHECK_THROWS_AS(loft::curve_plane_topology(plane_z(pts, e), 1), loft::InvalidInput);
+    e[3](3) = 2;  // one edge claims another outside label: the traced cycle changes label
+    CHECK_THROWS_AS(loft::curve_plane_topology(plane_z(pts, e), 3), loft::InvalidInput);
+  }
+}
+
+TEST_CASE("report: an already consistent input changes nothing", "[repair][report]") {
+  // noise 0: the planes cut the same spheres, fine polygons so that they agree on the lines
+  auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.0, 1, 96);
+  loft::normalize_curve_network(net, "synthetic");
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, small_params());
+  const auto& s = repair.stats();
+  CHECK(s.inconsistent_after == 0);
+  const auto r = loft::repair_report(net, repair.result());
+  REQUIRE(r.planes.size() == 3);
+  CHECK(r.topology_changes == 0);
+  for (const auto& p : r.planes) {
+    CHECK_FALSE(p.changed());
+    // the shell is an annulus with the core inside its hole
+    CHECK(p.before.to_string(2) == "0:[h1] 1:[h1] 2:[h0]");
+    CHECK(p.after == p.before);
+    // the output is the interface of the signed distances on a mesh of this resolution
+    CHECK(p.hausdorff < 0.1);
+  }
+  WARN("consistent input: inconsistent_before " << s.inconsistent_before << ", max Hausdorff "
+                                                << r.max_hausdorff);
+}
+
+TEST_CASE("report: perturbed networks against an independent raster count", "[repair][report]") {
+  const int res = std::getenv("LOFT_SANITIZER_BUILD") ? 120 : 240;
+  int planes_checked = 0;
+  for (unsigned seed : {1u, 2u}) {
+    auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.06, seed);
+    loft::normalize_curve_network(net, "synthetic");
+    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+    repair.compute(net, small_params());
+    REQUIRE(repair.stats().inconsistent_before > 0);
+    REQUIRE(repair.stats().inconsistent_after == 0);
+    const auto& out = repair.result();
+    const auto r = loft::repair_report(net, out);
+    int changes = 0;
+    for (std::size_t k = 0; k < net.planes.size(); ++k) {
+      const auto before = raster_topology(net.planes[k], 3, res);
+      const auto after = raster_topology(out.planes[k], 3, res);
+      INFO("seed " << seed << " plane " << k << ": curves " << r.planes[k].after.to_string(2)
+                   << ", raster " << after.to_string(2));
+      CHECK(r.planes[k].before == before);
+      CHECK(r.planes[k].after == after);
+      const auto sb = before.signature(), sa = after.signature();
+      std::vector<int> changed;
+      for (int l = 0; l < 3; ++l)
+        if (sb[std::size_t(l)] != sa[std::size_t(l)]) changed.push_back(l);
+      CHECK(r.planes[k].changed_labels == changed);
+      changes += int(changed.size());
+      // Hausdorff against dense sampling of both curve sets
+      const double s = std::max(sampled_directed(net.planes[k], out.planes[k], 64),
+                                sampled_directed(out.planes[k], net.planes[k], 64));
+      CHECK(r.planes[k].hausdorff >= s - 1e-9);
+      CHECK(r.planes[k].hausdorff < 0.3);
+      ++planes_checked;
+    }
+    CHECK(r.topology_changes == changes);
+  }
+  CHECK(planes_checked == 6);
+}
+
+TEST_CASE("report: bad input", "[repair][report]") {
+  auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.0, 1);
+  auto fewer = net;
+  fewer.planes.pop_back();
+  CHECK_THROWS_AS(loft::repair_report(net, fewer), loft::InvalidInput);
+  CHECK_THROWS_AS(loft::synthetic_sphere_network(nested_shape(), three_planes(), -1.0, 1),
+                  loft::InvalidInput);
+  CHECK_THROWS_AS(loft::synthetic_sphere_network({{Eigen::Vector3d::Zero(), 0.0, 1, 0}},
+                                                 three_planes(), 0.0, 1),
+                  loft::InvalidInput);
+}
