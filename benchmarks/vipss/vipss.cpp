@@ -5,35 +5,45 @@
 //   bench_vipss --benchmark_out=vipss.json --benchmark_out_format=json --benchmark_filter=...
 #include <benchmark/benchmark.h>
 
-#include <fstream>
-#include <stdexcept>
-#include <string>
-#include <vector>
+#include <sys/resource.h>
 
+#include <string>
+
+#include "loft/io/xyz.hpp"
 #include "loft/vipss.hpp"
 
 namespace {
 Eigen::MatrixXd read_points(int n) {
-  const std::string path =
-      std::string(LOFT_TEST_DATA_DIR) + "/points/planck_" + std::to_string(n) + ".xyz";
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::vector<double> v;
-  double x;
-  while (in >> x) v.push_back(x);
-  Eigen::MatrixXd P(static_cast<Eigen::Index>(v.size() / 3), 3);
-  for (Eigen::Index i = 0; i < P.rows(); ++i)
-    for (int k = 0; k < 3; ++k) P(i, k) = v[static_cast<std::size_t>(3 * i + k)];
-  return P;
+  return loft::read_xyz(std::string(LOFT_TEST_DATA_DIR) + "/points/planck_" + std::to_string(n) +
+                        ".xyz")
+      .points;
+}
+
+// Peak resident set size of the process so far, in MB (Linux reports kB).
+double peak_rss_mb() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return static_cast<double>(r.ru_maxrss) / 1024.0;
+}
+
+// CPU seconds (user + system) of the whole process, all threads.
+double process_cpu_s() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return static_cast<double>(r.ru_utime.tv_sec + r.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(r.ru_utime.tv_usec + r.ru_stime.tv_usec);
 }
 
 void BM_Vipss(benchmark::State& state) {
   const Eigen::MatrixXd P = read_points(static_cast<int>(state.range(0)));
   loft::VipssTimings sum;
   double energy = 0, iterations = 0;
+  double cpu = 0;
   for (auto _ : state) {
     loft::Vipss<3> v;
+    const double c0 = process_cpu_s();
     v.compute(P);
+    cpu += process_cpu_s() - c0;
     const auto& t = v.timings();
     sum.build_h += t.build_h;
     sum.init += t.init;
@@ -51,6 +61,8 @@ void BM_Vipss(benchmark::State& state) {
   state.counters["total_s"] = sum.total / k;
   state.counters["energy"] = energy;
   state.counters["iterations"] = iterations;
+  state.counters["cpu_s"] = cpu / k;
+  state.counters["peak_rss_mb"] = peak_rss_mb();
 }
 BENCHMARK(BM_Vipss)
     ->Arg(500)
@@ -59,6 +71,7 @@ BENCHMARK(BM_Vipss)
     ->Arg(4000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 void BM_Evaluate(benchmark::State& state) {
@@ -78,7 +91,13 @@ void BM_Evaluate(benchmark::State& state) {
   state.counters["points_per_s"] =
       benchmark::Counter(static_cast<double>(m), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_Evaluate)->Arg(500)->Arg(2000)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_Evaluate)
+    ->Arg(500)
+    ->Arg(2000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_CholeskyFactor(benchmark::State& state) {
   const Eigen::Index N = state.range(0);
@@ -96,6 +115,7 @@ BENCHMARK(BM_CholeskyFactor)
     ->Arg(6000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 }  // namespace
 BENCHMARK_MAIN();

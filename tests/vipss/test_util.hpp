@@ -1,4 +1,4 @@
-// Shared helpers of the VIPSS tests: point samplers and a minimal .xyz reader (tests only).
+// Shared helpers of the VIPSS tests: point samplers and the .xyz reader (tests only).
 #ifndef LOFT_TESTS_VIPSS_TEST_UTIL_HPP
 #define LOFT_TESTS_VIPSS_TEST_UTIL_HPP
 
@@ -11,18 +11,13 @@
 
 #include <Eigen/Core>
 
+#include "loft/io/xyz.hpp"
+
 namespace vipss_test {
 
+/// The points of a `.xyz` file (loft::read_xyz; normal columns, if any, are dropped).
 inline Eigen::MatrixXd read_xyz(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::vector<double> v;
-  double x;
-  while (in >> x) v.push_back(x);
-  Eigen::MatrixXd P(static_cast<Eigen::Index>(v.size() / 3), 3);
-  for (Eigen::Index i = 0; i < P.rows(); ++i)
-    for (int k = 0; k < 3; ++k) P(i, k) = v[static_cast<std::size_t>(3 * i + k)];
-  return P;
+  return loft::read_xyz(path).points;
 }
 
 /// Fibonacci points on the unit sphere.

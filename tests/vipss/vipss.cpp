@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
 #include "loft/vipss.hpp"
@@ -210,4 +213,111 @@ TEST_CASE("vipss: energy <= the published program's at lambda 0", "[vipss][parit
   // the input coordinates.
   CHECK(parity_energy("torus_n50.xyz") <= 4.763255);
   CHECK(parity_energy("torus_half241.xyz") <= 4.756683);
+}
+
+TEST_CASE("vipss: dropping losing starts keeps the least energy", "[vipss][parity]") {
+  // Energies only decrease, so a start stopped early (VipssParams::drop_ratio) ends at or above
+  // the energy it reaches when it runs to convergence, and the least energy must not change
+  // (several starts may reach the same minimum, so the winning index may differ).
+  const Eigen::MatrixXd P =
+      vipss_test::read_xyz(std::string(LOFT_TEST_DATA_DIR) + "/points/torus_half241.xyz");
+  loft::VipssParams<double> full, drop;
+  full.drop_ratio = 0;  // every start to convergence
+  drop.drop_ratio = 1.05;
+  drop.drop_after = 5;
+  const loft::Vipss<3> a(P, full), b(P, drop);
+  REQUIRE(a.start_energies().size() == b.start_energies().size());
+  CHECK(b.energy() == Approx(a.energy()).epsilon(1e-9));
+  CHECK(b.energy() <= 4.756683);  // the published program's energy on this file
+  for (std::size_t j = 0; j < a.start_energies().size(); ++j)
+    CHECK(b.start_energies()[j] >= a.start_energies()[j] * (1 - 1e-9));
+  loft::VipssParams<double> bad;
+  bad.drop_ratio = 0.5;
+  CHECK_THROWS_AS(loft::Vipss<3>(P, bad), loft::InvalidInput);
+}
+
+TEST_CASE("vipss: progress per stage with increasing fractions; cancelling throws", "[vipss]") {
+  const Eigen::MatrixXd P = sphere_points(60);
+  std::vector<std::pair<std::string, double>> calls;
+  loft::VipssParams<double> params;
+  params.progress = [&](const std::string& stage, double f) {
+    calls.emplace_back(stage, f);
+    return true;
+  };
+  const loft::Vipss<3> v(P, params);
+  REQUIRE(v.info() == loft::Info::Success);
+  const std::vector<std::string> order{"vipss.build_h", "vipss.init", "vipss.optimize",
+                                       "vipss.build_function"};
+  std::size_t k = 0;
+  for (const auto& stage : order) {
+    REQUIRE(k < calls.size());
+    CHECK(calls[k].first == stage);
+    CHECK(calls[k].second == 0.0);
+    double last = 0;
+    for (; k < calls.size() && calls[k].first == stage; ++k) {
+      CHECK(calls[k].second >= last);
+      CHECK(calls[k].second <= 1.0);
+      last = calls[k].second;
+    }
+    CHECK(last == 1.0);
+  }
+  CHECK(k == calls.size());  // no other stage, nothing after build_function
+  for (const auto& stage : order) {
+    loft::VipssParams<double> cancel;
+    cancel.progress = [&](const std::string& s, double) { return s != stage; };
+    loft::Vipss<3> w;
+    CHECK_THROWS_AS(w.compute(P, cancel), loft::Cancelled);
+    CHECK(w.info() == loft::Info::NotComputed);
+  }
+}
+
+TEST_CASE("vipss: Scalar = float interpolates a circle and a sphere to float tolerance",
+          "[vipss]") {
+  {
+    const Eigen::MatrixXf P = circle_points(24, 0.5).cast<float>();
+    loft::Vipss<2, float> v(P);
+    REQUIRE(v.info() == loft::Info::Success);
+    const auto& f = v.function();
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Eigen::Vector2f x = P.row(i).transpose();
+      CHECK(std::abs(f.value(x)) < 2e-4f);  // |f(x_i)| relative to the diameter 1
+      CHECK(v.normals().row(i).dot(x.normalized()) > 0.99f);
+    }
+    CHECK(f.value(Eigen::Vector2f::Zero()) < 0);
+    CHECK(f.value(Eigen::Vector2f(0.6f, 0.1f)) > 0);
+  }
+  {
+    const Eigen::MatrixXf P = sphere_points(60).cast<float>();
+    loft::Vipss<3, float> v(P);
+    REQUIRE(v.info() == loft::Info::Success);
+    const auto& f = v.function();
+    const loft::Vipss<3> vd(sphere_points(60));
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Eigen::Vector3f x = P.row(i).transpose();
+      CHECK(std::abs(f.value(x)) < 2e-4f);
+      CHECK(v.normals().row(i).dot(x) > 0.99f);
+    }
+    CHECK(static_cast<double>(v.energy()) == Approx(vd.energy()).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("vipss: blocked few-column Cholesky solves equal a dense LLT", "[vipss]") {
+  // CholeskySolver switches to panel-parallel substitution for few right-hand sides.
+  const Eigen::Index N = 700;
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Random(N, N);
+  const Eigen::MatrixXd A = R * R.transpose() / double(N) + Eigen::MatrixXd::Identity(N, N);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(N, 5);
+  loft::CholeskySolver<double> s(2, 64);
+  Eigen::MatrixXd Af = A;
+  REQUIRE(s.compute(std::move(Af)) == loft::Info::Success);
+  const Eigen::LLT<Eigen::MatrixXd> llt(A);
+  for (Eigen::Index m : {1, 3, 5}) {
+    Eigen::MatrixXd X = B.leftCols(m);
+    s.solve_in_place(X);
+    CHECK((X - llt.solve(B.leftCols(m))).norm() < 1e-10 * X.norm());
+    CHECK((A * X - B.leftCols(m)).norm() < 1e-10 * B.leftCols(m).norm());
+    Eigen::MatrixXd Y = B.leftCols(m);
+    s.solve_lower_in_place(Y);
+    CHECK((llt.matrixL() * Y - B.leftCols(m)).norm() < 1e-10 * B.leftCols(m).norm());
+  }
 }

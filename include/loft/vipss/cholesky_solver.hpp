@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -55,21 +56,86 @@ class CholeskySolver {
   /// The factor; only its lower triangle is meaningful.
   const Matrix& factor_matrix() const noexcept { return m_L; }
 
-  /// \f$B\leftarrow A^{-1}B\f$ for `N × m` `B`; columns are split over threads.
+  /// \f$B\leftarrow A^{-1}B\f$ for `N × m` `B`. Many columns are split over threads; a few
+  /// columns (fewer than `16 ×` threads, e.g. the lockstep optimiser starts) go through a
+  /// blocked substitution whose panel products are split over the rows of the factor, so that
+  /// the factor is read once per solve whatever the thread count (the solve is memory-bound).
   void solve_in_place(Eigen::Ref<Matrix> B) const {
+    if (few_columns(B.cols())) {
+      forward_blocked(B);
+      backward_blocked(B);
+      return;
+    }
     for_columns(B, [this](Eigen::Ref<Matrix> X) {
       m_L.template triangularView<Eigen::Lower>().solveInPlace(X);
       m_L.template triangularView<Eigen::Lower>().adjoint().solveInPlace(X);
     });
   }
-  /// \f$B\leftarrow L^{-1}B\f$ for `N × m` `B`; columns are split over threads.
+  /// \f$B\leftarrow L^{-1}B\f$ for `N × m` `B` (threads as in `solve_in_place`).
   void solve_lower_in_place(Eigen::Ref<Matrix> B) const {
+    if (few_columns(B.cols())) {
+      forward_blocked(B);
+      return;
+    }
     for_columns(B, [this](Eigen::Ref<Matrix> X) {
       m_L.template triangularView<Eigen::Lower>().solveInPlace(X);
     });
   }
 
  private:
+  bool few_columns(Eigen::Index m) const {
+    const int t = m_threads > 0 ? m_threads : default_thread_count();
+    return t > 1 && m < 16 * Eigen::Index(t) && m_L.rows() >= 2 * m_block;
+  }
+  // L X = B by column panels of L: solve the diagonal block, then update the rows below with
+  // the panel (rows split over threads).
+  void forward_blocked(Eigen::Ref<Matrix> B) const {
+    using Index = Eigen::Index;
+    const Index N = m_L.rows();
+    for (Index k = 0; k < N; k += m_block) {
+      const Index kb = std::min(m_block, N - k), rem = N - k - kb;
+      auto Bk = B.middleRows(k, kb);
+      m_L.block(k, k, kb, kb).template triangularView<Eigen::Lower>().solveInPlace(Bk);
+      if (rem == 0) break;
+      parallel_for(
+          0, rem,
+          [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+            B.middleRows(k + kb + b, e - b).noalias() -=
+                m_L.block(k + kb + b, k, e - b, kb) * B.middleRows(k, kb);
+          },
+          m_threads, 256);
+    }
+  }
+  // L^T X = B backwards: the panel below block k contributes L_{*k}^T X_* to block k (a
+  // reduction over rows, split over threads into partial sums), then the diagonal block.
+  void backward_blocked(Eigen::Ref<Matrix> B) const {
+    using Index = Eigen::Index;
+    const Index N = m_L.rows();
+    const int t = m_threads > 0 ? m_threads : default_thread_count();
+    std::vector<Matrix> part(static_cast<std::size_t>(t));
+    const Index last = ((N - 1) / m_block) * m_block;
+    for (Index k = last; k >= 0; k -= m_block) {
+      const Index kb = std::min(m_block, N - k), rem = N - k - kb;
+      if (rem > 0) {
+        const Index chunks = std::max<Index>(1, std::min<Index>(t, rem / 256));
+        parallel_for(
+            0, chunks,
+            [&](std::ptrdiff_t cb, std::ptrdiff_t ce) {
+              for (std::ptrdiff_t c = cb; c < ce; ++c) {
+                const Index b = rem * c / chunks, e = rem * (c + 1) / chunks;
+                Matrix& P = part[static_cast<std::size_t>(c)];
+                P.noalias() = m_L.block(k + kb + b, k, e - b, kb).transpose() *
+                              B.middleRows(k + kb + b, e - b);
+              }
+            },
+            static_cast<int>(chunks), 1);
+        for (Index c = 0; c < chunks; ++c) B.middleRows(k, kb) -= part[static_cast<std::size_t>(c)];
+      }
+      auto Bk = B.middleRows(k, kb);
+      m_L.block(k, k, kb, kb).template triangularView<Eigen::Lower>().adjoint().solveInPlace(Bk);
+    }
+  }
+
   template <class F>
   void for_columns(Eigen::Ref<Matrix> B, F&& f) const {
     if (B.cols() < 2) {

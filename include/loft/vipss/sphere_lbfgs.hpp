@@ -51,7 +51,9 @@ bool normalize_blocks(const Vec& u, Out& g, Eigen::Index dim) {
 /// \f$g^THg\f$ and sets `hg` \f$=Hg\f$ (the Euclidean gradient is `2 hg`) |
 ///
 /// Models: this class. An optional `minimize_batch(obj, G, params)` (all starts as the columns of
-/// `G`, returning one result per column) is used when present.
+/// `G`, returning one result per column) is used when present. This class's `minimize_batch`
+/// stops clearly losing starts early (`VipssParams::drop_ratio`, `drop_after`; their result is
+/// `NoConvergence`).
 template <class Scalar_ = double>
 class SphereLbfgs {
  public:
@@ -162,6 +164,25 @@ class SphereLbfgs {
     s.ls = 0;
   }
 
+  // Stops the starts that are clearly losing (several starts in lockstep only): after
+  // `params.drop_after` iterations, a start whose energy exceeds `params.drop_ratio` times the
+  // least current energy of all starts. Energies only decrease, so such a start would have to
+  // fall by far more than the leader does from then on to win.
+  static void drop_losing(std::vector<Start>& st, const VipssParams<Scalar>& params) {
+    if (st.size() < 2 || !(params.drop_ratio > Scalar(0))) return;
+    Scalar best = std::numeric_limits<Scalar>::infinity();
+    for (const auto& s : st)
+      if (s.res.info != Info::NumericalIssue && std::isfinite(static_cast<double>(s.f)))
+        best = std::min(best, s.f);
+    if (!(best > Scalar(0)) || !std::isfinite(static_cast<double>(best))) return;
+    for (auto& s : st)
+      if (s.active && s.res.iterations >= params.drop_after && s.f > params.drop_ratio * best) {
+        s.active = false;
+        s.pending = false;
+        s.res.info = Info::NoConvergence;
+      }
+  }
+
   template <class Eval>
   std::vector<OptimizerResult<Scalar>> run(Eigen::Index dim, Matrix& G, Eval&& eval,
                                            const VipssParams<Scalar>& params) const {
@@ -215,6 +236,11 @@ class SphereLbfgs {
         if (!detail::normalize_blocks(s.u_try, s.gh_try, dim)) s.gh_try = s.gh;
         act.push_back(j);
       }
+      if (act.empty()) break;
+      drop_losing(st, params);
+      act.erase(std::remove_if(act.begin(), act.end(),
+                               [&](Index j) { return !st[static_cast<std::size_t>(j)].active; }),
+                act.end());
       if (act.empty()) break;
       X.resize(N, static_cast<Index>(act.size()));
       HX.resize(N, X.cols());

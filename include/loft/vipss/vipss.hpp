@@ -20,6 +20,7 @@
 #include "loft/core/constants.hpp"
 #include "loft/core/error.hpp"
 #include "loft/core/info.hpp"
+#include "loft/core/parallel.hpp"
 #include "loft/core/progress.hpp"
 #include "loft/core/validate.hpp"
 #include "loft/vipss/cholesky_solver.hpp"
@@ -83,15 +84,24 @@ class OffsetFamily {
   Eigen::Index rows() const { return m_sys.rows(); }
   Scalar lambda(Eigen::Index j) const { return m_lambdas[static_cast<std::size_t>(j)]; }
   const LinearSolver& g_factor(Eigen::Index j) const { return m_g[static_cast<std::size_t>(j)]; }
+  /// Moves the factor of offset `j` out and frees all the others (the family is unusable after).
+  LinearSolver release(Eigen::Index j) {
+    LinearSolver out = std::move(m_g[static_cast<std::size_t>(j)]);
+    m_g.clear();
+    m_g.shrink_to_fit();
+    return out;
+  }
   void apply_inverse(const Eigen::Ref<const Matrix>& X, Eigen::Ref<Matrix> Y) const {
-    Y.noalias() = m_sys.C() * X;
+    const int threads = m_sys.threads();
+    parallel_product(m_sys.C(), X, Y, threads);
     m_sys.add_theta(X, Y, m_lambdas);
-    Matrix T = m_sys.W() * X;
-    for (Eigen::Index j = 0; j < X.cols(); ++j) {
+    Matrix T(m_sys.W().rows(), X.cols());
+    parallel_product(m_sys.W(), X, T, threads);
+    for (Eigen::Index j = 0; j < X.cols(); ++j) {  // each solve splits its panels over threads
       Eigen::Ref<Matrix> col = T.col(j);
       m_g[static_cast<std::size_t>(j)].solve_in_place(col);
     }
-    Y.noalias() -= m_sys.W().transpose() * T;
+    parallel_product_t(m_sys.W(), T, Y, threads, -1);
   }
   Matrix dense(Eigen::Index j) const {
     const Matrix S = m_sys.dense_s(lambda(j), g_factor(j));
@@ -279,6 +289,7 @@ class Vipss {
       c = nv;
       dconst = -nv.dot(mean);
       m_timings.build_h = seconds(t_start, Clock::now());
+      report_progress(params.progress, "vipss.build_h", 1.0);
     } else {
       run_general(Xn, lam, params, g, s, a, b, c, dconst, energy_n, t_start);
     }
@@ -405,6 +416,7 @@ class Vipss {
     System sys(Xn, m_solver, params.threads);
     auto t1 = Clock::now();
     m_timings.build_h = seconds(t_start, t1);
+    report_progress(params.progress, "vipss.build_h", 1.0);
     report_progress(params.progress, "vipss.init", 0.0);
 
     // Offsets: lambda0 + lambda_i; share the factor of G for equal values.
@@ -412,20 +424,24 @@ class Vipss {
     for (Scalar o : params.offsets) lambdas.push_back(lam + o);
     std::vector<LinearSolver> gf;
     for (Scalar l : lambdas) gf.push_back(sys.factor_g(l));
-    detail::OffsetFamily<System, LinearSolver, Scalar> family(sys, lambdas, gf);
+    detail::OffsetFamily<System, LinearSolver, Scalar> family(sys, lambdas, std::move(gf));
     Matrix V(N, family.count());
     m_eigen_info = m_eigen.compute(family, V, params);
     if (m_eigen_info != Info::Success && m_eigen_info != Info::NoConvergence)
       throw NumericalError("loft::Vipss", "the eigen policy failed", m_eigen_info);
     auto t2 = Clock::now();
     m_timings.init = seconds(t1, t2);
+    report_progress(params.progress, "vipss.init", 1.0);
     report_progress(params.progress, "vipss.optimize", 0.0);
 
     // H(lambda0) through a factor of S(lambda0).
     Index j0 = -1;
     for (std::size_t j = 0; j < lambdas.size(); ++j)
       if (lambdas[j] == lam) j0 = static_cast<Index>(j);
-    LinearSolver g0 = j0 >= 0 ? family.g_factor(j0) : sys.factor_g(lam);
+    // Keep only the factor of G0 + lambda0 I (the others would cost memory: n = 4000 gives
+    // 128 MB per offset).
+    LinearSolver g0 = j0 >= 0 ? family.release(j0) : sys.factor_g(lam);
+    if (j0 < 0) family.release(0);
     const LinearSolver sfac = sys.factor_s_in_place(lam, g0);
     detail::InverseObjective<LinearSolver, Scalar> obj(sfac, static_cast<int>(d));
 
@@ -472,6 +488,7 @@ class Vipss {
     energy_n = g.dot(b);
     auto t3 = Clock::now();
     m_timings.optimize = seconds(t2, t3);
+    report_progress(params.progress, "vipss.optimize", 1.0);
     report_progress(params.progress, "vipss.build_function", 0.0);
 
     // b = H g; (a; c, d) = -P^{-1} Q b; s = -lambda a (eq. 4.11).
@@ -485,6 +502,7 @@ class Vipss {
     dconst = -y(d);
     s = lam * x;
     m_timings.build_function = seconds(t3, Clock::now());
+    report_progress(params.progress, "vipss.build_function", 1.0);
   }
 
   LinearSolver m_solver{};

@@ -35,6 +35,13 @@ struct VipssParams {
   int max_iterations = 3000;
   /// Optimiser stop: relative energy decrease per iteration below this.
   Scalar tolerance = Scalar(1e-10);
+  /// Lockstep starts (one per offset): after `drop_after` iterations a start whose energy exceeds
+  /// `drop_ratio` × the least current energy among the starts is stopped (it keeps its energy and
+  /// can still win only if it is the least). 0 disables dropping. The published program's final
+  /// per-offset energies differ by factors of 1.3–4 (planck 2000: 1488 / 861 / 863 / 501 / 383).
+  Scalar drop_ratio = Scalar(1.3);
+  /// Iterations a start runs before it may be dropped (see `drop_ratio`).
+  int drop_after = 20;
   /// Initialisation offsets \f$\lambda_i\f$ added to \f$\tilde\lambda\f$ (section 4.4.1), in the
   /// normalised coordinates (data scaled into the \f$[-1,1]^d\f$ cube). One optimisation per
   /// offset.
@@ -56,6 +63,10 @@ struct VipssParams {
       bad("duplicate_tolerance", "must lie in [0, 1)");
     if (max_iterations < 0) bad("max_iterations", "must be >= 0");
     if (!(tolerance >= Scalar(0))) bad("tolerance", "must be >= 0");
+    if (!(drop_ratio == Scalar(0) || drop_ratio >= Scalar(1)) ||
+        !std::isfinite(static_cast<double>(drop_ratio)))
+      bad("drop_ratio", "must be 0 (off) or finite and >= 1");
+    if (drop_after < 0) bad("drop_after", "must be >= 0");
     if (offsets.empty()) bad("offsets", "needs at least one offset");
     for (Scalar o : offsets)
       if (!(o >= Scalar(0)) || !std::isfinite(static_cast<double>(o)))

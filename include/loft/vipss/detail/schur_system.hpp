@@ -26,6 +26,39 @@
 
 namespace loft::detail {
 
+/// `Y = A X` (`add = false`) or `Y += sign A X` for a thin `X`, the rows of `A` split over threads
+/// (Eigen does not parallelise products with fewer than a few columns; this reads `A` once).
+template <class MatA, class MatX, class MatY>
+void parallel_product(const MatA& A, const MatX& X, MatY& Y, int threads, int sign = 0) {
+  parallel_for(
+      0, A.rows(),
+      [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+        auto Yb = Y.middleRows(b, e - b);
+        if (sign == 0)
+          Yb.noalias() = A.middleRows(b, e - b) * X;
+        else if (sign > 0)
+          Yb.noalias() += A.middleRows(b, e - b) * X;
+        else
+          Yb.noalias() -= A.middleRows(b, e - b) * X;
+      },
+      threads, 256);
+}
+
+/// `Y += sign A^T X` for a thin `X`, the columns of `A` (rows of `Y`) split over threads.
+template <class MatA, class MatX, class MatY>
+void parallel_product_t(const MatA& A, const MatX& X, MatY& Y, int threads, int sign) {
+  parallel_for(
+      0, A.cols(),
+      [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+        auto Yb = Y.middleRows(b, e - b);
+        if (sign > 0)
+          Yb.noalias() += A.middleCols(b, e - b).transpose() * X;
+        else
+          Yb.noalias() -= A.middleCols(b, e - b).transpose() * X;
+      },
+      threads, 256);
+}
+
 template <class Kernel, class Scalar, class LinearSolver>
 class SchurSystem {
  public:
@@ -78,6 +111,7 @@ class SchurSystem {
   auto W() const { return m_W.bottomRows(m_n - m_k); }
   auto W() { return m_W.bottomRows(m_n - m_k); }
   const Matrix& C() const { return m_C; }
+  int threads() const { return m_threads; }
 
   /// A fresh factor of \f$G_0+\lambda I\f$.
   LinearSolver factor_g(Scalar lambda) const {
