@@ -1,4 +1,6 @@
-// The same reconstruction with every policy (default, reference, user-written mocks, adapters).
+// The same reconstructions (circle, sphere, torus; tests/vipss/policy_checks.hpp) with the
+// default, reference and user-written mock policies. The adapters run the same body in
+// tests/vipss/adapters_*.cpp.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -6,7 +8,7 @@
 #include <Eigen/Cholesky>
 
 #include "loft/vipss.hpp"
-#include "test_util.hpp"
+#include "policy_checks.hpp"
 
 namespace {
 // A user-written eigen policy: block power iteration on H^{-1} (largest eigenvalue of S).
@@ -70,50 +72,49 @@ struct LltSolver {
   void solve_lower_in_place(Eigen::Ref<Matrix> B) const { llt.matrixL().solveInPlace(B); }
 };
 
-template <class V>
-void check_torus(V& v, double reference_energy) {
-  Eigen::MatrixXd P, N;
-  vipss_test::torus_points(12, 6, 1.0, 0.45, P, N);
-  v.compute(P);
-  REQUIRE(v.info() == loft::Info::Success);
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    CHECK(v.normals().row(i).dot(N.row(i)) > 0.95);
-    CHECK(std::abs(v.function().value(P.row(i).transpose())) < 1e-9);
-  }
-  if (reference_energy > 0) CHECK(v.energy() == Approx(reference_energy).epsilon(1e-5));
-}
-double default_energy() {
-  Eigen::MatrixXd P, N;
-  vipss_test::torus_points(12, 6, 1.0, 0.45, P, N);
-  return loft::Vipss<3>(P).energy();
-}
 }  // namespace
 
-TEST_CASE("policies: default, reference and user-written policies agree", "[vipss][policies]") {
-  const double e0 = default_energy();
-  SECTION("default") {
-    loft::Vipss<3> v;
-    check_torus(v, e0);
+using vipss_policy::run_all;
+using Chol = loft::CholeskySolver<double>;
+using Lanczos = loft::LanczosEigen<double>;
+using Lbfgs = loft::SphereLbfgs<double>;
+
+TEST_CASE("policies: default policies pass the shared body", "[vipss][policies]") {
+  run_all(Chol(), Lanczos(), Lbfgs());
+}
+
+TEST_CASE("policies: reference DenseEigen passes the shared body", "[vipss][policies]") {
+  run_all(Chol(), loft::DenseEigen<double>(), Lbfgs());
+}
+
+TEST_CASE("policies: user-written mock policies pass the shared body", "[vipss][policies]") {
+  SECTION("mock eigen policy (power iteration)") {
+    run_all(Chol(), PowerEigen(), Lbfgs());
+    vipss_policy::VipssWith<3, Chol, PowerEigen, Lbfgs> v;
+    Eigen::MatrixXd P, N;
+    vipss_policy::torus(P, N);
+    v.compute(P);
+    CHECK(v.eigen_policy().calls == 1);  // the policy object is the one Vipss uses
   }
-  SECTION("reference DenseEigen") {
-    loft::Vipss<3, double, loft::TriharmonicKernel, loft::CholeskySolver<double>,
-                loft::DenseEigen<double>>
-        v;
-    check_torus(v, e0);
+  SECTION("mock optimiser (projected gradient)") {
+    run_all(Chol(), Lanczos(), ProjectedGradient());
   }
-  SECTION("mock eigen policy") {
-    loft::Vipss<3, double, loft::TriharmonicKernel, loft::CholeskySolver<double>, PowerEigen> v;
-    check_torus(v, e0);
-    CHECK(v.eigen_policy().calls == 1);
+  SECTION("mock linear solver (Eigen::LLT)") {
+    run_all(LltSolver(), Lanczos(), Lbfgs());
   }
-  SECTION("mock optimiser") {
-    loft::Vipss<3, double, loft::TriharmonicKernel, loft::CholeskySolver<double>,
-                loft::LanczosEigen<double>, ProjectedGradient>
-        v;
-    check_torus(v, e0);
-  }
-  SECTION("mock linear solver") {
-    loft::Vipss<3, double, loft::TriharmonicKernel, LltSolver> v;
-    check_torus(v, e0);
-  }
+}
+
+TEST_CASE("policies: LanczosEigen matches a full decomposition on explicit matrices",
+          "[vipss][policies]") {
+  const vipss_policy::ExplicitFamily fam(vipss_policy::random_spd(40, 3, 5u));
+  Eigen::MatrixXd V(40, 3);
+  loft::VipssParams<double> params;
+  params.eigen_tolerance = 1e-12;
+  loft::LanczosEigen<double> lanczos;
+  CHECK(lanczos.compute(fam, V, params) == loft::Info::Success);
+  vipss_policy::check_smallest_eigenvectors(fam, V, 1e-8);
+  loft::DenseEigen<double> dense;
+  Eigen::MatrixXd Vd(40, 3);
+  CHECK(dense.compute(fam, Vd, params) == loft::Info::Success);
+  vipss_policy::check_smallest_eigenvectors(fam, Vd, 1e-10);
 }
