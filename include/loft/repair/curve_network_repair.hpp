@@ -77,12 +77,14 @@ struct RepairStats {
   int iterations = 0;             ///< accepted label flips over all runs
   int qp_solves = 0;              ///< QPs solved by the greedy search
   int runs = 0;                   ///< greedy runs (1 + re-runs)
-  int unshared_line_points = 0;   ///< Steiner points on lines that could not be shared
-  double time_preprocess = 0;     ///< seconds: discretisation, functions, energies
-  double time_initial = 0;        ///< seconds: initial labels
-  double time_update = 0;         ///< seconds: reductions and greedy updates
-  double time_output = 0;         ///< seconds: interface extraction and fairing
-  double time_total = 0;          ///< seconds: everything
+  int reductions = 0;  ///< Schur reductions computed (a plane is reduced again in a re-run only
+                       ///< if its kept vertices changed)
+  int unshared_line_points = 0;  ///< Steiner points on lines that could not be shared
+  double time_preprocess = 0;    ///< seconds: discretisation, functions, energies
+  double time_initial = 0;       ///< seconds: initial labels
+  double time_update = 0;        ///< seconds: reductions and greedy updates
+  double time_output = 0;        ///< seconds: interface extraction and fairing
+  double time_total = 0;         ///< seconds: everything
 };
 
 /// Repairs an inconsistent curve network (dissertation ch. 3).
@@ -192,6 +194,11 @@ class CurveNetworkRepair {
     gp.threads = params.threads;
     gp.progress = params.progress;
     bool first = true;
+    // Schur reductions per plane, kept across the re-runs: a plane whose kept vertices did not
+    // change keeps its reduced block and inverse
+    std::vector<SchurReduction<Scalar>> red(static_cast<std::size_t>(np));
+    std::vector<std::vector<int>> red_kept(static_cast<std::size_t>(np));
+    std::vector<Matrix> red_N(static_cast<std::size_t>(np)), red_Ninv(static_cast<std::size_t>(np));
     for (int run = 0; run <= params.max_reruns; ++run) {
       std::vector<int> S;
       for (int g = 0; g < nI; ++g)
@@ -212,16 +219,21 @@ class CurveNetworkRepair {
           kept_s[std::size_t(h.first)].push_back(int(s));
         }
       std::vector<int> block_of(std::size_t(np), -1);
-      std::vector<SchurReduction<Scalar>> red(static_cast<std::size_t>(np));
       int offset = 0;
       for (int p = 0; p < np; ++p) {
         if (kept[std::size_t(p)].empty()) continue;
         const int m = int(m_R[std::size_t(p)].size());
-        red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)], m, params.lambda,
-                                    kept[std::size_t(p)]);
+        if (kept[std::size_t(p)] != red_kept[std::size_t(p)]) {
+          red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)], m, params.lambda,
+                                      kept[std::size_t(p)]);
+          red_kept[std::size_t(p)] = kept[std::size_t(p)];
+          red_N[std::size_t(p)] = red[std::size_t(p)].reduced();
+          red_Ninv[std::size_t(p)] = red[std::size_t(p)].reduced_inverse();
+          ++m_stats.reductions;
+        }
         block_of[std::size_t(p)] = int(lp.blocks.size());
-        lp.blocks.push_back(red[std::size_t(p)].reduced());
-        lp.block_inverses.push_back(red[std::size_t(p)].reduced_inverse());
+        lp.blocks.push_back(red_N[std::size_t(p)]);
+        lp.block_inverses.push_back(red_Ninv[std::size_t(p)]);
         lp.block_offset.push_back(offset);
         lp.block_labels.push_back(m_R[std::size_t(p)]);
         for (std::size_t k = 0; k < kept[std::size_t(p)].size(); ++k) {
