@@ -4,7 +4,7 @@ loft_add_test(test_vipss SOURCES vipss.cpp hermite.cpp policies.cpp)
 # only when its adapter target exists.
 set(_vipss_adapter_srcs "")
 set(_vipss_adapter_libs "")
-foreach(_a IN ITEMS spectra lapacke nlopt)
+foreach(_a IN ITEMS spectra lapacke lbfgspp nlopt)
   if(TARGET loft::${_a})
     list(APPEND _vipss_adapter_srcs adapters_${_a}.cpp)
     list(APPEND _vipss_adapter_libs loft::${_a})
