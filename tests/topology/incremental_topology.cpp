@@ -4,7 +4,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstdlib>
 #include <random>
 #include <tuple>
 
@@ -94,7 +93,6 @@ void check_random_flips(const loft::SimplicialComplex& cx, Eigen::VectorXi L, in
 
 TEST_CASE("incremental topology K=3: every flip equals label_topology from scratch", "[topology]") {
   std::mt19937 rng(11);
-  const bool asan = std::getenv("LOFT_SANITIZER_BUILD") != nullptr;
   auto g = loft::grid_tetrahedralization<double>(7, 6, 7, Eigen::Vector3d(-1, -1, -1),
                                                  Eigen::Vector3d(1, 1, 1));
   loft::SimplexMesh<double, 3, 3> mesh(g.V, g.S);
@@ -103,12 +101,12 @@ TEST_CASE("incremental topology K=3: every flip equals label_topology from scrat
   for (int trial = 0; trial < 6; ++trial) {
     const int n = 2 + trial % 3;
     const double noise = trial < 3 ? 0.0 : 0.3;
-    check_random_flips(cx, blob_labels(g.V, n, noise, rng), n, asan ? 60 : 300, rng, stats);
+    check_random_flips(cx, blob_labels(g.V, n, noise, rng), n, 300, rng, stats);
   }
   // Uniformly random labels: many tiny components.
   Eigen::VectorXi L(cx.num_vertices());
   for (int v = 0; v < L.size(); ++v) L(v) = static_cast<int>(rng() % 3);
-  check_random_flips(cx, L, 3, asan ? 60 : 300, rng, stats);
+  check_random_flips(cx, L, 3, 300, rng, stats);
   CHECK(stats.local > 10);
   CHECK(stats.flooded > 50);
   CHECK(stats.overflow > 0);
