@@ -93,7 +93,9 @@ void BM_Evaluate(benchmark::State& state) {
 }
 BENCHMARK(BM_Evaluate)
     ->Arg(500)
+    ->Arg(1000)
     ->Arg(2000)
+    ->Arg(4000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->MeasureProcessCPUTime()
