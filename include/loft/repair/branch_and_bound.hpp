@@ -102,33 +102,8 @@ class BranchAndBoundLabels {
   BranchAndBoundLabels& compute(const std::vector<std::vector<int>>& candidates, Builder&& build,
                                 const Params& params = Params(),
                                 const std::vector<int>& initial = {}) {
-    params.check();
-    const char* where = "loft::BranchAndBoundLabels::compute";
+    start(candidates, params, initial);
     const std::size_t N = candidates.size();
-    for (std::size_t k = 0; k < N; ++k)
-      if (candidates[k].empty())
-        throw InvalidInput(where, "vertex " + std::to_string(k) + " has no candidate label");
-    if (!initial.empty()) {
-      if (initial.size() != N)
-        throw InvalidInput(where, "initial has " + std::to_string(initial.size()) +
-                                      " labels, expected " + std::to_string(N));
-      for (std::size_t k = 0; k < N; ++k)
-        if (std::find(candidates[k].begin(), candidates[k].end(), initial[k]) ==
-            candidates[k].end())
-          throw InvalidInput(where, "initial label " + std::to_string(initial[k]) + " of vertex " +
-                                        std::to_string(k) + " is not one of its candidates");
-    }
-    m_params = params;
-    m_candidates = candidates;
-    m_info = Info::NotComputed;
-    m_nodes = 0;
-    m_qp_solves = 0;
-    m_stopped = false;
-    m_failed = false;
-    m_best = std::numeric_limits<Scalar>::infinity();
-    m_labels.clear();
-    m_solution.resize(0);
-    m_closed = 0.0;
 
     std::vector<int> assign(N, -1);
     Vector x;
