@@ -4,6 +4,8 @@
 #include <map>
 #include <set>
 
+#include <Eigen/Geometry>
+
 #include "loft/core/simplex_mesh.hpp"
 #include "loft/interface/dual_interface.hpp"
 #include "loft/interface/grid_mesh.hpp"
@@ -71,6 +73,71 @@ TEST_CASE("dual_interface K=3: triangulated sphere is watertight with chi = 2", 
   for (int p = 0; p < D.num_polygons(); ++p)
     for (int k = D.polygon_offsets[p]; k < D.polygon_offsets[p + 1]; ++k)
       CHECK(D.primal[D.polygon_vertices[k]].dimension == 3);
+}
+
+TEST_CASE("dual_interface K=3 orientation: normals point from the first label to the second",
+          "[interface]") {
+  auto g = loft::grid_tetrahedralization<double>(8, 7, 8, Eigen::Vector3d(-1, -1, -1),
+                                                 Eigen::Vector3d(1, 1, 1));
+  loft::SimplexMesh<double, 3, 3> mesh(g.V, g.S);
+  const double r = 0.6;
+  // Label 1 inside a ball, 0 outside; then a half-space cut through the box boundary.
+  for (int variant = 0; variant < 2; ++variant) {
+    Eigen::VectorXi L(g.V.rows());
+    for (int v = 0; v < g.V.rows(); ++v)
+      L(v) = variant == 0 ? (g.V.row(v).norm() < r ? 1 : 0) : (g.V(v, 2) > 0.05 ? 1 : 0);
+    loft::DualInterfaceOptions o;
+    o.triangulate = true;
+    auto D = loft::dual_interface(mesh, L, o);
+    REQUIRE(D.num_polygons() > 0);
+    // Every fan triangle's normal has a positive component along x_b - x_a of its polygon's
+    // primal edge (the ring winds once around the edge).
+    int t = 0;
+    for (int p = 0; p < D.num_polygons(); ++p) {
+      const Eigen::RowVector3d ab = g.V.row(D.polygon_edges(p, 1)) - g.V.row(D.polygon_edges(p, 0));
+      const int sides = D.polygon_offsets[p + 1] - D.polygon_offsets[p];
+      const bool boundary =
+          D.primal[D.polygon_vertices[D.polygon_offsets[p + 1] - 1]].dimension == 1;
+      for (int k = 0; k < sides - (boundary ? 2 : 0); ++k, ++t) {
+        const Eigen::RowVector3d x0 = D.vertices.row(D.triangles(t, 0)),
+                                 x1 = D.vertices.row(D.triangles(t, 1)),
+                                 x2 = D.vertices.row(D.triangles(t, 2));
+        REQUIRE((x1 - x0).cross(x2 - x0).dot(ab) > 0);
+      }
+    }
+    REQUIRE(t == D.triangles.rows());
+    // Flipped where label 0 comes first, the triangles bound the region of label 1 with
+    // outward normals: each directed interior edge is matched by its reverse, and for the ball
+    // the enclosed (signed) volume is positive and close to the ball's.
+    std::map<std::pair<int, int>, int> directed;
+    double vol = 0;
+    for (int k = 0; k < D.triangles.rows(); ++k) {
+      int q[3] = {D.triangles(k, 0), D.triangles(k, 1), D.triangles(k, 2)};
+      if (D.triangle_labels(k, 0) == 0) std::swap(q[1], q[2]);
+      for (int j = 0; j < 3; ++j) ++directed[{q[j], q[(j + 1) % 3]}];
+      vol += D.vertices.row(q[0]).dot(D.vertices.row(q[1]).cross(D.vertices.row(q[2]))) / 6;
+    }
+    int unmatched = 0;
+    for (const auto& kv : directed) {
+      const auto it = directed.find({kv.first.second, kv.first.first});
+      const int rev = it == directed.end() ? 0 : it->second;
+      if (rev != kv.second) ++unmatched;
+    }
+    if (variant == 0) {
+      CHECK(unmatched == 0);
+      CHECK(vol == Approx(4.0 / 3.0 * M_PI * r * r * r).epsilon(0.25));
+    } else {
+      CHECK(unmatched > 0);  // open along the box boundary
+      for (const auto& kv : directed) {
+        const Eigen::RowVector3d m =
+            0.5 * (D.vertices.row(kv.first.first) + D.vertices.row(kv.first.second));
+        if ((m.array().abs() < 1 - 1e-9).all()) {
+          const auto it = directed.find({kv.first.second, kv.first.first});
+          CHECK((it != directed.end() && it->second == kv.second));
+        }
+      }
+    }
+  }
 }
 
 TEST_CASE("dual_interface K=3: three labels touching the boundary", "[interface]") {

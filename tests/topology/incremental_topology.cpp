@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
+#include <map>
 #include <random>
 #include <tuple>
 
@@ -13,6 +15,7 @@
 #include "loft/topology/detail/incremental_topology.hpp"
 #include "loft/topology/enumerate_topologies.hpp"
 #include "loft/topology/label_topology.hpp"
+#include "loft/topology/link.hpp"
 
 namespace {
 using Key = std::tuple<int, int, int, int>;  // genus, boundary loops, holes, euler
@@ -110,6 +113,121 @@ TEST_CASE("incremental topology K=3: every flip equals label_topology from scrat
   CHECK(stats.local > 10);
   CHECK(stats.flooded > 50);
   CHECK(stats.overflow > 0);
+}
+
+namespace {
+// The surface vertices of label i in L, with the component index single_label_topology gives.
+std::vector<std::pair<int, int>> fresh_node_comps(const loft::SimplicialComplex& cx,
+                                                  const Eigen::VectorXi& L, int i,
+                                                  loft::detail::SingleLabelScratch& sc) {
+  std::vector<int> border;
+  for (int e = 0; e < cx.num_edges(); ++e) {
+    const int a = cx.edge(e)[0], b = cx.edge(e)[1];
+    if (L(a) == i && L(b) != i) border.push_back(a);
+    if (L(b) == i && L(a) != i) border.push_back(b);
+  }
+  std::sort(border.begin(), border.end());
+  border.erase(std::unique(border.begin(), border.end()), border.end());
+  std::vector<int> nc(2 * static_cast<std::size_t>(cx.num_edges()), -1);
+  loft::detail::single_label_topology(cx, L.data(), i, border, sc, nc.data());
+  std::vector<std::pair<int, int>> out;
+  for (int e = 0; e < cx.num_edges(); ++e)
+    for (int s = 0; s < 2; ++s)
+      if (L(cx.edge(e)[s]) == i && L(cx.edge(e)[1 - s]) != i)
+        out.emplace_back(2 * e + s, nc[2 * e + s]);
+  return out;
+}
+
+// Random flips through the tracked mode (K = 3): the critical sides (link test) by
+// track_update, the others by track_assign, as the enumeration does. After every flip the
+// tracked components equal label_topology, and the identities of the surface vertices induce
+// exactly the partition into components of a from-scratch analysis.
+void check_tracked_flips(const loft::SimplicialComplex& cx, Eigen::VectorXi L, int n, int flips,
+                         std::mt19937& rng, loft::detail::IncrementalStats& stats) {
+  loft::detail::IncrementalTopology inc(cx);
+  loft::detail::SingleLabelScratch sc;
+  sc.init(cx);
+  auto rebuild = [&](int i) {
+    std::vector<int> border;
+    for (const auto& p : fresh_node_comps(cx, L, i, sc)) {
+      const auto& e = cx.edge(p.first / 2);
+      border.push_back(e[static_cast<std::size_t>(p.first % 2)]);
+    }
+    std::sort(border.begin(), border.end());
+    border.erase(std::unique(border.begin(), border.end()), border.end());
+    inc.track_rebuild(L.data(), i, border, sc);
+  };
+  inc.tracked.labels.assign(static_cast<std::size_t>(n), {});
+  for (int i = 0; i < n; ++i) rebuild(i);
+  int checked_ids = 0;
+  for (int f = 0; f < flips; ++f) {
+    const int v = static_cast<int>(rng() % static_cast<unsigned>(cx.num_vertices()));
+    const auto star = cx.star(v);
+    const int s = star.first[rng() % static_cast<unsigned>(star.second - star.first)];
+    int b = L(cx.vertex(s, static_cast<int>(rng() % 4)));
+    if (rng() % 10 == 0) b = static_cast<int>(rng() % static_cast<unsigned>(n));
+    const int a = L(v);
+    if (a == b) continue;
+    const int budget = rng() % 5 == 0 ? 8 : 1 << 30;
+    bool critical[2], ok[2] = {true, true};
+    for (int side = 0; side < 2; ++side) {
+      const int i = side == 0 ? a : b;
+      critical[side] = loft::is_topological_event(cx, v, L, i);
+      if (critical[side]) ok[side] = inc.track_update(L.data(), v, a, b, i, budget);
+      REQUIRE(L(v) == a);
+    }
+    L(v) = b;
+    for (int side = 0; side < 2; ++side)
+      if (!critical[side] && ok[side]) ok[side] = inc.track_assign(L.data(), v, side == 0 ? a : b);
+    for (int side = 0; side < 2; ++side)
+      if (!ok[side]) rebuild(side == 0 ? a : b);
+    const auto fresh = loft::label_topology(cx, L, n);
+    for (int i = 0; i < n; ++i) {
+      std::vector<loft::TopologyComponent> mine;
+      inc.tracked.labels[static_cast<std::size_t>(i)].sorted(mine);
+      REQUIRE(keys(mine) == keys(fresh.labels[static_cast<std::size_t>(i)]));
+      // Same identity <=> same component, and every identity is a live component.
+      std::map<int, int> id_to_fresh, fresh_to_id;
+      for (const auto& p : fresh_node_comps(cx, L, i, sc)) {
+        const int id = inc.tracked.node_comp[static_cast<std::size_t>(p.first)];
+        REQUIRE(inc.tracked.labels[static_cast<std::size_t>(i)].valid(id));
+        REQUIRE(id_to_fresh.emplace(id, p.second).first->second == p.second);
+        REQUIRE(fresh_to_id.emplace(p.second, id).first->second == id);
+        ++checked_ids;
+      }
+      REQUIRE(id_to_fresh.size() == mine.size());
+    }
+  }
+  CHECK(checked_ids > 0);
+  stats.local += inc.stats.local;
+  stats.flooded += inc.stats.flooded;
+  stats.overflow += inc.stats.overflow;
+  stats.ambiguous += inc.stats.ambiguous;
+  stats.at_boundary_traced += inc.stats.at_boundary_traced;
+}
+}  // namespace
+
+TEST_CASE("tracked incremental topology K=3: identities name the components after every flip",
+          "[topology]") {
+  std::mt19937 rng(13);
+  auto g = loft::grid_tetrahedralization<double>(7, 6, 7, Eigen::Vector3d(-1, -1, -1),
+                                                 Eigen::Vector3d(1, 1, 1));
+  loft::SimplexMesh<double, 3, 3> mesh(g.V, g.S);
+  const loft::SimplicialComplex cx(mesh);
+  loft::detail::IncrementalStats stats;
+  const int flips = std::getenv("LOFT_SANITIZER_BUILD") ? 120 : 300;
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 2 + trial % 3;
+    check_tracked_flips(cx, blob_labels(g.V, n, trial < 3 ? 0.0 : 0.3, rng), n, flips, rng, stats);
+  }
+  Eigen::VectorXi L(cx.num_vertices());
+  for (int v = 0; v < L.size(); ++v) L(v) = static_cast<int>(rng() % 3);
+  check_tracked_flips(cx, L, 3, flips, rng, stats);
+  CHECK(stats.local > 10);    // the open component was named by its identity
+  CHECK(stats.flooded > 50);  // every component at v finished
+  CHECK(stats.overflow > 0);  // small budgets: given up and rebuilt
+  CHECK(stats.ambiguous == 0);
+  CHECK(stats.at_boundary_traced > 10);  // boundary curves through v traced
 }
 
 TEST_CASE("incremental topology K=2: every flip equals label_topology from scratch", "[topology]") {

@@ -39,7 +39,10 @@ struct DualInterface {
   /// `#D` records: the primal simplex each dual vertex is the barycentre of.
   std::vector<PrimalSimplex> primal;
   /// `#P + 1` offsets into `polygon_vertices` (CSR): polygon p is
-  /// `polygon_vertices[polygon_offsets[p] .. polygon_offsets[p+1])`, in cyclic order.
+  /// `polygon_vertices[polygon_offsets[p] .. polygon_offsets[p+1])`, in cyclic order. For K = 3
+  /// in Dim = 3 the order is such that the polygon's normal (right-hand rule) points from the
+  /// primal edge's first vertex `a` to `b`, i.e. from the region of `polygon_labels(p, 0)` into
+  /// that of `polygon_labels(p, 1)`.
   std::vector<int> polygon_offsets{0};
   /// Concatenated vertex indices of all polygons (segments when K = 2).
   std::vector<int> polygon_vertices;
@@ -48,7 +51,8 @@ struct DualInterface {
   /// `#P × 2`: the labels `(L(a), L(b))` the polygon separates. For K = 2 in Dim = 2 each segment
   /// is oriented so that `a`, hence label `polygon_labels(p, 0)`, lies on its LEFT.
   Eigen::Matrix<int, Eigen::Dynamic, 2> polygon_labels;
-  /// K = 3 with `triangulate`: `#T × 3` triangles of the polygons.
+  /// K = 3 with `triangulate`: `#T × 3` triangles of the polygons, oriented as their polygons
+  /// (Dim = 3: normal from `polygon_labels(p, 0)` to `polygon_labels(p, 1)`).
   Eigen::Matrix<int, Eigen::Dynamic, 3> triangles;
   /// K = 3 with `triangulate`: `#T × 2` labels of each triangle (those of its polygon).
   Eigen::Matrix<int, Eigen::Dynamic, 2> triangle_labels;
@@ -218,6 +222,25 @@ dual_interface(const Mesh& mesh, const Eigen::VectorXi& L, const DualInterfaceOp
       if (boundary) {
         poly.push_back(face_point(last_face, ring[static_cast<std::size_t>(cur)][0]));
         poly.push_back(edge_point(e, first[0]));
+      }
+      if (dim == 3) {
+        // Orient the ring so that its (Newell) normal points from a to b. Reversing all but
+        // the closing edge midpoint of a boundary chain reverses the cycle and keeps the
+        // midpoint last.
+        Scalar nrm[3] = {0, 0, 0};
+        const std::size_t m = poly.size();
+        for (std::size_t k = 0; k < m; ++k) {
+          const Scalar* p0 = &coords[static_cast<std::size_t>(poly[k] * dim)];
+          const Scalar* p1 = &coords[static_cast<std::size_t>(poly[(k + 1) % m] * dim)];
+          nrm[0] += (p0[1] - p1[1]) * (p0[2] + p1[2]);
+          nrm[1] += (p0[2] - p1[2]) * (p0[0] + p1[0]);
+          nrm[2] += (p0[0] - p1[0]) * (p0[1] + p1[1]);
+        }
+        Scalar dot = 0;
+        for (int d = 0; d < 3; ++d)
+          dot += nrm[d] * (static_cast<Scalar>(T::coordinate(mesh, b, d)) -
+                           static_cast<Scalar>(T::coordinate(mesh, a, d)));
+        if (dot < 0) std::reverse(poly.begin(), poly.end() - mid_needed);
       }
       if (opts.triangulate) {
         const int m = edge_point(e, first[0]);

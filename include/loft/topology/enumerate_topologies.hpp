@@ -19,6 +19,7 @@
 #include "loft/core/progress.hpp"
 #include "loft/interface/labels.hpp"
 #include "loft/topology/detail/incremental_topology.hpp"
+#include "loft/topology/detail/single_label_topology.hpp"
 #include "loft/topology/label_topology.hpp"
 #include "loft/topology/ray_sampling.hpp"
 #include "loft/topology/simplicial_complex.hpp"
@@ -133,209 +134,6 @@ struct TopologyCandidate {
 };
 
 namespace detail {
-/// Per-thread state for computing the topology of one label from its vertex list only, in time
-/// proportional to the label's region (stamps avoid clearing mesh-sized arrays).
-struct SingleLabelScratch {
-  std::vector<int> tet_stamp, edge_stamp, edge_local, face_stamp;
-  int stamp = 0;
-  std::vector<int> tets, parent, bparent, vertex_local;
-  std::vector<char> on_boundary;
-  std::vector<std::array<int, 2>> sedges;
-  void init(const SimplicialComplex& cx) {
-    tet_stamp.assign(static_cast<std::size_t>(cx.num_simplices()), 0);
-    edge_stamp.assign(static_cast<std::size_t>(cx.num_edges()), 0);
-    edge_local.assign(static_cast<std::size_t>(cx.num_edges()), -1);
-    face_stamp.assign(static_cast<std::size_t>(cx.simplex_dimension() == 3 ? cx.num_faces() : 0),
-                      0);
-    stamp = 0;
-  }
-  static int find(std::vector<int>& p, int x) {
-    while (p[static_cast<std::size_t>(x)] != x) {
-      p[static_cast<std::size_t>(x)] = p[static_cast<std::size_t>(p[x])];
-      x = p[static_cast<std::size_t>(x)];
-    }
-    return x;
-  }
-};
-
-/// Topology of `label` (components sorted). For K = 2, `members` must list every vertex that
-/// carries `label`; for K = 3 it suffices to list those with a neighbour of another label (the
-/// marching-tetrahedra surface lies in their stars), in time proportional to the surface.
-inline std::vector<TopologyComponent> single_label_topology(const SimplicialComplex& cx,
-                                                            const int* L, int label,
-                                                            const std::vector<int>& members,
-                                                            SingleLabelScratch& sc) {
-  ++sc.stamp;
-  const int st = sc.stamp;
-  std::vector<TopologyComponent> comps;
-  if (cx.simplex_dimension() == 2) {
-    // Region components: union-find over member vertices (local ids via edge_local reuse).
-    sc.parent.resize(members.size());
-    // Vertex -> local id (valid for members only; every member is written before use).
-    if (sc.vertex_local.size() < static_cast<std::size_t>(cx.num_vertices()))
-      sc.vertex_local.assign(static_cast<std::size_t>(cx.num_vertices()), -1);
-    for (std::size_t k = 0; k < members.size(); ++k) {
-      sc.parent[k] = static_cast<int>(k);
-      sc.vertex_local[static_cast<std::size_t>(members[k])] = static_cast<int>(k);
-    }
-    auto local = [&](int v) { return sc.vertex_local[static_cast<std::size_t>(v)]; };
-    sc.sedges.clear();
-    for (int u : members) {
-      const auto star = cx.star(u);
-      for (const int* p = star.first; p != star.second; ++p) {
-        const int s = *p;
-        for (int l = 0; l < 3; ++l) {
-          const int e = cx.simplex_edge(s, l);
-          if (sc.edge_stamp[static_cast<std::size_t>(e)] == st) continue;
-          const int a = cx.edge(e)[0], b = cx.edge(e)[1];
-          if (a != u && b != u) continue;
-          if (L[a] != label || L[b] != label) continue;
-          sc.edge_stamp[static_cast<std::size_t>(e)] = st;
-          sc.sedges.push_back({local(a), local(b)});
-          const int ra = SingleLabelScratch::find(sc.parent, local(a)),
-                    rb = SingleLabelScratch::find(sc.parent, local(b));
-          if (ra != rb) sc.parent[static_cast<std::size_t>(ra)] = rb;
-        }
-      }
-    }
-    // Count per root.
-    std::vector<int> root_comp(members.size(), -1);
-    for (std::size_t k = 0; k < members.size(); ++k) {
-      const int r = SingleLabelScratch::find(sc.parent, static_cast<int>(k));
-      if (root_comp[static_cast<std::size_t>(r)] < 0) {
-        root_comp[static_cast<std::size_t>(r)] = static_cast<int>(comps.size());
-        comps.emplace_back();
-      }
-      ++comps[static_cast<std::size_t>(root_comp[static_cast<std::size_t>(r)])].vertices;
-    }
-    for (const auto& e : sc.sedges)
-      ++comps[static_cast<std::size_t>(
-                  root_comp[static_cast<std::size_t>(SingleLabelScratch::find(sc.parent, e[0]))])]
-            .edges;
-    for (int u : members) {
-      const auto star = cx.star(u);
-      for (const int* p = star.first; p != star.second; ++p) {
-        const int s = *p;
-        int mine = 0, minv = u;
-        for (int k = 0; k < 3; ++k) {
-          const int x = cx.vertex(s, k);
-          mine += L[x] == label;
-          minv = std::min(minv, x);
-        }
-        if (mine == 3 && minv == u)
-          ++comps[static_cast<std::size_t>(root_comp[static_cast<std::size_t>(
-                      SingleLabelScratch::find(sc.parent, local(u)))])]
-                .faces;
-      }
-    }
-    for (auto& k : comps) {
-      k.euler = k.vertices - k.edges + k.faces;
-      k.holes = 1 - k.euler;
-      k.boundary_loops = k.holes + 1;
-    }
-    std::sort(comps.begin(), comps.end());
-    return comps;
-  }
-  // K = 3: the marching-tetrahedra surface of the label's indicator, inside the mixed tets.
-  sc.tets.clear();
-  for (int u : members) {
-    const auto star = cx.star(u);
-    for (const int* p = star.first; p != star.second; ++p) {
-      const int s = *p;
-      if (sc.tet_stamp[static_cast<std::size_t>(s)] == st) continue;
-      sc.tet_stamp[static_cast<std::size_t>(s)] = st;
-      bool mixed = false;
-      for (int k = 0; k < 4; ++k) mixed = mixed || L[cx.vertex(s, k)] != label;
-      if (mixed) sc.tets.push_back(s);
-    }
-  }
-  int nodes = 0;
-  sc.parent.clear();
-  sc.bparent.clear();
-  sc.on_boundary.clear();
-  sc.sedges.clear();
-  auto node_of = [&](int e) {
-    if (sc.edge_stamp[static_cast<std::size_t>(e)] != st) {
-      sc.edge_stamp[static_cast<std::size_t>(e)] = st;
-      sc.edge_local[static_cast<std::size_t>(e)] = nodes++;
-      sc.parent.push_back(nodes - 1);
-      sc.bparent.push_back(nodes - 1);
-      sc.on_boundary.push_back(0);
-    }
-    return sc.edge_local[static_cast<std::size_t>(e)];
-  };
-  std::vector<int> tet_node(sc.tets.size());
-  for (std::size_t q = 0; q < sc.tets.size(); ++q) {
-    const int s = sc.tets[q];
-    bool in[4];
-    for (int k = 0; k < 4; ++k) in[k] = L[cx.vertex(s, k)] == label;
-    int any = -1;
-    for (int le = 0; le < 6; ++le) {
-      const auto ab = SimplicialComplex::local_edge(3, le);
-      if (in[ab[0]] != in[ab[1]]) {
-        const int nd = node_of(cx.simplex_edge(s, le));
-        if (any < 0) any = nd;
-      }
-    }
-    tet_node[q] = any;
-    for (int k = 0; k < 4; ++k) {
-      const int f = cx.simplex_face(s, k);
-      if (sc.face_stamp[static_cast<std::size_t>(f)] == st) continue;
-      int lv[3], m = 0, cnt = 0;
-      for (int j = 0; j < 4; ++j)
-        if (j != k) {
-          lv[m++] = j;
-          cnt += in[j];
-        }
-      sc.face_stamp[static_cast<std::size_t>(f)] = st;
-      if (cnt == 0 || cnt == 3) continue;
-      int sep[2], ns = 0;
-      for (int a = 0; a < 3; ++a)
-        for (int b = a + 1; b < 3; ++b)
-          if (in[lv[a]] != in[lv[b]])
-            sep[ns++] =
-                node_of(cx.simplex_edge(s, SimplicialComplex::local_edge_index3(lv[a], lv[b])));
-      sc.sedges.push_back({sep[0], sep[1]});
-      int ra = SingleLabelScratch::find(sc.parent, sep[0]),
-          rb = SingleLabelScratch::find(sc.parent, sep[1]);
-      if (ra != rb) sc.parent[static_cast<std::size_t>(ra)] = rb;
-      if (cx.face_simplex_count(f) == 1) {
-        sc.on_boundary[static_cast<std::size_t>(sep[0])] = 1;
-        sc.on_boundary[static_cast<std::size_t>(sep[1])] = 1;
-        ra = SingleLabelScratch::find(sc.bparent, sep[0]);
-        rb = SingleLabelScratch::find(sc.bparent, sep[1]);
-        if (ra != rb) sc.bparent[static_cast<std::size_t>(ra)] = rb;
-      }
-    }
-  }
-  std::vector<int> root_comp(static_cast<std::size_t>(nodes), -1);
-  auto comp_of = [&](int nd) -> TopologyComponent& {
-    const int r = SingleLabelScratch::find(sc.parent, nd);
-    if (root_comp[static_cast<std::size_t>(r)] < 0) {
-      root_comp[static_cast<std::size_t>(r)] = static_cast<int>(comps.size());
-      comps.emplace_back();
-    }
-    return comps[static_cast<std::size_t>(root_comp[static_cast<std::size_t>(r)])];
-  };
-  for (int nd = 0; nd < nodes; ++nd) ++comp_of(nd).vertices;
-  for (const auto& e : sc.sedges) ++comp_of(e[0]).edges;
-  for (int nd : tet_node) ++comp_of(nd).faces;
-  std::vector<char> seen(static_cast<std::size_t>(nodes), 0);
-  for (int nd = 0; nd < nodes; ++nd) {
-    if (!sc.on_boundary[static_cast<std::size_t>(nd)]) continue;
-    const int r = SingleLabelScratch::find(sc.bparent, nd);
-    if (seen[static_cast<std::size_t>(r)]) continue;
-    seen[static_cast<std::size_t>(r)] = 1;
-    ++comp_of(nd).boundary_loops;
-  }
-  for (auto& k : comps) {
-    k.euler = k.vertices - k.edges + k.faces;
-    k.genus = (2 - k.euler - k.boundary_loops) / 2;
-  }
-  std::sort(comps.begin(), comps.end());
-  return comps;
-}
-
 /// One sampled interval: its topology signature, score and position.
 struct IntervalSample {
   LabelTopology topology;
@@ -386,15 +184,52 @@ struct LabelLists {
   bool contains(int v) const { return pos[static_cast<std::size_t>(v)] >= 0; }
 };
 
+/// The starting labelling shared by the rays (they all start at the zero offset) and its
+/// tracked topology (K = 3), computed once.
+struct SweepStart {
+  std::vector<int> labels;                    ///< `#V` labels at t = 0
+  IncrementalTopology::TrackedState tracked;  ///< their tracked components
+};
+
+/// The start of every ray with direction `d` (labels at t = 0, ties broken towards `d`) and,
+/// for K = 3, its tracked topology.
+template <class DerivedF>
+SweepStart make_sweep_start(const SimplicialComplex& cx, const VertexNeighbours& nb,
+                            const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& d,
+                            SingleLabelScratch& sc) {
+  SweepStart st;
+  const int nv = cx.num_vertices(), n = static_cast<int>(F.cols());
+  st.labels.resize(static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v) st.labels[static_cast<std::size_t>(v)] = start_label(F, d, v);
+  if (cx.simplex_dimension() != 3) return st;
+  std::vector<std::vector<int>> border(static_cast<std::size_t>(n));
+  for (int v = 0; v < nv; ++v)
+    for (int k = nb.offsets[static_cast<std::size_t>(v)];
+         k < nb.offsets[static_cast<std::size_t>(v) + 1]; ++k)
+      if (st.labels[static_cast<std::size_t>(nb.list[static_cast<std::size_t>(k)])] !=
+          st.labels[static_cast<std::size_t>(v)]) {
+        border[static_cast<std::size_t>(st.labels[static_cast<std::size_t>(v)])].push_back(v);
+        break;
+      }
+  IncrementalTopology inc(cx);
+  inc.tracked.labels.assign(static_cast<std::size_t>(n), {});
+  for (int i = 0; i < n; ++i)
+    inc.track_rebuild(st.labels.data(), i, border[static_cast<std::size_t>(i)], sc);
+  st.tracked = std::move(inc.tracked);
+  return st;
+}
+
 /// Sweeps one ray, updating labels, per-label vertex lists (all members and those on the
 /// label's boundary), the score and the topology of the labels touched by critical events, and
-/// appends one sample per interval.
+/// appends one sample per interval. For K = 3 the components are tracked by identity
+/// (`IncrementalTopology::track_update`); if `start` is given and the ray starts from its
+/// labelling, its tracked state is copied instead of analysing every label.
 template <class DerivedF>
 void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
                const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w, const Ray& ray,
                int ray_index, const EnumerationOptions& opts, SingleLabelScratch& sc,
-               IncrementalTopology& inc, EnumerationStats& stats,
-               std::vector<IntervalSample>& out) {
+               IncrementalTopology& inc, EnumerationStats& stats, std::vector<IntervalSample>& out,
+               const SweepStart* start = nullptr) {
   const int nv = cx.num_vertices();
   const int n = static_cast<int>(F.cols());
   const bool k3 = cx.simplex_dimension() == 3;
@@ -426,8 +261,21 @@ void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
   };
   LabelTopology topo;
   topo.labels.resize(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) topo.labels[static_cast<std::size_t>(i)] = analyse(i);
-  std::vector<char> dirty(static_cast<std::size_t>(n), 0);
+  std::vector<char> dirty(static_cast<std::size_t>(n), 0), changed(static_cast<std::size_t>(n), 0);
+  if (k3) {
+    if (start && start->labels == L) {
+      inc.tracked = start->tracked;
+    } else {
+      inc.tracked.labels.assign(static_cast<std::size_t>(n), {});
+      for (int i = 0; i < n; ++i)
+        inc.track_rebuild(L.data(), i, border.lists[static_cast<std::size_t>(i)], sc);
+    }
+    for (int i = 0; i < n; ++i)
+      inc.tracked.labels[static_cast<std::size_t>(i)].sorted(
+          topo.labels[static_cast<std::size_t>(i)]);
+  } else {
+    for (int i = 0; i < n; ++i) topo.labels[static_cast<std::size_t>(i)] = analyse(i);
+  }
   std::size_t ev = 0;
   for (std::size_t k = 0; k < ray.intervals.size(); ++k) {
     const auto& iv = ray.intervals[k];
@@ -448,10 +296,14 @@ void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
             64,
             static_cast<int>((k3 ? border : members).lists[static_cast<std::size_t>(i)].size()) /
                 2);
-        if (!inc.update(L.data(), v, a, b, i, topo.labels[static_cast<std::size_t>(i)], budget)) {
+        const bool ok =
+            k3 ? inc.track_update(L.data(), v, a, b, i, budget)
+               : inc.update(L.data(), v, a, b, i, topo.labels[static_cast<std::size_t>(i)], budget);
+        if (!ok) {
           dirty[static_cast<std::size_t>(i)] = 1;
           any_dirty = true;
         }
+        changed[static_cast<std::size_t>(i)] = 1;
       }
       members.erase(a, v);
       members.insert(b, v);
@@ -474,13 +326,35 @@ void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
       foreign[static_cast<std::size_t>(v)] = c;
       if (c > 0) border.insert(b, v);
       score += logf(v, b) - logf(v, a);
+      // Non-critical sides keep the topology; name the new surface vertices at v.
+      if (k3)
+        for (int side = 0; side < 2; ++side) {
+          const int i = side == 0 ? a : b;
+          if ((side == 0 ? e.critical_from : e.critical_to) || dirty[static_cast<std::size_t>(i)])
+            continue;
+          if (!inc.track_assign(L.data(), v, i)) {
+            dirty[static_cast<std::size_t>(i)] = 1;
+            any_dirty = true;
+          }
+        }
     }
     if (any_dirty)
       for (int i = 0; i < n; ++i)
         if (dirty[static_cast<std::size_t>(i)]) {
           ++stats.reanalyses;
-          topo.labels[static_cast<std::size_t>(i)] = analyse(i);
+          if (k3)
+            inc.track_rebuild(L.data(), i, border.lists[static_cast<std::size_t>(i)], sc);
+          else
+            topo.labels[static_cast<std::size_t>(i)] = analyse(i);
           dirty[static_cast<std::size_t>(i)] = 0;
+          changed[static_cast<std::size_t>(i)] = 1;
+        }
+    if (k3)
+      for (int i = 0; i < n; ++i)
+        if (changed[static_cast<std::size_t>(i)]) {
+          inc.tracked.labels[static_cast<std::size_t>(i)].sorted(
+              topo.labels[static_cast<std::size_t>(i)]);
+          changed[static_cast<std::size_t>(i)] = 0;
         }
     if (k == 0 && opts.skip_zero_interval) continue;
     out.push_back({topo, score, ray_index, static_cast<int>(k)});
@@ -519,6 +393,12 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
   EnumerationStats total;
   std::mutex stats_mutex;
   std::vector<Ray> rays(dirs.size());
+  detail::SweepStart start;
+  if (!dirs.empty()) {
+    detail::SingleLabelScratch sc;
+    sc.init(cx);
+    start = detail::make_sweep_start(cx, nb, F, dirs[0], sc);
+  }
   const std::ptrdiff_t batch = std::max(1, 4 * threads);
   for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(dirs.size()); b0 += batch) {
     report_progress(opts.rays.progress, "topology.enumerate", double(b0) / double(dirs.size()));
@@ -537,7 +417,7 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
             ray =
                 detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts.rays, ls, L);
             detail::sweep_ray(cx, nb, F, w, ray, static_cast<int>(r), opts, sc, inc, st,
-                              per_ray[static_cast<std::size_t>(r)]);
+                              per_ray[static_cast<std::size_t>(r)], &start);
             ++st.rays;
             ray.events.clear();
             ray.events.shrink_to_fit();

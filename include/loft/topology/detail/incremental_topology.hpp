@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "loft/topology/detail/single_label_topology.hpp"
 #include "loft/topology/label_topology.hpp"
 #include "loft/topology/simplicial_complex.hpp"
 
@@ -24,6 +25,8 @@ struct IncrementalStats {
   long long over_budget = 0;  ///< ... because two growing components exceeded the budget
   long long at_boundary = 0;  ///< ... because v is on the boundary and a component stayed open
   long long ambiguous = 0;    ///< ... because the open component was not identified
+  long long at_boundary_traced =
+      0;  ///< open-component updates at a boundary vertex (curves traced)
 };
 
 /// Incremental per-label topology (the definitions of `loft::TopologyComponent`).
@@ -55,7 +58,9 @@ class IncrementalTopology {
         m_edge_local(static_cast<std::size_t>(cx.num_edges()), -1),
         m_tet_stamp(static_cast<std::size_t>(cx.num_simplices()), 0),
         m_face_stamp(static_cast<std::size_t>(cx.simplex_dimension() == 3 ? cx.num_faces() : 0), 0),
-        m_vertex_stamp(static_cast<std::size_t>(cx.num_vertices()), 0) {}
+        m_vertex_stamp(static_cast<std::size_t>(cx.num_vertices()), 0) {
+    if (cx.simplex_dimension() == 3) build_boundary_faces();
+  }
 
   /// Updates `comps` (the sorted components of label `i` for the labelling `L` with `L[v] ==
   /// old_label`) to the labelling with `L[v] == new_label`. `L` is restored on return (it is
@@ -99,9 +104,9 @@ class IncrementalTopology {
       // One large component U (before) / U' (after) was not flooded to its end. Its cells
       // outside the finished components change only inside the star of v, so
       // chi(U') = chi(U) + sum chi(finished before) - sum chi(finished after) + local delta,
-      // and likewise for the cell counts; boundary loops are conserved when v is interior (no
-      // boundary face contains v).
-      if (m_cx->is_boundary_vertex(v)) {
+      // and likewise for the cell counts and the boundary curves (those through v traced).
+      int dloops = 0;
+      if (!loops_delta(L, v, old_label, new_label, i, dloops)) {
         ++stats.at_boundary;
         return fail();
       }
@@ -117,28 +122,8 @@ class IncrementalTopology {
         u = m_rest[0];
         m_rest.erase(m_rest.begin());
       }
-      for (const auto& g : gone) {
-        u.vertices += g.vertices;
-        u.edges += g.edges;
-        u.faces += g.faces;
-        u.boundary_loops += g.boundary_loops;
-      }
-      for (const auto& g : born) {
-        u.vertices -= g.vertices;
-        u.edges -= g.edges;
-        u.faces -= g.faces;
-        u.boundary_loops -= g.boundary_loops;
-      }
-      u.vertices += after.nodes - before.nodes;
-      u.edges += after.segments - before.segments;
-      u.faces += after.pieces - before.pieces;
-      u.euler = u.vertices - u.edges + u.faces;
-      const int twice_genus = 2 - u.euler - u.boundary_loops;
-      if (open_after) {
-        if (twice_genus < 0 || twice_genus % 2 != 0 || u.boundary_loops < 0) return fail();
-        u.genus = twice_genus / 2;
-        m_rest.push_back(u);
-      }
+      if (!accumulate_open(u, before, after, dloops, open_after)) return fail();
+      if (open_after) m_rest.push_back(u);
       ++stats.local;
     } else {
       ++stats.flooded;
@@ -150,6 +135,212 @@ class IncrementalTopology {
   }
 
  public:
+  // ---------------------------------------------------------------------------------------
+  // Tracked mode (K = 3): every surface vertex of every label carries the identity of its
+  // component, so the one large component an update leaves open is known by name, whatever the
+  // other components of the label look like.
+
+  /// Per label, the components by identity (slots; `alive[id]` marks the used ones).
+  struct TrackedLabel {
+    std::vector<TopologyComponent> slots;  ///< component `id`
+    std::vector<char> alive;               ///< slot `id` in use
+    std::vector<int> free;                 ///< unused slots
+    /// A new slot holding `c`.
+    int add(const TopologyComponent& c) {
+      int id;
+      if (!free.empty()) {
+        id = free.back();
+        free.pop_back();
+        slots[static_cast<std::size_t>(id)] = c;
+        alive[static_cast<std::size_t>(id)] = 1;
+      } else {
+        id = static_cast<int>(slots.size());
+        slots.push_back(c);
+        alive.push_back(1);
+      }
+      return id;
+    }
+    /// Frees slot `id`.
+    void remove(int id) {
+      alive[static_cast<std::size_t>(id)] = 0;
+      free.push_back(id);
+    }
+    /// Whether `id` names a live component.
+    bool valid(int id) const {
+      return id >= 0 && id < static_cast<int>(slots.size()) && alive[static_cast<std::size_t>(id)];
+    }
+    /// The live components, sorted (a `LabelTopology` entry).
+    void sorted(std::vector<TopologyComponent>& out) const {
+      out.clear();
+      for (std::size_t k = 0; k < slots.size(); ++k)
+        if (alive[k]) out.push_back(slots[k]);
+      std::sort(out.begin(), out.end());
+    }
+  };
+
+  /// The tracked state of a whole labelling: components per label and the component of every
+  /// surface vertex (`node_comp[2e + s]`, see `single_label_topology`).
+  struct TrackedState {
+    std::vector<TrackedLabel> labels;  ///< per label
+    std::vector<int> node_comp;        ///< per surface vertex: its component's id in its label
+  };
+
+  /// The tracked state; `track_build` fills it.
+  TrackedState tracked;
+
+  /// Surface vertex of label `i` on edge `e` (one endpoint of `e` carries `i`, the other not).
+  int node(const int* L, int e, int i) const { return 2 * e + (L[m_cx->edge(e)[0]] == i ? 0 : 1); }
+
+  /// Whether surface vertex `nd` (`2e + s`) is one of label `i` in the labelling `L`.
+  bool node_exists(const int* L, int nd, int i) const {
+    const auto& e = m_cx->edge(nd / 2);
+    const int mine = e[static_cast<std::size_t>(nd % 2)],
+              other = e[static_cast<std::size_t>(1 - nd % 2)];
+    return L[mine] == i && L[other] != i;
+  }
+
+  /// Rebuilds the tracked components of label `i` of the labelling `L` from scratch;
+  /// `border` lists the vertices of label `i` with a neighbour of another label.
+  void track_rebuild(const int* L, int i, const std::vector<int>& border, SingleLabelScratch& sc) {
+    tracked.node_comp.resize(2 * static_cast<std::size_t>(m_cx->num_edges()), -1);
+    TrackedLabel& T = tracked.labels[static_cast<std::size_t>(i)];
+    T.slots = single_label_topology(*m_cx, L, i, border, sc, tracked.node_comp.data());
+    T.alive.assign(T.slots.size(), 1);
+    T.free.clear();
+  }
+
+  /// Critical side: label `i` (`old_label` or `new_label`) may change topology when `v` flips
+  /// from `old_label` to `new_label`. Updates `tracked` as `update` updates a component list.
+  /// `L[v] == old_label` on entry and on return. \return false if the update was given up (the
+  /// caller must `track_rebuild` label `i` once the labelling has been updated).
+  bool track_update(int* L, int v, int old_label, int new_label, int i, int budget) {
+    TrackedLabel& T = tracked.labels[static_cast<std::size_t>(i)];
+    std::vector<int>& nc = tracked.node_comp;
+    bool open_before = false, open_after = false;
+    L[v] = old_label;
+    bool ok = flood_open(L, v, i, budget, m_gone, open_before);
+    m_bnodes.clear();
+    m_bcomp.clear();
+    if (ok)
+      for (std::size_t x = 0; x < m_nodes.size(); ++x) {
+        m_bnodes.push_back(node(L, m_nodes[x], i));
+        m_bcomp.push_back(m_local_comp[x]);
+      }
+    L[v] = new_label;
+    ok = ok && flood_open(L, v, i, budget, m_born, open_after);
+    m_anodes.clear();
+    m_acomp.clear();
+    LocalStar after, before;
+    if (ok) {
+      for (std::size_t x = 0; x < m_nodes.size(); ++x) {
+        m_anodes.push_back(node(L, m_nodes[x], i));
+        m_acomp.push_back(m_local_comp[x]);
+      }
+      if (open_before || open_after) local_star(L, v, i, after);
+    }
+    L[v] = old_label;
+    if (!ok) {
+      ++stats.over_budget;
+      return fail();
+    }
+    int dloops = 0;
+    if (open_before || open_after) {
+      local_star(L, v, i, before);
+      if (!loops_delta(L, v, old_label, new_label, i, dloops)) {
+        ++stats.at_boundary;
+        return fail();
+      }
+    }
+    // Identities of the finished components before the flip, and of the open one.
+    m_gone_id.assign(m_gone.size(), -1);
+    int u_id = -1;
+    for (std::size_t x = 0; x < m_bnodes.size(); ++x) {
+      const int id = nc[static_cast<std::size_t>(m_bnodes[x])];
+      int& want = m_bcomp[x] < 0 ? u_id : m_gone_id[static_cast<std::size_t>(m_bcomp[x])];
+      if (want < 0) want = id;
+      if (want != id || !T.valid(id)) {  // stale identities: cannot happen when `tracked` matched L
+        ++stats.ambiguous;
+        return fail();
+      }
+    }
+    TopologyComponent u;
+    if (open_before) u = T.slots[static_cast<std::size_t>(u_id)];
+    if (open_before || open_after) {
+      if (!accumulate_open(u, before, after, dloops, open_after)) return fail();
+      ++stats.local;
+    } else {
+      ++stats.flooded;
+    }
+    for (int id : m_gone_id) T.remove(id);
+    if (open_after) {
+      if (open_before)
+        T.slots[static_cast<std::size_t>(u_id)] = u;
+      else
+        u_id = T.add(u);
+      // Components that merged into U' and the open part of the new flood belong to U'. (A
+      // surface vertex on an edge at v may have gone, its slot now naming another label's.)
+      L[v] = new_label;
+      for (int nd : m_bnodes)
+        if (node_exists(L, nd, i)) nc[static_cast<std::size_t>(nd)] = u_id;
+      L[v] = old_label;
+      for (std::size_t x = 0; x < m_anodes.size(); ++x)
+        if (m_acomp[x] < 0) nc[static_cast<std::size_t>(m_anodes[x])] = u_id;
+    } else if (open_before) {
+      T.remove(u_id);
+    }
+    m_born_id.resize(m_born.size());
+    for (std::size_t k = 0; k < m_born.size(); ++k) m_born_id[k] = T.add(m_born[k]);
+    for (std::size_t x = 0; x < m_anodes.size(); ++x)
+      if (m_acomp[x] >= 0)
+        nc[static_cast<std::size_t>(m_anodes[x])] = m_born_id[static_cast<std::size_t>(m_acomp[x])];
+    return true;
+  }
+
+  /// Non-critical side: after `v` changed label (`L[v]` is the new label) without changing the
+  /// topology of label `i`, names the surface vertices of `i` on the edges at `v` after the
+  /// component through the star of `v` (the one component of `i` there). \return false if no
+  /// named surface vertex of `i` was found in the star (the caller re-analyses the label).
+  bool track_assign(const int* L, int v, int i) {
+    const SimplicialComplex& cx = *m_cx;
+    std::vector<int>& nc = tracked.node_comp;
+    const TrackedLabel& T = tracked.labels[static_cast<std::size_t>(i)];
+    const auto star = cx.star(v);
+    int src = -1;
+    bool need = false;
+    for (const int* p = star.first; p != star.second && src < 0; ++p) {
+      const int s = *p;
+      for (int le = 0; le < 6; ++le) {
+        const int e = cx.simplex_edge(s, le);
+        const int a = cx.edge(e)[0], b = cx.edge(e)[1];
+        if ((L[a] == i) == (L[b] == i)) continue;
+        if (a == v || b == v) {
+          need = true;
+          continue;
+        }
+        const int id = nc[static_cast<std::size_t>(node(L, e, i))];
+        if (T.valid(id)) {
+          src = id;
+          break;
+        }
+      }
+    }
+    for (const int* p = star.first; p != star.second; ++p) {
+      const int s = *p;
+      int lv = 0;
+      for (int k = 0; k < 4; ++k)
+        if (cx.vertex(s, k) == v) lv = k;
+      for (int k = 0; k < 4; ++k) {
+        if (k == lv) continue;
+        if ((L[cx.vertex(s, k)] == i) == (L[v] == i)) continue;
+        need = true;
+        if (src < 0) return false;
+        const int e = cx.simplex_edge(s, SimplicialComplex::local_edge_index3(lv, k));
+        nc[static_cast<std::size_t>(node(L, e, i))] = src;
+      }
+    }
+    return src >= 0 || !need;
+  }
+
   /// The components of label `i` that meet the star of `v` (K = 3: surface components through
   /// an edge at v that separates i; K = 2: region components containing v or a neighbour), with
   /// fresh counts. \return false if more than `budget` vertices were visited.
@@ -235,6 +426,118 @@ class IncrementalTopology {
     for (std::size_t x = 0; x < m_parent.size(); ++x)
       if (find(static_cast<int>(x)) == static_cast<int>(x)) ++roots;
     out.components = roots;
+  }
+
+  // The open component after the flip (see the class comment): `u` holds U (zero if none)
+  // and receives U'; `loops_delta` is the change in the number of boundary curves through v.
+  bool accumulate_open(TopologyComponent& u, const LocalStar& before, const LocalStar& after,
+                       int loops_delta, bool open_after) const {
+    for (const auto& g : m_gone) {
+      u.vertices += g.vertices;
+      u.edges += g.edges;
+      u.faces += g.faces;
+      u.boundary_loops += g.boundary_loops;
+    }
+    for (const auto& g : m_born) {
+      u.vertices -= g.vertices;
+      u.edges -= g.edges;
+      u.faces -= g.faces;
+      u.boundary_loops -= g.boundary_loops;
+    }
+    u.vertices += after.nodes - before.nodes;
+    u.edges += after.segments - before.segments;
+    u.faces += after.pieces - before.pieces;
+    u.boundary_loops += loops_delta;
+    u.euler = u.vertices - u.edges + u.faces;
+    const int twice_genus = 2 - u.euler - u.boundary_loops;
+    if (open_after && (twice_genus < 0 || twice_genus % 2 != 0 || u.boundary_loops < 0))
+      return false;
+    u.genus = twice_genus / 2;
+    return true;
+  }
+
+  // For each boundary edge, the two boundary faces through it, each as the two other edges
+  // (the one at the edge's first vertex, then the one at its second); m_bface_ok is false
+  // when the boundary of the complex is not a 2-manifold (an edge not on exactly 2 faces).
+  void build_boundary_faces() {
+    const SimplicialComplex& cx = *m_cx;
+    m_bnext.assign(4 * static_cast<std::size_t>(cx.num_edges()), -1);
+    std::vector<int> count(static_cast<std::size_t>(cx.num_edges()), 0);
+    m_bface_ok = true;
+    for (int s = 0; s < cx.num_simplices(); ++s)
+      for (int k = 0; k < 4; ++k) {
+        if (cx.face_simplex_count(cx.simplex_face(s, k)) != 1) continue;
+        int lv[3], m = 0;
+        for (int j = 0; j < 4; ++j)
+          if (j != k) lv[m++] = j;
+        for (int a = 0; a < 3; ++a) {
+          const int p = lv[a], q = lv[(a + 1) % 3], r = lv[(a + 2) % 3];
+          const int e = cx.simplex_edge(s, SimplicialComplex::local_edge_index3(p, q));
+          int& c = count[static_cast<std::size_t>(e)];
+          if (c >= 2) {
+            m_bface_ok = false;
+            continue;
+          }
+          const bool p_first = cx.edge(e)[0] == cx.vertex(s, p);
+          const int ep = cx.simplex_edge(s, SimplicialComplex::local_edge_index3(p, r));
+          const int eq = cx.simplex_edge(s, SimplicialComplex::local_edge_index3(q, r));
+          m_bnext[4 * static_cast<std::size_t>(e) + 2 * c] = p_first ? ep : eq;
+          m_bnext[4 * static_cast<std::size_t>(e) + 2 * c + 1] = p_first ? eq : ep;
+          ++c;
+        }
+      }
+    for (int e = 0; e < cx.num_edges(); ++e)
+      if (cx.is_boundary_edge(e) && count[static_cast<std::size_t>(e)] != 2) m_bface_ok = false;
+  }
+
+  // Number of boundary curves of label i's surface that pass through a boundary edge at v
+  // (each traced to its end: time proportional to their length).
+  int loops_at(const int* L, int v, int i) {
+    const SimplicialComplex& cx = *m_cx;
+    const int st = ++m_stamp;
+    int loops = 0;
+    auto separates = [&](int e) { return (L[cx.edge(e)[0]] == i) != (L[cx.edge(e)[1]] == i); };
+    const auto star = cx.star(v);
+    for (const int* p = star.first; p != star.second; ++p)
+      for (int le = 0; le < 6; ++le) {
+        const int e0 = cx.simplex_edge(*p, le);
+        if (!cx.is_boundary_edge(e0) || !separates(e0) ||
+            m_edge_stamp[static_cast<std::size_t>(e0)] == st)
+          continue;
+        const int a0 = cx.edge(e0)[0], b0 = cx.edge(e0)[1];
+        if (a0 != v && b0 != v) continue;
+        ++loops;
+        int cur = e0;
+        m_edge_stamp[static_cast<std::size_t>(cur)] = st;
+        for (;;) {
+          int next = -1;
+          for (int j = 0; j < 2 && next < 0; ++j) {
+            const int ep = m_bnext[4 * static_cast<std::size_t>(cur) + 2 * j];
+            const int eq = m_bnext[4 * static_cast<std::size_t>(cur) + 2 * j + 1];
+            const int cand = separates(ep) ? ep : eq;  // the face's other separating edge
+            if (m_edge_stamp[static_cast<std::size_t>(cand)] != st) next = cand;
+          }
+          if (next < 0) break;
+          m_edge_stamp[static_cast<std::size_t>(next)] = st;
+          cur = next;
+        }
+      }
+    return loops;
+  }
+
+  // Change in the number of boundary curves of label i through v when v flips (0 for an
+  // interior v). L[v] == old_label on entry and on return. \return false if not countable.
+  bool loops_delta(int* L, int v, int old_label, int new_label, int i, int& delta) {
+    delta = 0;
+    if (!m_cx->is_boundary_vertex(v)) return true;
+    if (!m_bface_ok) return false;
+    ++stats.at_boundary_traced;
+    const int before = loops_at(L, v, i);
+    L[v] = new_label;
+    const int after = loops_at(L, v, i);
+    L[v] = old_label;
+    delta = after - before;
+    return true;
   }
 
   bool fail() {
@@ -380,11 +683,15 @@ class IncrementalTopology {
       }
       return &out[static_cast<std::size_t>(c)];
     };
-    for (std::size_t x = 0; x < m_nodes.size(); ++x)
+    m_local_comp.resize(m_nodes.size());
+    for (std::size_t x = 0; x < m_nodes.size(); ++x) {
+      m_local_comp[x] = -1;
       if (auto* c = comp_of(m_owner[x])) {
+        m_local_comp[x] = static_cast<int>(c - out.data());
         ++c->vertices;
         if (m_boundary[x] && find(static_cast<int>(x)) == static_cast<int>(x)) ++c->boundary_loops;
       }
+    }
     for (int g : m_face_owner)
       if (auto* c = comp_of(g)) ++c->edges;
     for (int g : m_tet_owner)
@@ -478,11 +785,14 @@ class IncrementalTopology {
   std::vector<int> m_edge_stamp, m_edge_local, m_tet_stamp, m_face_stamp, m_vertex_stamp;
   int m_stamp = 0;
   std::vector<int> m_parent, m_queue, m_starts, m_owner, m_nodes, m_gparent, m_ghead, m_tet_owner,
-      m_face_owner, m_gcomp;
+      m_face_owner, m_gcomp, m_local_comp, m_bnodes, m_bcomp, m_anodes, m_acomp, m_gone_id,
+      m_born_id;
   std::vector<std::vector<int>> m_gqueue;
   std::vector<char> m_active;
   std::vector<TopologyComponent> m_gone, m_born, m_rest;
   std::vector<char> m_boundary;
+  std::vector<int> m_bnext;
+  bool m_bface_ok = false;
 };
 
 }  // namespace detail
