@@ -91,6 +91,29 @@ TEST_CASE("enumerate_topologies n=3 on tetrahedra, Dynamic labels", "[topology]"
     CHECK(c.interval >= 1);
     CHECK(loft::label_topology(cx, c.labels, 3) == c.topology);
   }
+  // The same candidates, in the same order, on one thread and on three; `labelled` fills only
+  // the best-ranked labellings.
+  o.rays.threads = 1;
+  const auto one = loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o);
+  o.rays.threads = 3;
+  o.labelled = 1;
+  const auto three = loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o);
+  REQUIRE(one.size() == cands.size());
+  REQUIRE(three.size() == cands.size());
+  for (std::size_t k = 0; k < cands.size(); ++k) {
+    CHECK(one[k].topology == three[k].topology);
+    CHECK(one[k].score == three[k].score);
+    CHECK(one[k].ray == three[k].ray);
+    CHECK(one[k].interval == three[k].interval);
+    CHECK(one[k].samples == three[k].samples);
+    CHECK(three[k].labels.size() == (k == 0 ? g.V.rows() : 0));
+    if (k > 0) CHECK(one[k - 1].score >= one[k].score);
+  }
+  CHECK(three[0].labels == one[0].labels);
+  o.labelled = -2;
+  CHECK_THROWS_AS(loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o),
+                  loft::InvalidInput);
+  o.labelled = 256;
   o.min_value = 0;
   CHECK_THROWS_AS(loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o),
                   loft::InvalidInput);

@@ -5,10 +5,12 @@
 #define LOFT_TOPOLOGY_ENUMERATE_TOPOLOGIES_HPP
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <map>
+#include <cstdint>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -115,10 +117,15 @@ struct EnumerationOptions {
   bool skip_zero_interval = false;
   /// If not null, receives the counters of the run (overwritten, not accumulated).
   EnumerationStats* stats = nullptr;
+  /// How many of the best-ranked candidates get their `labels` filled (−1: all). The others
+  /// keep an empty `labels`; `loft::labels(F, c.offset)` gives them on demand. Large fields can
+  /// have 10^5 distinct topologies, whose labellings would take #V ints each.
+  int labelled = 256;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     rays.check();
     if (!(min_value > 0)) throw InvalidInput("loft::EnumerationOptions::min_value", "must be > 0");
+    if (labelled < -1) throw InvalidInput("loft::EnumerationOptions::labelled", "must be >= -1");
   }
 };
 
@@ -126,11 +133,12 @@ struct EnumerationOptions {
 struct TopologyCandidate {
   LabelTopology topology;  ///< per-label components and genus
   Eigen::VectorXd offset;  ///< the offset c (interval midpoint, in the box)
-  Eigen::VectorXi labels;  ///< `#V` labels at `offset`
-  double score = 0;        ///< h(c), eq. 2.4
-  int ray = -1;            ///< index of the ray (in `ray_directions` order) it came from
-  int interval = -1;       ///< index of the interval on that ray
-  int samples = 0;         ///< how many sampled intervals had this topology
+  /// `#V` labels at `offset` (empty for candidates ranked beyond `EnumerationOptions::labelled`)
+  Eigen::VectorXi labels;
+  double score = 0;   ///< h(c), eq. 2.4
+  int ray = -1;       ///< index of the ray (in `ray_directions` order) it came from
+  int interval = -1;  ///< index of the interval on that ray
+  int samples = 0;    ///< how many sampled intervals had this topology
 };
 
 namespace detail {
@@ -224,12 +232,12 @@ SweepStart make_sweep_start(const SimplicialComplex& cx, const VertexNeighbours&
 /// appends one sample per interval. For K = 3 the components are tracked by identity
 /// (`IncrementalTopology::track_update`); if `start` is given and the ray starts from its
 /// labelling, its tracked state is copied instead of analysing every label.
-template <class DerivedF>
-void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
-               const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w, const Ray& ray,
-               int ray_index, const EnumerationOptions& opts, SingleLabelScratch& sc,
-               IncrementalTopology& inc, EnumerationStats& stats, std::vector<IntervalSample>& out,
-               const SweepStart* start = nullptr) {
+/// `sink(topology, score, interval)` receives every sampled interval.
+template <class DerivedF, class Sink>
+void sweep_ray_to(const SimplicialComplex& cx, const VertexNeighbours& nb,
+                  const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w, const Ray& ray,
+                  const EnumerationOptions& opts, SingleLabelScratch& sc, IncrementalTopology& inc,
+                  EnumerationStats& stats, Sink&& sink, const SweepStart* start) {
   const int nv = cx.num_vertices();
   const int n = static_cast<int>(F.cols());
   const bool k3 = cx.simplex_dimension() == 3;
@@ -357,7 +365,74 @@ void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
           changed[static_cast<std::size_t>(i)] = 0;
         }
     if (k == 0 && opts.skip_zero_interval) continue;
-    out.push_back({topo, score, ray_index, static_cast<int>(k)});
+    sink(topo, score, static_cast<int>(k));
+  }
+}
+
+/// As `sweep_ray_to`, appending the samples to `out`.
+template <class DerivedF>
+void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
+               const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w, const Ray& ray,
+               int ray_index, const EnumerationOptions& opts, SingleLabelScratch& sc,
+               IncrementalTopology& inc, EnumerationStats& stats, std::vector<IntervalSample>& out,
+               const SweepStart* start = nullptr) {
+  sweep_ray_to(
+      cx, nb, F, w, ray, opts, sc, inc, stats,
+      [&](const LabelTopology& t, double score, int k) {
+        out.push_back({t, score, ray_index, k});
+      },
+      start);
+}
+
+/// The best sample of one distinct topology seen so far.
+struct BestSample {
+  LabelTopology topology;
+  double score;
+  int ray, interval, samples;
+  /// Higher score wins; ties go to the earlier (ray, interval), so the result does not depend
+  /// on how the rays were split between threads.
+  bool beaten_by(double s, int r, int k) const {
+    return s > score || (s == score && (r < ray || (r == ray && k < interval)));
+  }
+};
+
+/// Hash of a flattened signature.
+struct SignatureHash {
+  std::size_t operator()(const std::vector<int>& sig) const noexcept {
+    std::uint64_t h = 1469598103934665603ull;
+    for (int x : sig) h = (h ^ static_cast<std::uint32_t>(x)) * 1099511628211ull;
+    return static_cast<std::size_t>(h);
+  }
+};
+
+/// The signature of `t` flattened (per label: its component count, then (genus, boundary loops,
+/// holes) per component): equal iff the topologies compare equal.
+inline void flat_signature(const LabelTopology& t, std::vector<int>& out) {
+  out.clear();
+  for (const auto& l : t.labels) {
+    out.push_back(static_cast<int>(l.size()));
+    for (const auto& c : l) out.insert(out.end(), {c.genus, c.boundary_loops, c.holes});
+  }
+}
+
+/// Distinct topologies by flattened signature.
+using BestMap = std::unordered_map<std::vector<int>, BestSample, SignatureHash>;
+
+/// Records `count` samples of topology `t` (`key` is scratch).
+inline void record_sample(BestMap& best, std::vector<int>& key, const LabelTopology& t,
+                          double score, int ray, int interval, int count = 1) {
+  flat_signature(t, key);
+  auto it = best.find(key);
+  if (it == best.end()) {
+    best.emplace(key, BestSample{t, score, ray, interval, count});
+    return;
+  }
+  BestSample& b = it->second;
+  b.samples += count;
+  if (b.beaten_by(score, ray, interval)) {
+    b.score = score;
+    b.ray = ray;
+    b.interval = interval;
   }
 }
 }  // namespace detail
@@ -389,7 +464,7 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
   const auto dirs = ray_directions(static_cast<int>(F.cols()), opts.rays.b);
   const int threads = opts.rays.threads > 0 ? opts.rays.threads : default_thread_count();
   const detail::VertexNeighbours nb(cx);
-  std::vector<std::vector<detail::IntervalSample>> per_ray(dirs.size());
+  detail::BestMap best;
   EnumerationStats total;
   std::mutex stats_mutex;
   std::vector<Ray> rays(dirs.size());
@@ -399,25 +474,33 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
     sc.init(cx);
     start = detail::make_sweep_start(cx, nb, F, dirs[0], sc);
   }
-  const std::ptrdiff_t batch = std::max(1, 4 * threads);
+  // Batches of rays (progress and cancellation between batches); inside a batch every thread
+  // takes the next unswept ray, so rays of unequal cost balance.
+  const std::ptrdiff_t batch = std::max(1, 16 * threads);
   for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(dirs.size()); b0 += batch) {
     report_progress(opts.rays.progress, "topology.enumerate", double(b0) / double(dirs.size()));
     const std::ptrdiff_t b1 = std::min<std::ptrdiff_t>(b0 + batch, dirs.size());
+    std::atomic<std::ptrdiff_t> next(b0);
     parallel_for(
-        b0, b1,
-        [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+        0, std::min<std::ptrdiff_t>(threads, b1 - b0),
+        [&](std::ptrdiff_t, std::ptrdiff_t) {
           detail::LinkScratch ls;
           detail::SingleLabelScratch sc;
           sc.init(cx);
           detail::IncrementalTopology inc(cx);
           EnumerationStats st;
-          std::vector<int> L;
-          for (std::ptrdiff_t r = lo; r < hi; ++r) {
+          std::vector<int> L, key;
+          detail::BestMap mine;
+          for (std::ptrdiff_t r = next++; r < b1; r = next++) {
             auto& ray = rays[static_cast<std::size_t>(r)];
             ray =
                 detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts.rays, ls, L);
-            detail::sweep_ray(cx, nb, F, w, ray, static_cast<int>(r), opts, sc, inc, st,
-                              per_ray[static_cast<std::size_t>(r)], &start);
+            detail::sweep_ray_to(
+                cx, nb, F, w, ray, opts, sc, inc, st,
+                [&](const LabelTopology& t, double score, int k) {
+                  detail::record_sample(mine, key, t, score, static_cast<int>(r), k);
+                },
+                &start);
             ++st.rays;
             ray.events.clear();
             ray.events.shrink_to_fit();
@@ -429,43 +512,60 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
           st.ambiguous = inc.stats.ambiguous;
           std::lock_guard<std::mutex> lock(stats_mutex);
           total.add(st);
+          for (auto& kv : mine) {
+            const detail::BestSample& b = kv.second;
+            auto it = best.find(kv.first);
+            if (it == best.end()) {
+              best.emplace(kv.first, std::move(kv.second));
+            } else {
+              it->second.samples += b.samples;
+              if (it->second.beaten_by(b.score, b.ray, b.interval)) {
+                it->second.score = b.score;
+                it->second.ray = b.ray;
+                it->second.interval = b.interval;
+              }
+            }
+          }
         },
         threads, 1);
   }
   report_progress(opts.rays.progress, "topology.enumerate", 1.0);
   if (opts.stats) *opts.stats = total;
-  std::map<std::vector<std::vector<std::array<int, 3>>>, TopologyCandidate> best;
-  for (const auto& samples : per_ray)
-    for (const auto& smp : samples) {
-      auto key = smp.topology.signature();
-      auto it = best.find(key);
-      if (it == best.end()) {
-        TopologyCandidate c;
-        c.topology = smp.topology;
-        c.score = smp.score;
-        c.ray = smp.ray;
-        c.interval = smp.interval;
-        it = best.emplace(std::move(key), std::move(c)).first;
-      } else if (smp.score > it->second.score) {
-        it->second.score = smp.score;
-        it->second.ray = smp.ray;
-        it->second.interval = smp.interval;
-      }
-      ++it->second.samples;
-    }
   std::vector<TopologyCandidate> out;
+  out.reserve(best.size());
   for (auto& kv : best) {
-    auto c = std::move(kv.second);
+    TopologyCandidate c;
+    c.topology = std::move(kv.second.topology);
+    c.score = kv.second.score;
+    c.ray = kv.second.ray;
+    c.interval = kv.second.interval;
+    c.samples = kv.second.samples;
     c.offset = rays[static_cast<std::size_t>(c.ray)]
                    .intervals[static_cast<std::size_t>(c.interval)]
                    .offset;
-    c.labels.resize(cx.num_vertices());
-    for (int v = 0; v < cx.num_vertices(); ++v) c.labels(v) = detail::label_of(F, c.offset, v);
     out.push_back(std::move(c));
   }
+  best.clear();
+  // Ranked by score; equal scores by (ray, interval), so the order is deterministic.
   std::sort(out.begin(), out.end(), [](const TopologyCandidate& a, const TopologyCandidate& b) {
-    return a.score > b.score;
+    if (a.score != b.score) return a.score > b.score;
+    return a.ray != b.ray ? a.ray < b.ray : a.interval < b.interval;
   });
+  const std::ptrdiff_t labelled =
+      opts.labelled < 0
+          ? static_cast<std::ptrdiff_t>(out.size())
+          : std::min<std::ptrdiff_t>(opts.labelled, static_cast<std::ptrdiff_t>(out.size()));
+  parallel_for(
+      0, labelled,
+      [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {
+        for (std::ptrdiff_t k = lo; k < hi; ++k) {
+          auto& c = out[static_cast<std::size_t>(k)];
+          c.labels.resize(cx.num_vertices());
+          for (int v = 0; v < cx.num_vertices(); ++v)
+            c.labels(v) = detail::label_of(F, c.offset, v);
+        }
+      },
+      threads, 1);
   return out;
 }
 
