@@ -1,4 +1,4 @@
-set(_repair_srcs contour.cpp energy.cpp)
+set(_repair_srcs contour.cpp energy.cpp label_qp.cpp)
 set(_repair_libs "")
 if(TARGET loft::cgal)
   list(APPEND _repair_srcs discretize.cpp pipeline.cpp report.cpp)

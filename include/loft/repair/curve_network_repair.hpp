@@ -83,6 +83,8 @@ struct RepairStats {
   double time_preprocess = 0;    ///< seconds: discretisation, functions, energies
   double time_initial = 0;       ///< seconds: initial labels
   double time_update = 0;        ///< seconds: reductions and greedy updates
+  double time_reduction = 0;     ///< seconds of `time_update` in Schur reductions (all runs)
+  double time_greedy = 0;        ///< seconds of `time_update` in the greedy searches (all runs)
   double time_output = 0;        ///< seconds: interface extraction and fairing
   double time_total = 0;         ///< seconds: everything
 };
@@ -220,6 +222,7 @@ class CurveNetworkRepair {
         }
       std::vector<int> block_of(std::size_t(np), -1);
       int offset = 0;
+      const auto tr0 = clock::now();
       for (int p = 0; p < np; ++p) {
         if (kept[std::size_t(p)].empty()) continue;
         const int m = int(m_R[std::size_t(p)].size());
@@ -251,8 +254,11 @@ class CurveNetworkRepair {
         lp.candidates[s] = allowed[std::size_t(S[s])];
         init[s] = m_labels[std::size_t(S[s])];
       }
+      const auto tr1 = clock::now();
+      m_stats.time_reduction += secs(tr0, tr1);
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       greedy.compute(lp, init, gp);
+      m_stats.time_greedy += secs(tr1, clock::now());
       m_initial_reduced = init;
       m_reduced = S;
       if (first) m_stats.energy_initial = double(greedy.initial_energy());

@@ -19,10 +19,26 @@
 #include "loft/core/error.hpp"
 #include "loft/core/info.hpp"
 #include "loft/repair/label_problem.hpp"
+#include "loft/repair/qp/active_set_qp.hpp"
 #include "loft/repair/qp/qp_backend.hpp"
 #include "loft/repair/qp/qp_problem.hpp"
 
 namespace loft {
+
+/// How `loft::LabelQpSolver` solves the bound-constrained dual of a label-fixed QP.
+enum class LabelQpMethod {
+  /// `Direct` when the backend is the default `loft::ActiveSetQp`, else `Backend`.
+  Auto,
+  /// A built-in active-set method on the dual itself (Lawson–Hanson steps on
+  /// \f$\min_{\mu \ge 0} \tfrac12 \mu^T Q \mu - b^T \mu\f$ over all rows, rows priced by the
+  /// primal slacks): the Cholesky factor of \f$Q_{PP}\f$ over the positive multipliers is
+  /// bordered when a row enters and updated by a rank-one update when one leaves, so no dense
+  /// QP is refactorised. The backend is not called; if this path breaks down numerically the
+  /// solve falls back to `Backend`.
+  Direct,
+  /// Constraint generation with the backend solving each working-set dual (the reference path).
+  Backend
+};
 
 /// Solves \f$E(L) = \min_x x^T N x\f$ s.t. the constraints (3.6) of a (partial) labelling `L`
 /// of a `loft::LabelProblem`, where `N = blockdiag(N_p)`.
@@ -40,6 +56,16 @@ namespace loft {
 /// `solve` is `const` and takes the backend by reference, so one prepared solver serves several
 /// threads, each with its own backend.
 ///
+/// **Fast path** (`LabelQpMethod::Direct`, the default with `loft::ActiveSetQp`): instead of
+/// handing every working-set dual to the backend (one dense factorisation per round), the dual
+/// over all rows is solved by a primal active-set (Lawson–Hanson) iteration on the multipliers:
+/// the positive set `P` starts from the warm keys, the upper Cholesky factor of \f$Q_{PP}\f$ is
+/// bordered (\f$O(|P|^2)\f$) when the most violated rows enter and re-triangularised by Givens
+/// rotations (\f$O(|P|^2)\f$) when a multiplier hits zero. The minimiser is the same (the QP is
+/// strictly convex); only the route differs. Every dual iterate with \f$\mu \ge 0\f$ gives the
+/// lower bound \f$b^T\mu - \tfrac12 \mu^T Q \mu \le E(L)\f$ (weak duality), and the bound
+/// increases monotonically, so `solve(..., cutoff)` stops as soon as it exceeds `cutoff`.
+///
 /// \tparam Scalar floating-point type
 /// \tparam QpBackend a model of the `QpBackend` concept (qp/qp_backend.hpp)
 template <class Scalar, class QpBackend>
@@ -54,6 +80,11 @@ class LabelQpSolver {
     Vector x;                                                 ///< the minimiser (`n`)
     Scalar energy = std::numeric_limits<Scalar>::infinity();  ///< \f$x^T N x\f$
     std::vector<long> working;  ///< keys of the rows with positive multipliers (a warm start)
+    /// True when `solve(..., cutoff)` stopped early because the dual lower bound exceeded the
+    /// cutoff: `energy` is then that bound (\f$\le E(L)\f$), `x` and `working` are not final.
+    bool cut_off = false;
+    int iterations = 0;   ///< dual steps (Direct: rows added or dropped; Backend: rounds)
+    bool direct = false;  ///< whether the fast path (`LabelQpMethod::Direct`) produced it
   };
 
   /// A constraint row \f$x_{plus} - x_{minus} \ge b\f$ of eq. 3.6.
@@ -72,6 +103,15 @@ class LabelQpSolver {
   Scalar tolerance() const noexcept { return m_tol; }
   /// Sets the feasibility tolerance (> 0).
   void set_tolerance(Scalar t) noexcept { m_tol = t; }
+  /// How the dual is solved (default `LabelQpMethod::Auto`).
+  LabelQpMethod method() const noexcept { return m_method; }
+  /// Chooses how the dual is solved (all methods give the same minimiser to the tolerance).
+  void set_method(LabelQpMethod method) noexcept { m_method = method; }
+  /// Whether `solve` takes the fast path (`Direct`, or `Auto` with `loft::ActiveSetQp`).
+  bool uses_direct() const noexcept {
+    return m_method == LabelQpMethod::Direct ||
+           (m_method == LabelQpMethod::Auto && std::is_same_v<QpBackend, ActiveSetQp<Scalar>>);
+  }
 
   /// Inverts the blocks of `problem` (using `problem.block_inverses` when it holds one inverse
   /// of the right size per block, else a Cholesky factorisation of each block).
@@ -137,13 +177,25 @@ class LabelQpSolver {
   /// \return `out.info`: `Success`, or the backend's failure status
   Info solve(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
              const std::vector<long>& warm, QpBackend& backend, Result& out) const {
+    return solve(pb, labels, warm, backend, out, std::numeric_limits<Scalar>::infinity());
+  }
+
+  /// As `solve(pb, labels, warm, backend, out)`, but on the fast path the solve stops as soon
+  /// as the dual lower bound of the iterate exceeds `cutoff` (`out.cut_off` is then set and
+  /// `out.energy` is the bound, so \f$E(L) \ge\f$ `out.energy` \f$>\f$ `cutoff`). A candidate
+  /// that cannot beat an energy already found is thus abandoned early; the backend path ignores
+  /// the cutoff. `cutoff = +inf` gives the full solve.
+  Info solve(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
+             const std::vector<long>& warm, QpBackend& backend, Result& out, Scalar cutoff) const {
     out.info = Info::NotComputed;
     out.working.clear();
+    out.cut_off = false;
+    out.direct = false;
+    out.iterations = 0;
     std::vector<Row> rows;
     for_each_row(pb, labels, [&](int v, int k, int i, int plus, int minus, Scalar b) {
       rows.push_back({plus, minus, b, row_key(v, k, i)});
     });
-    const int n = pb.num_variables();
     std::vector<int> W;
     if (!warm.empty()) {
       std::vector<long> keys(warm);
@@ -151,6 +203,19 @@ class LabelQpSolver {
       for (int r = 0; r < int(rows.size()); ++r)
         if (std::binary_search(keys.begin(), keys.end(), rows[std::size_t(r)].key)) W.push_back(r);
     }
+    if (uses_direct() && solve_direct(pb, rows, W, cutoff, out)) return out.info;
+    out.working.clear();
+    out.cut_off = false;
+    out.direct = false;
+    return solve_backend(pb, rows, std::move(W), backend, out);
+  }
+
+ private:
+  // The reference path: constraint generation, the backend solving each working-set dual.
+  Info solve_backend(const LabelProblem<Scalar>& pb, const std::vector<Row>& rows,
+                     std::vector<int> W, QpBackend& backend, Result& out) const {
+    const int n = pb.num_variables();
+    out.iterations = 0;
     Vector& x = out.x;
     x.setZero(n);
     Vector mu;
@@ -191,6 +256,7 @@ class LabelQpSolver {
       Vector m0 = Vector::Zero(nw);
       for (int a = 0; a < std::min<int>(nw, int(mu.size())); ++a) m0(a) = mu(a);
       const Info st = backend.solve(dual, m0);
+      ++out.iterations;
       if (st != Info::Success) {
         out.info = st;
         return st;
@@ -216,7 +282,171 @@ class LabelQpSolver {
     return out.info;
   }
 
- private:
+  // The entry of Q = 1/2 A N^{-1} A^T for rows a and c.
+  Scalar qentry(const Row& ra, const Row& rc) const {
+    return (ninv(ra.plus, rc.plus) - ninv(ra.plus, rc.minus) - ninv(ra.minus, rc.plus) +
+            ninv(ra.minus, rc.minus)) /
+           2;
+  }
+
+  // The fast path (see the class comment). Returns false on a numerical breakdown (a row that
+  // cannot be bordered, no progress, the iteration limit); the caller then takes the backend
+  // path, so the fast path can only cost time.
+  bool solve_direct(const LabelProblem<Scalar>& pb, const std::vector<Row>& rows,
+                    const std::vector<int>& warm_rows, Scalar cutoff, Result& out) const {
+    const int n = pb.num_variables();
+    const int m = int(rows.size());
+    out.direct = true;
+    std::vector<int> P;  // rows in the factor, in factor order
+    std::vector<char> inP(std::size_t(m), 0);
+    Matrix R;           // upper factor: Q_PP = R^T R (top-left k x k)
+    Vector mu, z, col;  // multipliers (factor order), subspace minimiser, work
+    int k = 0;
+    auto reserve = [&](int need) {
+      if (R.rows() >= need) return;
+      const int cap = std::max(need, std::max(16, 2 * int(R.rows())));
+      Matrix t = Matrix::Zero(cap, cap);
+      t.topLeftCorner(k, k) = R.topLeftCorner(k, k);
+      R.swap(t);
+      Vector a = Vector::Zero(cap);
+      a.head(k) = mu.head(k);
+      mu.swap(a);
+      z.resize(cap);
+      col.resize(cap);
+    };
+    // borders the factor with row r (multiplier 0); false if r is numerically dependent
+    auto border = [&](int r) {
+      reserve(k + 1);
+      const Row& rr = rows[std::size_t(r)];
+      for (int i = 0; i < k; ++i) col(i) = qentry(rows[std::size_t(P[std::size_t(i)])], rr);
+      const Scalar qrr = qentry(rr, rr);
+      if (k > 0)
+        R.topLeftCorner(k, k).template triangularView<Eigen::Upper>().transpose().solveInPlace(
+            col.head(k));
+      const Scalar d2 = qrr - (k > 0 ? col.head(k).squaredNorm() : Scalar(0));
+      if (!(d2 > Scalar(1e-12) * qrr)) return false;
+      R.col(k).head(k) = col.head(k);
+      R(k, k) = std::sqrt(d2);
+      mu(k) = 0;
+      P.push_back(r);
+      inP[std::size_t(r)] = 1;
+      ++k;
+      return true;
+    };
+    // removes position j from the factor: shift the columns, re-triangularise by rotations
+    auto remove = [&](int j) {
+      for (int c = j; c + 1 < k; ++c) {
+        R.col(c).head(c + 2) = R.col(c + 1).head(c + 2);
+        mu(c) = mu(c + 1);
+        z(c) = z(c + 1);
+      }
+      for (int i = j; i + 1 < k; ++i) {
+        const Scalar a = R(i, i), b = R(i + 1, i);
+        if (b != Scalar(0)) {
+          const Scalar h = std::hypot(a, b), c = a / h, sn = b / h;
+          for (int cc = i; cc + 1 < k; ++cc) {
+            const Scalar r0 = R(i, cc), r1 = R(i + 1, cc);
+            R(i, cc) = c * r0 + sn * r1;
+            R(i + 1, cc) = -sn * r0 + c * r1;
+          }
+        }
+        R(i + 1, i) = 0;
+      }
+      R.col(k - 1).setZero();
+      R.row(k - 1).head(k).setZero();
+      inP[std::size_t(P[std::size_t(j)])] = 0;
+      P.erase(P.begin() + j);
+      --k;
+    };
+    for (int r : warm_rows)
+      if (!inP[std::size_t(r)]) border(r);  // a dependent warm row is just skipped
+    reserve(1);
+    Vector& x = out.x;
+    x.setZero(n);
+    std::vector<std::pair<Scalar, int>> viol;
+    std::vector<int> batch;  // rows added by the last pricing step
+    const int max_it = 4 * m + 50;
+    int it = 0;
+    for (;;) {
+      // inner loop: the minimiser on P, with Lawson–Hanson steps back to mu >= 0
+      bool stepped = false;
+      for (;;) {
+        if (++it > max_it) return false;
+        for (int i = 0; i < k; ++i) z(i) = rows[std::size_t(P[std::size_t(i)])].b;
+        if (k > 0) {
+          const auto U = R.topLeftCorner(k, k).template triangularView<Eigen::Upper>();
+          U.transpose().solveInPlace(z.head(k));
+          U.solveInPlace(z.head(k));
+        }
+        Scalar alpha = 1;
+        int jmin = -1;
+        for (int i = 0; i < k; ++i)
+          if (z(i) <= 0) {
+            const Scalar ratio = mu(i) / (mu(i) - z(i));
+            if (jmin < 0 || ratio < alpha) {
+              alpha = ratio;
+              jmin = i;
+            }
+          }
+        if (jmin < 0) {
+          for (int i = 0; i < k; ++i) mu(i) = z(i);
+          break;
+        }
+        if (alpha > 0) stepped = true;
+        for (int i = 0; i < k; ++i) mu(i) += alpha * (z(i) - mu(i));
+        mu(jmin) = 0;
+        const Scalar mmax = k > 0 ? mu.head(k).cwiseAbs().maxCoeff() : Scalar(0);
+        for (int i = k - 1; i >= 0; --i)
+          if (z(i) <= 0 && mu(i) <= Scalar(16) * std::numeric_limits<Scalar>::epsilon() * mmax)
+            remove(i);
+      }
+      if (!batch.empty() && !stepped &&
+          std::none_of(batch.begin(), batch.end(), [&](int r) { return inP[std::size_t(r)]; }))
+        return false;  // the rows just added all left again at a zero step: no progress
+      out.iterations = it;
+      Scalar bound = 0;
+      for (int i = 0; i < k; ++i) bound += rows[std::size_t(P[std::size_t(i)])].b * mu(i);
+      bound /= 2;
+      // the primal iterate x = 1/2 N^{-1} A_P^T mu
+      x.setZero();
+      for (int i = 0; i < k; ++i) {
+        const Scalar w = mu(i) / 2;
+        if (w == 0) continue;
+        const Row& ra = rows[std::size_t(P[std::size_t(i)])];
+        const int b = m_block_of[std::size_t(ra.plus)];
+        const int o = m_off[std::size_t(b)];
+        const Matrix& Ni = m_ninv[std::size_t(b)];
+        x.segment(o, Ni.rows()) += w * (Ni.col(ra.plus - o) - Ni.col(ra.minus - o));
+      }
+      if (bound > cutoff) {
+        out.cut_off = true;
+        out.energy = bound;
+        out.info = Info::Success;
+        for (int i = 0; i < k; ++i) out.working.push_back(rows[std::size_t(P[std::size_t(i)])].key);
+        return true;
+      }
+      viol.clear();
+      for (int r = 0; r < m; ++r) {
+        if (inP[std::size_t(r)]) continue;
+        const Row& rw = rows[std::size_t(r)];
+        const Scalar s = x(rw.plus) - x(rw.minus) - rw.b;
+        if (s < -m_tol * (1 + std::abs(rw.b))) viol.push_back({s, r});
+      }
+      if (viol.empty()) break;
+      std::sort(viol.begin(), viol.end());
+      const std::size_t add = std::max<std::size_t>(1, viol.size() / 2 + 1);
+      batch.clear();
+      for (std::size_t q = 0; q < viol.size() && q < add; ++q)
+        if (border(viol[q].second)) batch.push_back(viol[q].second);
+      if (batch.empty()) return false;
+    }
+    out.info = Info::Success;
+    out.energy = pb.energy(x);
+    for (int i = 0; i < k; ++i)
+      if (mu(i) > 0) out.working.push_back(rows[std::size_t(P[std::size_t(i)])].key);
+    return true;
+  }
+
   Scalar ninv(int r, int c) const {
     const int b = m_block_of[std::size_t(r)];
     if (b != m_block_of[std::size_t(c)]) return Scalar(0);
@@ -225,6 +455,7 @@ class LabelQpSolver {
   }
 
   Scalar m_tol;
+  LabelQpMethod m_method = LabelQpMethod::Auto;
   std::vector<Matrix> m_ninv;
   std::vector<int> m_block_of, m_off;
 };
