@@ -1,9 +1,14 @@
-// A small triangulated grid with a labelled square curve, shared by the repair tests.
+// Fixtures shared by the repair tests: a small triangulated grid with a labelled square curve,
+// and the synthetic nested-sphere networks (loft::synthetic_sphere_network) cut by three planes.
 #ifndef LOFT_TESTS_REPAIR_GRID_FIXTURE_HPP
 #define LOFT_TESTS_REPAIR_GRID_FIXTURE_HPP
 
 #include <Eigen/Core>
 #include <random>
+#include <vector>
+
+#include "loft/repair/curve_network_repair.hpp"
+#include "loft/repair/synthetic_network.hpp"
 
 namespace loft_test {
 // (n+1)^2 vertices on [0,n]^2, jittered interior when jitter > 0; two CCW triangles per cell
@@ -47,6 +52,36 @@ inline Grid make_grid(int n, int lo, int hi, double jitter = 0, unsigned seed = 
   for (int s = 0; s < k; ++s) g.E.row(e++) << g.id(lo, hi - s), g.id(lo, hi - s - 1);
   for (int r = 0; r < 4 * k; ++r) g.L.row(r) << 1, 0;
   return g;
+}
+
+// Nested spheres: a shell (label 1, radius 1, at the origin) around an off-centre core (label 2,
+// radius 0.5, at (0.1, 0, 0)); label 0 outside.
+inline std::vector<loft::SyntheticSphere> nested_shape() {
+  return {{Eigen::Vector3d(0, 0, 0), 1.0, 1, 0}, {Eigen::Vector3d(0.1, 0, 0), 0.5, 2, 1}};
+}
+
+// Three non-parallel planes through the nested spheres.
+inline std::vector<loft::SyntheticPlane> three_planes() {
+  return {{Eigen::Vector3d(0, 0, 1), 0.1},
+          {Eigen::Vector3d(1, 0, 0.1), -0.05},
+          {Eigen::Vector3d(0, 1, 1), 0.05}};
+}
+
+// The nested spheres cut by the three planes, perturbed by `noise`, normalised.
+inline loft::CurveNetwork<double> nested_network(double noise, unsigned seed, int segments = 32) {
+  auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), noise, seed, segments);
+  loft::normalize_curve_network(net, "synthetic");
+  return net;
+}
+
+// Repair parameters for the small synthetic networks (coarse lines and triangles, one thread).
+inline loft::RepairParams<double> small_params() {
+  loft::RepairParams<double> p;
+  p.step = 0.15;
+  p.max_area = 0.02;
+  p.lambda = 0.005;
+  p.threads = 1;
+  return p;
 }
 }  // namespace loft_test
 

@@ -17,6 +17,8 @@
 #include "loft/topology/label_topology.hpp"
 #include "loft/topology/simplicial_complex.hpp"
 
+#include "grid_fixture.hpp"
+
 namespace {
 using Plane = loft::CurvePlane<double>;
 
@@ -138,24 +140,9 @@ loft::LabelTopology raster_topology(const Plane& p, int n, int res) {
   return loft::label_topology(loft::SimplicialComplex(mesh), L, n);
 }
 
-std::vector<loft::SyntheticSphere> nested_shape() {
-  return {{Eigen::Vector3d(0, 0, 0), 1.0, 1, 0}, {Eigen::Vector3d(0.1, 0, 0), 0.5, 2, 1}};
-}
-
-std::vector<loft::SyntheticPlane> three_planes() {
-  return {{Eigen::Vector3d(0, 0, 1), 0.1},
-          {Eigen::Vector3d(1, 0, 0.1), -0.05},
-          {Eigen::Vector3d(0, 1, 1), 0.05}};
-}
-
-loft::RepairParams<double> small_params() {
-  loft::RepairParams<double> p;
-  p.step = 0.15;
-  p.max_area = 0.02;
-  p.lambda = 0.005;
-  p.threads = 1;
-  return p;
-}
+using loft_test::nested_shape;  // the synthetic setup shared with pipeline.cpp
+using loft_test::small_params;
+using loft_test::three_planes;
 }  // namespace
 
 TEST_CASE("report: Hausdorff distance on analytic cases", "[repair][report]") {
