@@ -94,6 +94,37 @@ TEST_CASE("i-link contractibility matches brute-force collapse on random labels"
   CHECK(not_contractible > 50);
 }
 
+TEST_CASE("the precomputed link table gives the event test of every vertex and label",
+          "[topology]") {
+  std::mt19937 rng(4);
+  auto g3 = loft::grid_tetrahedralization<double>(5, 4, 5, Eigen::Vector3d(0, 0, 0),
+                                                  Eigen::Vector3d(1, 1, 1));
+  loft::SimplexMesh<double, 3, 3> m3(g3.V, g3.S);
+  loft::SimplicialComplex c3(m3);
+  auto g2 = loft::grid_triangulation<double>(7, 6, Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1));
+  loft::SimplexMesh<double, 2, 2> m2(g2.V, g2.S);
+  loft::SimplicialComplex c2(m2);
+  int events = 0, quiet = 0;
+  for (const loft::SimplicialComplex* cx : {&c2, &c3}) {
+    const loft::detail::LinkTable table(*cx);
+    for (int trial = 0; trial < 8; ++trial) {
+      const int n = 2 + trial % 3;
+      Eigen::VectorXi L(cx->num_vertices());
+      // Blocks of labels (few events) and uniformly random ones (many).
+      for (int v = 0; v < L.size(); ++v)
+        L(v) = trial < 4 ? static_cast<int>((v / (3 + trial)) % n) : static_cast<int>(rng() % n);
+      for (int v = 0; v < cx->num_vertices(); ++v)
+        for (int i = 0; i < n; ++i) {
+          const bool e = loft::is_topological_event(*cx, v, L, i);
+          REQUIRE(table.is_event(v, L.data(), i) == e);
+          (e ? events : quiet)++;
+        }
+    }
+  }
+  CHECK(events > 100);
+  CHECK(quiet > 100);
+}
+
 TEST_CASE("a label change that is not an event keeps the per-label topology", "[topology]") {
   std::mt19937 rng(11);
   auto g3 = loft::grid_tetrahedralization<double>(4, 4, 4, Eigen::Vector3d(0, 0, 0),

@@ -468,6 +468,7 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
   EnumerationStats total;
   std::mutex stats_mutex;
   std::vector<Ray> rays(dirs.size());
+  const detail::LinkTable links(cx);
   detail::SweepStart start;
   if (!dirs.empty()) {
     detail::SingleLabelScratch sc;
@@ -493,8 +494,8 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
           detail::BestMap mine;
           for (std::ptrdiff_t r = next++; r < b1; r = next++) {
             auto& ray = rays[static_cast<std::size_t>(r)];
-            ray =
-                detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts.rays, ls, L);
+            ray = detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts.rays, ls,
+                                          L, &links);
             detail::sweep_ray_to(
                 cx, nb, F, w, ray, opts, sc, inc, st,
                 [&](const LabelTopology& t, double score, int k) {

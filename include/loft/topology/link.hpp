@@ -147,6 +147,125 @@ inline bool is_event(const SimplicialComplex& cx, int v, const int* L, int label
   return false;
 }
 
+/// The links of all vertices of a complex, precomputed once in local numbering, so that the
+/// event test of a vertex (`is_event`) only reads the labels of its link vertices: no searching
+/// and no deduplication per test. Same answers as `detail::is_event`.
+class LinkTable {
+ public:
+  /// Collects every vertex's link (and, K = 3, the boundary part of boundary vertices' links).
+  explicit LinkTable(const SimplicialComplex& cx) : m_cx(&cx), m_k3(cx.simplex_dimension() == 3) {
+    LinkScratch sc;
+    const int nv = cx.num_vertices();
+    m_voff.assign(1, 0);
+    m_eoff.assign(1, 0);
+    m_toff.assign(1, 0);
+    m_bvoff.assign(1, 0);
+    m_beoff.assign(1, 0);
+    for (int v = 0; v < nv; ++v) {
+      collect_link(cx, v, nullptr, -1, sc);
+      const std::vector<int> verts = sc.verts;
+      auto local = [&](int u) {
+        return static_cast<int>(std::find(verts.begin(), verts.end(), u) - verts.begin());
+      };
+      m_verts.insert(m_verts.end(), verts.begin(), verts.end());
+      for (const auto& e : sc.edges) m_edges.push_back({local(e[0]), local(e[1])});
+      if (m_k3) {
+        const auto st = cx.star(v);
+        for (const int* p = st.first; p != st.second; ++p) {
+          std::array<int, 3> t{};
+          int n = 0;
+          for (int k = 0; k < 4; ++k)
+            if (cx.vertex(*p, k) != v) t[static_cast<std::size_t>(n++)] = local(cx.vertex(*p, k));
+          m_tris.push_back(t);
+        }
+        if (cx.is_boundary_vertex(v)) {
+          collect_boundary_link(cx, v, nullptr, -1, sc);
+          for (int u : sc.verts) m_bverts.push_back(local(u));
+          for (const auto& e : sc.edges) m_bedges.push_back({local(e[0]), local(e[1])});
+        }
+      }
+      m_voff.push_back(static_cast<int>(m_verts.size()));
+      m_eoff.push_back(static_cast<int>(m_edges.size()));
+      m_toff.push_back(static_cast<int>(m_tris.size()));
+      m_bvoff.push_back(static_cast<int>(m_bverts.size()));
+      m_beoff.push_back(static_cast<int>(m_bedges.size()));
+    }
+  }
+
+  /// `detail::is_event(cx, v, L, label, ·)`: the label-link of `v` (or, K = 3 at a boundary
+  /// vertex, its boundary part) is not contractible.
+  bool is_event(int v, const int* L, int label) const {
+    const int b = m_voff[static_cast<std::size_t>(v)];
+    const int n = m_voff[static_cast<std::size_t>(v) + 1] - b;
+    if (n > kMaxLink) {  // a vertex of very high valence: the general test
+      LinkScratch sc;
+      return detail::is_event(*m_cx, v, L, label, sc);
+    }
+    char in[kMaxLink];
+    for (int k = 0; k < n; ++k) in[k] = L[m_verts[static_cast<std::size_t>(b + k)]] == label;
+    if (!contractible(in, n, m_eoff, m_edges, v, true)) return true;
+    if (m_k3 && m_bvoff[static_cast<std::size_t>(v) + 1] > m_bvoff[static_cast<std::size_t>(v)]) {
+      char bin[kMaxLink];
+      for (int k = 0; k < n; ++k) bin[k] = 0;
+      for (int q = m_bvoff[static_cast<std::size_t>(v)];
+           q < m_bvoff[static_cast<std::size_t>(v) + 1]; ++q)
+        bin[m_bverts[static_cast<std::size_t>(q)]] = in[m_bverts[static_cast<std::size_t>(q)]];
+      if (!contractible(bin, n, m_beoff, m_bedges, v, false)) return true;
+    }
+    return false;
+  }
+
+  /// Links with more vertices than this take the general test.
+  static constexpr int kMaxLink = 128;
+
+ private:
+  // Non-empty, connected, Euler characteristic 1 (the marked vertices, the edges and, with
+  // `tris`, the triangles of v's link with all vertices marked).
+  bool contractible(const char* in, int n, const std::vector<int>& eoff,
+                    const std::vector<std::array<int, 2>>& edges, int v, bool tris) const {
+    int nv = 0;
+    for (int k = 0; k < n; ++k) nv += in[k];
+    if (nv == 0) return false;
+    int ne = 0, nt = 0;
+    const int e0 = eoff[static_cast<std::size_t>(v)], e1 = eoff[static_cast<std::size_t>(v) + 1];
+    for (int q = e0; q < e1; ++q) {
+      const auto& e = edges[static_cast<std::size_t>(q)];
+      ne += in[e[0]] && in[e[1]];
+    }
+    if (tris)
+      for (int q = m_toff[static_cast<std::size_t>(v)]; q < m_toff[static_cast<std::size_t>(v) + 1];
+           ++q) {
+        const auto& t = m_tris[static_cast<std::size_t>(q)];
+        nt += in[t[0]] && in[t[1]] && in[t[2]];
+      }
+    if (nv - ne + nt != 1) return false;
+    if (nv == 1) return true;
+    int parent[kMaxLink];
+    for (int k = 0; k < n; ++k) parent[k] = k;
+    auto find = [&](int x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    int comps = nv;
+    for (int q = e0; q < e1; ++q) {
+      const auto& e = edges[static_cast<std::size_t>(q)];
+      if (!in[e[0]] || !in[e[1]]) continue;
+      const int a = find(e[0]), c = find(e[1]);
+      if (a != c) {
+        parent[a] = c;
+        --comps;
+      }
+    }
+    return comps == 1;
+  }
+
+  const SimplicialComplex* m_cx;
+  bool m_k3;
+  std::vector<int> m_voff, m_verts, m_eoff, m_toff, m_bvoff, m_bverts, m_beoff;
+  std::vector<std::array<int, 2>> m_edges, m_bedges;
+  std::vector<std::array<int, 3>> m_tris;
+};
+
 inline void check_link_args(const SimplicialComplex& cx, int v, const Eigen::VectorXi& L,
                             const char* where) {
   if (L.size() != cx.num_vertices())

@@ -181,7 +181,7 @@ inline Eigen::VectorXd offset_in_box(const Eigen::VectorXd& d, double t, double 
 template <class DerivedF>
 Ray sample_ray_impl(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
                     const Eigen::VectorXd& d, const RaySamplingOptions& opts, LinkScratch& sc,
-                    std::vector<int>& L) {
+                    std::vector<int>& L, const LinkTable* links = nullptr) {
   Ray r;
   r.direction = d;
   const double spread = vmax(d) - vmin(d);
@@ -197,8 +197,13 @@ Ray sample_ray_impl(const SimplicialComplex& cx, const Eigen::MatrixBase<Derived
   });
   std::vector<double> cuts;
   for (auto& e : r.events) {
-    e.critical_from = is_event(cx, e.vertex, L.data(), e.from, sc);
-    e.critical_to = is_event(cx, e.vertex, L.data(), e.to, sc);
+    if (links) {
+      e.critical_from = links->is_event(e.vertex, L.data(), e.from);
+      e.critical_to = links->is_event(e.vertex, L.data(), e.to);
+    } else {
+      e.critical_from = is_event(cx, e.vertex, L.data(), e.from, sc);
+      e.critical_to = is_event(cx, e.vertex, L.data(), e.to, sc);
+    }
     e.critical = e.critical_from || e.critical_to;
     L[static_cast<std::size_t>(e.vertex)] = e.to;
     if (e.critical && (cuts.empty() || cuts.back() != e.t)) cuts.push_back(e.t);
@@ -274,6 +279,7 @@ std::vector<Ray> sample_rays(const SimplicialComplex& cx, const Eigen::MatrixBas
   const auto dirs = ray_directions(static_cast<int>(F.cols()), opts.b);
   std::vector<Ray> rays(dirs.size());
   const int threads = opts.threads > 0 ? opts.threads : default_thread_count();
+  const detail::LinkTable links(cx);
   const std::ptrdiff_t batch = std::max(1, 4 * threads);
   for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(dirs.size()); b0 += batch) {
     report_progress(opts.progress, "topology.rays", double(b0) / double(dirs.size()));
@@ -284,8 +290,8 @@ std::vector<Ray> sample_rays(const SimplicialComplex& cx, const Eigen::MatrixBas
           detail::LinkScratch sc;
           std::vector<int> L;
           for (std::ptrdiff_t r = lo; r < hi; ++r)
-            rays[static_cast<std::size_t>(r)] =
-                detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts, sc, L);
+            rays[static_cast<std::size_t>(r)] = detail::sample_ray_impl(
+                cx, F, dirs[static_cast<std::size_t>(r)], opts, sc, L, &links);
         },
         threads, 1);
   }

@@ -218,7 +218,9 @@ class IncrementalTopology {
     std::vector<int>& nc = tracked.node_comp;
     bool open_before = false, open_after = false;
     L[v] = old_label;
+    m_join_by_id = true;  // before the flip the identities are valid
     bool ok = flood_open(L, v, i, budget, m_gone, open_before);
+    m_join_by_id = false;
     m_bnodes.clear();
     m_bcomp.clear();
     if (ok)
@@ -601,8 +603,22 @@ class IncrementalTopology {
         m_gqueue[static_cast<std::size_t>(g)].clear();
         m_ghead.push_back(0);
         add_node(e, g);
+        if (m_join_by_id) {
+          // Start nodes of one named component grow as one group (they are connected).
+          const int id = tracked.node_comp[static_cast<std::size_t>(node(L, e, i))];
+          bool seen = false;
+          for (const auto& q : m_start_ids)
+            if (q[0] == id) {
+              const int a = groot(q[1]);
+              if (a != g) m_gparent[static_cast<std::size_t>(g)] = a;
+              seen = true;
+              break;
+            }
+          if (!seen) m_start_ids.push_back({id, g});
+        }
       }
     }
+    m_start_ids.clear();
     const int groups = static_cast<int>(m_gparent.size());
     if (m_gqueue.size() < static_cast<std::size_t>(groups)) m_gqueue.resize(groups);
     auto expand = [&](int e, int g) {
@@ -793,6 +809,8 @@ class IncrementalTopology {
   std::vector<char> m_boundary;
   std::vector<int> m_bnext;
   bool m_bface_ok = false;
+  bool m_join_by_id = false;                    // flood3: join start nodes of equal identity
+  std::vector<std::array<int, 2>> m_start_ids;  // flood3: (identity, group) of the start nodes
 };
 
 }  // namespace detail
