@@ -252,11 +252,12 @@ TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeli
 // seeds 1..12 is run and reported; docs/repair.md, section "Optimality"). No bug was found: the
 // greedy and the B&B solve the same problem, the greedy result is a genuine single-flip local
 // minimum, and the initial labels of 3.4.1 are already far (up to several times) above the
-// optimum. The reason is the scale: the energy's decay length 1/sqrt(6 lambda) = 5.8 exceeds the
-// whole shape, so the cheap changes are near-constant offsets of a label over a whole plane,
-// which move all interface points of a curve on all its lines at once; the optimum differs from
-// the greedy result in many vertices on several lines together. This case checks what holds
-// there; the next one checks equality where the energy is local.
+// optimum. The reason is the scale: a change of the functions decays over sqrt(m / (6 lambda))
+// = 10 (m = 3 labels; eq. 3.4), far more than the whole shape, so the cheap changes are
+// near-constant offsets of a label over a whole plane, which move all interface points of a curve
+// on all its lines at once; the optimum differs from the greedy result in many vertices on several
+// lines together. This case checks what holds there; the next one checks equality where the energy
+// is local.
 TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances",
           "[repair][pipeline][bnb]") {
   int checked = 0, equal = 0;
@@ -276,9 +277,9 @@ TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances"
 
 // The same instances scaled by 30 (domain diagonal about 110, like Bermano's 93), at the same
 // lambda 0.005: the energy becomes s^2 (lambda s^2 int g^2 + int |grad g|^2), as for lambda 4.5
-// at scale 1 (up to the fixed margin epsilon), and the decay length 5.8 is now small against the
-// shape. There the dissertation's claims hold as in its table 3.2: the initial labels of 3.4.1
-// are close to the optimum (table 3.2: within 2-22 %), and the greedy of 3.4.2 reaches the
+// at scale 1 (up to the fixed margin epsilon), and the decay length 10 is now small against the
+// shape (radius 30). There the dissertation's claims hold as in its table 3.2: the initial labels
+// of 3.4.1 are close to the optimum (table 3.2: within 2-22 %), and the greedy of 3.4.2 reaches the
 // proven optimum on every instance.
 TEST_CASE("repair: at a local energy scale the greedy reaches the proven optimum",
           "[repair][pipeline][bnb]") {

@@ -64,6 +64,13 @@ struct GreedyParams {
 /// the QP of every such candidate, and move to the best one if it lowers the energy; stop when
 /// no flip does or after `max_iterations` flips.
 ///
+/// The result is a local minimum over single flips. It is the proven optimum (checked against
+/// `loft::BranchAndBoundLabels` in the tests) when the energy is local, i.e. when the decay length
+/// \f$\sqrt{m / 6\lambda}\f$ of eq. 3.4 (`m` labels) is small against the shapes (e.g. Bermano at
+/// its λ 0.005); when it exceeds the whole shape (λ 0.005 on shapes of size 1), the optimum can be
+/// a coordinated change of many vertices on several lines that no improving single flip reaches
+/// (docs/repair.md, "Optimality"). `GreedyParams::pair_flips` is an optional stronger search.
+///
 /// \tparam Scalar floating-point type
 /// \tparam QpBackend a model of the `QpBackend` concept (qp/qp_backend.hpp), default
 ///         constructible; one instance is constructed per thread (backends need not be copyable)
