@@ -221,6 +221,11 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_LabelTopology)->Apply(sizes)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OneRay)->Apply(sizes)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Enumeration)->Apply(sizes)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Enumeration)
+    ->Apply(sizes)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -186,10 +186,11 @@ void check_tracked_flips(const loft::SimplicialComplex& cx, Eigen::VectorXi L, i
       std::vector<loft::TopologyComponent> mine;
       inc.tracked.labels[static_cast<std::size_t>(i)].sorted(mine);
       REQUIRE(keys(mine) == keys(fresh.labels[static_cast<std::size_t>(i)]));
-      // Same identity <=> same component, and every identity is a live component.
+      // Same identity (after merges) <=> same component, and every identity is a live component.
       std::map<int, int> id_to_fresh, fresh_to_id;
       for (const auto& p : fresh_node_comps(cx, L, i, sc)) {
-        const int id = inc.tracked.node_comp[static_cast<std::size_t>(p.first)];
+        const int id = inc.tracked.labels[static_cast<std::size_t>(i)].canon(
+            inc.tracked.node_comp[static_cast<std::size_t>(p.first)]);
         REQUIRE(inc.tracked.labels[static_cast<std::size_t>(i)].valid(id));
         REQUIRE(id_to_fresh.emplace(id, p.second).first->second == p.second);
         REQUIRE(fresh_to_id.emplace(p.second, id).first->second == id);
@@ -204,6 +205,7 @@ void check_tracked_flips(const loft::SimplicialComplex& cx, Eigen::VectorXi L, i
   stats.overflow += inc.stats.overflow;
   stats.ambiguous += inc.stats.ambiguous;
   stats.at_boundary_traced += inc.stats.at_boundary_traced;
+  stats.merges += inc.stats.merges;
 }
 }  // namespace
 
@@ -228,6 +230,7 @@ TEST_CASE("tracked incremental topology K=3: identities name the components afte
   CHECK(stats.overflow > 0);  // small budgets: given up and rebuilt
   CHECK(stats.ambiguous == 0);
   CHECK(stats.at_boundary_traced > 10);  // boundary curves through v traced
+  CHECK(stats.merges > 0);               // named components merged into the open one
 }
 
 TEST_CASE("incremental topology K=2: every flip equals label_topology from scratch", "[topology]") {

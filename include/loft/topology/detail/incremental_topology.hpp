@@ -25,8 +25,10 @@ struct IncrementalStats {
   long long over_budget = 0;  ///< ... because two growing components exceeded the budget
   long long at_boundary = 0;  ///< ... because v is on the boundary and a component stayed open
   long long ambiguous = 0;    ///< ... because the open component was not identified
-  long long at_boundary_traced =
-      0;  ///< open-component updates at a boundary vertex (curves traced)
+  /// open-component updates at a boundary vertex (boundary curves through v traced)
+  long long at_boundary_traced = 0;
+  /// tracked updates that merged named components into the open one
+  long long merges = 0;
 };
 
 /// Incremental per-label topology (the definitions of `loft::TopologyComponent`).
@@ -142,10 +144,11 @@ class IncrementalTopology {
 
   /// Per label, the components by identity (slots; `alive[id]` marks the used ones).
   struct TrackedLabel {
-    std::vector<TopologyComponent> slots;  ///< component `id`
-    std::vector<char> alive;               ///< slot `id` in use
-    std::vector<int> free;                 ///< unused slots
-    /// A new slot holding `c`.
+    std::vector<TopologyComponent> slots;  ///< component `id` (χ, boundary loops, genus exact)
+    std::vector<char> alive;               ///< slot `id` is a live component
+    std::vector<int> alias;                ///< merged components: `alias[id]` leads to the live one
+    std::vector<int> free;                 ///< reusable slots
+    /// A new live slot holding `c`.
     int add(const TopologyComponent& c) {
       int id;
       if (!free.empty()) {
@@ -153,19 +156,38 @@ class IncrementalTopology {
         free.pop_back();
         slots[static_cast<std::size_t>(id)] = c;
         alive[static_cast<std::size_t>(id)] = 1;
+        alias[static_cast<std::size_t>(id)] = id;
       } else {
         id = static_cast<int>(slots.size());
         slots.push_back(c);
         alive.push_back(1);
+        alias.push_back(id);
       }
       return id;
     }
-    /// Frees slot `id`.
+    /// Component `id` ended (no surface vertex names it any more): its slot may be reused.
     void remove(int id) {
       alive[static_cast<std::size_t>(id)] = 0;
       free.push_back(id);
     }
-    /// Whether `id` names a live component.
+    /// Component `id` merged into `into`: surface vertices naming `id` now mean `into`.
+    void merge(int id, int into) {
+      alive[static_cast<std::size_t>(id)] = 0;
+      alias[static_cast<std::size_t>(id)] = into;
+    }
+    /// The live component that identity `id` stands for (-1 if none).
+    int canon(int id) {
+      if (id < 0 || id >= static_cast<int>(slots.size())) return -1;
+      int r = id;
+      while (alias[static_cast<std::size_t>(r)] != r) r = alias[static_cast<std::size_t>(r)];
+      while (alias[static_cast<std::size_t>(id)] != r) {
+        const int up = alias[static_cast<std::size_t>(id)];
+        alias[static_cast<std::size_t>(id)] = r;
+        id = up;
+      }
+      return alive[static_cast<std::size_t>(r)] ? r : -1;
+    }
+    /// Whether `id` is a live component itself.
     bool valid(int id) const {
       return id >= 0 && id < static_cast<int>(slots.size()) && alive[static_cast<std::size_t>(id)];
     }
@@ -191,14 +213,6 @@ class IncrementalTopology {
   /// Surface vertex of label `i` on edge `e` (one endpoint of `e` carries `i`, the other not).
   int node(const int* L, int e, int i) const { return 2 * e + (L[m_cx->edge(e)[0]] == i ? 0 : 1); }
 
-  /// Whether surface vertex `nd` (`2e + s`) is one of label `i` in the labelling `L`.
-  bool node_exists(const int* L, int nd, int i) const {
-    const auto& e = m_cx->edge(nd / 2);
-    const int mine = e[static_cast<std::size_t>(nd % 2)],
-              other = e[static_cast<std::size_t>(1 - nd % 2)];
-    return L[mine] == i && L[other] != i;
-  }
-
   /// Rebuilds the tracked components of label `i` of the labelling `L` from scratch;
   /// `border` lists the vertices of label `i` with a neighbour of another label.
   void track_rebuild(const int* L, int i, const std::vector<int>& border, SingleLabelScratch& sc) {
@@ -206,30 +220,49 @@ class IncrementalTopology {
     TrackedLabel& T = tracked.labels[static_cast<std::size_t>(i)];
     T.slots = single_label_topology(*m_cx, L, i, border, sc, tracked.node_comp.data());
     T.alive.assign(T.slots.size(), 1);
+    T.alias.resize(T.slots.size());
+    for (std::size_t k = 0; k < T.alias.size(); ++k) T.alias[k] = static_cast<int>(k);
     T.free.clear();
   }
 
   /// Critical side: label `i` (`old_label` or `new_label`) may change topology when `v` flips
-  /// from `old_label` to `new_label`. Updates `tracked` as `update` updates a component list.
+  /// from `old_label` to `new_label`. Updates `tracked`: the components that meet the star of
+  /// `v` before the flip are known by the identities of their surface vertices on the edges at
+  /// `v`; after the flip the star is flooded (`flood_open`), finished components are new, and
+  /// the one left open (if any) is the union of the old ones minus the finished plus the change
+  /// in the star — it keeps the first old identity, the others are merged into it.
   /// `L[v] == old_label` on entry and on return. \return false if the update was given up (the
   /// caller must `track_rebuild` label `i` once the labelling has been updated).
   bool track_update(int* L, int v, int old_label, int new_label, int i, int budget) {
+    const SimplicialComplex& cx = *m_cx;
     TrackedLabel& T = tracked.labels[static_cast<std::size_t>(i)];
     std::vector<int>& nc = tracked.node_comp;
-    bool open_before = false, open_after = false;
+    // The old components through the star: named by the surface vertices on the edges at v.
     L[v] = old_label;
-    m_join_by_id = true;  // before the flip the identities are valid
-    bool ok = flood_open(L, v, i, budget, m_gone, open_before);
-    m_join_by_id = false;
-    m_bnodes.clear();
-    m_bcomp.clear();
-    if (ok)
-      for (std::size_t x = 0; x < m_nodes.size(); ++x) {
-        m_bnodes.push_back(node(L, m_nodes[x], i));
-        m_bcomp.push_back(m_local_comp[x]);
+    m_gone_id.clear();
+    {
+      const auto star = cx.star(v);
+      const bool vin = L[v] == i;
+      for (const int* p = star.first; p != star.second; ++p) {
+        int lv = 0;
+        for (int k = 0; k < 4; ++k)
+          if (cx.vertex(*p, k) == v) lv = k;
+        for (int k = 0; k < 4; ++k) {
+          if (k == lv || (L[cx.vertex(*p, k)] == i) == vin) continue;
+          const int e = cx.simplex_edge(*p, SimplicialComplex::local_edge_index3(lv, k));
+          const int id = T.canon(nc[static_cast<std::size_t>(node(L, e, i))]);
+          if (id < 0) {  // stale identities: cannot happen when `tracked` matched L
+            ++stats.ambiguous;
+            return fail();
+          }
+          if (std::find(m_gone_id.begin(), m_gone_id.end(), id) == m_gone_id.end())
+            m_gone_id.push_back(id);
+        }
       }
+    }
+    bool open_after = false;
     L[v] = new_label;
-    ok = ok && flood_open(L, v, i, budget, m_born, open_after);
+    const bool ok = flood_open(L, v, i, budget, m_born, open_after);
     m_anodes.clear();
     m_acomp.clear();
     LocalStar after, before;
@@ -238,57 +271,45 @@ class IncrementalTopology {
         m_anodes.push_back(node(L, m_nodes[x], i));
         m_acomp.push_back(m_local_comp[x]);
       }
-      if (open_before || open_after) local_star(L, v, i, after);
+      if (open_after) local_star(L, v, i, after);
     }
     L[v] = old_label;
     if (!ok) {
       ++stats.over_budget;
       return fail();
     }
-    int dloops = 0;
-    if (open_before || open_after) {
+    int u_id = -1;
+    if (open_after) {
       local_star(L, v, i, before);
+      int dloops = 0;
       if (!loops_delta(L, v, old_label, new_label, i, dloops)) {
         ++stats.at_boundary;
         return fail();
       }
-    }
-    // Identities of the finished components before the flip, and of the open one.
-    m_gone_id.assign(m_gone.size(), -1);
-    int u_id = -1;
-    for (std::size_t x = 0; x < m_bnodes.size(); ++x) {
-      const int id = nc[static_cast<std::size_t>(m_bnodes[x])];
-      int& want = m_bcomp[x] < 0 ? u_id : m_gone_id[static_cast<std::size_t>(m_bcomp[x])];
-      if (want < 0) want = id;
-      if (want != id || !T.valid(id)) {  // stale identities: cannot happen when `tracked` matched L
-        ++stats.ambiguous;
-        return fail();
+      TopologyComponent u;
+      for (int id : m_gone_id) {
+        const TopologyComponent& g = T.slots[static_cast<std::size_t>(id)];
+        u.vertices += g.vertices;
+        u.edges += g.edges;
+        u.faces += g.faces;
+        u.boundary_loops += g.boundary_loops;
       }
-    }
-    TopologyComponent u;
-    if (open_before) u = T.slots[static_cast<std::size_t>(u_id)];
-    if (open_before || open_after) {
-      if (!accumulate_open(u, before, after, dloops, open_after)) return fail();
+      m_gone.clear();  // the old components are already in u
+      if (!accumulate_open(u, before, after, dloops, true)) return fail();
       ++stats.local;
-    } else {
-      ++stats.flooded;
-    }
-    for (int id : m_gone_id) T.remove(id);
-    if (open_after) {
-      if (open_before)
-        T.slots[static_cast<std::size_t>(u_id)] = u;
-      else
+      if (m_gone_id.empty()) {
         u_id = T.add(u);
-      // Components that merged into U' and the open part of the new flood belong to U'. (A
-      // surface vertex on an edge at v may have gone, its slot now naming another label's.)
-      L[v] = new_label;
-      for (int nd : m_bnodes)
-        if (node_exists(L, nd, i)) nc[static_cast<std::size_t>(nd)] = u_id;
-      L[v] = old_label;
+      } else {
+        u_id = m_gone_id[0];
+        T.slots[static_cast<std::size_t>(u_id)] = u;
+        for (std::size_t k = 1; k < m_gone_id.size(); ++k) T.merge(m_gone_id[k], u_id);
+        stats.merges += static_cast<long long>(m_gone_id.size()) - 1;
+      }
       for (std::size_t x = 0; x < m_anodes.size(); ++x)
         if (m_acomp[x] < 0) nc[static_cast<std::size_t>(m_anodes[x])] = u_id;
-    } else if (open_before) {
-      T.remove(u_id);
+    } else {
+      ++stats.flooded;
+      for (int id : m_gone_id) T.remove(id);
     }
     m_born_id.resize(m_born.size());
     for (std::size_t k = 0; k < m_born.size(); ++k) m_born_id[k] = T.add(m_born[k]);
@@ -305,7 +326,7 @@ class IncrementalTopology {
   bool track_assign(const int* L, int v, int i) {
     const SimplicialComplex& cx = *m_cx;
     std::vector<int>& nc = tracked.node_comp;
-    const TrackedLabel& T = tracked.labels[static_cast<std::size_t>(i)];
+    TrackedLabel& T = tracked.labels[static_cast<std::size_t>(i)];
     const auto star = cx.star(v);
     int src = -1;
     bool need = false;
@@ -319,8 +340,8 @@ class IncrementalTopology {
           need = true;
           continue;
         }
-        const int id = nc[static_cast<std::size_t>(node(L, e, i))];
-        if (T.valid(id)) {
+        const int id = T.canon(nc[static_cast<std::size_t>(node(L, e, i))]);
+        if (id >= 0) {
           src = id;
           break;
         }
@@ -603,22 +624,8 @@ class IncrementalTopology {
         m_gqueue[static_cast<std::size_t>(g)].clear();
         m_ghead.push_back(0);
         add_node(e, g);
-        if (m_join_by_id) {
-          // Start nodes of one named component grow as one group (they are connected).
-          const int id = tracked.node_comp[static_cast<std::size_t>(node(L, e, i))];
-          bool seen = false;
-          for (const auto& q : m_start_ids)
-            if (q[0] == id) {
-              const int a = groot(q[1]);
-              if (a != g) m_gparent[static_cast<std::size_t>(g)] = a;
-              seen = true;
-              break;
-            }
-          if (!seen) m_start_ids.push_back({id, g});
-        }
       }
     }
-    m_start_ids.clear();
     const int groups = static_cast<int>(m_gparent.size());
     if (m_gqueue.size() < static_cast<std::size_t>(groups)) m_gqueue.resize(groups);
     auto expand = [&](int e, int g) {
@@ -801,16 +808,13 @@ class IncrementalTopology {
   std::vector<int> m_edge_stamp, m_edge_local, m_tet_stamp, m_face_stamp, m_vertex_stamp;
   int m_stamp = 0;
   std::vector<int> m_parent, m_queue, m_starts, m_owner, m_nodes, m_gparent, m_ghead, m_tet_owner,
-      m_face_owner, m_gcomp, m_local_comp, m_bnodes, m_bcomp, m_anodes, m_acomp, m_gone_id,
-      m_born_id;
+      m_face_owner, m_gcomp, m_local_comp, m_anodes, m_acomp, m_gone_id, m_born_id;
   std::vector<std::vector<int>> m_gqueue;
   std::vector<char> m_active;
   std::vector<TopologyComponent> m_gone, m_born, m_rest;
   std::vector<char> m_boundary;
   std::vector<int> m_bnext;
   bool m_bface_ok = false;
-  bool m_join_by_id = false;                    // flood3: join start nodes of equal identity
-  std::vector<std::array<int, 2>> m_start_ids;  // flood3: (identity, group) of the start nodes
 };
 
 }  // namespace detail
