@@ -166,7 +166,7 @@ TEST_CASE("label_qp: the fast path and the backend path give the same QP solutio
       CHECK(std::abs(a.energy - b.energy) <= 1e-9 * std::max(1e-12, std::abs(a.energy)));
       CHECK((a.x - b.x).cwiseAbs().maxCoeff() <= 1e-7 * scale);
       CHECK(max_violation(lp, labels_v, b.x) <= 1e-7);
-      CHECK(b.energy == Approx(lp.energy(b.x)).epsilon(1e-12));
+      CHECK(b.energy == Approx(lp.energy(b.x)).epsilon(1e-10));
       if (!partial) {
         // an independent primal solve of the explicit QP (H = 2 blockdiag N_p, A x >= b)
         const auto qp = lp.qp(labels_v);

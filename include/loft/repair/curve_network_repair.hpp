@@ -5,10 +5,13 @@
 #define LOFT_REPAIR_CURVE_NETWORK_REPAIR_HPP
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -16,6 +19,7 @@
 
 #include "loft/core/error.hpp"
 #include "loft/core/info.hpp"
+#include "loft/core/parallel.hpp"
 #include "loft/core/progress.hpp"
 #include "loft/core/simplex_mesh.hpp"
 #include "loft/interface/pl_interface.hpp"
@@ -142,19 +146,24 @@ class CurveNetworkRepair {
     std::vector<Eigen::SparseMatrix<Scalar>> W(static_cast<std::size_t>(np)),
         L(static_cast<std::size_t>(np));
     m_R.assign(std::size_t(np), {});
-    for (int p = 0; p < np; ++p) {
+    // the planes are independent: one task per plane (each writes only its own slots)
+    const int threads = params.threads <= 0 ? default_thread_count() : params.threads;
+    const int plane_threads = std::max(1, std::min(threads, np));
+    const int inner_threads = std::max(1, threads / plane_threads);
+    run_tasks(np, plane_threads, [&](int p) {
       const auto& pm = m_disc.planes[std::size_t(p)];
       SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
       const auto reg =
           flood_labels(mesh, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
       m_F[std::size_t(p)] = signed_distances(mesh, pm.curve_edges, pm.curve_labels, reg, n,
-                                             params.epsilon, params.threads);
+                                             params.epsilon, inner_threads);
       for (int i = 0; i < n; ++i)
         if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
           m_R[std::size_t(p)].push_back(i);
       plane_energy_matrices(mesh, W[std::size_t(p)], L[std::size_t(p)]);
-      m_stats.vertices += long(pm.vertices.rows());
-    }
+    });
+    for (int p = 0; p < np; ++p)
+      m_stats.vertices += long(m_disc.planes[std::size_t(p)].vertices.rows());
     const int nI = int(m_disc.holders.size());
     m_stats.intersection_vertices = nI;
     const auto allowed = allowed_labels(m_disc, m_F);
@@ -223,17 +232,28 @@ class CurveNetworkRepair {
       std::vector<int> block_of(std::size_t(np), -1);
       int offset = 0;
       const auto tr0 = clock::now();
+      // the planes whose kept vertices changed are reduced again, in parallel, largest first
+      std::vector<int> todo;
+      for (int p = 0; p < np; ++p)
+        if (!kept[std::size_t(p)].empty() && kept[std::size_t(p)] != red_kept[std::size_t(p)])
+          todo.push_back(p);
+      std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) {
+        return kept[std::size_t(a)].size() * m_R[std::size_t(a)].size() >
+               kept[std::size_t(b)].size() * m_R[std::size_t(b)].size();
+      });
+      run_tasks(int(todo.size()), std::max(1, std::min(threads, int(todo.size()))), [&](int t) {
+        const int p = todo[std::size_t(t)];
+        red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)],
+                                    int(m_R[std::size_t(p)].size()), params.lambda,
+                                    kept[std::size_t(p)]);
+        red_N[std::size_t(p)] = red[std::size_t(p)].reduced();
+        red_Ninv[std::size_t(p)] = red[std::size_t(p)].reduced_inverse();
+      });
+      for (int p : todo) red_kept[std::size_t(p)] = kept[std::size_t(p)];
+      m_stats.reductions += int(todo.size());
       for (int p = 0; p < np; ++p) {
         if (kept[std::size_t(p)].empty()) continue;
         const int m = int(m_R[std::size_t(p)].size());
-        if (kept[std::size_t(p)] != red_kept[std::size_t(p)]) {
-          red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)], m, params.lambda,
-                                      kept[std::size_t(p)]);
-          red_kept[std::size_t(p)] = kept[std::size_t(p)];
-          red_N[std::size_t(p)] = red[std::size_t(p)].reduced();
-          red_Ninv[std::size_t(p)] = red[std::size_t(p)].reduced_inverse();
-          ++m_stats.reductions;
-        }
         block_of[std::size_t(p)] = int(lp.blocks.size());
         lp.blocks.push_back(red_N[std::size_t(p)]);
         lp.block_inverses.push_back(red_Ninv[std::size_t(p)]);
@@ -408,6 +428,35 @@ class CurveNetworkRepair {
   void check() const {
     if (m_info != Info::Success)
       throw LogicError("loft::CurveNetworkRepair", "compute() has not run");
+  }
+  // Runs task(0..count-1) on up to `threads` threads, each taking the next task (so uneven
+  // tasks balance). Every task writes only its own results, so the outcome does not depend on
+  // the thread count; the exception of the lowest failing task is rethrown, as a sequential
+  // loop would.
+  template <class Task>
+  static void run_tasks(int count, int threads, Task&& task) {
+    if (count <= 0) return;
+    if (threads <= 1 || count == 1) {
+      for (int t = 0; t < count; ++t) task(t);
+      return;
+    }
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
+    std::atomic<int> next{0};
+    auto work = [&]() {
+      for (int t = next++; t < count; t = next++) {
+        try {
+          task(t);
+        } catch (...) {
+          errors[std::size_t(t)] = std::current_exception();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int k = 1; k < std::min(threads, count); ++k) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
   }
   // per shared vertex: do the planes holding it disagree on its label?
   std::vector<char> inconsistent(const std::vector<Matrix>& F) const {

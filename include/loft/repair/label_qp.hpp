@@ -441,7 +441,14 @@ class LabelQpSolver {
       if (batch.empty()) return false;
     }
     out.info = Info::Success;
-    out.energy = pb.energy(x);
+    // x^T N x = 1/2 mu^T A_P x, since N x = 1/2 A_P^T mu: O(|P|) instead of O(sum |N_p|^2)
+    Scalar e = 0;
+    for (int i = 0; i < k; ++i) {
+      const Row& ra = rows[std::size_t(P[std::size_t(i)])];
+      e += mu(i) * (x(ra.plus) - x(ra.minus));
+    }
+    out.energy = e / 2;
+    (void)pb;
     for (int i = 0; i < k; ++i)
       if (mu(i) > 0) out.working.push_back(rows[std::size_t(P[std::size_t(i)])].key);
     return true;

@@ -33,6 +33,10 @@ class SchurReduction {
 
   SchurReduction() = default;
 
+ private:
+  using RowMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+ public:
   /// \param W,L `#V × #V` matrices of eq. 3.4 (`plane_energy_matrices`)
   /// \param m number of labels `|R|` (>= 1)
   /// \param lambda λ (> 0, so that the blocks are positive definite)
@@ -171,9 +175,39 @@ class SchurReduction {
     m_ldlt[c].compute(A);
     if (m_ldlt[c].info() != Eigen::Success)
       throw NumericalError(where, "sparse Cholesky factorisation failed");
-    const Matrix Bd = Matrix(m_B[c]);
-    const Matrix X = m_ldlt[c].solve(Bd);
-    m_S[c].noalias() -= m_B[c].transpose() * X;
+    if (nk > 0) {
+      // X = A^{-1} B = P^T L^{-T} D^{-1} L^{-1} P B with the factors of the LDLT, solved for
+      // all |K| columns at once on a row-major panel (each step is a vector operation over the
+      // columns; rows still zero in the forward pass are skipped), then S -= B^T X.
+      RowMatrix& Y = m_work;
+      Y.setZero(nu, nk);
+      const auto& perm = m_ldlt[c].permutationP().indices();
+      std::vector<char> live(std::size_t(nu), 0);
+      for (int k = 0; k < nk; ++k)
+        for (typename Sparse::InnerIterator it(m_B[c], k); it; ++it) {
+          const int r = perm(it.row());
+          Y(r, k) = it.value();
+          live[std::size_t(r)] = 1;
+        }
+      const Sparse& Lm = m_ldlt[c].matrixL().nestedExpression();
+      for (int j = 0; j < nu; ++j) {
+        if (!live[std::size_t(j)]) continue;
+        for (typename Sparse::InnerIterator it(Lm, j); it; ++it)
+          if (it.row() > j) {
+            Y.row(it.row()) -= it.value() * Y.row(j);
+            live[std::size_t(it.row())] = 1;
+          }
+      }
+      const auto& D = m_ldlt[c].vectorD();
+      for (int j = 0; j < nu; ++j) Y.row(j) *= Scalar(1) / D(j);
+      for (int j = nu - 1; j >= 0; --j)
+        for (typename Sparse::InnerIterator it(Lm, j); it; ++it)
+          if (it.row() > j) Y.row(j) -= it.value() * Y.row(it.row());
+      for (int k = 0; k < nk; ++k)
+        for (typename Sparse::InnerIterator it(m_B[c], k); it; ++it)
+          m_S[c].row(k) -= it.value() * Y.row(perm(it.row()));
+      Y.resize(0, 0);
+    }
     m_S[c] = (m_S[c] + m_S[c].transpose()).eval() / 2;
   }
 
@@ -183,6 +217,7 @@ class SchurReduction {
   Matrix m_S[2];
   Sparse m_B[2];
   Eigen::SimplicialLDLT<Sparse> m_ldlt[2];
+  RowMatrix m_work;  // the |U| x |K| panel of the solves (released after each use)
 };
 
 }  // namespace loft
