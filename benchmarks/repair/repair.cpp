@@ -30,7 +30,7 @@ void run(benchmark::State& state, const char* rel, double step, double area, dou
     loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair(loft::CgalTriangulator{shape});
     repair.compute(net, p);
     s = repair.stats();
-    benchmark::DoNotOptimize(s.energy_final);
+    benchmark::ClobberMemory();  // (DoNotOptimize on a double member garbles it with GCC 12)
   }
   state.counters["vertices"] = double(s.vertices);
   state.counters["intersection_vertices"] = s.intersection_vertices;
@@ -38,7 +38,15 @@ void run(benchmark::State& state, const char* rel, double step, double area, dou
   state.counters["inconsistent_after"] = s.inconsistent_after;
   state.counters["iterations"] = s.iterations;
   state.counters["preprocess_s"] = s.time_preprocess;
+  state.counters["initial_s"] = s.time_initial;
   state.counters["update_s"] = s.time_update;
+  state.counters["reduction_s"] = s.time_reduction;  // part of update_s
+  state.counters["greedy_s"] = s.time_greedy;        // part of update_s
+  state.counters["output_s"] = s.time_output;
+  state.counters["qp_solves"] = s.qp_solves;
+  state.counters["reductions"] = s.reductions;
+  state.counters["runs"] = s.runs;
+  state.counters["energy_final"] = s.energy_final;
 }
 // Bermano: fcm -s 0.5 -t pzQYYa1 (no quality bound); newliver: -s 0.03 -t pqzYYa0.001
 void BM_RepairBermano(benchmark::State& st) {
