@@ -149,27 +149,6 @@ struct IntervalSample {
   int ray, interval;
 };
 
-/// Vertex adjacency (CSR) of a complex, from its edges.
-struct VertexNeighbours {
-  std::vector<int> offsets, list;
-  explicit VertexNeighbours(const SimplicialComplex& cx)
-      : offsets(static_cast<std::size_t>(cx.num_vertices()) + 1, 0) {
-    for (int e = 0; e < cx.num_edges(); ++e) {
-      ++offsets[static_cast<std::size_t>(cx.edge(e)[0]) + 1];
-      ++offsets[static_cast<std::size_t>(cx.edge(e)[1]) + 1];
-    }
-    for (int v = 0; v < cx.num_vertices(); ++v)
-      offsets[static_cast<std::size_t>(v) + 1] += offsets[static_cast<std::size_t>(v)];
-    list.resize(static_cast<std::size_t>(offsets.back()));
-    std::vector<int> fill(offsets.begin(), offsets.end() - 1);
-    for (int e = 0; e < cx.num_edges(); ++e) {
-      const int a = cx.edge(e)[0], b = cx.edge(e)[1];
-      list[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = b;
-      list[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)]++)] = a;
-    }
-  }
-};
-
 /// A family of vertex lists (one per label) with O(1) insertion and removal.
 struct LabelLists {
   std::vector<std::vector<int>> lists;

@@ -17,6 +17,31 @@
 namespace loft {
 namespace detail {
 
+/// Vertex adjacency (CSR) of a complex, from its edges: the neighbours of `v` are
+/// `list[offsets[v] .. offsets[v+1])`, joined to `v` by the edges `edges[...]` at the same places.
+struct VertexNeighbours {
+  std::vector<int> offsets, list, edges;
+  explicit VertexNeighbours(const SimplicialComplex& cx)
+      : offsets(static_cast<std::size_t>(cx.num_vertices()) + 1, 0) {
+    for (int e = 0; e < cx.num_edges(); ++e) {
+      ++offsets[static_cast<std::size_t>(cx.edge(e)[0]) + 1];
+      ++offsets[static_cast<std::size_t>(cx.edge(e)[1]) + 1];
+    }
+    for (int v = 0; v < cx.num_vertices(); ++v)
+      offsets[static_cast<std::size_t>(v) + 1] += offsets[static_cast<std::size_t>(v)];
+    list.resize(static_cast<std::size_t>(offsets.back()));
+    edges.resize(list.size());
+    std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+    for (int e = 0; e < cx.num_edges(); ++e) {
+      const int a = cx.edge(e)[0], b = cx.edge(e)[1];
+      edges[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)])] = e;
+      list[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = b;
+      edges[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)])] = e;
+      list[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)]++)] = a;
+    }
+  }
+};
+
 /// Counters of the incremental updates (for benchmarks and tests).
 struct IncrementalStats {
   long long local = 0;        ///< updates done from the star alone (Euler characteristic delta)
@@ -60,7 +85,8 @@ class IncrementalTopology {
         m_edge_local(static_cast<std::size_t>(cx.num_edges()), -1),
         m_tet_stamp(static_cast<std::size_t>(cx.num_simplices()), 0),
         m_face_stamp(static_cast<std::size_t>(cx.simplex_dimension() == 3 ? cx.num_faces() : 0), 0),
-        m_vertex_stamp(static_cast<std::size_t>(cx.num_vertices()), 0) {
+        m_vertex_stamp(static_cast<std::size_t>(cx.num_vertices()), 0),
+        m_nb(cx) {
     if (cx.simplex_dimension() == 3) build_boundary_faces();
   }
 
@@ -327,39 +353,32 @@ class IncrementalTopology {
     const SimplicialComplex& cx = *m_cx;
     std::vector<int>& nc = tracked.node_comp;
     TrackedLabel& T = tracked.labels[static_cast<std::size_t>(i)];
+    // A named surface vertex of i on the link of v (an edge of a face opposite v).
     const auto star = cx.star(v);
     int src = -1;
-    bool need = false;
     for (const int* p = star.first; p != star.second && src < 0; ++p) {
-      const int s = *p;
-      for (int le = 0; le < 6; ++le) {
-        const int e = cx.simplex_edge(s, le);
-        const int a = cx.edge(e)[0], b = cx.edge(e)[1];
-        if ((L[a] == i) == (L[b] == i)) continue;
-        if (a == v || b == v) {
-          need = true;
-          continue;
-        }
-        const int id = T.canon(nc[static_cast<std::size_t>(node(L, e, i))]);
-        if (id >= 0) {
-          src = id;
-          break;
-        }
-      }
-    }
-    for (const int* p = star.first; p != star.second; ++p) {
       const int s = *p;
       int lv = 0;
       for (int k = 0; k < 4; ++k)
         if (cx.vertex(s, k) == v) lv = k;
-      for (int k = 0; k < 4; ++k) {
-        if (k == lv) continue;
-        if ((L[cx.vertex(s, k)] == i) == (L[v] == i)) continue;
-        need = true;
-        if (src < 0) return false;
-        const int e = cx.simplex_edge(s, SimplicialComplex::local_edge_index3(lv, k));
-        nc[static_cast<std::size_t>(node(L, e, i))] = src;
+      for (int le = 0; le < 6 && src < 0; ++le) {
+        const auto ab = SimplicialComplex::local_edge(3, le);
+        if (ab[0] == lv || ab[1] == lv) continue;
+        if ((L[cx.vertex(s, ab[0])] == i) == (L[cx.vertex(s, ab[1])] == i)) continue;
+        src = T.canon(nc[static_cast<std::size_t>(node(L, cx.simplex_edge(s, le), i))]);
       }
+    }
+    // The surface vertices of i on the edges at v take its identity.
+    bool need = false;
+    const bool vin = L[v] == i;
+    for (int q = m_nb.offsets[static_cast<std::size_t>(v)];
+         q < m_nb.offsets[static_cast<std::size_t>(v) + 1]; ++q) {
+      const int e = m_nb.edges[static_cast<std::size_t>(q)];
+      const int u = m_nb.list[static_cast<std::size_t>(q)];
+      if ((L[u] == i) == vin) continue;
+      need = true;
+      if (src < 0) return false;
+      nc[static_cast<std::size_t>(node(L, e, i))] = src;
     }
     return src >= 0 || !need;
   }
@@ -815,6 +834,7 @@ class IncrementalTopology {
   std::vector<char> m_boundary;
   std::vector<int> m_bnext;
   bool m_bface_ok = false;
+  VertexNeighbours m_nb;
 };
 
 }  // namespace detail
