@@ -288,7 +288,11 @@ class IncrementalTopology {
     }
     bool open_after = false;
     L[v] = new_label;
+    // A lone growing group needs no identification here (the old components are named), so
+    // the flood stops as soon as at most one group grows.
+    m_min_open = 0;
     const bool ok = flood_open(L, v, i, budget, m_born, open_after);
+    m_min_open = 64;
     m_anodes.clear();
     m_acomp.clear();
     LocalStar after, before;
@@ -702,7 +706,7 @@ class IncrementalTopology {
       const int visited = static_cast<int>(m_nodes.size());
       // A lone growing component is flooded on while it is small (then it is known exactly and
       // needs no identification), else left open.
-      if (active == 0 || (allow_open && active == 1 && visited >= std::min(budget, 64))) {
+      if (active == 0 || (allow_open && active == 1 && visited >= std::min(budget, m_min_open))) {
         open = active == 1;
         break;
       }
@@ -835,6 +839,7 @@ class IncrementalTopology {
   std::vector<int> m_bnext;
   bool m_bface_ok = false;
   VertexNeighbours m_nb;
+  int m_min_open = 64;  // flood3: a lone group is flooded on until it has this many vertices
 };
 
 }  // namespace detail
