@@ -287,12 +287,11 @@ class CurveNetworkRepair {
       m_stats.iterations += greedy.iterations();
       m_stats.qp_solves += greedy.qp_solves();
       for (std::size_t s = 0; s < S.size(); ++s) m_labels[std::size_t(S[s])] = greedy.labels()[s];
-      m_lp = lp;
-      // extend to every vertex
+      // extend to every vertex (planes as parallel tasks)
       const Vector& x = greedy.solution();
-      for (int p = 0; p < np; ++p) {
+      run_tasks(np, std::max(1, std::min(threads, np)), [&](int p) {
         m_G[std::size_t(p)].setZero();
-        if (kept[std::size_t(p)].empty()) continue;
+        if (kept[std::size_t(p)].empty()) return;
         const int m = int(m_R[std::size_t(p)].size());
         const int o = lp.block_offset[std::size_t(block_of[std::size_t(p)])];
         Matrix gK(Eigen::Index(kept[std::size_t(p)].size()), m);
@@ -301,7 +300,8 @@ class CurveNetworkRepair {
         const Matrix full = red[std::size_t(p)].extend(gK);
         for (int i = 0; i < m; ++i)
           m_G[std::size_t(p)].col(m_R[std::size_t(p)][std::size_t(i)]) = full.col(i);
-      }
+      });
+      m_lp = std::move(lp);  // the reduced problem of the last run (moved, not copied)
       // newly inconsistent vertices
       std::vector<Matrix> Fm(static_cast<std::size_t>(np));
       for (int p = 0; p < np; ++p) Fm[std::size_t(p)] = m_F[std::size_t(p)] + m_G[std::size_t(p)];
