@@ -69,45 +69,6 @@ unsigned last_seed() {
   return std::getenv("LOFT_SANITIZER_BUILD") ? 6u : 12u;
 }
 
-// Collapses the edges of `net` whose two ends are at the same point (merging the two vertices);
-// returns how many there were.
-int collapse_zero_length_edges(loft::CurveNetwork<double>& net) {
-  int count = 0;
-  for (auto& p : net.planes) {
-    std::vector<int> root(std::size_t(p.vertices.rows()));
-    for (std::size_t v = 0; v < root.size(); ++v) root[v] = int(v);
-    auto find = [&](int v) {
-      while (root[std::size_t(v)] != v) v = root[std::size_t(v)];
-      return v;
-    };
-    std::vector<int> keep;
-    for (Eigen::Index e = 0; e < p.edges.rows(); ++e) {
-      const int a = find(p.edges(e, 0)), b = find(p.edges(e, 1));
-      if (a == b || (p.vertices.row(a) - p.vertices.row(b)).norm() == 0) {
-        root[std::size_t(b)] = a;
-        ++count;
-      } else {
-        keep.push_back(int(e));
-      }
-    }
-    std::vector<int> kept;  // an edge kept above may have become a loop by a later merge
-    for (int e : keep)
-      if (find(p.edges(e, 0)) != find(p.edges(e, 1)))
-        kept.push_back(e);
-      else
-        ++count;
-    Eigen::Matrix<int, Eigen::Dynamic, 2> E(Eigen::Index(kept.size()), 2), L(E.rows(), 2);
-    for (std::size_t k = 0; k < kept.size(); ++k) {
-      E(Eigen::Index(k), 0) = find(p.edges(kept[k], 0));
-      E(Eigen::Index(k), 1) = find(p.edges(kept[k], 1));
-      L.row(Eigen::Index(k)) = p.labels.row(kept[k]);
-    }
-    p.edges = E;
-    p.labels = L;
-  }
-  return count;
-}
-
 // One instance of the greedy-versus-optimum comparison: the reduced problem of the last run of
 // CurveNetworkRepair (3.4.1 initial labels, 3.4.2 greedy, re-runs) against the proven optimum.
 struct OptimalityRow {
@@ -207,6 +168,38 @@ OptimalityRow compare_with_optimum(unsigned seed, double scale) {
 }
 }  // namespace
 
+TEST_CASE("repair: coincident output points are merged and their edges dropped", "[repair]") {
+  // A square loop whose corner 1 is doubled (1 and 4 coincide, joined by a zero-length edge),
+  // plus an unused vertex 5.
+  loft::CurvePlane<double> p;
+  p.vertices.resize(6, 3);
+  p.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 1, 0, 0, 9, 9, 0;
+  p.edges.resize(5, 2);
+  p.edges << 0, 1, 1, 4, 4, 2, 2, 3, 3, 0;
+  p.labels.resize(5, 2);
+  p.labels << 0, 1, 0, 1, 0, 1, 0, 1, 0, 1;
+  const int dropped =
+      loft::CurveNetworkRepair<double, loft::CgalTriangulator>::collapse_coincident(p);
+  CHECK(dropped == 1);
+  REQUIRE(p.vertices.rows() == 4);
+  REQUIRE(p.edges.rows() == 4);
+  double length = 0;
+  std::vector<int> degree(4, 0);
+  for (Eigen::Index e = 0; e < 4; ++e) {
+    length += (p.vertices.row(p.edges(e, 0)) - p.vertices.row(p.edges(e, 1))).norm();
+    ++degree[static_cast<std::size_t>(p.edges(e, 0))];
+    ++degree[static_cast<std::size_t>(p.edges(e, 1))];
+    CHECK(p.labels(e, 0) == 0);
+    CHECK(p.labels(e, 1) == 1);
+  }
+  CHECK(length == Approx(4.0));
+  for (int d : degree) CHECK(d == 2);
+  // nothing to merge: unchanged
+  const auto before = p.edges;
+  CHECK(loft::CurveNetworkRepair<double, loft::CgalTriangulator>::collapse_coincident(p) == 0);
+  CHECK(p.edges == before);
+}
+
 TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeline]") {
   for (unsigned seed : {1u, 2u, 3u}) {
     const auto net = loft_test::nested_network(0.06, seed);
@@ -219,11 +212,12 @@ TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeli
     CHECK(s.inconsistent_before > 0);
     CHECK(s.inconsistent_after == 0);
     CHECK(s.energy_final >= 0);  // later runs add vertices, so it may exceed energy_initial
-    // the output is a valid network close to the input, once its zero-length edges (a known
-    // gap of the output curves, docs/repair.md "Known gaps") are collapsed
+    // the output is a valid network close to the input, without zero-length edges (coincident
+    // PL edge points are merged by the output stage)
     auto out = repair.result();
-    const int collapsed = collapse_zero_length_edges(out);
-    if (collapsed > 0) WARN("seed " << seed << ": " << collapsed << " zero-length output edges");
+    for (const auto& p : out.planes)
+      for (Eigen::Index e = 0; e < p.edges.rows(); ++e)
+        CHECK((p.vertices.row(p.edges(e, 0)) - p.vertices.row(p.edges(e, 1))).norm() > 0);
     CHECK_NOTHROW(loft::normalize_curve_network(out, "output"));
     for (std::size_t p = 0; p < out.planes.size(); ++p) {
       const double h = loft::curve_hausdorff(net.planes[p], out.planes[p]);

@@ -421,7 +421,57 @@ class CurveNetworkRepair {
     out.edges = iface.cells;
     out.labels = iface.cell_labels;
     out.offset = pm.normal.dot(pm.origin);
+    collapse_coincident(out);
     return out;
+  }
+
+  /// Merges the endpoints of zero-length edges (PL edge points that coincide, e.g. where a
+  /// function difference vanishes at a mesh vertex), drops those edges and unused vertices.
+  /// \return the number of edges dropped
+  static int collapse_coincident(CurvePlane<Scalar>& p) {
+    const Eigen::Index nv = p.vertices.rows();
+    std::vector<int> root(static_cast<std::size_t>(nv));
+    for (std::size_t v = 0; v < root.size(); ++v) root[v] = static_cast<int>(v);
+    auto find = [&](int v) {
+      while (root[static_cast<std::size_t>(v)] != v) v = root[static_cast<std::size_t>(v)];
+      return v;
+    };
+    bool any = false;
+    for (Eigen::Index e = 0; e < p.edges.rows(); ++e) {
+      const int a = find(p.edges(e, 0)), b = find(p.edges(e, 1));
+      if (a != b && p.vertices.row(a) == p.vertices.row(b)) {
+        root[static_cast<std::size_t>(b)] = a;
+        any = true;
+      }
+    }
+    if (!any) return 0;
+    std::vector<int> index(static_cast<std::size_t>(nv), -1);
+    int used = 0;
+    std::vector<Eigen::Index> kept;
+    for (Eigen::Index e = 0; e < p.edges.rows(); ++e) {
+      const int a = find(p.edges(e, 0)), b = find(p.edges(e, 1));
+      if (a == b) continue;
+      kept.push_back(e);
+      for (int x : {a, b})
+        if (index[static_cast<std::size_t>(x)] < 0) index[static_cast<std::size_t>(x)] = used++;
+    }
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 3> V(used, 3);
+    for (Eigen::Index v = 0; v < nv; ++v)
+      if (index[static_cast<std::size_t>(v)] >= 0)
+        V.row(index[static_cast<std::size_t>(v)]) = p.vertices.row(v);
+    Eigen::Matrix<int, Eigen::Dynamic, 2> E(static_cast<Eigen::Index>(kept.size()), 2),
+        Lb(static_cast<Eigen::Index>(kept.size()), 2);
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const auto r = static_cast<Eigen::Index>(k);
+      E(r, 0) = index[static_cast<std::size_t>(find(p.edges(kept[k], 0)))];
+      E(r, 1) = index[static_cast<std::size_t>(find(p.edges(kept[k], 1)))];
+      Lb.row(r) = p.labels.row(kept[k]);
+    }
+    const int dropped = static_cast<int>(p.edges.rows()) - static_cast<int>(kept.size());
+    p.vertices = V;
+    p.edges = E;
+    p.labels = Lb;
+    return dropped;
   }
 
  private:
