@@ -4,7 +4,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstdlib>
 #include <map>
 #include <random>
 #include <tuple>
@@ -217,7 +216,7 @@ TEST_CASE("tracked incremental topology K=3: identities name the components afte
   loft::SimplexMesh<double, 3, 3> mesh(g.V, g.S);
   const loft::SimplicialComplex cx(mesh);
   loft::detail::IncrementalStats stats;
-  const int flips = std::getenv("LOFT_SANITIZER_BUILD") ? 120 : 300;
+  const int flips = 300;  // ~1 s in Release, ~3 s under ASan
   for (int trial = 0; trial < 6; ++trial) {
     const int n = 2 + trial % 3;
     check_tracked_flips(cx, blob_labels(g.V, n, trial < 3 ? 0.0 : 0.3, rng), n, flips, rng, stats);
