@@ -373,6 +373,15 @@ struct BestSample {
   bool beaten_by(double s, int r, int k) const {
     return s > score || (s == score && (r < ray || (r == ray && k < interval)));
   }
+  /// Adds `count` samples of this topology, the best at score `s`, ray `r`, interval `k`.
+  void absorb(double s, int r, int k, int count) {
+    samples += count;
+    if (beaten_by(s, r, k)) {
+      score = s;
+      ray = r;
+      interval = k;
+    }
+  }
 };
 
 /// Hash of a flattened signature.
@@ -397,22 +406,15 @@ inline void flat_signature(const LabelTopology& t, std::vector<int>& out) {
 /// Distinct topologies by flattened signature.
 using BestMap = std::unordered_map<std::vector<int>, BestSample, SignatureHash>;
 
-/// Records `count` samples of topology `t` (`key` is scratch).
+/// Records one sample of topology `t` (`key` is scratch).
 inline void record_sample(BestMap& best, std::vector<int>& key, const LabelTopology& t,
-                          double score, int ray, int interval, int count = 1) {
+                          double score, int ray, int interval) {
   flat_signature(t, key);
   auto it = best.find(key);
-  if (it == best.end()) {
-    best.emplace(key, BestSample{t, score, ray, interval, count});
-    return;
-  }
-  BestSample& b = it->second;
-  b.samples += count;
-  if (b.beaten_by(score, ray, interval)) {
-    b.score = score;
-    b.ray = ray;
-    b.interval = interval;
-  }
+  if (it == best.end())
+    best.emplace(key, BestSample{t, score, ray, interval, 1});
+  else
+    it->second.absorb(score, ray, interval, 1);
 }
 }  // namespace detail
 
@@ -495,16 +497,10 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
           for (auto& kv : mine) {
             const detail::BestSample& b = kv.second;
             auto it = best.find(kv.first);
-            if (it == best.end()) {
+            if (it == best.end())
               best.emplace(kv.first, std::move(kv.second));
-            } else {
-              it->second.samples += b.samples;
-              if (it->second.beaten_by(b.score, b.ray, b.interval)) {
-                it->second.score = b.score;
-                it->second.ray = b.ray;
-                it->second.interval = b.interval;
-              }
-            }
+            else
+              it->second.absorb(b.score, b.ray, b.interval, b.samples);
           }
         },
         threads, 1);
