@@ -3,17 +3,22 @@
 // raster count through loft::label_topology), and repair_report on synthetic networks.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "loft/adapters/cgal_triangulation.hpp"
 #include "loft/core/simplex_mesh.hpp"
+#include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
 #include "loft/repair/curve_distance.hpp"
 #include "loft/repair/repair_report.hpp"
 #include "loft/repair/synthetic_network.hpp"
+#include "loft/repair/topology_sites.hpp"
 #include "loft/topology/label_topology.hpp"
 #include "loft/topology/simplicial_complex.hpp"
 
@@ -330,4 +335,229 @@ TEST_CASE("report: bad input", "[repair][report]") {
   CHECK_THROWS_AS(loft::synthetic_sphere_network({{Eigen::Vector3d::Zero(), 0.0, 1, 0}},
                                                  three_planes(), 0.0, 1),
                   loft::InvalidInput);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Topology sites (loft::TopologySiteAnalysis) on two-plane networks with analytic answers.
+namespace {
+// A curve plane through the origin with normal n, from polygons in the plane's 2D frame
+// (u, v) = (x, y) for z = 0 and (x, z) for y = 0; label `inside` inside each polygon.
+loft::CurvePlane<double> polygons_plane(const Eigen::Vector3d& n,
+                                        const std::vector<std::vector<Eigen::Vector2d>>& polys,
+                                        int inside) {
+  std::vector<Eigen::Vector2d> pts;
+  std::vector<Eigen::Vector4i> e;
+  for (const auto& poly : polys) add_polygon(pts, e, poly, inside, 0);
+  Plane p = plane_z(pts, e);
+  p.normal = n;
+  p.offset = 0;
+  if (n.isApprox(Eigen::Vector3d::UnitY()))
+    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+      const double y = p.vertices(i, 1);
+      p.vertices(i, 1) = 0;
+      p.vertices(i, 2) = y;
+    }
+  return p;
+}
+
+loft::RepairParams<double> two_plane_params() {
+  loft::RepairParams<double> p;
+  p.step = 0.02;
+  p.max_area = 0.005;
+  p.lambda = 0.005;
+  p.threads = 1;
+  return p;
+}
+
+// Independent check of a labelling of every plane: consistent on the shared vertices, and its
+// per-plane topology (loft::label_topology on the plane triangulations).
+std::vector<loft::LabelTopology> topology_of(const loft::Discretization<double>& disc,
+                                             const std::vector<std::vector<int>>& labels, int n,
+                                             int& inconsistent) {
+  std::vector<loft::LabelTopology> out;
+  for (std::size_t p = 0; p < disc.planes.size(); ++p) {
+    loft::SimplexMesh<double, 2, 2> mesh(disc.planes[p].vertices, disc.planes[p].triangles);
+    Eigen::VectorXi L(Eigen::Index(labels[p].size()));
+    for (std::size_t v = 0; v < labels[p].size(); ++v) L(Eigen::Index(v)) = labels[p][v];
+    out.push_back(loft::label_topology(loft::SimplicialComplex(mesh), L, n));
+  }
+  inconsistent = 0;
+  for (const auto& hs : disc.holders) {
+    bool bad = false;
+    for (const auto& h : hs)
+      bad = bad || labels[std::size_t(h.first)][std::size_t(h.second)] !=
+                       labels[std::size_t(hs[0].first)][std::size_t(hs[0].second)];
+    inconsistent += bad;
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("topology sites: a gap that consistency forces closed", "[repair][report][sites]") {
+  // Plane A (z = 0): two label-1 disks of radius 0.55 at x = ±0.6, so the line y = z = 0 reads
+  // 0 | 1 | 0 | 1 | 0 with a background gap at |x| < 0.05. Plane B (y = 0): one label-1 disk of
+  // radius 1.15 at the origin, so the same line reads 0 | 1 | 0 with no gap. Consistency forces
+  // either A to close the gap (A's disks merge: label 1 loses a component, label 0 a hole) or B to
+  // open it (a background island inside B's disk: B's label 1 gains a hole, label 0 a component).
+  loft::CurveNetwork<double> net;
+  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitZ(),
+                                      {circle(-0.6, 0, 0.55, 64), circle(0.6, 0, 0.55, 64)}, 1));
+  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitY(), {circle(0, 0, 1.15, 96)}, 1));
+  loft::normalize_curve_network(net, "two planes");
+  const auto params = two_plane_params();
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, params);
+  REQUIRE(repair.stats().inconsistent_before > 0);
+  REQUIRE(repair.stats().inconsistent_after == 0);
+  const auto report = loft::repair_report(net, repair.result(), 2);
+  loft::TopologySiteAnalysis<double> a;
+  a.compute(repair, params);
+  CHECK(a.reconstruction_error() < 1e-8);
+  // the curves and the vertex labelling agree on what changed
+  std::vector<std::pair<int, int>> curve_changes;
+  for (std::size_t p = 0; p < report.planes.size(); ++p)
+    for (int l : report.planes[p].changed_labels) curve_changes.push_back({int(p), l});
+  CHECK(a.changed() == curve_changes);
+  CHECK(a.topology_before(0).to_string(2) == "0:[h2] 1:[h0 h0]");
+  CHECK(a.topology_before(1).to_string(2) == "0:[h1] 1:[h0]");
+  // whichever plane the repair changed, each site is at the gap, on its line, and forced
+  REQUIRE_FALSE(a.sites().empty());
+  for (const auto& s : a.sites()) {
+    INFO(s.summary);
+    CHECK(s.event == (s.plane == 0 ? loft::TopologyEvent::Merge : loft::TopologyEvent::Birth));
+    CHECK(s.position.norm() < 0.1);
+    CHECK(s.inconsistent_distance < 0.05);  // the gap's line vertices were inconsistent
+    REQUIRE_FALSE(s.evidence.empty());
+    const auto& e = s.evidence.front();
+    CHECK(e.distance < 0.05);
+    CHECK(e.other_plane == 1 - s.plane);
+    CHECK(e.pattern);
+    CHECK(e.disagreements > 0);
+    CHECK((s.plane == 0 ? e.this_runs : e.other_runs) == "1|0|1");  // A's gap
+    CHECK((s.plane == 0 ? e.other_runs : e.this_runs) == "1");      // B has none
+    CHECK(s.verdict == loft::SiteVerdict::Forced);
+    // keeping this plane changes the other plane instead (checked independently)
+    const auto& cf = s.counterfactual;
+    REQUIRE(cf.feasible);
+    CHECK_FALSE(cf.pinned.empty());
+    int bad = -1;
+    const auto topo = topology_of(repair.discretization(), cf.labels, 2, bad);
+    CHECK(bad == 0);
+    CHECK(topo[std::size_t(s.plane)] == a.topology_before(s.plane));
+    const int other = 1 - s.plane;
+    CHECK_FALSE(topo[std::size_t(other)] == a.topology_before(other));
+    CHECK_FALSE(cf.new_changes.empty());
+    for (const auto& c : cf.new_changes) CHECK(c.first == other);
+  }
+  WARN(a.sites().front().summary);
+}
+
+TEST_CASE("topology sites: an inconsistency fixed without a topology change",
+          "[repair][report][sites]") {
+  // Plane A (z = 0): a label-1 disk of radius 0.5; plane B (y = 0): radius 0.6, both at the
+  // origin. The line disagrees at 0.5 < |x| < 0.6; moving the ends of either disk fixes it.
+  loft::CurveNetwork<double> net;
+  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitZ(), {circle(0, 0, 0.5, 64)}, 1));
+  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitY(), {circle(0, 0, 0.6, 64)}, 1));
+  loft::normalize_curve_network(net, "two planes");
+  const auto params = two_plane_params();
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, params);
+  REQUIRE(repair.stats().inconsistent_before > 0);
+  REQUIRE(repair.stats().inconsistent_after == 0);
+  CHECK(loft::repair_report(net, repair.result(), 2).topology_changes == 0);
+  loft::TopologySiteAnalysis<double> a;
+  a.compute(repair, params);
+  CHECK(a.changed().empty());
+  CHECK(a.sites().empty());
+  CHECK(a.reconstruction_error() < 1e-8);
+  // counterfactuals: pin the inconsistent vertices of the reduced set to A's input labels (B
+  // shrinks) or to B's (A grows): neither needs a topology change
+  const auto& disc = repair.discretization();
+  const auto& red = repair.reduced_set();
+  for (int which = 0; which < 2; ++which) {
+    std::vector<int> pins, labels;
+    for (int g : red)
+      if (a.inconsistent_input()[std::size_t(g)]) {
+        for (const auto& h : disc.holders[std::size_t(g)])
+          if (h.first == which) {
+            pins.push_back(g);
+            labels.push_back(a.labels_before(which)[std::size_t(h.second)]);
+          }
+      }
+    REQUIRE_FALSE(pins.empty());
+    const auto cf = a.counterfactual(pins, labels);
+    INFO("pinned to plane " << which << "'s input labels: energy " << cf.energy);
+    CHECK(cf.feasible);
+    int bad = -1;
+    const auto topo = topology_of(disc, cf.labels, 2, bad);
+    CHECK(bad == 0);
+    CHECK(cf.inconsistent == 0);
+    for (int p = 0; p < 2; ++p) CHECK(topo[std::size_t(p)] == a.topology_before(p));
+    CHECK(cf.changed.empty());
+    CHECK(cf.new_changes.empty());
+    // the pinned labels are kept on every plane
+    for (std::size_t k = 0; k < pins.size(); ++k)
+      for (const auto& h : disc.holders[std::size_t(pins[k])])
+        CHECK(cf.labels[std::size_t(h.first)][std::size_t(h.second)] == labels[k]);
+    CHECK(cf.energy > 0);
+  }
+  // pinning to the repair's own labels finds its energy again
+  std::vector<int> own;
+  for (int g : red) own.push_back(repair.labels()[std::size_t(g)]);
+  CHECK(a.counterfactual(red, own).energy == Approx(a.energy_repair()).epsilon(1e-9));
+  // a label absent on the plane cannot be pinned; a vertex outside the reduced set is an error
+  CHECK_FALSE(a.counterfactual({red.front()}, {7}).feasible);
+  int outside = -1;
+  for (std::size_t g = 0; g < disc.holders.size() && outside < 0; ++g)
+    if (std::find(red.begin(), red.end(), int(g)) == red.end()) outside = int(g);
+  if (outside >= 0) CHECK_THROWS_AS(a.counterfactual({outside}, {0}), loft::InvalidInput);
+  CHECK_THROWS_AS(a.counterfactual({red.front()}, {}), loft::InvalidInput);
+  CHECK_THROWS_AS(loft::TopologySiteAnalysis<double>().sites(), loft::LogicError);
+}
+
+TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data]") {
+  const std::string file =
+      std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/EG2018/data/newliver/newliver.contour";
+  std::ifstream probe(file);
+  if (!probe) {
+    WARN("shipped data absent, skipped: " << file);
+    return;
+  }
+  const auto net = loft::read_contour<double>(file);
+  loft::RepairParams<double> p;  // the parameters of the formats note
+  p.step = 0.03;
+  p.max_area = 0.001;
+  p.lambda = 0.005;
+  p.eta = 0.1;
+  p.max_iterations = 30;
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, p);
+  REQUIRE(repair.stats().inconsistent_after == 0);
+  const auto report = loft::repair_report(net, repair.result(), repair.stats().labels);
+  loft::TopologySiteAnalysis<double> a;
+  a.compute(repair, p);
+  CHECK(a.reconstruction_error() < 1e-8);
+  std::vector<std::pair<int, int>> curve_changes;
+  for (std::size_t k = 0; k < report.planes.size(); ++k)
+    for (int l : report.planes[k].changed_labels) curve_changes.push_back({int(k), l});
+  CHECK(a.changed() == curve_changes);
+  // every changed (plane, label) has a site; every verdict's counterfactual is a consistent
+  // labelling whose topology (recomputed here) is what the verdict says
+  for (const auto& c : a.changed()) {
+    int found = 0;
+    for (const auto& s : a.sites()) found += s.plane == c.first && s.label == c.second;
+    CHECK(found > 0);
+  }
+  for (const auto& s : a.sites()) {
+    WARN("newliver site: " << s.summary);
+    const auto& cf = s.counterfactual;
+    if (!cf.feasible) continue;
+    int bad = -1;
+    const auto topo = topology_of(repair.discretization(), cf.labels, repair.stats().labels, bad);
+    CHECK(bad == 0);
+    if (s.verdict == loft::SiteVerdict::NotForced)
+      for (std::size_t k = 0; k < topo.size(); ++k) CHECK(topo[k] == a.topology_before(int(k)));
+    if (s.verdict == loft::SiteVerdict::Forced) CHECK_FALSE(cf.new_changes.empty());
+  }
 }

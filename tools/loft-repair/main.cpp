@@ -13,6 +13,7 @@
 #include "loft/repair.hpp"
 #include "loft/repair/qp/admm_qp.hpp"
 #include "loft/repair/repair_report.hpp"
+#include "loft/repair/topology_sites.hpp"
 
 namespace {
 // per label, the hole counts of its components (sorted)
@@ -23,6 +24,69 @@ nlohmann::json topology_json(const loft::LabelTopology& t) {
     for (const auto& c : comps) l.push_back(c.holes);
     j.push_back(l);
   }
+  return j;
+}
+
+nlohmann::json pairs_json(const std::vector<std::pair<int, int>>& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& p : v) j.push_back({{"plane", p.first}, {"label", p.second}});
+  return j;
+}
+
+// the topology sites of a repair (loft::TopologySiteAnalysis)
+template <class Backend, class Repair>
+nlohmann::json sites_json(const Repair& repair, const loft::RepairParams<double>& params) {
+  loft::TopologySiteParams<double> sp;
+  sp.threads = params.threads;
+  loft::TopologySiteAnalysis<double, Backend> a;
+  a.compute(repair, params, sp);
+  nlohmann::json j;
+  j["changed"] = pairs_json(a.changed());
+  j["energy_repair"] = a.energy_repair();
+  j["reconstruction_error"] = a.reconstruction_error();
+  nlohmann::json sites = nlohmann::json::array();
+  for (const auto& s : a.sites()) {
+    nlohmann::json ev = nlohmann::json::array();
+    for (const auto& e : s.evidence)
+      ev.push_back({{"line", e.line},
+                    {"planes",
+                     {repair.discretization().lines[std::size_t(e.line)].plane_a,
+                      repair.discretization().lines[std::size_t(e.line)].plane_b}},
+                    {"other_plane", e.other_plane},
+                    {"distance", e.distance},
+                    {"this_input", e.this_runs},
+                    {"other_input", e.other_runs},
+                    {"output", e.output_runs},
+                    {"disagreements", e.disagreements},
+                    {"pattern", e.pattern}});
+    const auto& cf = s.counterfactual;
+    nlohmann::json cfj = {{"pinned", cf.pinned},
+                          {"pin_labels", cf.pin_labels},
+                          {"feasible", cf.feasible},
+                          {"energy_repair", cf.energy_repair},
+                          {"flips", cf.flips},
+                          {"inconsistent", cf.inconsistent},
+                          {"changed", pairs_json(cf.changed)},
+                          {"new_changes", pairs_json(cf.new_changes)},
+                          {"extended_changed", pairs_json(cf.extended_changed)}};
+    cfj["energy"] = std::isfinite(cf.energy) ? nlohmann::json(cf.energy) : nlohmann::json();
+    sites.push_back(
+        {{"plane", s.plane},
+         {"label", s.label},
+         {"side", loft::to_string(s.side)},
+         {"event", loft::to_string(s.event)},
+         {"vertices", s.vertices.size()},
+         {"position", {s.position(0), s.position(1), s.position(2)}},
+         {"nearest_inconsistent", s.nearest_inconsistent},
+         {"inconsistent_distance",
+          s.nearest_inconsistent >= 0 ? nlohmann::json(s.inconsistent_distance) : nlohmann::json()},
+         {"evidence", ev},
+         {"counterfactual", cfj},
+         {"verdict", loft::to_string(s.verdict)},
+         {"reason", s.reason},
+         {"summary", s.summary}});
+  }
+  j["sites"] = sites;
   return j;
 }
 
@@ -69,9 +133,17 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
                         {"changed_labels", pr.changed_labels}});
     }
     j["planes_report"] = planes;
-    j["timings_s"] = {{"preprocess", s.time_preprocess}, {"initial", s.time_initial},
-                      {"update", s.time_update},         {"output", s.time_output},
-                      {"total", s.time_total},           {"report", time_report}};
+    const auto t0 = std::chrono::steady_clock::now();
+    j["topology_sites"] = sites_json<Backend>(repair, params);
+    const double time_sites =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    j["timings_s"] = {{"preprocess", s.time_preprocess},
+                      {"initial", s.time_initial},
+                      {"update", s.time_update},
+                      {"output", s.time_output},
+                      {"total", s.time_total},
+                      {"report", time_report},
+                      {"sites", time_sites}};
     std::ofstream f(stats_file);
     if (!f) throw loft::IoError(stats_file, 0, "cannot open the file for writing");
     f << j.dump(2) << "\n";
