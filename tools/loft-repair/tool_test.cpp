@@ -5,6 +5,7 @@
 // usage: loft-repair-tool-test <path to loft-repair> <work folder>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
   for (const char* key :
        {"planes", "labels", "vertices", "intersection_vertices", "reduced_set",
         "inconsistent_before", "inconsistent_after", "energy_initial", "energy_final", "iterations",
-        "timings_s", "planes_report", "topology_changes", "max_hausdorff"})
+        "timings_s", "planes_report", "topology_changes", "max_hausdorff", "topology_sites"})
     check(j.contains(key), std::string("STATS.json lacks ") + key);
   if (j.contains("timings_s"))
     for (const char* key : {"preprocess", "initial", "update", "total"})
@@ -145,6 +146,33 @@ int main(int argc, char** argv) {
       changes += int(pr["changed_labels"].size());
     }
     check(j["topology_changes"] == changes, "topology_changes = sum of changed labels");
+    // the site analysis: its changed (plane, label) pairs are those of planes_report, and every
+    // site is complete
+    const auto& ts = j["topology_sites"];
+    check(ts.contains("changed") && ts.contains("sites") && ts.contains("energy_repair") &&
+              ts.contains("reconstruction_error"),
+          "topology_sites has changed, sites, energy_repair, reconstruction_error");
+    if (ts.contains("changed") && ts.contains("sites")) {
+      nlohmann::json expect = nlohmann::json::array();
+      for (std::size_t k = 0; k < j["planes_report"].size(); ++k)
+        for (const auto& l : j["planes_report"][k]["changed_labels"])
+          expect.push_back({{"plane", k}, {"label", l}});
+      check(ts["changed"] == expect, "topology_sites.changed " + ts["changed"].dump() +
+                                         " = the changed labels of planes_report " + expect.dump());
+      check(ts["reconstruction_error"].get<double>() < 1e-8, "the analysis re-extends the repair");
+      const double er = ts["energy_repair"].get<double>(), ef = j["energy_final"].get<double>();
+      check(std::abs(er - ef) <= 1e-9 * std::max(1.0, std::abs(ef)),
+            "energy_repair " + std::to_string(er) + " = energy_final " + std::to_string(ef));
+      for (const auto& s : ts["sites"]) {
+        for (const char* key : {"plane", "label", "side", "event", "position", "evidence",
+                                "counterfactual", "verdict", "reason", "summary"})
+          check(s.contains(key), std::string("a site lacks ") + key);
+        const std::string v = s.value("verdict", "");
+        check(v == "forced" || v == "not forced" || v == "inconclusive", "verdict " + v);
+      }
+      if (!ts["sites"].empty() || !ts["changed"].empty())
+        check(!ts["sites"].empty() && !ts["changed"].empty(), "sites iff changes");
+    }
     check(read_all(obj).find("\nl ") != std::string::npos || read_all(obj).rfind("l ", 0) == 0,
           "the OBJ has polylines");
   }
