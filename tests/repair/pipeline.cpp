@@ -73,13 +73,15 @@ unsigned last_seed() {
 // CurveNetworkRepair (3.4.1 initial labels, 3.4.2 greedy, re-runs) against the proven optimum.
 struct OptimalityRow {
   unsigned seed = 0;
-  int vertices = 0;    // |I| of the last run
-  int runs = 0;        // greedy runs
-  double initial = 0;  // E of the labels of 3.4.1 (eqs. 3.11-3.14) on that I
-  double greedy = 0;   // E of the greedy result (the pipeline's final energy)
-  double pairs = 0;    // E after continuing the greedy with the optional pair flips
-  double optimum = 0;  // proven branch-and-bound optimum
-  int differ = 0;      // labels in which the greedy result and the optimum differ
+  int vertices = 0;        // |I| of the last run
+  int runs = 0;            // greedy runs
+  double initial = 0;      // E of the labels of 3.4.1 (eqs. 3.11-3.14) on that I
+  double greedy = 0;       // E of the greedy result (the pipeline's final energy)
+  double pairs = 0;        // E after continuing the greedy with the optional pair flips
+  double region = 0;       // E after continuing the greedy with the optional region moves
+  double region_init = 0;  // E of the greedy with region moves from the labels of 3.4.1
+  double optimum = 0;      // proven branch-and-bound optimum
+  int differ = 0;          // labels in which the greedy result and the optimum differ
   bool compared = false;
   bool equal(double e) const { return e <= optimum * (1 + 1e-9) + 1e-15; }
 };
@@ -157,12 +159,28 @@ OptimalityRow compare_with_optimum(unsigned seed, double scale) {
   row.pairs = pairs.energy();
   CHECK(row.pairs <= row.greedy * (1 + 1e-9) + 1e-15);
   CHECK(row.pairs >= row.optimum * (1 - 1e-9) - 1e-15);
-  char line[200];
+  // the optional region moves, continued from the greedy result and started from 3.4.1
+  gp.pair_flips = false;
+  gp.candidates = loft::FlipCandidates::Tight;
+  gp.region_moves = true;
+  gp.max_iterations = 1000;
+  loft::GreedyLabelSolver<double> region;
+  region.compute(lp, greedy, gp);
+  row.region = region.energy();
+  CHECK(row.region <= row.greedy * (1 + 1e-9) + 1e-15);
+  CHECK(row.region >= row.optimum * (1 - 1e-9) - 1e-15);
+  loft::GreedyLabelSolver<double> region_init;
+  region_init.compute(lp, init, gp);
+  row.region_init = region_init.energy();
+  CHECK(row.region_init >= row.optimum * (1 - 1e-9) - 1e-15);
+  char line[400];
   std::snprintf(line, sizeof line,
                 "scale %g seed %2u: |I| %2d, runs %d, E initial %.6g, greedy %.6g, pairs %.6g, "
-                "optimum %.6g (greedy/optimum %.4f, %d labels differ; B&B %ld QPs)",
-                scale, seed, row.vertices, row.runs, row.initial, row.greedy, row.pairs,
-                row.optimum, row.greedy / row.optimum, row.differ, bnb.qp_solves());
+                "region %.6g (from 3.4.1: %.6g), optimum %.6g (greedy/optimum %.4f, %d labels "
+                "differ; B&B %ld QPs)",
+                scale, seed, row.vertices, row.runs, row.initial, row.greedy, row.pairs, row.region,
+                row.region_init, row.optimum, row.greedy / row.optimum, row.differ,
+                bnb.qp_solves());
   WARN(line);
   return row;
 }
@@ -242,16 +260,14 @@ TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeli
 
 // The issue asks that the greedy energy EQUAL the proven optimum on |I| <= 40. With the
 // parameters of the small synthetic networks (lambda 0.005 on shapes of radius 1, like
-// newliver's size at its published lambda) it does not on most instances (every instance of
-// seeds 1..12 is run and reported; docs/repair.md, section "Optimality"). No bug was found: the
-// greedy and the B&B solve the same problem, the greedy result is a genuine single-flip local
-// minimum, and the initial labels of 3.4.1 are already far (up to several times) above the
-// optimum. The reason is the scale: a change of the functions decays over sqrt(m / (6 lambda))
-// = 10 (m = 3 labels; eq. 3.4), far more than the whole shape, so the cheap changes are
-// near-constant offsets of a label over a whole plane, which move all interface points of a curve
-// on all its lines at once; the optimum differs from the greedy result in many vertices on several
-// lines together. This case checks what holds there; the next one checks equality where the energy
-// is local.
+// newliver's size at its published lambda) the single flips of 3.4.2 do not reach it on most
+// instances (every instance of seeds 1..12 is run and reported; docs/repair.md, "Optimality"):
+// a change of the functions decays over sqrt(m / (6 lambda)) = 10 (m = 3 labels; eq. 3.4), far
+// more than the whole shape, so the cheap changes are near-constant offsets of a label over a
+// whole plane, which move all interface points of a curve on all its lines at once. The greedy
+// with the optional region moves (GreedyParams::region_moves: grow or shrink one label on one
+// plane or on all planes at once, then single flips again) reaches the proven optimum on every
+// instance, both continued from the greedy result and started from the labels of 3.4.1.
 TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances",
           "[repair][pipeline][bnb]") {
   int checked = 0, equal = 0;
@@ -261,11 +277,15 @@ TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances"
       WARN("scale 1 seed " << seed << ": reduced set " << row.vertices << ", not compared");
       continue;
     }
+    INFO("seed " << seed << ": region moves " << row.region << ", from 3.4.1 " << row.region_init
+                 << ", optimum " << row.optimum);
+    CHECK(row.equal(row.region));
+    CHECK(row.equal(row.region_init));
     equal += row.equal(row.greedy);
     ++checked;
   }
-  WARN("scale 1: greedy reached the proven optimum on " << equal << " of " << checked
-                                                        << " instances");
+  WARN("scale 1: single flips (3.4.2) reached the proven optimum on "
+       << equal << " of " << checked << " instances, region moves on all of them");
   CHECK(checked >= int(last_seed()) - 4);
 }
 
@@ -288,12 +308,68 @@ TEST_CASE("repair: at a local energy scale the greedy reaches the proven optimum
     CHECK(row.initial <= 1.25 * row.optimum);
     CHECK(row.equal(row.greedy));
     CHECK(row.equal(row.pairs));
+    CHECK(row.equal(row.region));
+    CHECK(row.equal(row.region_init));
     equal += row.equal(row.greedy);
     ++checked;
   }
   WARN("scale 30: greedy reached the proven optimum on " << equal << " of " << checked
                                                          << " instances");
   CHECK(checked >= int(last_seed()) - 2);
+}
+
+// The whole pipeline with RepairParams::region_moves (every run, re-runs included): consistent,
+// and where the last reduced set is small, its energy is the proven optimum of that set.
+TEST_CASE("repair: the pipeline with region moves reaches the proven optimum",
+          "[repair][pipeline][bnb]") {
+  int compared = 0;
+  const unsigned last = std::getenv("LOFT_SANITIZER_BUILD") ? 4u : 9u;
+  for (unsigned seed = 1; seed <= last; ++seed) {
+    const auto net = loft_test::nested_network(0.05, seed);
+    auto params = small_params();
+    params.eta = 0.05;
+    params.region_moves = true;
+    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+    repair.compute(net, params);
+    INFO("seed " << seed);
+    CHECK(repair.stats().inconsistent_after == 0);
+    const auto& lp = repair.label_problem();
+    if (lp.num_vertices() > 40) continue;
+    loft::BranchAndBoundLabels<double> bnb;
+    loft::BranchAndBoundParams<double> bp;
+    bp.max_qp_solves = 200000;
+    bnb.compute(lp, bp);
+    REQUIRE(bnb.proven_optimal());
+    CHECK(repair.stats().energy_final <= bnb.objective() * (1 + 1e-9) + 1e-15);
+    ++compared;
+  }
+  CHECK(compared >= int(last) / 2);
+}
+
+// With no re-runs allowed, the vertices the first run leaves inconsistent are taken care of by
+// the closing run over every shared line vertex, which is consistent by construction.
+TEST_CASE("repair: a closing run makes the result consistent when the re-runs are exhausted",
+          "[repair][pipeline]") {
+  int closed = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const auto net = loft_test::nested_network(0.05, seed);
+    auto params = small_params();
+    params.eta = 0;  // the inconsistent vertices alone: their neighbours become inconsistent
+    params.max_reruns = 0;
+    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+    repair.compute(net, params);
+    const auto& s = repair.stats();
+    INFO("seed " << seed << ": runs " << s.runs << ", reduced set " << s.reduced_set);
+    CHECK(s.inconsistent_after == 0);
+    if (s.closing_run) {
+      ++closed;
+      CHECK(s.runs == 2);
+      CHECK(s.reduced_set == s.intersection_vertices);
+    } else {
+      CHECK(s.runs == 1);
+    }
+  }
+  CHECK(closed >= 1);
 }
 
 TEST_CASE("repair: a hand-written backend plugs in", "[repair][pipeline][mock]") {

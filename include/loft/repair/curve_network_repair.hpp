@@ -46,11 +46,19 @@ struct RepairParams {
   Scalar eta = Scalar(0.1);         ///< fraction η of the line vertices added to I (`-p`), [0, 1]
   int max_iterations = 30;          ///< greedy flips at most per run (`-m`), >= 0
   Scalar epsilon = Scalar(1e-4);    ///< margin ε of eq. 3.6 and magnitude on curve vertices, > 0
-  int max_reruns = 5;               ///< re-runs with newly inconsistent vertices added to I, >= 0
-  int fairing_iterations = 10;      ///< Taubin fairing steps of the output curves, >= 0
+  /// Re-runs with newly inconsistent vertices added to I, >= 0. If vertices are still
+  /// inconsistent after the last one, a closing run takes every shared line vertex into I
+  /// (consistent by construction, larger QPs; `RepairStats::closing_run`).
+  int max_reruns = 5;
+  int fairing_iterations = 10;         ///< Taubin fairing steps of the output curves, >= 0
   Scalar shape_bound = Scalar(0.125);  ///< passed to triangulators that take one (informative)
   int threads = 0;                     ///< worker threads (0: all cores)
-  ProgressCallback progress;           ///< stages `repair.discretize`, `repair.update`, ...
+  /// The greedy's optional region moves (`GreedyParams::region_moves`, `--region-moves`): off by
+  /// default (the dissertation's 3.4.2); on, the greedy escapes single-flip local minima by
+  /// growing or shrinking a label over a plane or all planes at once, which reaches the proven
+  /// optimum where the energy is not local (small shapes at small λ, docs/repair.md).
+  bool region_moves = false;
+  ProgressCallback progress;  ///< stages `repair.discretize`, `repair.update`, ...
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
@@ -81,6 +89,9 @@ struct RepairStats {
   int iterations = 0;             ///< accepted label flips over all runs
   int qp_solves = 0;              ///< QPs solved by the greedy search
   int runs = 0;                   ///< greedy runs (1 + re-runs)
+  /// Whether the re-runs were exhausted with inconsistent vertices left, so that a closing run
+  /// took every shared line vertex into `I` (`RepairParams::max_reruns`).
+  bool closing_run = false;
   int reductions = 0;  ///< Schur reductions computed (a plane is reduced again in a re-run only
                        ///< if its kept vertices changed)
   int unshared_line_points = 0;  ///< Steiner points on lines that could not be shared
@@ -204,13 +215,15 @@ class CurveNetworkRepair {
     gp.max_iterations = params.max_iterations;
     gp.threads = params.threads;
     gp.progress = params.progress;
+    gp.region_moves = params.region_moves;
     bool first = true;
     // Schur reductions per plane, kept across the re-runs: a plane whose kept vertices did not
     // change keeps its reduced block and inverse
     std::vector<SchurReduction<Scalar>> red(static_cast<std::size_t>(np));
     std::vector<std::vector<int>> red_kept(static_cast<std::size_t>(np));
     std::vector<Matrix> red_N(static_cast<std::size_t>(np)), red_Ninv(static_cast<std::size_t>(np));
-    for (int run = 0; run <= params.max_reruns; ++run) {
+    bool closing = false;  // the final run over every shared vertex
+    for (int run = 0; run <= params.max_reruns + 1; ++run) {
       std::vector<int> S;
       for (int g = 0; g < nI; ++g)
         if (in_set[std::size_t(g)]) S.push_back(g);
@@ -277,6 +290,7 @@ class CurveNetworkRepair {
       const auto tr1 = clock::now();
       m_stats.time_reduction += secs(tr0, tr1);
       GreedyLabelSolver<Scalar, QpBackend> greedy;
+      gp.region_moves = params.region_moves && !closing;
       greedy.compute(lp, init, gp);
       m_stats.time_greedy += secs(tr1, clock::now());
       m_initial_reduced = init;
@@ -306,20 +320,33 @@ class CurveNetworkRepair {
       std::vector<Matrix> Fm(static_cast<std::size_t>(np));
       for (int p = 0; p < np; ++p) Fm[std::size_t(p)] = m_F[std::size_t(p)] + m_G[std::size_t(p)];
       const auto now_bad = inconsistent(Fm);
+      // adds vertex g to I, labelled by the largest sum of the modified functions
+      auto add = [&](int g) {
+        in_set[std::size_t(g)] = 1;
+        m_labels[std::size_t(g)] = detail::argmax_label(allowed[std::size_t(g)], [&](int i) {
+          Scalar sum = 0;
+          for (const auto& h : m_disc.holders[std::size_t(g)])
+            sum += Fm[std::size_t(h.first)](h.second, i);
+          return sum;
+        });
+      };
       bool added = false;
       for (int g = 0; g < nI; ++g)
         if (now_bad[std::size_t(g)] && !in_set[std::size_t(g)] &&
             !allowed[std::size_t(g)].empty()) {
-          in_set[std::size_t(g)] = 1;
+          add(g);
           added = true;
-          m_labels[std::size_t(g)] = detail::argmax_label(allowed[std::size_t(g)], [&](int i) {
-            Scalar sum = 0;
-            for (const auto& h : m_disc.holders[std::size_t(g)])
-              sum += Fm[std::size_t(h.first)](h.second, i);
-            return sum;
-          });
         }
       if (!added) break;
+      if (run == params.max_reruns) {
+        // re-runs exhausted and still inconsistent: one closing run with every shared line
+        // vertex in I, consistent by construction (its constraints hold on all planes); plain
+        // single flips there, from the labels reached so far
+        closing = true;
+        m_stats.closing_run = true;
+        for (int g = 0; g < nI; ++g)
+          if (!in_set[std::size_t(g)] && !allowed[std::size_t(g)].empty()) add(g);
+      }
     }
     std::vector<Matrix> Fm(static_cast<std::size_t>(np));
     for (int p = 0; p < np; ++p) Fm[std::size_t(p)] = m_F[std::size_t(p)] + m_G[std::size_t(p)];

@@ -50,12 +50,25 @@ struct GreedyParams {
   /// of single flips (at two different vertices) and take the best pair if it does; the search
   /// then continues with single flips. Off by default (it costs O(flips²) QPs per step).
   bool pair_flips = false;
+  /// Optional stronger search: when no single flip lowers the energy, also evaluate *region
+  /// moves*: for each plane and label, grow the label at the k vertices of the plane nearest to
+  /// switching to it (smallest margin of `f + g`), or shrink it at its k vertices nearest to
+  /// switching away (to their runner-up label), for k = 2, 3, 4, 6, 8, ...; the best improving
+  /// move is taken and the search continues with single flips. These are the discrete
+  /// counterparts of offsetting one label's function over a whole plane, the cheap change when
+  /// the decay length of eq. 3.4 exceeds the shapes (docs/repair.md, "Optimality").
+  bool region_moves = false;
+  /// With `region_moves`: when no region move lowers the energy by itself, the best this many
+  /// are each followed by a single-flip descent, and the lowest end point is taken if it lowers
+  /// the energy (0: no descents).
+  int region_kicks = 4;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     if (max_iterations < 0) throw InvalidInput("loft::GreedyParams", "max_iterations must be >= 0");
     if (!(tight_tolerance > 0))
       throw InvalidInput("loft::GreedyParams", "tight_tolerance must be > 0");
     if (!(min_decrease >= 0)) throw InvalidInput("loft::GreedyParams", "min_decrease must be >= 0");
+    if (region_kicks < 0) throw InvalidInput("loft::GreedyParams", "region_kicks must be >= 0");
   }
 };
 
@@ -152,6 +165,9 @@ class GreedyLabelSolver {
             if (cl[a].first != cl[c].first) moves.push_back({cl[a], cl[c]});
         accepted = try_moves(problem, moves, cur, params, threads);
       }
+      if (!accepted && params.region_moves) {
+        accepted = region_step(problem, cur, params, threads);
+      }
       if (!accepted) break;
     }
     m_info = Info::Success;
@@ -211,7 +227,9 @@ class GreedyLabelSolver {
   // best one if it lowers the energy enough; returns whether it did.
   bool try_moves(const LabelProblem<Scalar>& problem,
                  const std::vector<std::vector<std::pair<int, int>>>& moves, Solution& cur,
-                 const GreedyParams& params, int threads) {
+                 const GreedyParams& params, int threads,
+                 std::vector<std::pair<Scalar, std::size_t>>* ranked = nullptr) {
+    if (ranked) ranked->clear();
     if (moves.empty()) return false;
     std::vector<Solution> sols(moves.size());
     const int nt = std::max(1, std::min<int>(threads, int(moves.size())));
@@ -232,6 +250,11 @@ class GreedyLabelSolver {
       if (sols[k].info == Info::Success &&
           (best == moves.size() || sols[k].energy < sols[best].energy))
         best = k;
+    if (ranked) {
+      for (std::size_t k = 0; k < moves.size(); ++k)
+        if (sols[k].info == Info::Success) ranked->push_back({sols[k].energy, k});
+      std::sort(ranked->begin(), ranked->end());
+    }
     if (best == moves.size() || !(sols[best].energy < m_energy - Scalar(params.min_decrease) *
                                                                      std::max(Scalar(1), m_energy)))
       return false;
@@ -242,6 +265,170 @@ class GreedyLabelSolver {
     m_history.push_back(m_energy);
     ++m_iterations;
     return true;
+  }
+
+  // Single-flip descents from the labels after the best `region_kicks` moves of `ranked`; takes
+  // the lowest end point if it lowers the energy enough.
+  bool descend_from(const LabelProblem<Scalar>& problem,
+                    const std::vector<std::vector<std::pair<int, int>>>& moves,
+                    const std::vector<std::pair<Scalar, std::size_t>>& ranked, Solution& cur,
+                    const GreedyParams& params) {
+    GreedyParams sub = params;
+    sub.region_moves = false;
+    sub.pair_flips = false;
+    sub.progress = {};
+    sub.max_iterations = params.max_iterations - m_iterations;
+    Scalar best = m_energy - Scalar(params.min_decrease) * std::max(Scalar(1), m_energy);
+    std::vector<int> best_labels;
+    for (std::size_t r = 0; r < std::min(ranked.size(), std::size_t(params.region_kicks)); ++r) {
+      std::vector<int> lab = m_labels;
+      for (const auto& f : moves[ranked[r].second]) lab[std::size_t(f.first)] = f.second;
+      GreedyLabelSolver inner;
+      inner.compute(problem, lab, sub);
+      m_qp_solves += inner.qp_solves();
+      if (inner.energy() < best) best = inner.energy(), best_labels = inner.labels();
+    }
+    if (best_labels.empty()) return false;
+    m_labels = std::move(best_labels);
+    cur = solve(problem, m_labels, {});
+    ++m_qp_solves;
+    m_x = cur.x;
+    m_energy = cur.energy;
+    m_history.push_back(m_energy);
+    ++m_iterations;
+    return true;
+  }
+
+  using Flips = std::vector<std::pair<int, int>>;  // (vertex, new label)
+
+  // One step of GreedyParams::region_moves: the prefixes of every region list at the sizes
+  // 2..64, then growing by a quarter, and the whole list; then every size between the evaluated
+  // neighbours of the best four; takes the best if it lowers the energy, else descends by single
+  // flips from the best `region_kicks` (descend_from).
+  bool region_step(const LabelProblem<Scalar>& problem, Solution& cur, const GreedyParams& params,
+                   int threads) {
+    const auto lists = region_lists(problem);
+    std::vector<std::pair<std::size_t, std::size_t>> at;  // (list, k) of each move
+    std::vector<Flips> moves;
+    std::set<Flips> seen;
+    auto add = [&](std::size_t l, std::size_t k) {
+      Flips m(lists[l].begin(), lists[l].begin() + std::ptrdiff_t(k));
+      std::sort(m.begin(), m.end());
+      if (!seen.insert(m).second) return;
+      moves.push_back(std::move(m));
+      at.push_back({l, k});
+    };
+    auto coarse = [](std::size_t k, std::size_t n) {
+      return k >= n ? n + 1 : k < 64 ? k + 1 : std::min(n, k + k / 4);
+    };
+    for (std::size_t l = 0; l < lists.size(); ++l)
+      for (std::size_t k = 2; k <= lists[l].size(); k = coarse(k, lists[l].size())) add(l, k);
+    std::vector<std::pair<Scalar, std::size_t>> ranked;  // (energy, move), lowest first
+    if (try_moves(problem, moves, cur, params, threads, &ranked)) return true;
+    // refine around the best coarse sizes
+    const std::size_t first_refined = moves.size();
+    for (std::size_t r = 0; r < std::min<std::size_t>(ranked.size(), 4); ++r) {
+      const auto [l, k] = at[ranked[r].second];
+      std::size_t lo = 2, hi = lists[l].size();
+      for (std::size_t c = 2; c <= lists[l].size(); c = coarse(c, lists[l].size())) {
+        if (c < k) lo = c;
+        if (c > k) {
+          hi = c;
+          break;
+        }
+      }
+      for (std::size_t c = lo + 1; c < hi; ++c) add(l, c);
+    }
+    if (moves.size() > first_refined) {
+      const std::vector<Flips> refined(moves.begin() + std::ptrdiff_t(first_refined), moves.end());
+      std::vector<std::pair<Scalar, std::size_t>> ranked2;
+      if (try_moves(problem, refined, cur, params, threads, &ranked2)) return true;
+      // the descents start from the best moves of either round
+      for (const auto& r : ranked2) ranked.push_back({r.first, first_refined + r.second});
+      std::sort(ranked.begin(), ranked.end());
+    }
+    return descend_from(problem, moves, ranked, cur, params);
+  }
+
+  // The flip lists of the region moves from the current labels and solution, each sorted by the
+  // margin to switch (nearest first). Per plane p and label l: "grow l on p" (vertices of p not
+  // labelled l, margin max f+g − (f+g)(l) on p) and "shrink l on p" (vertices labelled l, to
+  // their runner-up on p); per label on all planes at once: grow (largest margin over the planes
+  // of the vertex) and shrink (to the runner-up of the summed values). Margins with the current
+  // changes g and, a second time, of the input values f alone.
+  std::vector<Flips> region_lists(const LabelProblem<Scalar>& pb) const {
+    std::vector<Flips> out;
+    const int nI = pb.num_vertices();
+    bool with_x = true;
+    auto value = [&](const typename LabelProblem<Scalar>::Entry& e, int label) {
+      const int local = pb.local_label(e.block, label);
+      return e.f[std::size_t(local)] + (with_x ? m_x(e.offset + local) : Scalar(0));
+    };
+    auto allowed = [&](int v, int label) {
+      const auto& c = pb.candidates[std::size_t(v)];
+      return std::find(c.begin(), c.end(), label) != c.end();
+    };
+    using Item = std::pair<Scalar, std::pair<int, int>>;
+    auto push = [&](std::vector<Item>& list) {
+      if (list.size() < 2) return;
+      std::sort(list.begin(), list.end());
+      Flips f;
+      for (const auto& it : list) f.push_back(it.second);
+      out.push_back(std::move(f));
+    };
+    std::set<int> all_labels;
+    for (const auto& r : pb.block_labels) all_labels.insert(r.begin(), r.end());
+    for (int pass = 0; pass < 2; ++pass) {
+      with_x = pass == 0;
+      for (std::size_t b = 0; b < pb.blocks.size(); ++b)
+        for (int label : pb.block_labels[b]) {
+          std::vector<Item> grow, shrink;
+          for (int v = 0; v < nI; ++v)
+            for (const auto& e : pb.entries[std::size_t(v)]) {
+              if (e.block != int(b)) continue;
+              const int cur = m_labels[std::size_t(v)];
+              if (cur != label) {
+                if (allowed(v, label))
+                  grow.push_back({value(e, cur) - value(e, label), {v, label}});
+                continue;
+              }
+              int best = -1;
+              Scalar bv = 0;
+              for (int li : pb.block_labels[b])
+                if (li != label && allowed(v, li) && (best < 0 || value(e, li) > bv))
+                  best = li, bv = value(e, li);
+              if (best >= 0) shrink.push_back({value(e, cur) - bv, {v, best}});
+            }
+          push(grow);
+          push(shrink);
+        }
+      for (int label : all_labels) {
+        std::vector<Item> grow, shrink;
+        for (int v = 0; v < nI; ++v) {
+          if (!allowed(v, label)) continue;
+          const int cur = m_labels[std::size_t(v)];
+          const auto& es = pb.entries[std::size_t(v)];
+          if (cur != label) {
+            Scalar margin = 0;
+            for (const auto& e : es) margin = std::max(margin, value(e, cur) - value(e, label));
+            grow.push_back({margin, {v, label}});
+            continue;
+          }
+          int best = -1;
+          Scalar bv = 0;
+          for (int li : pb.candidates[std::size_t(v)]) {
+            if (li == label) continue;
+            Scalar sum = 0;
+            for (const auto& e : es) sum += value(e, li) - value(e, label);
+            if (best < 0 || sum > bv) best = li, bv = sum;
+          }
+          if (best >= 0) shrink.push_back({-bv, {v, best}});
+        }
+        push(grow);
+        push(shrink);
+      }
+    }
+    return out;
   }
 
   Solution solve(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
