@@ -1,5 +1,6 @@
 // Full repair of the shipped EG2018 inputs with the parameters of the formats note.
 // The published program took 1.7 s (Bermano) and 10 s (newliver) on this machine.
+// Arguments: threads, region moves (0: the dissertation's greedy, 1: RepairParams::region_moves).
 #include <benchmark/benchmark.h>
 
 #include <fstream>
@@ -25,6 +26,7 @@ void run(benchmark::State& state, const char* rel, double step, double area, dou
   p.eta = 0.1;
   p.max_iterations = 30;
   p.threads = int(state.range(0));
+  p.region_moves = state.range(1) != 0;
   loft::RepairStats s;
   for (auto _ : state) {
     loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair(loft::CgalTriangulator{shape});
@@ -46,6 +48,8 @@ void run(benchmark::State& state, const char* rel, double step, double area, dou
   state.counters["qp_solves"] = s.qp_solves;
   state.counters["reductions"] = s.reductions;
   state.counters["runs"] = s.runs;
+  state.counters["closing_run"] = s.closing_run;
+  state.counters["reduced_set"] = s.reduced_set;
   state.counters["energy_final"] = s.energy_final;
 }
 // Bermano: fcm -s 0.5 -t pzQYYa1 (no quality bound); newliver: -s 0.03 -t pqzYYa0.001
@@ -58,14 +62,16 @@ void BM_RepairNewliver(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_RepairBermano)
-    ->Arg(1)
-    ->Arg(2)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 1})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_RepairNewliver)
-    ->Arg(1)
-    ->Arg(2)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 1})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
