@@ -51,12 +51,16 @@ struct GreedyParams {
   /// then continues with single flips. Off by default (it costs O(flips²) QPs per step).
   bool pair_flips = false;
   /// Optional stronger search: when no single flip lowers the energy, also evaluate *region
-  /// moves*: for each plane and label, grow the label at the k vertices of the plane nearest to
-  /// switching to it (smallest margin of `f + g`), or shrink it at its k vertices nearest to
-  /// switching away (to their runner-up label), for k = 2, 3, 4, 6, 8, ...; the best improving
-  /// move is taken and the search continues with single flips. These are the discrete
-  /// counterparts of offsetting one label's function over a whole plane, the cheap change when
-  /// the decay length of eq. 3.4 exceeds the shapes (docs/repair.md, "Optimality").
+  /// moves*. For each plane and label: grow the label at the k vertices of the plane nearest to
+  /// switching to it (smallest margin of `f + g`), or shrink it at its k labelled vertices
+  /// nearest to switching away (each to its runner-up); the same for one label on all planes at
+  /// once; margins with the current changes `g` and once more with `g = 0`; k = 2..64, then
+  /// growing by a quarter, and the whole list, refined around the best four. The best improving
+  /// move is taken; if none improves, single-flip descents start from the best `region_kicks`
+  /// moves. The search then continues with single flips. These moves are the discrete
+  /// counterparts of offsetting one label's function over a plane, the cheap change when the
+  /// decay length of eq. 3.4 exceeds the shapes (docs/repair.md, "Optimality"). Off by default
+  /// (the dissertation's 3.4.2); on, a step costs up to a few hundred QPs per plane and label.
   bool region_moves = false;
   /// With `region_moves`: when no region move lowers the energy by itself, the best this many
   /// are each followed by a single-flip descent, and the lowest end point is taken if it lowers
@@ -82,7 +86,9 @@ struct GreedyParams {
 /// \f$\sqrt{m / 6\lambda}\f$ of eq. 3.4 (`m` labels) is small against the shapes (e.g. Bermano at
 /// its λ 0.005); when it exceeds the whole shape (λ 0.005 on shapes of size 1), the optimum can be
 /// a coordinated change of many vertices on several lines that no improving single flip reaches
-/// (docs/repair.md, "Optimality"). `GreedyParams::pair_flips` is an optional stronger search.
+/// (docs/repair.md, "Optimality"). `GreedyParams::region_moves` (grow or shrink one label over a
+/// plane or over all planes at once) reaches the proven optimum there on every tested instance;
+/// `GreedyParams::pair_flips` is a weaker optional search.
 ///
 /// \tparam Scalar floating-point type
 /// \tparam QpBackend a model of the `QpBackend` concept (qp/qp_backend.hpp), default
@@ -284,7 +290,11 @@ class GreedyLabelSolver {
       std::vector<int> lab = m_labels;
       for (const auto& f : moves[ranked[r].second]) lab[std::size_t(f.first)] = f.second;
       GreedyLabelSolver inner;
-      inner.compute(problem, lab, sub);
+      try {
+        inner.compute(problem, lab, sub);
+      } catch (const NumericalError&) {
+        continue;  // the QP of this start failed: skip it, the current labels stay valid
+      }
       m_qp_solves += inner.qp_solves();
       if (inner.energy() < best) best = inner.energy(), best_labels = inner.labels();
     }
