@@ -448,6 +448,16 @@ TEST_CASE("topology sites: a gap that consistency forces closed", "[repair][repo
     CHECK_FALSE(topo[std::size_t(other)] == a.topology_before(other));
     CHECK_FALSE(cf.new_changes.empty());
     for (const auto& c : cf.new_changes) CHECK(c.first == other);
+    // the same with a smooth change (the site's vertices off the line fixed too): the site is
+    // kept, the other plane changes instead, and it costs more than the repair
+    const auto& k = s.keep;
+    REQUIRE(k.computed);
+    CHECK(k.keeps);
+    CHECK(k.inconsistent == 0);
+    bool other_changes = false;
+    for (const auto& c : k.changed) other_changes = other_changes || c.first == other;
+    CHECK(other_changes);
+    CHECK(k.energy > k.energy_repair);
   }
   WARN(a.sites().front().summary);
 }
@@ -559,5 +569,17 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
     if (s.verdict == loft::SiteVerdict::NotForced)
       for (std::size_t k = 0; k < topo.size(); ++k) CHECK(topo[k] == a.topology_before(int(k)));
     if (s.verdict == loft::SiteVerdict::Forced) CHECK_FALSE(cf.new_changes.empty());
+    // keeping the site with a smooth g: when the analysis finds no topology change on any plane,
+    // the curves of that repair (PL interface, faired, as the repair's output) say the same
+    const auto& k = s.keep;
+    if (k.computed && k.changed.empty()) {
+      CHECK(k.inconsistent == 0);
+      for (std::size_t q = 0; q < net.planes.size(); ++q) {
+        const auto curves =
+            loft::CurveNetworkRepair<double, loft::CgalTriangulator>::extract_curves(
+                repair.discretization().planes[q], k.functions[q], p.fairing_iterations);
+        CHECK(loft::curve_plane_topology(curves, repair.stats().labels) == report.planes[q].before);
+      }
+    }
   }
 }

@@ -70,6 +70,15 @@ nlohmann::json sites_json(const Repair& repair, const loft::RepairParams<double>
                           {"new_changes", pairs_json(cf.new_changes)},
                           {"extended_changed", pairs_json(cf.extended_changed)}};
     cfj["energy"] = std::isfinite(cf.energy) ? nlohmann::json(cf.energy) : nlohmann::json();
+    const auto& k = s.keep;
+    nlohmann::json kj = {{"computed", k.computed},
+                         {"constrained", k.constrained},
+                         {"flips", k.flips},
+                         {"runs", k.runs},
+                         {"keeps", k.keeps},
+                         {"inconsistent", k.inconsistent},
+                         {"changed", pairs_json(k.changed)}};
+    kj["energy"] = std::isfinite(k.energy) ? nlohmann::json(k.energy) : nlohmann::json();
     sites.push_back(
         {{"plane", s.plane},
          {"label", s.label},
@@ -82,6 +91,7 @@ nlohmann::json sites_json(const Repair& repair, const loft::RepairParams<double>
           s.nearest_inconsistent >= 0 ? nlohmann::json(s.inconsistent_distance) : nlohmann::json()},
          {"evidence", ev},
          {"counterfactual", cfj},
+         {"keep", kj},
          {"verdict", loft::to_string(s.verdict)},
          {"reason", s.reason},
          {"summary", s.summary}});

@@ -26,6 +26,7 @@
 #include "loft/repair/deformation_energy.hpp"
 #include "loft/repair/discretize_planes.hpp"
 #include "loft/repair/greedy_label_solver.hpp"
+#include "loft/repair/initial_labels.hpp"
 #include "loft/repair/label_problem.hpp"
 #include "loft/repair/qp/active_set_qp.hpp"
 #include "loft/repair/schur_reduction.hpp"
@@ -145,6 +146,27 @@ struct PinCounterfactual {
   std::vector<std::pair<int, int>> extended_changed;
 };
 
+/// The cheapest repair the greedy finds that keeps a site with a smooth (energy-minimising)
+/// change: the vertices of the site's plane off the lines, within the radius, whose label the
+/// repair changed, join the reduced problem with their input label as the only candidate, the
+/// site's pins (if any) are applied, and newly inconsistent shared vertices are added in re-runs
+/// as in the repair (`TopologySiteAnalysis::keep_cost`).
+struct KeepCost {
+  bool computed = false;     ///< false if nothing was constrained or a pin is not allowed
+  int constrained = 0;       ///< vertices off the lines added with their input labels
+  double energy_repair = 0;  ///< `E(L)` of the repair's labels
+  double energy = std::numeric_limits<double>::infinity();  ///< energy of the kept repair
+  int flips = 0;                                            ///< greedy flips (all runs)
+  int runs = 0;          ///< greedy runs (1 + re-runs with newly inconsistent shared vertices)
+  bool keeps = false;    ///< `argmax(f + g)` of the kept repair has no event at the site
+  int inconsistent = 0;  ///< shared vertices whose planes disagree in `argmax(f + g)`
+  /// (plane, label) pairs whose topology in `argmax(f + g)` differs from the input's.
+  std::vector<std::pair<int, int>> changed;
+  /// Per plane, `f + g` of the kept repair (`#V × n`, `−∞` for absent labels), e.g. for
+  /// `CurveNetworkRepair::extract_curves`.
+  std::vector<Eigen::MatrixXd> functions;
+};
+
 /// One place where the repair changed a plane's topology for one label.
 template <class Scalar = double>
 struct TopologySite {
@@ -160,6 +182,7 @@ struct TopologySite {
   int nearest_inconsistent = -1;
   std::vector<SiteLineEvidence> evidence;  ///< lines near the site, nearest first
   PinCounterfactual counterfactual;        ///< this plane's input labels pinned at the site
+  KeepCost keep;                           ///< the energy of keeping the site with a smooth g
   SiteVerdict verdict = SiteVerdict::Inconclusive;  ///< see `TopologySiteAnalysis`
   std::string reason;                               ///< one line: why this verdict
   std::string summary;                              ///< one line for people
@@ -186,20 +209,27 @@ struct TopologySite {
 /// the event on one of the two planes (`SiteLineEvidence::pattern`), and the distance to the
 /// nearest shared vertex that was inconsistent in the input.
 ///
-/// **Counterfactual and verdict.** The changed cluster of the site (the connected vertices of the
-/// plane whose membership of `l` changed, around the site) is found; its shared vertices of the
-/// reduced set whose repaired label differs from this plane's input label are pinned to the input
-/// label (if none, those within `radius`), and the repair's last reduced problem
-/// (`CurveNetworkRepair::label_problem`) is re-solved by `GreedyLabelSolver` with the pinned
-/// vertices' candidate sets reduced to their pin, starting from the repair's labels. The changes
-/// are extended to all vertices by the same Schur reductions (eqs. 3.7–3.8) and the topology of
-/// every plane is compared with the input's. The verdict is:
-/// * Forced: a pin label is absent on another plane of its vertex, or the counterfactual keeps
-///   the topology of (plane, `l`) and changes a (plane, label) that the repair left unchanged;
-/// * NotForced: it keeps (plane, `l`), changes nothing new and is consistent on all shared
-///   vertices: a repair without this change exists, at `counterfactual.energy`;
-/// * Inconclusive: nothing to pin, the pins did not keep (plane, `l`), or the counterfactual is
-///   inconsistent off the reduced set.
+/// **Why line labels matter.** Consistency constrains only the shared vertices; the label of a
+/// vertex off the lines is free (some change `g` reaches any labelling there). So an event is
+/// *caused by the line labels* only if it persists in the *least-change labelling*: the input
+/// labels off the lines, the repair's labels on the shared vertices (`counterfactual`).
+///
+/// **Counterfactual and verdict.** If the repair's least-change labelling has no event of `l`
+/// within `radius` of the site, the event comes from the smooth extension of `g` off the lines:
+/// NotForced. Otherwise the shared vertices of the reduced set within `radius` whose repaired
+/// label differs from this plane's input label are pinned to it, the repair's last reduced
+/// problem (`CurveNetworkRepair::label_problem`) is re-solved by `GreedyLabelSolver` with those
+/// candidate sets reduced to the pin (from the repair's labels), and the least-change labelling
+/// of the result is compared with the input topology on every plane:
+/// * Forced: a pin label is absent on another plane of its vertex, or the site is kept and a
+///   (plane, label) that the repair's least-change labelling keeps changes instead;
+/// * NotForced: the site is kept, nothing new changes and every shared vertex is consistent;
+/// * Inconclusive: nothing to pin, or the site is not kept, or some shared vertex disagrees.
+///
+/// In addition `keep_cost` prices keeping the site with a smooth `g` (the site's changed vertices
+/// off the lines fixed to their input labels, the pins applied, the plane's Schur reduction
+/// recomputed with them, eqs. 3.7–3.8): its energy against the repair's, and the topology of
+/// `argmax(f + g)` on every plane.
 ///
 /// The counterfactual is a greedy search, not a proof over all labellings: "Forced" means the
 /// best labelling the greedy finds with the plane kept changes another plane.
@@ -251,6 +281,10 @@ class TopologySiteAnalysis {
     m_red.clear();
     m_red.resize(std::size_t(np));
     m_block_of.assign(std::size_t(np), -1);
+    m_W.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
+    m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
+    m_lambda = params.lambda;
+    m_region_moves = params.region_moves;
     m_kept.assign(std::size_t(np), {});
     for (int p = 0; p < np; ++p) {
       const auto& pm = m_disc.planes[std::size_t(p)];
@@ -260,6 +294,7 @@ class TopologySiteAnalysis {
           m_R[std::size_t(p)].push_back(i);
       m_pos[std::size_t(p)] = pm.positions();
       SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
+      plane_energy_matrices(mesh, m_W[std::size_t(p)], m_L[std::size_t(p)]);
       m_cx[std::size_t(p)] = SimplicialComplex(mesh);
       build_adjacency(p);
       m_before[std::size_t(p)] = argmax_labels(m_F[std::size_t(p)]);
@@ -305,12 +340,9 @@ class TopologySiteAnalysis {
         throw LogicError("loft::TopologySiteAnalysis",
                          "the repair's reduced problem does not match its reduced set");
       m_block_of[std::size_t(p)] = b++;
-      SimplexMesh<Scalar, 2, 2> mesh(m_disc.planes[std::size_t(p)].vertices,
-                                     m_disc.planes[std::size_t(p)].triangles);
-      Eigen::SparseMatrix<Scalar> W, L;
-      plane_energy_matrices(mesh, W, L);
       m_red[std::size_t(p)] = std::make_unique<SchurReduction<Scalar>>();
-      m_red[std::size_t(p)]->compute(W, L, m, params.lambda, m_kept[std::size_t(p)]);
+      m_red[std::size_t(p)]->compute(m_W[std::size_t(p)], m_L[std::size_t(p)], m, params.lambda,
+                                     m_kept[std::size_t(p)]);
     }
     // the repair's own solution, re-extended: must reproduce change(p)
     GreedyLabelSolver<Scalar, QpBackend> solver;
@@ -328,7 +360,7 @@ class TopologySiteAnalysis {
             "loft::TopologySiteAnalysis",
             std::string("the QP of the repair's labels failed: ") + to_string(info), info);
       m_energy_repair = double(e);
-      const auto G = extend(x);
+      const auto G = extend(x, m_lp);
       for (int p = 0; p < np; ++p)
         m_reconstruction_error =
             std::max(m_reconstruction_error,
@@ -453,12 +485,13 @@ class TopologySiteAnalysis {
       GreedyParams gp;
       gp.max_iterations = m_sp.max_iterations;
       gp.threads = m_sp.threads;
+      gp.region_moves = m_region_moves;
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       greedy.compute(lp, lab, gp);
       cf.energy = double(greedy.energy());
       cf.flips = greedy.iterations();
       lab = greedy.labels();
-      G = extend(greedy.solution());
+      G = extend(greedy.solution(), m_lp);
     }
     cf.labels = least_change(lab);
     cf.topology.resize(std::size_t(np));
@@ -490,6 +523,184 @@ class TopologySiteAnalysis {
       cf.inconsistent += bad;
     }
     return cf;
+  }
+
+  /// The energy of keeping a site with a smooth change. The vertices of the site's plane off the
+  /// intersection lines, within the radius of the site, whose label the repair changed, join the
+  /// repair's reduced set with their input label as the only candidate, the pins (any shared
+  /// vertices) get theirs; every plane is reduced again with its kept vertices (eqs. 3.7–3.8) and
+  /// `GreedyLabelSolver` solves the problem from the repair's labels. As in the repair, shared
+  /// vertices that the extension makes inconsistent are added (labelled by the largest sum of the
+  /// modified functions) and the problem is solved again, up to `max_reruns` times. The result
+  /// `argmax(f + g)` is checked on every plane.
+  /// \param site a site of `sites()` (or one built the same way)
+  /// \param pinned shared vertices pinned to labels (the site's `counterfactual.pinned` when the
+  ///        repair's line labels make the event)
+  /// \param labels one label per pinned vertex
+  /// \param max_reruns re-runs with newly inconsistent shared vertices, >= 0
+  /// \return the cost; `computed` is false when there is nothing to constrain or a pin label is
+  ///         not allowed at its vertex
+  /// \throws loft::InvalidInput on bad pins; loft::NumericalError if a reduction or the QP of
+  ///         the start labels fails
+  KeepCost keep_cost(const Site& site, const std::vector<int>& pinned = {},
+                     const std::vector<int>& labels = {}, int max_reruns = 5) const {
+    check();
+    const std::string where = "loft::TopologySiteAnalysis::keep_cost";
+    KeepCost kc;
+    kc.energy_repair = m_energy_repair;
+    const int p = site.plane;
+    const int np = int(m_disc.planes.size());
+    const int nI = int(m_disc.holders.size());
+    if (p < 0 || p >= np) throw InvalidInput(where, "plane out of range");
+    if (pinned.size() != labels.size())
+      throw InvalidInput(where, "expected one label per pinned vertex");
+    if (max_reruns < 0) throw InvalidInput(where, "max_reruns must be >= 0");
+    const auto& B = m_before[std::size_t(p)];
+    const auto& A = m_after[std::size_t(p)];
+    const auto& shared = m_disc.planes[std::size_t(p)].shared;
+    std::vector<int> extra;
+    for (std::size_t v = 0; v < B.size(); ++v)
+      if (shared[v] < 0 && B[v] != A[v] &&
+          site_distance(site, m_pos[std::size_t(p)].row(Eigen::Index(v)).transpose()) <= m_radius)
+        extra.push_back(int(v));
+    if (extra.empty()) return kc;
+    const auto allowed = allowed_labels(m_disc, m_F);
+    // the shared vertices of the problem, their labels, and the pins
+    std::vector<int> S = m_S, lab(m_S.size());
+    std::vector<int> in_s(std::size_t(nI), -1), pin(std::size_t(nI), -1);
+    for (std::size_t s = 0; s < S.size(); ++s) {
+      lab[s] = m_final[std::size_t(S[s])];
+      in_s[std::size_t(S[s])] = int(s);
+    }
+    for (std::size_t k = 0; k < pinned.size(); ++k) {
+      const int g = pinned[k];
+      if (g < 0 || g >= nI)
+        throw InvalidInput(where, "shared vertex " + std::to_string(g) + " out of range");
+      const auto& c = allowed[std::size_t(g)];
+      if (std::find(c.begin(), c.end(), labels[k]) == c.end()) return kc;
+      pin[std::size_t(g)] = labels[k];
+      if (in_s[std::size_t(g)] < 0) {
+        in_s[std::size_t(g)] = int(S.size());
+        S.push_back(g);
+        lab.push_back(labels[k]);
+      }
+      lab[std::size_t(in_s[std::size_t(g)])] = labels[k];
+    }
+    GreedyParams gp;
+    gp.max_iterations = m_sp.max_iterations;
+    gp.threads = m_sp.threads;
+    gp.region_moves = m_region_moves;
+    std::vector<std::vector<int>> L(static_cast<std::size_t>(np));
+    std::vector<Matrix> Fm(static_cast<std::size_t>(np));
+    for (int run = 0;; ++run) {
+      LabelProblem<Scalar> lp;
+      lp.epsilon = m_lp.epsilon;
+      const std::size_t nv = S.size() + extra.size();
+      lp.entries.assign(nv, {});
+      lp.candidates.assign(nv, {});
+      std::vector<std::vector<int>> kept(static_cast<std::size_t>(np)),
+          kept_i(static_cast<std::size_t>(np));
+      for (std::size_t s = 0; s < S.size(); ++s)
+        for (const auto& h : m_disc.holders[std::size_t(S[s])]) {
+          kept[std::size_t(h.first)].push_back(h.second);
+          kept_i[std::size_t(h.first)].push_back(int(s));
+        }
+      for (std::size_t j = 0; j < extra.size(); ++j) {
+        kept[std::size_t(p)].push_back(extra[j]);
+        kept_i[std::size_t(p)].push_back(int(S.size() + j));
+      }
+      std::vector<std::unique_ptr<SchurReduction<Scalar>>> red(static_cast<std::size_t>(np));
+      std::vector<int> block(static_cast<std::size_t>(np), -1);
+      int offset = 0;
+      for (int q = 0; q < np; ++q) {
+        if (kept[std::size_t(q)].empty()) continue;
+        const int m = int(m_R[std::size_t(q)].size());
+        red[std::size_t(q)] = std::make_unique<SchurReduction<Scalar>>();
+        red[std::size_t(q)]->compute(m_W[std::size_t(q)], m_L[std::size_t(q)], m, m_lambda,
+                                     kept[std::size_t(q)]);
+        block[std::size_t(q)] = int(lp.blocks.size());
+        lp.blocks.push_back(red[std::size_t(q)]->reduced());
+        lp.block_inverses.push_back(red[std::size_t(q)]->reduced_inverse());
+        lp.block_offset.push_back(offset);
+        lp.block_labels.push_back(m_R[std::size_t(q)]);
+        for (std::size_t k = 0; k < kept[std::size_t(q)].size(); ++k) {
+          typename LabelProblem<Scalar>::Entry e;
+          e.block = block[std::size_t(q)];
+          e.offset = offset + int(k) * m;
+          for (int i : m_R[std::size_t(q)])
+            e.f.push_back(m_F[std::size_t(q)](kept[std::size_t(q)][k], i));
+          lp.entries[std::size_t(kept_i[std::size_t(q)][k])].push_back(std::move(e));
+        }
+        offset += int(kept[std::size_t(q)].size()) * m;
+      }
+      std::vector<int> init = lab;
+      for (std::size_t s = 0; s < S.size(); ++s) {
+        const int g = S[s];
+        if (pin[std::size_t(g)] >= 0)
+          lp.candidates[s] = {pin[std::size_t(g)]};
+        else
+          lp.candidates[s] = allowed[std::size_t(g)];
+      }
+      for (std::size_t j = 0; j < extra.size(); ++j) {
+        lp.candidates[S.size() + j] = {B[std::size_t(extra[j])]};
+        init.push_back(B[std::size_t(extra[j])]);
+      }
+      GreedyLabelSolver<Scalar, QpBackend> greedy;
+      greedy.compute(lp, init, gp);
+      kc.energy = double(greedy.energy());
+      kc.flips += greedy.iterations();
+      ++kc.runs;
+      for (std::size_t s = 0; s < S.size(); ++s) lab[s] = greedy.labels()[s];
+      const Vector& x = greedy.solution();
+      for (int q = 0; q < np; ++q) {
+        Matrix G = Matrix::Zero(m_F[std::size_t(q)].rows(), m_n);
+        if (block[std::size_t(q)] >= 0) {
+          const int m = int(m_R[std::size_t(q)].size());
+          const int o = lp.block_offset[std::size_t(block[std::size_t(q)])];
+          Matrix gK(Eigen::Index(kept[std::size_t(q)].size()), m);
+          for (Eigen::Index k = 0; k < gK.rows(); ++k)
+            for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
+          const Matrix full = red[std::size_t(q)]->extend(gK);
+          for (int i = 0; i < m; ++i) G.col(m_R[std::size_t(q)][std::size_t(i)]) = full.col(i);
+        }
+        Fm[std::size_t(q)] = m_F[std::size_t(q)] + G;
+        L[std::size_t(q)] = argmax_labels(Fm[std::size_t(q)]);
+      }
+      // newly inconsistent shared vertices join the problem
+      kc.inconsistent = 0;
+      bool added = false;
+      for (int g = 0; g < nI; ++g) {
+        const auto& hs = m_disc.holders[std::size_t(g)];
+        bool bad = false;
+        for (const auto& h : hs)
+          bad = bad || L[std::size_t(h.first)][std::size_t(h.second)] !=
+                           L[std::size_t(hs[0].first)][std::size_t(hs[0].second)];
+        kc.inconsistent += bad;
+        if (!bad || in_s[std::size_t(g)] >= 0 || allowed[std::size_t(g)].empty() ||
+            run >= max_reruns)
+          continue;
+        in_s[std::size_t(g)] = int(S.size());
+        S.push_back(g);
+        lab.push_back(detail::argmax_label(allowed[std::size_t(g)], [&](int i) {
+          Scalar sum = 0;
+          for (const auto& h : hs) sum += Fm[std::size_t(h.first)](h.second, i);
+          return sum;
+        }));
+        added = true;
+      }
+      if (!added) break;
+    }
+    kc.computed = true;
+    kc.constrained = int(extra.size());
+    for (int q = 0; q < np; ++q) {
+      kc.functions.push_back(Fm[std::size_t(q)].template cast<double>());
+      const auto sb = m_topo_before[std::size_t(q)].signature();
+      const auto sc = topology(q, L[std::size_t(q)]).signature();
+      for (int l = 0; l < m_n; ++l)
+        if (sc[std::size_t(l)] != sb[std::size_t(l)]) kc.changed.push_back({q, l});
+    }
+    kc.keeps = !near_event(site, L[std::size_t(p)]);
+    return kc;
   }
 
  private:
@@ -792,15 +1003,8 @@ class TopologySiteAnalysis {
     }
     line_evidence(s);
     const auto& B = m_before[std::size_t(p)];
-    auto near_event = [&](const std::vector<int>& L) {
-      for (TopologySide side : {TopologySide::Region, TopologySide::Complement})
-        for (const auto& e : events(p, s.label, side, B, L))
-          for (int v : e.vertices)
-            if (site_distance(s, m_pos[std::size_t(p)].row(v).transpose()) <= m_radius) return true;
-      return false;
-    };
     // do the repair's own line labels make the event (least-change labelling, no pins)?
-    const bool by_lines = near_event(m_least[std::size_t(p)]);
+    const bool by_lines = near_event(s, m_least[std::size_t(p)]);
     // pins: the reduced-set vertices of this plane within the radius whose label changed
     const auto& shared = m_disc.planes[std::size_t(p)].shared;
     std::vector<int> pins, pin_labels;
@@ -815,7 +1019,8 @@ class TopologySiteAnalysis {
     }
     s.counterfactual = counterfactual(pins, pin_labels);
     const auto& cf = s.counterfactual;
-    const bool keep = cf.feasible && !near_event(cf.labels[std::size_t(p)]);
+    const bool keep = cf.feasible && !near_event(s, cf.labels[std::size_t(p)]);
+    s.keep = keep_cost(s, pins, pin_labels);
     std::string others;
     for (const auto& c : cf.new_changes)
       others += (others.empty() ? "" : ", ") + std::string("plane ") + std::to_string(c.first) +
@@ -876,26 +1081,50 @@ class TopologySiteAnalysis {
                    e->other_runs + (e->pattern ? " (forcing pattern)" : "");
     }
     s.summary += std::string(": ") + to_string(s.verdict) + " (" + s.reason + ")";
+    if (s.keep.computed) {
+      std::string ch;
+      for (const auto& c : s.keep.changed)
+        ch += (ch.empty() ? "" : ", ") + std::to_string(c.first) + ":" + std::to_string(c.second);
+      std::snprintf(buf, sizeof buf,
+                    "; keeping it with a smooth g (%d vertices off the lines fixed): energy %.6g "
+                    "vs %.6g, ",
+                    s.keep.constrained, s.keep.energy, s.keep.energy_repair);
+      s.summary += buf + std::string(s.keep.keeps ? "kept" : "not kept") +
+                   (ch.empty() ? ", no topology change" : ", changes plane:label " + ch);
+    }
   }
 
-  // changes of all vertices of every plane from the reduced solution x
-  std::vector<Matrix> extend(const Vector& x) const {
+  // changes of all vertices of every plane from the reduced solution x of `lp` (the repair's
+  // reduced problem, or one with plane `p_over` reduced by `r_over` instead)
+  std::vector<Matrix> extend(const Vector& x, const LabelProblem<Scalar>& lp, int p_over = -1,
+                             const SchurReduction<Scalar>* r_over = nullptr) const {
     const int np = int(m_disc.planes.size());
     std::vector<Matrix> G(static_cast<std::size_t>(np));
     for (int p = 0; p < np; ++p) {
       G[std::size_t(p)] = Matrix::Zero(m_F[std::size_t(p)].rows(), m_n);
       const int b = m_block_of[std::size_t(p)];
       if (b < 0) continue;
+      const auto& red = p == p_over ? *r_over : *m_red[std::size_t(p)];
       const int m = int(m_R[std::size_t(p)].size());
-      const int o = m_lp.block_offset[std::size_t(b)];
-      Matrix gK(Eigen::Index(m_kept[std::size_t(p)].size()), m);
+      const int o = lp.block_offset[std::size_t(b)];
+      Matrix gK(Eigen::Index(red.kept().size()), m);
       for (Eigen::Index k = 0; k < gK.rows(); ++k)
         for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
-      const Matrix full = m_red[std::size_t(p)]->extend(gK);
+      const Matrix full = red.extend(gK);
       for (int i = 0; i < m; ++i)
         G[std::size_t(p)].col(m_R[std::size_t(p)][std::size_t(i)]) = full.col(i);
     }
     return G;
+  }
+
+  // is there an event of the site's label between the input labels and L near the site?
+  bool near_event(const Site& s, const std::vector<int>& L) const {
+    const int p = s.plane;
+    for (TopologySide side : {TopologySide::Region, TopologySide::Complement})
+      for (const auto& e : events(p, s.label, side, m_before[std::size_t(p)], L))
+        for (int v : e.vertices)
+          if (site_distance(s, m_pos[std::size_t(p)].row(v).transpose()) <= m_radius) return true;
+    return false;
   }
 
   bool m_computed = false;
@@ -915,6 +1144,9 @@ class TopologySiteAnalysis {
   std::vector<char> m_bad_input;
   std::vector<std::unique_ptr<SchurReduction<Scalar>>> m_red;  // SimplicialLDLT is not movable
   std::vector<int> m_block_of;
+  std::vector<Eigen::SparseMatrix<Scalar>> m_W, m_L;
+  Scalar m_lambda = 0;
+  bool m_region_moves = false;
   double m_energy_repair = 0, m_reconstruction_error = 0;
   std::vector<Site> m_sites;
 };
