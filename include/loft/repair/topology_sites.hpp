@@ -82,9 +82,10 @@ inline const char* to_string(SiteVerdict v) {
 /// Parameters of `loft::TopologySiteAnalysis`.
 template <class Scalar = double>
 struct TopologySiteParams {
-  /// Intersection lines whose shared vertices come within `radius` of a site vertex are the
-  /// site's evidence; reduced-set vertices within `radius` are pinned when the site's changed
-  /// cluster holds none. <= 0: 5 times the repair's `step`.
+  /// The neighbourhood of a site: intersection lines whose shared vertices come within `radius`
+  /// of a site vertex are its evidence, events within it count as the site's, its changed
+  /// reduced-set vertices are pinned and its changed vertices off the lines are fixed by
+  /// `keep_cost`. <= 0: 5 times the repair's `step`.
   Scalar radius = 0;
   int max_iterations = 100;  ///< greedy flips at most in a counterfactual, >= 0
   int threads = 0;           ///< threads of the counterfactual greedy (0: all cores)
@@ -200,9 +201,9 @@ struct TopologySite {
 ///
 /// **Sites.** For every (plane, label `l`) whose topology changed, the components of both sides
 /// (`l`, and all other labels: the holes of `l`) are computed on the input and on the output
-/// labelling and matched by shared vertices. An output component that meets two input components
-/// is a Merge; its site is the bridge, the vertices new to the side on a shortest mesh path
-/// between them. Likewise Split (the cut), Birth and Death (the whole component).
+/// labelling and matched by the vertices they have in common. An output component that meets two
+/// input components is a Merge; its site is the bridge, the vertices new to the side on a shortest
+/// mesh path between them. Likewise Split (the cut), Birth and Death (the whole component).
 ///
 /// **Evidence.** For each line of the plane within `radius` of the site: both planes' input
 /// labels on its shared vertices near the site, and whether they show the pattern that forces
@@ -1094,17 +1095,15 @@ class TopologySiteAnalysis {
     }
   }
 
-  // changes of all vertices of every plane from the reduced solution x of `lp` (the repair's
-  // reduced problem, or one with plane `p_over` reduced by `r_over` instead)
-  std::vector<Matrix> extend(const Vector& x, const LabelProblem<Scalar>& lp, int p_over = -1,
-                             const SchurReduction<Scalar>* r_over = nullptr) const {
+  // changes of all vertices of every plane from the solution x of the repair's reduced problem
+  std::vector<Matrix> extend(const Vector& x, const LabelProblem<Scalar>& lp) const {
     const int np = int(m_disc.planes.size());
     std::vector<Matrix> G(static_cast<std::size_t>(np));
     for (int p = 0; p < np; ++p) {
       G[std::size_t(p)] = Matrix::Zero(m_F[std::size_t(p)].rows(), m_n);
       const int b = m_block_of[std::size_t(p)];
       if (b < 0) continue;
-      const auto& red = p == p_over ? *r_over : *m_red[std::size_t(p)];
+      const auto& red = *m_red[std::size_t(p)];
       const int m = int(m_R[std::size_t(p)].size());
       const int o = lp.block_offset[std::size_t(b)];
       Matrix gK(Eigen::Index(red.kept().size()), m);
