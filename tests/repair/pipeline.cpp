@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -370,6 +371,61 @@ TEST_CASE("repair: a closing run makes the result consistent when the re-runs ar
     }
   }
   CHECK(closed >= 1);
+}
+
+// Fixed labels off the lines join every run's reduced problem with one candidate: the output
+// labels them so, and bad entries are rejected with the entry named.
+TEST_CASE("repair: fixed labels off the lines are kept", "[repair][pipeline]") {
+  const auto net = loft_test::nested_network(0.06, 1);
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, small_params());
+  const auto& d = repair.discretization();
+  // on every plane, the off-line vertex nearest to a curve vertex, fixed to the label the
+  // repair did NOT give it (its runner-up among the plane's labels)
+  std::vector<loft::FixedLabel> fixed;
+  int shared_vertex = -1;
+  for (int p = 0; p < int(d.planes.size()); ++p) {
+    const Eigen::MatrixXd F = repair.initial_function(p) + repair.change(p);
+    int best = -1;
+    double gap = 1e300;
+    int second = -1;
+    for (Eigen::Index v = 0; v < F.rows(); ++v) {
+      if (d.planes[std::size_t(p)].shared[std::size_t(v)] >= 0) {
+        if (shared_vertex < 0 && p == 0) shared_vertex = int(v);
+        continue;
+      }
+      Eigen::Index a;
+      const double top = F.row(v).maxCoeff(&a);
+      for (Eigen::Index i = 0; i < F.cols(); ++i)
+        if (i != a && std::isfinite(F(v, i)) && top - F(v, i) < gap) {
+          gap = top - F(v, i);
+          best = int(v);
+          second = int(i);
+        }
+    }
+    REQUIRE(best >= 0);
+    fixed.push_back({p, best, second});
+  }
+  repair.compute(net, small_params(), fixed);
+  CHECK(repair.stats().inconsistent_after == 0);
+  CHECK(repair.fixed_labels().size() == fixed.size());
+  CHECK(repair.label_problem().num_vertices() == int(repair.reduced_set().size() + fixed.size()));
+  for (const auto& f : fixed) {
+    const Eigen::RowVectorXd F =
+        repair.initial_function(f.plane).row(f.vertex) + repair.change(f.plane).row(f.vertex);
+    Eigen::Index arg;
+    F.maxCoeff(&arg);
+    CHECK(int(arg) == f.label);
+  }
+  auto bad = [&](loft::FixedLabel f) {
+    loft::CurveNetworkRepair<double, loft::CgalTriangulator> r;
+    CHECK_THROWS_AS(r.compute(net, small_params(), {f}), loft::InvalidInput);
+  };
+  bad({5, 0, 0});                                      // plane out of range
+  bad({0, -1, 0});                                     // vertex out of range
+  bad({0, fixed[0].vertex, 7});                        // label not on the plane
+  if (shared_vertex >= 0) bad({0, shared_vertex, 0});  // on an intersection line
+  CHECK_THROWS_AS(repair.compute(net, small_params(), {fixed[0], fixed[0]}), loft::InvalidInput);
 }
 
 TEST_CASE("repair: a hand-written backend plugs in", "[repair][pipeline][mock]") {

@@ -582,4 +582,22 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
       }
     }
   }
+  // keep_unforced_topology: repairs again with the not-forced sites fixed, until none is left;
+  // the final repair is consistent and its output curves keep every plane's topology
+  if (std::getenv("LOFT_SANITIZER_BUILD")) {
+    WARN("keep_unforced_topology on newliver skipped under the sanitizer build (~1 min)");
+    return;
+  }
+  const auto kept = loft::keep_unforced_topology(repair, net, p);
+  WARN("newliver keep_unforced_topology: "
+       << kept.rounds << " rounds, " << kept.kept_sites << " sites, " << kept.fixed.size()
+       << " fixed labels, energy " << repair.stats().energy_final);
+  CHECK(kept.rounds >= 1);
+  CHECK(kept.unforced.empty());
+  CHECK(kept.changed.empty());
+  CHECK(repair.stats().inconsistent_after == 0);
+  CHECK(repair.fixed_labels().size() == kept.fixed.size());
+  const auto after = loft::repair_report(net, repair.result(), repair.stats().labels);
+  CHECK(after.topology_changes == 0);
+  CHECK(after.max_hausdorff < 5 * p.step);
 }

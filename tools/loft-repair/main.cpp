@@ -103,10 +103,19 @@ nlohmann::json sites_json(const Repair& repair, const loft::RepairParams<double>
 template <class Backend>
 int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>& params,
         const std::string& out, const std::string& obj, const std::string& stats_file,
-        const std::string& backend_name, double shape_bound) {
+        const std::string& backend_name, double shape_bound, bool keep_topology) {
   loft::CurveNetworkRepair<double, loft::CgalTriangulator, Backend> repair(
       loft::CgalTriangulator{shape_bound});
   repair.compute(net, params);
+  loft::KeepTopologyResult kept;
+  double time_keep = 0;
+  if (keep_topology) {
+    const auto k0 = std::chrono::steady_clock::now();
+    loft::TopologySiteParams<double> sp;
+    sp.threads = params.threads;
+    kept = loft::keep_unforced_topology(repair, net, params, sp);
+    time_keep = std::chrono::duration<double>(std::chrono::steady_clock::now() - k0).count();
+  }
   const auto& s = repair.stats();
   loft::write_contour(out, repair.result());
   if (!obj.empty()) loft::write_contour_obj(obj, repair.result());
@@ -143,17 +152,20 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
                         {"changed_labels", pr.changed_labels}});
     }
     j["planes_report"] = planes;
+    if (keep_topology)
+      j["keep_topology"] = {{"rounds", kept.rounds},
+                            {"kept_sites", kept.kept_sites},
+                            {"fixed_labels", kept.fixed.size()},
+                            {"changed", pairs_json(kept.changed)},
+                            {"unforced", pairs_json(kept.unforced)}};
     const auto t0 = std::chrono::steady_clock::now();
     j["topology_sites"] = sites_json<Backend>(repair, params);
     const double time_sites =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    j["timings_s"] = {{"preprocess", s.time_preprocess},
-                      {"initial", s.time_initial},
-                      {"update", s.time_update},
-                      {"output", s.time_output},
-                      {"total", s.time_total},
-                      {"report", time_report},
-                      {"sites", time_sites}};
+    j["timings_s"] = {{"preprocess", s.time_preprocess}, {"initial", s.time_initial},
+                      {"update", s.time_update},         {"output", s.time_output},
+                      {"total", s.time_total},           {"keep_topology", time_keep},
+                      {"report", time_report},           {"sites", time_sites}};
     std::ofstream f(stats_file);
     if (!f) throw loft::IoError(stats_file, 0, "cannot open the file for writing");
     f << j.dump(2) << "\n";
@@ -182,6 +194,11 @@ int main(int argc, char** argv) {
   app.add_option("--stats", stats, "write counters and timings as JSON");
   app.add_option("--shape-bound", shape_bound,
                  "CGAL mesh shape bound (0.125 ~ 20.7 degrees; 0: no quality refinement)");
+  bool keep_topology = false;
+  app.add_flag("--region-moves", params.region_moves,
+               "greedy: also grow/shrink labels over whole planes (stronger, slower search)");
+  app.add_flag("--keep-topology", keep_topology,
+               "repair again keeping the topology changes that consistency does not force");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   try {
     app.parse(argc, argv);
@@ -205,10 +222,10 @@ int main(int argc, char** argv) {
         return true;
       };
     const auto net = loft::read_contour<double>(in);
-    const int rc =
-        qp == "admm"
-            ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp, shape_bound)
-            : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp, shape_bound);
+    const int rc = qp == "admm" ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp,
+                                                            shape_bound, keep_topology)
+                                : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp,
+                                                                 shape_bound, keep_topology);
     if (line_open) std::fprintf(stderr, "\n");
     if (rc != 0) std::fprintf(stderr, "loft-repair: some vertices are still inconsistent\n");
     return rc;

@@ -177,6 +177,38 @@ int main(int argc, char** argv) {
           "the OBJ has polylines");
   }
 
+  // --keep-topology (with --region-moves): consistent, and the changes left are those of the
+  // final repair's planes_report, none of them not-forced unless the rounds ran out
+  {
+    const std::string st2 = dir + "/stats_keep.json";
+    const Run kr = run(tool, dir,
+                       "-i \"" + in + "\" -o \"" + out + "\" --stats \"" + st2 +
+                           "\" --quiet --keep-topology --region-moves" + params);
+    check(kr.code == 0, "--keep-topology run: exit code " + std::to_string(kr.code) + ", stderr [" +
+                            kr.err + "]");
+    nlohmann::json k;
+    try {
+      k = nlohmann::json::parse(read_all(st2));
+    } catch (const std::exception& e) {
+      check(false, std::string("STATS.json of --keep-topology does not parse: ") + e.what());
+    }
+    check(k.contains("keep_topology") && k["keep_topology"].contains("rounds"),
+          "STATS.json has keep_topology.rounds");
+    if (k.contains("keep_topology") && k.contains("planes_report")) {
+      check(k["inconsistent_after"] == 0, "--keep-topology: consistent");
+      nlohmann::json expect = nlohmann::json::array();
+      for (std::size_t q = 0; q < k["planes_report"].size(); ++q)
+        for (const auto& l : k["planes_report"][q]["changed_labels"])
+          expect.push_back({{"plane", q}, {"label", l}});
+      check(
+          k["keep_topology"]["changed"] == expect,
+          "keep_topology.changed " + k["keep_topology"]["changed"].dump() + " = " + expect.dump());
+      if (k["keep_topology"]["rounds"].get<int>() < 3)
+        check(k["keep_topology"]["unforced"].empty(), "no not-forced change left");
+      check(k["timings_s"].contains("keep_topology"), "timings_s has keep_topology");
+    }
+  }
+
   // progress goes to stderr without --quiet
   const Run loud = run(tool, dir, "-i \"" + in + "\" -o \"" + out + "\"" + params);
   check(loud.code == 0 && !loud.err.empty(), "without --quiet: exit 0 and progress on stderr");

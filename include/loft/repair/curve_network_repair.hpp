@@ -10,6 +10,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
@@ -75,6 +76,13 @@ struct RepairParams {
   }
 };
 
+/// A label fixed at a mesh vertex off the intersection lines (`CurveNetworkRepair::compute`).
+struct FixedLabel {
+  int plane = -1;   ///< the plane
+  int vertex = -1;  ///< a vertex of `discretization().planes[plane]` that is not shared
+  int label = -1;   ///< the label it must keep (present on the plane)
+};
+
 /// Counters and timings of one repair.
 struct RepairStats {
   int planes = 0;                 ///< number of planes
@@ -128,10 +136,19 @@ class CurveNetworkRepair {
   /// Runs the repair.
   /// \param net a normalised network (`read_contour` or `normalize_curve_network`)
   /// \param params parameters (checked)
+  /// \param fixed labels fixed at vertices off the lines: each joins every run's reduced problem
+  ///        with its label as the only candidate (so `argmax (f + g)` keeps it), after the
+  ///        shared vertices (`label_problem()` has `reduced_set().size() + fixed.size()`
+  ///        vertices). The vertex numbers are those of `discretization()` of a previous
+  ///        `compute` with the same `net` and `params` (the discretisation is deterministic);
+  ///        e.g. `keep_unforced_topology` (topology_sites.hpp) fixes the vertices of topology
+  ///        changes that consistency does not force.
   /// \return `*this`
-  /// \throws loft::InvalidInput on bad parameters or input (naming the plane);
-  ///         loft::NumericalError if a factorisation or QP fails; loft::Cancelled
-  CurveNetworkRepair& compute(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params) {
+  /// \throws loft::InvalidInput on bad parameters, input (naming the plane) or fixed labels
+  ///         (naming the entry); loft::NumericalError if a factorisation or QP fails;
+  ///         loft::Cancelled
+  CurveNetworkRepair& compute(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params,
+                              const std::vector<FixedLabel>& fixed = {}) {
     using clock = std::chrono::steady_clock;
     auto secs = [](clock::time_point a, clock::time_point b) {
       return std::chrono::duration<double>(b - a).count();
@@ -140,6 +157,7 @@ class CurveNetworkRepair {
     m_info = Info::NotComputed;
     m_stats = RepairStats{};
     m_lp = LabelProblem<Scalar>{};
+    m_fixed.clear();
     m_reduced.clear();
     m_initial_reduced.clear();
     const auto t0 = clock::now();
@@ -177,11 +195,33 @@ class CurveNetworkRepair {
       m_stats.vertices += long(m_disc.planes[std::size_t(p)].vertices.rows());
     const int nI = int(m_disc.holders.size());
     m_stats.intersection_vertices = nI;
+    {
+      std::set<std::pair<int, int>> seen;
+      for (std::size_t k = 0; k < fixed.size(); ++k) {
+        const auto& f = fixed[k];
+        const std::string w = "loft::CurveNetworkRepair::compute";
+        const std::string e = "fixed label " + std::to_string(k) + ": ";
+        if (f.plane < 0 || f.plane >= np) throw InvalidInput(w, e + "plane out of range");
+        const auto& pm = m_disc.planes[std::size_t(f.plane)];
+        if (f.vertex < 0 || f.vertex >= int(pm.vertices.rows()))
+          throw InvalidInput(w, e + "vertex out of range on plane " + std::to_string(f.plane));
+        if (pm.shared[std::size_t(f.vertex)] >= 0)
+          throw InvalidInput(w, e + "vertex " + std::to_string(f.vertex) + " of plane " +
+                                    std::to_string(f.plane) + " is on an intersection line");
+        const auto& r = m_R[std::size_t(f.plane)];
+        if (!std::binary_search(r.begin(), r.end(), f.label))
+          throw InvalidInput(w, e + "label " + std::to_string(f.label) +
+                                    " is not present on plane " + std::to_string(f.plane));
+        if (!seen.insert({f.plane, f.vertex}).second)
+          throw InvalidInput(w, e + "vertex fixed twice");
+      }
+    }
     const auto allowed = allowed_labels(m_disc, m_F);
     std::vector<char> bad = inconsistent(m_F);
     for (char b : bad) m_stats.inconsistent_before += b;
     const auto t1 = clock::now();
     m_stats.time_preprocess = secs(t0, t1);
+    m_fixed = fixed;
 
     m_labels = initial_labels<Scalar, QpBackend>(m_disc, m_F, params.lambda, params.epsilon);
     const auto t2 = clock::now();
@@ -233,8 +273,8 @@ class CurveNetworkRepair {
       // the reduced problem
       LabelProblem<Scalar> lp;
       lp.epsilon = params.epsilon;
-      lp.entries.assign(S.size(), {});
-      lp.candidates.assign(S.size(), {});
+      lp.entries.assign(S.size() + fixed.size(), {});
+      lp.candidates.assign(S.size() + fixed.size(), {});
       std::vector<std::vector<int>> kept(static_cast<std::size_t>(np));
       std::vector<std::vector<int>> kept_s(static_cast<std::size_t>(np));
       for (std::size_t s = 0; s < S.size(); ++s)
@@ -242,6 +282,10 @@ class CurveNetworkRepair {
           kept[std::size_t(h.first)].push_back(h.second);
           kept_s[std::size_t(h.first)].push_back(int(s));
         }
+      for (std::size_t k = 0; k < fixed.size(); ++k) {
+        kept[std::size_t(fixed[k].plane)].push_back(fixed[k].vertex);
+        kept_s[std::size_t(fixed[k].plane)].push_back(int(S.size() + k));
+      }
       std::vector<int> block_of(std::size_t(np), -1);
       int offset = 0;
       const auto tr0 = clock::now();
@@ -282,10 +326,14 @@ class CurveNetworkRepair {
         }
         offset += int(kept[std::size_t(p)].size()) * m;
       }
-      std::vector<int> init(S.size());
+      std::vector<int> init(S.size() + fixed.size());
       for (std::size_t s = 0; s < S.size(); ++s) {
         lp.candidates[s] = allowed[std::size_t(S[s])];
         init[s] = m_labels[std::size_t(S[s])];
+      }
+      for (std::size_t k = 0; k < fixed.size(); ++k) {
+        lp.candidates[S.size() + k] = {fixed[k].label};
+        init[S.size() + k] = fixed[k].label;
       }
       const auto tr1 = clock::now();
       m_stats.time_reduction += secs(tr0, tr1);
@@ -293,7 +341,7 @@ class CurveNetworkRepair {
       gp.region_moves = params.region_moves && !closing;
       greedy.compute(lp, init, gp);
       m_stats.time_greedy += secs(tr1, clock::now());
-      m_initial_reduced = init;
+      m_initial_reduced.assign(init.begin(), init.begin() + std::ptrdiff_t(S.size()));
       m_reduced = S;
       if (first) m_stats.energy_initial = double(greedy.initial_energy());
       first = false;
@@ -407,6 +455,12 @@ class CurveNetworkRepair {
   const std::vector<int>& reduced_set() const {
     check();
     return m_reduced;
+  }
+  /// The fixed labels of the last `compute` (the vertices after the reduced set in
+  /// `label_problem()`).
+  const std::vector<FixedLabel>& fixed_labels() const {
+    check();
+    return m_fixed;
   }
   /// The labels the last greedy run started from (one per vertex of `reduced_set()`).
   const std::vector<int>& initial_reduced_labels() const {
@@ -561,6 +615,7 @@ class CurveNetworkRepair {
   std::vector<Matrix> m_F, m_G;
   std::vector<std::vector<int>> m_R;
   std::vector<int> m_labels, m_reduced, m_initial_reduced;
+  std::vector<FixedLabel> m_fixed;
   LabelProblem<Scalar> m_lp;
   CurveNetwork<Scalar> m_result;
 };

@@ -265,6 +265,7 @@ class TopologySiteAnalysis {
     m_disc = repair.discretization();
     m_lp = repair.label_problem();
     m_S = repair.reduced_set();
+    m_fixed = repair.fixed_labels();
     m_final = repair.labels();
     const int np = int(m_disc.planes.size());
     m_n = repair.stats().labels;
@@ -324,10 +325,9 @@ class TopologySiteAnalysis {
       for (const auto& h : m_disc.holders[std::size_t(m_S[s])])
         m_kept[std::size_t(h.first)].push_back(h.second);
     }
+    for (const auto& f : m_fixed) m_kept[std::size_t(f.plane)].push_back(f.vertex);
     {  // the least-change labelling of the repair's own labels
-      std::vector<int> lab(m_S.size());
-      for (std::size_t s = 0; s < m_S.size(); ++s) lab[s] = m_final[std::size_t(m_S[s])];
-      m_least = least_change(lab);
+      m_least = least_change(repair_labels());
       m_topo_least.assign(std::size_t(np), LabelTopology());
       for (int p = 0; p < np; ++p)
         m_topo_least[std::size_t(p)] = topology(p, m_least[std::size_t(p)]);
@@ -351,8 +351,7 @@ class TopologySiteAnalysis {
     m_reconstruction_error = 0;
     m_energy_repair = 0;
     if (!m_S.empty()) {
-      std::vector<int> lab(m_S.size());
-      for (std::size_t s = 0; s < m_S.size(); ++s) lab[s] = m_final[std::size_t(m_S[s])];
+      const std::vector<int> lab = repair_labels();
       Scalar e = 0;
       Vector x;
       const Info info = solver.energy_of(m_lp, lab, e, &x);
@@ -460,8 +459,7 @@ class TopologySiteAnalysis {
     cf.pin_labels = labels;
     cf.energy_repair = m_energy_repair;
     auto lp = m_lp;
-    std::vector<int> lab(m_S.size());
-    for (std::size_t s = 0; s < m_S.size(); ++s) lab[s] = m_final[std::size_t(m_S[s])];
+    std::vector<int> lab = repair_labels();
     for (std::size_t k = 0; k < pinned.size(); ++k) {
       const int g = pinned[k];
       if (g < 0 || g >= int(m_spos.size()) || m_spos[std::size_t(g)] < 0)
@@ -526,6 +524,25 @@ class TopologySiteAnalysis {
     return cf;
   }
 
+  /// The labels that keep a site with a smooth change: the vertices of the site's plane off
+  /// the intersection lines, within the radius of the site, whose label the repair changed,
+  /// each with its input label (for `keep_cost` and `CurveNetworkRepair::compute`'s `fixed`).
+  std::vector<FixedLabel> keep_labels(const Site& site) const {
+    check();
+    std::vector<FixedLabel> out;
+    const int p = site.plane;
+    if (p < 0 || p >= int(m_disc.planes.size()))
+      throw InvalidInput("loft::TopologySiteAnalysis::keep_labels", "plane out of range");
+    const auto& B = m_before[std::size_t(p)];
+    const auto& A = m_after[std::size_t(p)];
+    const auto& shared = m_disc.planes[std::size_t(p)].shared;
+    for (std::size_t v = 0; v < B.size(); ++v)
+      if (shared[v] < 0 && B[v] != A[v] &&
+          site_distance(site, m_pos[std::size_t(p)].row(Eigen::Index(v)).transpose()) <= m_radius)
+        out.push_back({p, int(v), B[v]});
+    return out;
+  }
+
   /// The energy of keeping a site with a smooth change. The vertices of the site's plane off the
   /// intersection lines, within the radius of the site, whose label the repair changed, join the
   /// repair's reduced set with their input label as the only candidate, the pins (any shared
@@ -556,15 +573,11 @@ class TopologySiteAnalysis {
     if (pinned.size() != labels.size())
       throw InvalidInput(where, "expected one label per pinned vertex");
     if (max_reruns < 0) throw InvalidInput(where, "max_reruns must be >= 0");
-    const auto& B = m_before[std::size_t(p)];
-    const auto& A = m_after[std::size_t(p)];
-    const auto& shared = m_disc.planes[std::size_t(p)].shared;
-    std::vector<int> extra;
-    for (std::size_t v = 0; v < B.size(); ++v)
-      if (shared[v] < 0 && B[v] != A[v] &&
-          site_distance(site, m_pos[std::size_t(p)].row(Eigen::Index(v)).transpose()) <= m_radius)
-        extra.push_back(int(v));
-    if (extra.empty()) return kc;
+    const std::vector<FixedLabel> site_fixed = keep_labels(site);
+    if (site_fixed.empty()) return kc;
+    // the repair's own fixed labels, then the site's
+    std::vector<FixedLabel> extra = m_fixed;
+    extra.insert(extra.end(), site_fixed.begin(), site_fixed.end());
     const auto allowed = allowed_labels(m_disc, m_F);
     // the shared vertices of the problem, their labels, and the pins
     std::vector<int> S = m_S, lab(m_S.size());
@@ -607,8 +620,8 @@ class TopologySiteAnalysis {
           kept_i[std::size_t(h.first)].push_back(int(s));
         }
       for (std::size_t j = 0; j < extra.size(); ++j) {
-        kept[std::size_t(p)].push_back(extra[j]);
-        kept_i[std::size_t(p)].push_back(int(S.size() + j));
+        kept[std::size_t(extra[j].plane)].push_back(extra[j].vertex);
+        kept_i[std::size_t(extra[j].plane)].push_back(int(S.size() + j));
       }
       std::vector<std::unique_ptr<SchurReduction<Scalar>>> red(static_cast<std::size_t>(np));
       std::vector<int> block(static_cast<std::size_t>(np), -1);
@@ -643,8 +656,8 @@ class TopologySiteAnalysis {
           lp.candidates[s] = allowed[std::size_t(g)];
       }
       for (std::size_t j = 0; j < extra.size(); ++j) {
-        lp.candidates[S.size() + j] = {B[std::size_t(extra[j])]};
-        init.push_back(B[std::size_t(extra[j])]);
+        lp.candidates[S.size() + j] = {extra[j].label};
+        init.push_back(extra[j].label);
       }
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       greedy.compute(lp, init, gp);
@@ -692,7 +705,7 @@ class TopologySiteAnalysis {
       if (!added) break;
     }
     kc.computed = true;
-    kc.constrained = int(extra.size());
+    kc.constrained = int(site_fixed.size());
     for (int q = 0; q < np; ++q) {
       kc.functions.push_back(Fm[std::size_t(q)].template cast<double>());
       const auto sb = m_topo_before[std::size_t(q)].signature();
@@ -719,6 +732,14 @@ class TopologySiteAnalysis {
       out[std::size_t(v)] = std::max(best, 0);
     }
     return out;
+  }
+
+  // the repair's labels of its last reduced problem: the reduced set, then the fixed labels
+  std::vector<int> repair_labels() const {
+    std::vector<int> lab(m_S.size());
+    for (std::size_t s = 0; s < m_S.size(); ++s) lab[s] = m_final[std::size_t(m_S[s])];
+    for (const auto& f : m_fixed) lab.push_back(f.label);
+    return lab;
   }
 
   // per plane: input labels off the lines, `lab` on the reduced set, output labels elsewhere
@@ -1133,6 +1154,7 @@ class TopologySiteAnalysis {
   Discretization<Scalar> m_disc;
   LabelProblem<Scalar> m_lp;
   std::vector<int> m_S, m_spos, m_final;
+  std::vector<FixedLabel> m_fixed;  // the repair's fixed labels
   std::vector<Matrix> m_F, m_G;
   std::vector<std::vector<int>> m_R, m_kept;
   std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, 3>> m_pos;
@@ -1149,6 +1171,68 @@ class TopologySiteAnalysis {
   double m_energy_repair = 0, m_reconstruction_error = 0;
   std::vector<Site> m_sites;
 };
+
+/// The outcome of `keep_unforced_topology`.
+struct KeepTopologyResult {
+  int rounds = 0;                 ///< repairs re-run with more fixed labels
+  int kept_sites = 0;             ///< not-forced sites whose vertices were fixed, all rounds
+  std::vector<FixedLabel> fixed;  ///< the fixed labels of the final repair
+  /// (plane, label) pairs whose topology the final repair still changes.
+  std::vector<std::pair<int, int>> changed;
+  /// Not-forced sites of the final repair that were not fixed (the rounds ran out, or the site
+  /// has no changed vertex off the lines), as (plane, label).
+  std::vector<std::pair<int, int>> unforced;
+};
+
+/// Keeps the topology changes of a repair that consistency does not force. Each round analyses
+/// the repair (`TopologySiteAnalysis`), fixes the labels of every not-forced site
+/// (`keep_labels`: its changed vertices off the lines back to their input labels) and repairs
+/// again with all fixed labels so far (`CurveNetworkRepair::compute(net, params, fixed)`), until
+/// no not-forced site is left or `max_rounds` re-repairs ran. Forced and inconclusive changes
+/// stay. The repair's result, stats and functions are those of the final repair.
+/// \param repair a repair after `compute(net, params)` (re-computed in place)
+/// \param net the network it repaired
+/// \param params the parameters it ran with
+/// \param site_params parameters of the analysis
+/// \param max_rounds re-repairs at most, >= 0
+/// \throws as `TopologySiteAnalysis::compute` and `CurveNetworkRepair::compute`
+template <class Scalar, class Triangulator, class Backend>
+KeepTopologyResult keep_unforced_topology(CurveNetworkRepair<Scalar, Triangulator, Backend>& repair,
+                                          const CurveNetwork<Scalar>& net,
+                                          const RepairParams<Scalar>& params,
+                                          const TopologySiteParams<Scalar>& site_params = {},
+                                          int max_rounds = 3) {
+  if (max_rounds < 0) throw InvalidInput("loft::keep_unforced_topology", "max_rounds must be >= 0");
+  KeepTopologyResult r;
+  r.fixed = repair.fixed_labels();
+  for (;;) {
+    TopologySiteAnalysis<Scalar, Backend> a;
+    a.compute(repair, params, site_params);
+    r.changed = a.changed();
+    r.unforced.clear();
+    std::set<std::pair<int, int>> have;
+    for (const auto& f : r.fixed) have.insert({f.plane, f.vertex});
+    std::vector<FixedLabel> add;
+    int sites = 0;
+    for (const auto& s : a.sites()) {
+      if (s.verdict != SiteVerdict::NotForced) continue;
+      r.unforced.push_back({s.plane, s.label});
+      bool any = false;
+      for (const auto& f : a.keep_labels(s))
+        if (have.insert({f.plane, f.vertex}).second) {
+          add.push_back(f);
+          any = true;
+        }
+      sites += any;
+    }
+    if (add.empty() || r.rounds >= max_rounds) break;
+    r.fixed.insert(r.fixed.end(), add.begin(), add.end());
+    r.kept_sites += sites;
+    ++r.rounds;
+    repair.compute(net, params, r.fixed);
+  }
+  return r;
+}
 
 }  // namespace loft
 
