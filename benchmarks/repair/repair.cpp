@@ -1,6 +1,7 @@
 // Full repair of the shipped EG2018 inputs with the parameters of the formats note.
 // The published program took 1.7 s (Bermano) and 10 s (newliver) on this machine.
-// Arguments: threads, region moves (0: the dissertation's greedy, 1: RepairParams::region_moves).
+// Arguments: threads, region moves (0: the dissertation's greedy, 1: RepairParams::region_moves),
+// keep topology (1: then keep_unforced_topology, the analysis and its re-repairs included).
 #include <benchmark/benchmark.h>
 
 #include <fstream>
@@ -9,6 +10,7 @@
 #include "loft/adapters/cgal_triangulation.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
+#include "loft/repair/topology_sites.hpp"
 
 namespace {
 void run(benchmark::State& state, const char* rel, double step, double area, double shape) {
@@ -27,10 +29,13 @@ void run(benchmark::State& state, const char* rel, double step, double area, dou
   p.max_iterations = 30;
   p.threads = int(state.range(0));
   p.region_moves = state.range(1) != 0;
+  const bool keep = state.range(2) != 0;
   loft::RepairStats s;
+  loft::KeepTopologyResult kept;
   for (auto _ : state) {
     loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair(loft::CgalTriangulator{shape});
     repair.compute(net, p);
+    if (keep) kept = loft::keep_unforced_topology(repair, net, p);
     s = repair.stats();
     benchmark::ClobberMemory();  // (DoNotOptimize on a double member garbles it with GCC 12)
   }
@@ -51,6 +56,8 @@ void run(benchmark::State& state, const char* rel, double step, double area, dou
   state.counters["closing_run"] = s.closing_run;
   state.counters["reduced_set"] = s.reduced_set;
   state.counters["energy_final"] = s.energy_final;
+  state.counters["keep_rounds"] = kept.rounds;
+  state.counters["keep_changed"] = double(kept.changed.size());
 }
 // Bermano: fcm -s 0.5 -t pzQYYa1 (no quality bound); newliver: -s 0.03 -t pqzYYa0.001
 void BM_RepairBermano(benchmark::State& st) {
@@ -62,16 +69,18 @@ void BM_RepairNewliver(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_RepairBermano)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({2, 1})
+    ->Args({1, 0, 0})
+    ->Args({2, 0, 0})
+    ->Args({2, 1, 0})
+    ->Args({2, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_RepairNewliver)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({2, 1})
+    ->Args({1, 0, 0})
+    ->Args({2, 0, 0})
+    ->Args({2, 1, 0})
+    ->Args({2, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
