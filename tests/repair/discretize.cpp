@@ -10,6 +10,8 @@
 #include "loft/repair/discretize_planes.hpp"
 #include "loft/repair/flood_labels.hpp"
 
+#include "grid_fixture.hpp"
+
 namespace {
 const char* kTwoSquares = R"(2
 0 0 1 0
@@ -100,17 +102,16 @@ TEST_CASE("discretize: two planes share their intersection line", "[repair][disc
 }
 
 TEST_CASE("discretize: shipped data", "[repair][discretize][data]") {
-  const std::string file =
-      std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/EG2018/data/Bermano/Bermano.contour";
-  std::ifstream probe(file);
-  if (!probe) {
-    WARN("shipped data absent, skipped: " << file);
+  const std::string file = loft_test::shipped_contour("Bermano");
+  if (file.empty()) {
+    WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
     return;
   }
   const auto net = loft::read_contour<double>(file);
+  const auto rp = loft_test::published_params("Bermano");
   loft::DiscretizationParams<double> p;
-  p.step = 0.5;
-  p.max_area = 1;
+  p.step = rp.step;
+  p.max_area = rp.max_area;
   const auto d = loft::discretize_planes(net, p, loft::CgalTriangulator{0.0});
   std::size_t nv = 0;
   for (std::size_t a = 0; a < d.planes.size(); ++a) {

@@ -4,7 +4,9 @@
 #define LOFT_TESTS_REPAIR_GRID_FIXTURE_HPP
 
 #include <Eigen/Core>
+#include <fstream>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "loft/repair/curve_network_repair.hpp"
@@ -81,6 +83,27 @@ inline loft::RepairParams<double> small_params() {
   p.max_area = 0.02;
   p.lambda = 0.005;
   p.threads = 1;
+  return p;
+}
+// The shipped EG2018 input `name` ("Bermano" or "newliver") in ../shared, or "" if it is absent
+// (the caller then WARNs and skips: the data are not part of loft).
+inline std::string shipped_contour(const std::string& name) {
+  const std::string file = std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/EG2018/data/" + name +
+                           "/" + name + ".contour";
+  std::ifstream probe(file);
+  return probe ? file : std::string();
+}
+
+// The parameters of the formats note for a shipped input (Bermano: step 0.5, area 1, and a
+// triangulator without quality bound; newliver: step 0.03, area 0.001); lambda 0.005, eta 0.1,
+// 30 flips for both.
+inline loft::RepairParams<double> published_params(const std::string& name) {
+  loft::RepairParams<double> p;
+  p.step = name == "Bermano" ? 0.5 : 0.03;
+  p.max_area = name == "Bermano" ? 1 : 0.001;
+  p.lambda = 0.005;
+  p.eta = 0.1;
+  p.max_iterations = 30;
   return p;
 }
 }  // namespace loft_test

@@ -468,20 +468,13 @@ TEST_CASE("repair: bad parameters and input", "[repair][pipeline]") {
 }
 
 TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
-  const std::string file =
-      std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/EG2018/data/Bermano/Bermano.contour";
-  std::ifstream probe(file);
-  if (!probe) {
-    WARN("shipped data absent, skipped: " << file);
+  const std::string file = loft_test::shipped_contour("Bermano");
+  if (file.empty()) {
+    WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
     return;
   }
   const auto net = loft::read_contour<double>(file);
-  loft::RepairParams<double> p;  // the parameters of the formats note
-  p.step = 0.5;
-  p.max_area = 1;
-  p.lambda = 0.005;
-  p.eta = 0.1;
-  p.max_iterations = 30;
+  const auto p = loft_test::published_params("Bermano");
   loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair(loft::CgalTriangulator{0.0});
   repair.compute(net, p);
   const auto& s = repair.stats();

@@ -414,10 +414,7 @@ TEST_CASE("topology sites: a gap that consistency forces closed", "[repair][repo
   a.compute(repair, params);
   CHECK(a.reconstruction_error() < 1e-8);
   // the curves and the vertex labelling agree on what changed
-  std::vector<std::pair<int, int>> curve_changes;
-  for (std::size_t p = 0; p < report.planes.size(); ++p)
-    for (int l : report.planes[p].changed_labels) curve_changes.push_back({int(p), l});
-  CHECK(a.changed() == curve_changes);
+  CHECK(a.changed() == report.changed_pairs());
   CHECK(a.topology_before(0).to_string(2) == "0:[h2] 1:[h0 h0]");
   CHECK(a.topology_before(1).to_string(2) == "0:[h1] 1:[h0]");
   // whichever plane the repair changed, each site is at the gap, on its line, and forced
@@ -527,20 +524,13 @@ TEST_CASE("topology sites: an inconsistency fixed without a topology change",
 }
 
 TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data]") {
-  const std::string file =
-      std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/EG2018/data/newliver/newliver.contour";
-  std::ifstream probe(file);
-  if (!probe) {
-    WARN("shipped data absent, skipped: " << file);
+  const std::string file = loft_test::shipped_contour("newliver");
+  if (file.empty()) {
+    WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
     return;
   }
   const auto net = loft::read_contour<double>(file);
-  loft::RepairParams<double> p;  // the parameters of the formats note
-  p.step = 0.03;
-  p.max_area = 0.001;
-  p.lambda = 0.005;
-  p.eta = 0.1;
-  p.max_iterations = 30;
+  const auto p = loft_test::published_params("newliver");
   loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
   repair.compute(net, p);
   REQUIRE(repair.stats().inconsistent_after == 0);
@@ -548,10 +538,7 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
   loft::TopologySiteAnalysis<double> a;
   a.compute(repair, p);
   CHECK(a.reconstruction_error() < 1e-8);
-  std::vector<std::pair<int, int>> curve_changes;
-  for (std::size_t k = 0; k < report.planes.size(); ++k)
-    for (int l : report.planes[k].changed_labels) curve_changes.push_back({int(k), l});
-  CHECK(a.changed() == curve_changes);
+  CHECK(a.changed() == report.changed_pairs());
   // every changed (plane, label) has a site; every verdict's counterfactual is a consistent
   // labelling whose topology (recomputed here) is what the verdict says
   for (const auto& c : a.changed()) {

@@ -208,6 +208,13 @@ struct RepairReport {
   std::vector<PlaneRepairReport> planes;  ///< per plane, in order
   int topology_changes = 0;               ///< number of (plane, label) pairs whose topology changed
   double max_hausdorff = 0;               ///< largest per-plane Hausdorff distance
+  /// The (plane, label) pairs whose topology changed, plane by plane, labels ascending.
+  std::vector<std::pair<int, int>> changed_pairs() const {
+    std::vector<std::pair<int, int>> out;
+    for (std::size_t p = 0; p < planes.size(); ++p)
+      for (int l : planes[p].changed_labels) out.push_back({int(p), l});
+    return out;
+  }
 };
 
 /// Compares a network before and after the repair, plane by plane: the Hausdorff distance of the
