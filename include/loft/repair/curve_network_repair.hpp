@@ -255,7 +255,6 @@ class CurveNetworkRepair {
     gp.max_iterations = params.max_iterations;
     gp.threads = params.threads;
     gp.progress = params.progress;
-    gp.region_moves = params.region_moves;
     bool first = true;
     // Schur reductions per plane, kept across the re-runs: a plane whose kept vertices did not
     // change keeps its reduced block and inverse

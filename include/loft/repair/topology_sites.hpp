@@ -89,6 +89,9 @@ struct TopologySiteParams {
   Scalar radius = 0;
   int max_iterations = 100;  ///< greedy flips at most in a counterfactual, >= 0
   int threads = 0;           ///< threads of the counterfactual greedy (0: all cores)
+  /// Whether `compute` prices keeping every site (`TopologySite::keep`, a re-reduction and
+  /// re-solve per site, most of the analysis's time). The verdicts do not depend on it.
+  bool price_keep = true;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     if (!std::isfinite(double(radius)))
@@ -1042,7 +1045,7 @@ class TopologySiteAnalysis {
     s.counterfactual = counterfactual(pins, pin_labels);
     const auto& cf = s.counterfactual;
     const bool keep = cf.feasible && !near_event(s, cf.labels[std::size_t(p)]);
-    s.keep = keep_cost(s, pins, pin_labels);
+    if (m_sp.price_keep) s.keep = keep_cost(s, pins, pin_labels);
     std::string others;
     for (const auto& c : cf.new_changes)
       others += (others.empty() ? "" : ", ") + std::string("plane ") + std::to_string(c.first) +
@@ -1205,9 +1208,11 @@ KeepTopologyResult keep_unforced_topology(CurveNetworkRepair<Scalar, Triangulato
   if (max_rounds < 0) throw InvalidInput("loft::keep_unforced_topology", "max_rounds must be >= 0");
   KeepTopologyResult r;
   r.fixed = repair.fixed_labels();
+  TopologySiteParams<Scalar> sp = site_params;
+  sp.price_keep = false;  // only the verdicts and keep_labels are used here
   for (;;) {
     TopologySiteAnalysis<Scalar, Backend> a;
-    a.compute(repair, params, site_params);
+    a.compute(repair, params, sp);
     r.changed = a.changed();
     r.unforced.clear();
     std::set<std::pair<int, int>> have;
