@@ -6,6 +6,7 @@
 #define LOFT_LOFT_HPP
 
 #include "loft/core.hpp"
+#include "loft/curves.hpp"
 #include "loft/interface.hpp"
 #include "loft/io.hpp"
 #include "loft/repair.hpp"

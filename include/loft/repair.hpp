@@ -1,16 +1,15 @@
 /// \file
-/// \brief Umbrella header of the repair module (dissertation ch. 3): curve networks, plane
-/// discretisation, signed distances, deformation energy, Schur reduction, initial labels, greedy
-/// label updates and the whole pipeline. The CGAL triangulator lives in
+/// \brief Umbrella header of the repair module (dissertation ch. 3): plane discretisation, signed
+/// distances, deformation energy, Schur reduction, initial labels, greedy label updates and the
+/// whole pipeline, with the curve data model of `loft/curves.hpp`. The CGAL triangulator lives in
 /// `loft/adapters/cgal_triangulation.hpp` (GPL-3), the `.contour` I/O in `loft/io/contour.hpp`.
 #ifndef LOFT_REPAIR_HPP
 #define LOFT_REPAIR_HPP
 
-#include "loft/repair/curve_network.hpp"
+#include "loft/curves.hpp"
 #include "loft/repair/curve_network_repair.hpp"
 #include "loft/repair/deformation_energy.hpp"
 #include "loft/repair/discretize_planes.hpp"
-#include "loft/repair/flood_labels.hpp"
 #include "loft/repair/greedy_label_solver.hpp"
 #include "loft/repair/initial_labels.hpp"
 #include "loft/repair/label_problem.hpp"

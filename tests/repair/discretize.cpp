@@ -6,9 +6,9 @@
 
 #include "loft/adapters/cgal_triangulation.hpp"
 #include "loft/core/simplex_mesh.hpp"
+#include "loft/curves/flood_labels.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair/discretize_planes.hpp"
-#include "loft/repair/flood_labels.hpp"
 
 #include "grid_fixture.hpp"
 

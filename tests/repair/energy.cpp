@@ -8,8 +8,8 @@
 
 #include "grid_fixture.hpp"
 #include "loft/core/simplex_mesh.hpp"
+#include "loft/curves/flood_labels.hpp"
 #include "loft/repair/deformation_energy.hpp"
-#include "loft/repair/flood_labels.hpp"
 #include "loft/repair/schur_reduction.hpp"
 #include "loft/repair/signed_distances.hpp"
 

@@ -8,10 +8,10 @@
 
 #include "grid_fixture.hpp"
 #include "loft/adapters/cgal_triangulation.hpp"
+#include "loft/curves/curve_distance.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
 #include "loft/repair/branch_and_bound.hpp"
-#include "loft/repair/curve_distance.hpp"
 
 namespace {
 // A hand-written QP backend: projected coordinate descent for bound-constrained problems

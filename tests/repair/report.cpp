@@ -13,9 +13,9 @@
 
 #include "loft/adapters/cgal_triangulation.hpp"
 #include "loft/core/simplex_mesh.hpp"
+#include "loft/curves/curve_distance.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
-#include "loft/repair/curve_distance.hpp"
 #include "loft/repair/repair_report.hpp"
 #include "loft/repair/synthetic_network.hpp"
 #include "loft/repair/topology_sites.hpp"

@@ -15,8 +15,8 @@
 #include <sstream>
 #include <string>
 
+#include "loft/curves/curve_distance.hpp"
 #include "loft/io/contour.hpp"
-#include "loft/repair/curve_distance.hpp"
 #include "loft/repair/repair_report.hpp"
 #include "loft/repair/synthetic_network.hpp"
 

@@ -19,7 +19,7 @@
 
 #include "loft/core/error.hpp"
 #include "loft/core/progress.hpp"
-#include "loft/repair/curve_network.hpp"
+#include "loft/curves/curve_network.hpp"
 #include "loft/repair/planar_triangulation.hpp"
 
 namespace loft {

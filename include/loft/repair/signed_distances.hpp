@@ -15,7 +15,7 @@
 #include "loft/core/error.hpp"
 #include "loft/core/mesh_traits.hpp"
 #include "loft/core/parallel.hpp"
-#include "loft/repair/flood_labels.hpp"
+#include "loft/curves/flood_labels.hpp"
 
 namespace loft {
 

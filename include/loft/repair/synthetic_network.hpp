@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
-#include "loft/repair/curve_network.hpp"
+#include "loft/curves/curve_network.hpp"
 
 namespace loft {
 

@@ -1,8 +1,8 @@
 /// \file
 /// \brief `loft::flood_labels`: region labels of the triangles and vertices of a triangulated
 /// plane from its labelled curve edges (dissertation 3.3.1, "flooding process").
-#ifndef LOFT_REPAIR_FLOOD_LABELS_HPP
-#define LOFT_REPAIR_FLOOD_LABELS_HPP
+#ifndef LOFT_CURVES_FLOOD_LABELS_HPP
+#define LOFT_CURVES_FLOOD_LABELS_HPP
 
 #include <algorithm>
 #include <cstdint>
@@ -129,4 +129,4 @@ RegionLabels flood_labels(const Mesh& mesh, const Eigen::MatrixBase<DerivedE>& c
 
 }  // namespace loft
 
-#endif  // LOFT_REPAIR_FLOOD_LABELS_HPP
+#endif  // LOFT_CURVES_FLOOD_LABELS_HPP

@@ -1,8 +1,8 @@
 /// \file
-/// \brief `loft::CurveNetwork`: labelled curve networks on non-parallel planes (dissertation ch. 3)
-/// and their validation.
-#ifndef LOFT_REPAIR_CURVE_NETWORK_HPP
-#define LOFT_REPAIR_CURVE_NETWORK_HPP
+/// \brief `loft::CurveNetwork`: labelled curve networks on planes (the input of the repair, ch. 3,
+/// and of the reconstruction from cross-sections, ch. 2.4) and their validation.
+#ifndef LOFT_CURVES_CURVE_NETWORK_HPP
+#define LOFT_CURVES_CURVE_NETWORK_HPP
 
 #include <algorithm>
 #include <cmath>
@@ -212,4 +212,4 @@ std::vector<bool> normalize_curve_network(CurveNetwork<Scalar>& net, const std::
 
 }  // namespace loft
 
-#endif  // LOFT_REPAIR_CURVE_NETWORK_HPP
+#endif  // LOFT_CURVES_CURVE_NETWORK_HPP

@@ -1,8 +1,8 @@
 /// \file
 /// \brief `loft::curve_hausdorff`: the Hausdorff distance between the curves of two planes (how
 /// far the repair moved a network), certified to a given tolerance.
-#ifndef LOFT_REPAIR_CURVE_DISTANCE_HPP
-#define LOFT_REPAIR_CURVE_DISTANCE_HPP
+#ifndef LOFT_CURVES_CURVE_DISTANCE_HPP
+#define LOFT_CURVES_CURVE_DISTANCE_HPP
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
-#include "loft/repair/curve_network.hpp"
+#include "loft/curves/curve_network.hpp"
 
 namespace loft {
 
@@ -132,4 +132,4 @@ Scalar curve_hausdorff(const CurvePlane<Scalar>& a, const CurvePlane<Scalar>& b,
 
 }  // namespace loft
 
-#endif  // LOFT_REPAIR_CURVE_DISTANCE_HPP
+#endif  // LOFT_CURVES_CURVE_DISTANCE_HPP
