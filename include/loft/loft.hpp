@@ -10,6 +10,7 @@
 #include "loft/interface.hpp"
 #include "loft/io.hpp"
 #include "loft/repair.hpp"
+#include "loft/sections.hpp"
 #include "loft/surface.hpp"
 #include "loft/topology.hpp"
 #include "loft/vipss.hpp"

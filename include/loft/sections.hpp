@@ -1,0 +1,11 @@
+/// \file
+/// \brief Umbrella header of the sections module: reconstruction of a multi-labelled domain
+/// from cross-sections (dissertation 2.4–2.5). Part 1: input checks, the raw consistency
+/// report along plane–plane lines.
+#ifndef LOFT_SECTIONS_HPP
+#define LOFT_SECTIONS_HPP
+
+#include "loft/sections/consistency.hpp"
+#include "loft/sections/section_input.hpp"
+
+#endif  // LOFT_SECTIONS_HPP
