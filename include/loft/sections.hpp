@@ -1,10 +1,11 @@
 /// \file
 /// \brief Umbrella header of the sections module: reconstruction of a multi-labelled domain
 /// from cross-sections (dissertation 2.4–2.5). Part 1: input checks, the raw consistency
-/// report along plane–plane lines.
+/// report along plane–plane lines, and the plane arrangement of a padded box.
 #ifndef LOFT_SECTIONS_HPP
 #define LOFT_SECTIONS_HPP
 
+#include "loft/sections/arrangement.hpp"
 #include "loft/sections/consistency.hpp"
 #include "loft/sections/section_input.hpp"
 
