@@ -13,6 +13,7 @@
 #include "loft/repair/greedy_label_solver.hpp"
 #include "loft/repair/initial_labels.hpp"
 #include "loft/repair/label_problem.hpp"
+#include "loft/repair/line_agreement.hpp"
 #include "loft/repair/planar_triangulation.hpp"
 #include "loft/repair/qp/active_set_qp.hpp"
 #include "loft/repair/qp/qp_backend.hpp"

@@ -7,11 +7,13 @@
 #include <string>
 
 #include "grid_fixture.hpp"
+#include "line_agreement.hpp"
 #include "loft/adapters/cgal_triangulation.hpp"
 #include "loft/curves/curve_distance.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
 #include "loft/repair/branch_and_bound.hpp"
+#include "loft/repair/line_agreement.hpp"
 
 namespace {
 // A hand-written QP backend: projected coordinate descent for bound-constrained problems
@@ -242,6 +244,21 @@ TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeli
       const double h = loft::curve_hausdorff(net.planes[p], out.planes[p]);
       CHECK(h < 0.3);
     }
+    // the planes agree exactly along their lines (measured from the curves alone): the input
+    // does not, the output does; every crossing is one point with the same coordinates in both
+    // planes' vertex lists
+    CHECK(loft_test::line_disagreement(net).fraction() > 0.01);
+    CHECK(loft_test::line_crossings(net).edge_crossings > 0);
+    const auto agree = loft_test::line_disagreement(repair.result());
+    CHECK(agree.pairs == 3);
+    CHECK(agree.labelled > 1);
+    CHECK(agree.differ == 0);
+    const auto cross = loft_test::line_crossings(repair.result());
+    CHECK(cross.on_line >= 8);  // each plane's shell and core cross its two lines
+    CHECK(cross.unmatched == 0);
+    CHECK(cross.edge_crossings == 0);
+    CHECK(s.line_crossings * 2 == cross.on_line);
+    CHECK(s.line_edges_skipped == 0);
     // the change of every plane is the extension of its values on the reduced set: the modified
     // functions agree on the labels at all shared vertices
     const auto& d = repair.discretization();
@@ -467,6 +484,92 @@ TEST_CASE("repair: bad parameters and input", "[repair][pipeline]") {
   CHECK(repair.stats().inconsistent_after == 0);
 }
 
+// Three planes through the z axis (and one across it): their three pairs share one line, which
+// every plane through it samples with the same vertices (the line was sampled per pair before,
+// and CGAL failed on the overlapping constraints). The curves of all three cross it at common
+// points.
+TEST_CASE("repair: three planes through one line agree on it", "[repair][pipeline][agree]") {
+  const std::vector<loft::SyntheticPlane> planes = {{Eigen::Vector3d(1, 0, 0), 0.0},
+                                                    {Eigen::Vector3d(0, 1, 0), 0.0},
+                                                    {Eigen::Vector3d(1, 1, 0), 0.0},
+                                                    {Eigen::Vector3d(0, 0.2, 1), 0.1}};
+  auto net = loft::synthetic_sphere_network(loft_test::nested_shape(), planes, 0.05, 3, 32);
+  loft::normalize_curve_network(net, "synthetic");
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, small_params());
+  const auto& s = repair.stats();
+  CHECK(s.inconsistent_before > 0);
+  CHECK(s.inconsistent_after == 0);
+  // the pairs (0,1), (0,2), (1,2) have the same shared vertices
+  const auto& d = repair.discretization();
+  std::vector<const loft::IntersectionLine*> z;
+  for (const auto& l : d.lines)
+    if (l.plane_a < 3 && l.plane_b < 3) z.push_back(&l);
+  REQUIRE(z.size() == 3);
+  CHECK(z[0]->points.size() > 10);
+  CHECK(z[1]->points == z[0]->points);
+  CHECK(z[2]->points == z[0]->points);
+  for (int g : z[0]->points) CHECK(d.holders[std::size_t(g)].size() >= 3);
+  const auto agree = loft_test::line_disagreement(repair.result());
+  CHECK(loft_test::line_disagreement(net).differ > 0);
+  CHECK(agree.pairs == 6);
+  CHECK(agree.differ == 0);
+  const auto cross = loft_test::line_crossings(repair.result());
+  CHECK(cross.on_line > 0);
+  CHECK(cross.unmatched == 0);
+  CHECK(cross.edge_crossings == 0);
+}
+
+// A curve that touches a line without crossing it: on one plane, the function of an off-line
+// vertex next to a shared vertex is raised so far that the PL interface puts its edge point on
+// the shared vertex itself (the other planes have no curve there). The output stage keeps such
+// points off the line, so every curve point on a line is still a common crossing.
+TEST_CASE("repair: a curve touching a line is kept off it", "[repair][pipeline][agree]") {
+  const auto net = loft_test::nested_network(0.06, 1);
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, small_params());
+  REQUIRE(repair.stats().inconsistent_after == 0);
+  const auto& d = repair.discretization();
+  std::vector<Eigen::MatrixXd> F(d.planes.size());
+  for (std::size_t p = 0; p < F.size(); ++p)
+    F[p] = repair.initial_function(int(p)) + repair.change(int(p));
+  CHECK(loft::agree_on_shared_vertices(d, F) == 0);
+  // plane 0: a triangle with a shared vertex v and an off-line vertex w of another label
+  const auto& pm = d.planes[0];
+  auto label = [&](int v) {
+    Eigen::Index i;
+    F[0].row(v).maxCoeff(&i);
+    return int(i);
+  };
+  int v = -1, w = -1;
+  for (Eigen::Index t = 0; t < pm.triangles.rows() && v < 0; ++t)
+    for (int k = 0; k < 3 && v < 0; ++k) {
+      const int a = pm.triangles(t, k), b = pm.triangles(t, (k + 1) % 3);
+      if (pm.shared[std::size_t(a)] >= 0 && pm.shared[std::size_t(b)] < 0 && label(a) != label(b)) {
+        v = a;
+        w = b;
+      }
+    }
+  REQUIRE(v >= 0);
+  F[0](w, label(w)) += 1e20;  // the edge point of (v, w) lands on v
+  const auto crossings = loft::line_crossing_points(d, F);
+  loft::CurveNetwork<double> out;
+  for (std::size_t p = 0; p < F.size(); ++p)
+    out.planes.push_back(loft::extract_agreeing_curves(d, int(p), F[p], crossings, 0));
+  // the touching point is there, within a tiny fraction of an edge of v, but not on v
+  const Eigen::RowVector3d xv = pm.positions().row(v);
+  double nearest = 1e300;
+  for (Eigen::Index q = 0; q < out.planes[0].vertices.rows(); ++q)
+    nearest = std::min(nearest, (out.planes[0].vertices.row(q) - xv).norm());
+  CHECK(nearest > 0);
+  CHECK(nearest < 1e-4);
+  const auto cross = loft_test::line_crossings(out);
+  CHECK(cross.on_line > 0);
+  CHECK(cross.unmatched == 0);
+  CHECK(cross.edge_crossings == 0);
+  CHECK(loft_test::line_disagreement(out).differ == 0);
+}
+
 TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
   const std::string file = loft_test::shipped_contour("Bermano");
   if (file.empty()) {
@@ -484,5 +587,20 @@ TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
     const double h = loft::curve_hausdorff(net.planes[k], repair.result().planes[k]);
     WARN("Bermano plane " << k << ": Hausdorff distance to the input " << h);
     CHECK(h < 5 * p.step);
+    // issue 14: at most 1.25x the published program's 0.027 of the bounding-box diagonal
+    CHECK(h <= 0.034 * loft_test::network_diagonal(net));
   }
+  // issue 14: the input disagrees on 10.6 % of its labelled line length, the output nowhere,
+  // and every crossing is one point in both planes' vertex lists
+  const auto before = loft_test::line_disagreement(net);
+  CHECK(before.fraction() == Approx(0.106).margin(0.005));
+  const auto after = loft_test::line_disagreement(repair.result());
+  WARN("Bermano line disagreement: input " << 100 * before.fraction() << " %, output "
+                                           << 100 * after.fraction() << " %");
+  CHECK(after.labelled > 150);
+  CHECK(after.differ == 0);
+  const auto cross = loft_test::line_crossings(repair.result());
+  CHECK(cross.on_line > 0);
+  CHECK(cross.unmatched == 0);
+  CHECK(cross.edge_crossings == 0);
 }

@@ -23,6 +23,9 @@
 #include "loft/topology/simplicial_complex.hpp"
 
 #include "grid_fixture.hpp"
+#include "line_agreement.hpp"
+#include "loft/sections/consistency.hpp"
+#include "loft/sections/section_input.hpp"
 
 namespace {
 using Plane = loft::CurvePlane<double>;
@@ -535,6 +538,27 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
   repair.compute(net, p);
   REQUIRE(repair.stats().inconsistent_after == 0);
   const auto report = loft::repair_report(net, repair.result(), repair.stats().labels);
+  // issue 14: the input disagrees on 9.7 % of its labelled line length, the output nowhere (a
+  // test-side measurement from the curves alone), every crossing one point in both planes
+  {
+    const auto before = loft_test::line_disagreement(net);
+    CHECK(before.fraction() == Approx(0.097).margin(0.005));
+    const auto after = loft_test::line_disagreement(repair.result());
+    WARN("newliver line disagreement: input " << 100 * before.fraction() << " %, output "
+                                              << 100 * after.fraction() << " %");
+    CHECK(after.labelled > 8);
+    CHECK(after.differ == 0);
+    const auto cross = loft_test::line_crossings(repair.result());
+    CHECK(cross.on_line > 0);
+    CHECK(cross.unmatched == 0);
+    CHECK(cross.edge_crossings == 0);
+    // the raw consistency check of the reconstruction from cross-sections: the input fails it,
+    // the repaired network passes it (loft-repair followed by the reconstruction)
+    CHECK_FALSE(loft::section_consistency(loft::validate_sections_input(net)).consistent());
+    const auto raw = loft::section_consistency(loft::validate_sections_input(repair.result()));
+    CHECK(raw.consistent());
+    CHECK(raw.max_length() < 1e-9 * loft_test::network_diagonal(net));
+  }
   loft::TopologySiteAnalysis<double> a;
   a.compute(repair, p);
   CHECK(a.reconstruction_error() < 1e-8);
@@ -587,4 +611,12 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
   const auto after = loft::repair_report(net, repair.result(), repair.stats().labels);
   CHECK(after.topology_changes == 0);
   CHECK(after.max_hausdorff < 5 * p.step);
+  // issue 14: without the unforced topology changes the curves move at most 1.25x the published
+  // program's 0.0175 of the bounding-box diagonal, and still agree exactly on the lines
+  WARN("newliver kept: max Hausdorff " << after.max_hausdorff << " = "
+                                       << after.max_hausdorff / loft_test::network_diagonal(net)
+                                       << " of the diagonal");
+  CHECK(after.max_hausdorff <= 0.022 * loft_test::network_diagonal(net));
+  CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
+  CHECK(loft_test::line_crossings(repair.result()).unmatched == 0);
 }

@@ -32,6 +32,7 @@
 #include "loft/repair/greedy_label_solver.hpp"
 #include "loft/repair/initial_labels.hpp"
 #include "loft/repair/label_problem.hpp"
+#include "loft/repair/line_agreement.hpp"
 #include "loft/repair/qp/active_set_qp.hpp"
 #include "loft/repair/schur_reduction.hpp"
 #include "loft/repair/signed_distances.hpp"
@@ -103,13 +104,19 @@ struct RepairStats {
   int reductions = 0;  ///< Schur reductions computed (a plane is reduced again in a re-run only
                        ///< if its kept vertices changed)
   int unshared_line_points = 0;  ///< Steiner points on lines that could not be shared
-  double time_preprocess = 0;    ///< seconds: discretisation, functions, energies
-  double time_initial = 0;       ///< seconds: initial labels
-  double time_update = 0;        ///< seconds: reductions and greedy updates
-  double time_reduction = 0;     ///< seconds of `time_update` in Schur reductions (all runs)
-  double time_greedy = 0;        ///< seconds of `time_update` in the greedy searches (all runs)
-  double time_output = 0;        ///< seconds: interface extraction and fairing
-  double time_total = 0;         ///< seconds: everything
+  /// Points where the output curves cross intersection lines, each written with the same
+  /// coordinates in every plane through its line (`line_crossing_points`).
+  int line_crossings = 0;
+  /// Line segments left without a common crossing because their ends are inconsistent (0 when
+  /// `inconsistent_after == 0`).
+  int line_edges_skipped = 0;
+  double time_preprocess = 0;  ///< seconds: discretisation, functions, energies
+  double time_initial = 0;     ///< seconds: initial labels
+  double time_update = 0;      ///< seconds: reductions and greedy updates
+  double time_reduction = 0;   ///< seconds of `time_update` in Schur reductions (all runs)
+  double time_greedy = 0;      ///< seconds of `time_update` in the greedy searches (all runs)
+  double time_output = 0;      ///< seconds: interface extraction and fairing
+  double time_total = 0;       ///< seconds: everything
 };
 
 /// Repairs an inconsistent curve network (dissertation ch. 3).
@@ -118,7 +125,10 @@ struct RepairStats {
 /// `plane_energy_matrices` (eq. 3.4) → `initial_labels` (3.4.1) → reduced set `I` (inconsistent
 /// vertices plus the fraction η of the line vertices nearest to them, 3.5) → `SchurReduction`
 /// (eqs. 3.7–3.8) → `GreedyLabelSolver` (3.4.2) → extension to all vertices → re-run with the
-/// newly inconsistent vertices until none is left → `pl_interface` + `taubin_fair` per plane.
+/// newly inconsistent vertices until none is left → `pl_interface` + `taubin_fair` per plane,
+/// from `f + g` made equal on the shared vertices (`agree_on_shared_vertices`), with every
+/// crossing of a curve with an intersection line at one common point written identically in
+/// all planes through the line (`line_crossing_points`, `extract_agreeing_curves`).
 ///
 /// \tparam Scalar floating-point type
 /// \tparam Triangulator a model of the triangulator concept (planar_triangulation.hpp)
@@ -401,15 +411,21 @@ class CurveNetworkRepair {
     const auto t3 = clock::now();
     m_stats.time_update = secs(t2, t3);
 
-    // output curves
+    // output curves: the functions made equal on the shared vertices, the crossings of the
+    // curves with the lines computed once, written identically in every plane through a line
+    agree_on_shared_vertices(m_disc, Fm);
+    const auto crossings = line_crossing_points(m_disc, Fm);
+    m_stats.line_crossings = int(crossings.points.size());
+    m_stats.line_edges_skipped = crossings.skipped;
     m_result = CurveNetwork<Scalar>{};
     m_result.planes.resize(std::size_t(np));
     for (int p = 0; p < np; ++p) {
       report_progress(params.progress, "repair.output", double(p) / np);
-      const auto& pm = m_disc.planes[std::size_t(p)];
-      m_result.planes[std::size_t(p)] =
-          extract_curves(pm, Fm[std::size_t(p)], params.fairing_iterations);
-      m_result.planes[std::size_t(p)].offset = net.planes[std::size_t(p)].offset;
+      auto& out = m_result.planes[std::size_t(p)];
+      out = extract_agreeing_curves(m_disc, p, Fm[std::size_t(p)], crossings,
+                                    params.fairing_iterations);
+      out.offset = net.planes[std::size_t(p)].offset;
+      collapse_coincident(out);
     }
     const auto t4 = clock::now();
     m_stats.time_output = secs(t3, t4);

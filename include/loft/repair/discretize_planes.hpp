@@ -202,7 +202,9 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
     Scalar t0, t1;
   };
   std::vector<LineGeom> geoms;
-  std::vector<std::vector<std::pair<Scalar, int>>> line_pts;  // (t, gid)
+  std::vector<std::vector<std::pair<Scalar, int>>> line_pts;  // per geometric line: (t, gid)
+  std::vector<int> group_of;                   // per entry of out.lines: its geometric line
+  std::vector<std::vector<int>> group_planes;  // per geometric line: the planes through it
   for (int a = 0; a < np; ++a)
     for (int b = a + 1; b < np; ++b) {
       const auto& pa = net.planes[std::size_t(a)];
@@ -234,14 +236,40 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
       IntersectionLine line;
       line.plane_a = a;
       line.plane_b = b;
-      const int lid = static_cast<int>(out.lines.size());
+      // three or more planes through one line: the pairs share one geometric line, sampled once
+      int grp = -1;
+      for (std::size_t k = 0; k < geoms.size() && grp < 0; ++k) {
+        const Vec3 r = p0 - geoms[k].p0;
+        if (geoms[k].d.cross(d).norm() <= Scalar(1e-9) &&
+            (r - r.dot(geoms[k].d) * geoms[k].d).norm() <= 1e3 * tol)
+          grp = int(k);
+      }
+      if (grp < 0) {
+        grp = int(geoms.size());
+        geoms.push_back({p0, d, t0, t1});
+        group_planes.emplace_back();
+      }
+      for (int q : {a, b})
+        if (std::find(group_planes[std::size_t(grp)].begin(), group_planes[std::size_t(grp)].end(),
+                      q) == group_planes[std::size_t(grp)].end())
+          group_planes[std::size_t(grp)].push_back(q);
       out.lines.push_back(line);
-      geoms.push_back({p0, d, t0, t1});
+      group_of.push_back(grp);
+    }
+  // the points of each geometric line, shared by every plane through it
+  for (std::size_t grp = 0; grp < geoms.size(); ++grp) {
+    {
+      const Vec3 p0 = geoms[grp].p0, d = geoms[grp].d;
+      const Scalar t0 = geoms[grp].t0, t1 = geoms[grp].t1;
+      const std::vector<int>& through = group_planes[grp];
+      auto on_line = [&](int c) {
+        return std::find(through.begin(), through.end(), c) != through.end();
+      };
       std::vector<detail::DiscCand<Scalar>> hard, soft;
       hard.push_back({t0, 3, find_or_add(p0 + t0 * d), -1, -1, -1, 0});
       hard.push_back({t1, 3, find_or_add(p0 + t1 * d), -1, -1, -1, 0});
       for (int c = 0; c < np; ++c) {
-        if (c == a || c == b) continue;
+        if (on_line(c)) continue;
         const Vec3 nc = out.planes[std::size_t(c)].normal;
         const Scalar den = nc.dot(d);
         if (std::abs(den) < Scalar(1e-6)) continue;
@@ -249,9 +277,9 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
         if (t <= t0 || t >= t1) continue;
         hard.push_back({t, 3, find_or_add(p0 + t * d), -1, -1, -1, 0});
       }
-      for (int side = 0; side < 2; ++side) {
-        const int q = side == 0 ? a : b;  // plane of the curves
-        const int o = side == 0 ? b : a;  // the other plane
+      for (std::size_t side = 0; side < through.size(); ++side) {
+        const int q = through[side];               // plane of the curves
+        const int o = through[side == 0 ? 1 : 0];  // another plane through the line
         const auto& pq = net.planes[std::size_t(q)];
         const Vec3 no = out.planes[std::size_t(o)].normal;
         const Scalar off = net.planes[std::size_t(o)].offset;
@@ -326,8 +354,8 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
       }
       std::sort(kept.begin(), kept.end());
       line_pts.push_back(kept);
-      (void)lid;
     }
+  }
   // snap curve vertices that became shared
   for (int a = 0; a < np; ++a)
     for (std::size_t i = 0; i < vshared[std::size_t(a)].size(); ++i)
@@ -366,18 +394,17 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
     return uniq;
   };
 
+  // per plane, the geometric lines through it (indices into geoms and line_pts)
   std::vector<std::vector<int>> plane_lines(static_cast<std::size_t>(np));
-  for (std::size_t l = 0; l < out.lines.size(); ++l) {
-    plane_lines[std::size_t(out.lines[l].plane_a)].push_back(int(l));
-    plane_lines[std::size_t(out.lines[l].plane_b)].push_back(int(l));
-  }
+  for (std::size_t l = 0; l < geoms.size(); ++l)
+    for (int q : group_planes[l]) plane_lines[std::size_t(q)].push_back(int(l));
   // curve segments per plane (after splitting), in the frame, with labels
   std::vector<int> dirty(static_cast<std::size_t>(np), 1);
   std::vector<std::vector<Vec2>> seg_a(static_cast<std::size_t>(np)),
       seg_b(static_cast<std::size_t>(np));
   std::vector<std::vector<std::pair<int, int>>> seg_lab(static_cast<std::size_t>(np));
   for (int round = 0; round <= params.share_rounds; ++round) {
-    std::vector<std::vector<std::pair<Scalar, int>>> added(out.lines.size());
+    std::vector<std::vector<std::pair<Scalar, int>>> added(geoms.size());
     bool any = false;
     for (int a = 0; a < np; ++a) {
       if (!dirty[std::size_t(a)]) continue;
@@ -562,7 +589,7 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
       }
     }
     if (!any) break;
-    for (std::size_t l = 0; l < out.lines.size(); ++l) {
+    for (std::size_t l = 0; l < geoms.size(); ++l) {
       if (added[l].empty()) continue;
       const auto& g = geoms[l];
       for (const auto& x : added[l]) {
@@ -573,8 +600,7 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
         line_pts[l].push_back({x.first, int(gpts.size() - 1)});
       }
       std::sort(line_pts[l].begin(), line_pts[l].end());
-      dirty[std::size_t(out.lines[l].plane_a)] = 1;
-      dirty[std::size_t(out.lines[l].plane_b)] = 1;
+      for (int q : group_planes[l]) dirty[std::size_t(q)] = 1;
     }
   }
   // Steiner points that remained unshared on lines
@@ -619,7 +645,7 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
       if (s >= 0) s = remap[std::size_t(s)];
   out.point_lines.assign(std::size_t(nI), {});
   for (std::size_t l = 0; l < out.lines.size(); ++l) {
-    for (const auto& x : line_pts[l]) {
+    for (const auto& x : line_pts[std::size_t(group_of[l])]) {
       const int g = remap[std::size_t(x.second)];
       if (g < 0) continue;
       if (!out.lines[l].points.empty() && out.lines[l].points.back() == g) continue;

@@ -1,0 +1,283 @@
+/// \file
+/// \brief Output curves that agree exactly along the intersection lines: the repaired vector
+/// functions made equal on every shared vertex, and each crossing of a curve with a line
+/// computed once and written with the same coordinates in every plane through that line
+/// (`loft::agree_on_shared_vertices`, `loft::extract_agreeing_curves`, issue 14).
+#ifndef LOFT_REPAIR_LINE_AGREEMENT_HPP
+#define LOFT_REPAIR_LINE_AGREEMENT_HPP
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "loft/core/simplex_mesh.hpp"
+#include "loft/interface/pl_interface.hpp"
+#include "loft/interface/taubin_fair.hpp"
+#include "loft/repair/discretize_planes.hpp"
+
+namespace loft {
+
+/// Where the curves of the planes cross the intersection lines: one point per line edge
+/// (two consecutive shared vertices of a line) whose two ends carry different labels, the same
+/// for every plane through the line.
+template <class Scalar = double>
+struct LineCrossingPoints {
+  /// Key `(g1, g2)`, `g1 < g2` shared vertices consecutive on a line: the crossing point in
+  /// space, on the segment between them (at least `min_fraction` of its length from either end).
+  std::map<std::pair<int, int>, Eigen::Matrix<Scalar, 3, 1>> points;
+  /// Line edges whose ends are inconsistent (the planes disagree on a label there); they get no
+  /// common point (each plane keeps its own, so the curves may disagree there).
+  int skipped = 0;
+};
+
+/// Makes the per-plane vector functions equal on every shared vertex whose planes agree on its
+/// label (what the repair guarantees when `inconsistent_after == 0`), so that the curves of all
+/// planes through a line cross it at the same points.
+///
+/// At a shared vertex with holders `(p, v)` the labels present on every holder get the mean of
+/// the holders' values (the common label keeps the largest mean: a label that is largest on
+/// every plane is largest in the sum). A label present on some holders only is moved by the same
+/// amount as the largest value of its plane and kept strictly below it, so no vertex label
+/// changes. Inconsistent shared vertices are left as they are.
+///
+/// \param disc the discretisation (`holders`)
+/// \param F per plane, `#V × n` functions (`−∞` for labels absent on the plane), changed in place
+/// \return the number of shared vertices left as they are (inconsistent)
+template <class Scalar, class Matrix>
+int agree_on_shared_vertices(const Discretization<Scalar>& disc, std::vector<Matrix>& F) {
+  int left = 0;
+  std::vector<Scalar> mean;
+  std::vector<int> count;
+  for (const auto& hs : disc.holders) {
+    if (hs.empty()) continue;
+    const Eigen::Index n = F[std::size_t(hs.front().first)].cols();
+    auto label = [&](const std::pair<int, int>& h) {
+      const auto& Fp = F[std::size_t(h.first)];
+      int best = 0;
+      for (Eigen::Index i = 1; i < n; ++i)
+        if (Fp(h.second, i) > Fp(h.second, best)) best = int(i);
+      return best;
+    };
+    const int l0 = label(hs.front());
+    bool same = true;
+    for (const auto& h : hs) same = same && label(h) == l0;
+    if (!same) {
+      ++left;
+      continue;
+    }
+    mean.assign(std::size_t(n), Scalar(0));
+    count.assign(std::size_t(n), 0);
+    for (const auto& h : hs)
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const Scalar x = F[std::size_t(h.first)](h.second, i);
+        if (std::isfinite(double(x))) {
+          mean[std::size_t(i)] += x;
+          ++count[std::size_t(i)];
+        }
+      }
+    const int nh = int(hs.size());
+    for (Eigen::Index i = 0; i < n; ++i)
+      mean[std::size_t(i)] = count[std::size_t(i)] == nh ? mean[std::size_t(i)] / Scalar(nh)
+                                                         : -std::numeric_limits<Scalar>::infinity();
+    Scalar cmax = -std::numeric_limits<Scalar>::infinity();
+    for (Eigen::Index i = 0; i < n; ++i) cmax = std::max(cmax, mean[std::size_t(i)]);
+    const Scalar below = cmax - Scalar(1e-12) * (Scalar(1) + std::abs(cmax));
+    for (const auto& h : hs) {
+      auto& Fp = F[std::size_t(h.first)];
+      const Scalar pmax = Fp(h.second, l0);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        Scalar& x = Fp(h.second, i);
+        if (!std::isfinite(double(x))) continue;
+        if (count[std::size_t(i)] == nh)
+          x = mean[std::size_t(i)];
+        else
+          x = std::min(x - pmax + cmax, below);
+      }
+    }
+  }
+  return left;
+}
+
+/// The common crossing points of the curves with the lines, from functions made equal on the
+/// shared vertices (`agree_on_shared_vertices`): on each line edge `(g1, g2)` whose ends carry
+/// labels `i ≠ j`, the zero of the linear interpolation of `F_i − F_j`, with the values of the
+/// planes holding both ends averaged (they are equal after `agree_on_shared_vertices`, except for
+/// labels absent on a third plane through one end), clamped to `[min_fraction, 1 − min_fraction]`
+/// of the segment so that a crossing never sits on a shared vertex (which other planes hold too).
+///
+/// \param disc the discretisation (`lines`, `holders`, `points`)
+/// \param F per plane, the functions (`#V × n`)
+/// \param min_fraction smallest distance of a crossing from either end, relative to the segment
+template <class Scalar, class Matrix>
+LineCrossingPoints<Scalar> line_crossing_points(const Discretization<Scalar>& disc,
+                                                const std::vector<Matrix>& F,
+                                                Scalar min_fraction = Scalar(1e-5)) {
+  LineCrossingPoints<Scalar> out;
+  auto label = [&](int plane, int v) {
+    const auto& Fp = F[std::size_t(plane)];
+    int best = 0;
+    for (Eigen::Index i = 1; i < Fp.cols(); ++i)
+      if (Fp(v, i) > Fp(v, best)) best = int(i);
+    return best;
+  };
+  for (const auto& line : disc.lines)
+    for (std::size_t k = 0; k + 1 < line.points.size(); ++k) {
+      const int g1 = std::min(line.points[k], line.points[k + 1]);
+      const int g2 = std::max(line.points[k], line.points[k + 1]);
+      if (g1 == g2 || out.points.count({g1, g2})) continue;
+      // the planes holding both ends, with their vertices
+      std::vector<std::pair<int, int>> v1, v2;  // (plane vertex at g1, at g2)
+      for (const auto& h1 : disc.holders[std::size_t(g1)])
+        for (const auto& h2 : disc.holders[std::size_t(g2)])
+          if (h1.first == h2.first) {
+            v1.push_back(h1);
+            v2.push_back(h2);
+          }
+      if (v1.size() < 2) continue;
+      const int i = label(v1[0].first, v1[0].second), j = label(v2[0].first, v2[0].second);
+      bool same = true;
+      for (std::size_t h = 0; h < v1.size(); ++h)
+        same =
+            same && label(v1[h].first, v1[h].second) == i && label(v2[h].first, v2[h].second) == j;
+      if (!same) {
+        ++out.skipped;
+        continue;
+      }
+      if (i == j) continue;
+      Scalar d1 = 0, d2 = 0;
+      for (std::size_t h = 0; h < v1.size(); ++h) {
+        const auto& Fp = F[std::size_t(v1[h].first)];
+        d1 += Fp(v1[h].second, i) - Fp(v1[h].second, j);
+        d2 += Fp(v2[h].second, i) - Fp(v2[h].second, j);
+      }
+      Scalar t = Scalar(0.5);
+      if (d1 - d2 > Scalar(0) && std::isfinite(double(d1 - d2))) t = d1 / (d1 - d2);
+      t = std::clamp(t, min_fraction, Scalar(1) - min_fraction);
+      const Eigen::Matrix<Scalar, 3, 1> a = disc.points.row(g1).transpose();
+      const Eigen::Matrix<Scalar, 3, 1> b = disc.points.row(g2).transpose();
+      out.points[{g1, g2}] = (Scalar(1) - t) * a + t * b;
+    }
+  return out;
+}
+
+/// The faired PL interface of one plane's function (as `CurveNetworkRepair::extract_curves`),
+/// with its crossings of the intersection lines at the common points of `crossings` (the same
+/// coordinates in every plane through the line) and no other curve point on a line: a point
+/// that the interface or the fairing puts on a shared vertex or a line edge from off the line
+/// (a curve touching the line) is moved `min_fraction` of the way towards the centre of its
+/// primal edge or triangle.
+///
+/// \param disc the discretisation
+/// \param plane the plane
+/// \param F its function (`#V × n`, `−∞` for absent labels), e.g. after
+///        `agree_on_shared_vertices`
+/// \param crossings `line_crossing_points` of the same functions
+/// \param fairing_iterations Taubin fairing steps, >= 0
+/// \param min_fraction as in `line_crossing_points`
+/// \return the curves in space (`labels(e, 0)` on the left seen from `+normal`); coincident
+///         points are not merged here (`CurveNetworkRepair::collapse_coincident`)
+template <class Scalar, class Matrix>
+CurvePlane<Scalar> extract_agreeing_curves(const Discretization<Scalar>& disc, int plane,
+                                           const Matrix& F,
+                                           const LineCrossingPoints<Scalar>& crossings,
+                                           int fairing_iterations,
+                                           Scalar min_fraction = Scalar(1e-5)) {
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  const auto& pm = disc.planes[std::size_t(plane)];
+  Matrix Ff = F;
+  Scalar lo = 0;
+  for (Eigen::Index i = 0; i < Ff.size(); ++i)
+    if (std::isfinite(double(Ff.data()[i]))) lo = std::min(lo, -std::abs(Ff.data()[i]));
+  for (Eigen::Index i = 0; i < Ff.size(); ++i)
+    if (!std::isfinite(double(Ff.data()[i]))) Ff.data()[i] = 10 * lo - 1;
+  SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
+  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> c =
+      Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(Ff.cols());
+  auto iface = pl_interface(mesh, Ff, c);
+  const Eigen::Index nq = iface.vertices.rows();
+  // the common crossing of each point on a line edge
+  std::vector<const Vec3*> common(std::size_t(nq), nullptr);
+  auto shared = [&](int v) { return pm.shared[std::size_t(v)]; };
+  for (Eigen::Index q = 0; q < nq; ++q) {
+    const auto& pr = iface.primal[std::size_t(q)];
+    if (pr.dimension != 1) continue;
+    const int ga = shared(pr.vertices[0]), gb = shared(pr.vertices[1]);
+    if (ga < 0 || gb < 0) continue;
+    auto it = crossings.points.find({std::min(ga, gb), std::max(ga, gb)});
+    if (it == crossings.points.end()) continue;
+    common[std::size_t(q)] = &it->second;
+    iface.vertices.row(q) = pm.to_plane(it->second).transpose();
+  }
+  if (fairing_iterations > 0 && nq > 0) {
+    FairingOptions fo;
+    fo.iterations = fairing_iterations;
+    taubin_fair(mesh, iface, fo);
+  }
+  // whether two shared vertices lie on one line
+  auto same_line = [&](int ga, int gb) {
+    for (int l : disc.point_lines[std::size_t(ga)])
+      for (int m : disc.point_lines[std::size_t(gb)])
+        if (l == m) return true;
+    return false;
+  };
+  for (Eigen::Index q = 0; q < nq; ++q) {
+    if (common[std::size_t(q)]) continue;
+    const auto& pr = iface.primal[std::size_t(q)];
+    const int m = pr.dimension + 1;
+    if (m < 2 || m > 3) continue;
+    Vec2 P[3];
+    for (int k = 0; k < m; ++k) P[k] = pm.vertices.row(pr.vertices[std::size_t(k)]).transpose();
+    const Vec2 x = iface.vertices.row(q).transpose();
+    Scalar w[3] = {0, 0, 0};
+    if (m == 2) {
+      const Vec2 ab = P[1] - P[0];
+      const Scalar l2 = ab.squaredNorm();
+      w[1] = l2 > 0 ? std::clamp((x - P[0]).dot(ab) / l2, Scalar(0), Scalar(1)) : Scalar(0);
+      w[0] = 1 - w[1];
+    } else {
+      const Vec2 e1 = P[1] - P[0], e2 = P[2] - P[0], r = x - P[0];
+      const Scalar den = e1.x() * e2.y() - e1.y() * e2.x();
+      if (den == 0) continue;
+      w[1] = (r.x() * e2.y() - r.y() * e2.x()) / den;
+      w[2] = (e1.x() * r.y() - e1.y() * r.x()) / den;
+      w[0] = 1 - w[1] - w[2];
+    }
+    // the vertices carrying the point; on a line if they are shared and on one line
+    int sup[3], ns = 0;
+    for (int k = 0; k < m; ++k)
+      if (w[k] > min_fraction / 10) sup[ns++] = shared(pr.vertices[std::size_t(k)]);
+    bool on_line = ns >= 1 && ns <= 2;
+    for (int k = 0; k < ns; ++k) on_line = on_line && sup[k] >= 0;
+    if (on_line && ns == 2) on_line = same_line(sup[0], sup[1]);
+    if (!on_line) continue;
+    Vec2 centre = Vec2::Zero();
+    for (int k = 0; k < m; ++k) centre += P[k];
+    centre /= Scalar(m);
+    iface.vertices.row(q) = (x + min_fraction * (centre - x)).transpose();
+  }
+  CurvePlane<Scalar> out;
+  out.normal = pm.normal;
+  out.vertices.resize(nq, 3);
+  for (Eigen::Index q = 0; q < nq; ++q) {
+    if (common[std::size_t(q)]) {
+      out.vertices.row(q) = common[std::size_t(q)]->transpose();
+      continue;
+    }
+    const Vec3 x = pm.origin + iface.vertices(q, 0) * pm.axis_u + iface.vertices(q, 1) * pm.axis_v;
+    out.vertices.row(q) = x.transpose();
+  }
+  out.edges = iface.cells;
+  out.labels = iface.cell_labels;
+  out.offset = pm.normal.dot(pm.origin);
+  return out;
+}
+
+}  // namespace loft
+
+#endif  // LOFT_REPAIR_LINE_AGREEMENT_HPP
