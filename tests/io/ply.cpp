@@ -18,7 +18,7 @@ Eigen::MatrixXi tet_faces() {
   F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
   return F;
 }
-std::string error_of(const std::string& path) {
+std::string ply_error_of(const std::string& path) {
   try {
     loft::read_ply(path);
   } catch (const loft::IoError& e) {
@@ -101,48 +101,50 @@ TEST_CASE("ply: truncated binary files name the element", "[io]") {
   // Cut inside the vertex block (vertex 2) and inside the face block (face 3).
   const auto header_end = bytes.find("end_header\n") + 11;
   const auto cut_v = write_text("cut_v.ply", bytes.substr(0, header_end + 2 * 24 + 5));
-  CHECK(error_of(cut_v).find("cut_v.ply: vertex 2") != std::string::npos);
-  CHECK(error_of(cut_v).find("truncated") != std::string::npos);
+  CHECK(ply_error_of(cut_v).find("cut_v.ply: vertex 2") != std::string::npos);
+  CHECK(ply_error_of(cut_v).find("truncated") != std::string::npos);
   const auto cut_f = write_text("cut_f.ply", bytes.substr(0, bytes.size() - 3));
-  CHECK(error_of(cut_f).find("cut_f.ply: face 3") != std::string::npos);
+  CHECK(ply_error_of(cut_f).find("cut_f.ply: face 3") != std::string::npos);
 }
 
 TEST_CASE("ply: malformed headers and bodies", "[io]") {
   const std::string head =
       "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
       "property double z\n";
-  CHECK(error_of(write_text("magic.ply", "plx\n")).find("magic.ply:1") != std::string::npos);
-  CHECK(error_of(write_text("noend.ply", head)).find("end_header") != std::string::npos);
-  CHECK(error_of(write_text("fmt.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n"))
+  CHECK(ply_error_of(write_text("magic.ply", "plx\n")).find("magic.ply:1") != std::string::npos);
+  CHECK(ply_error_of(write_text("noend.ply", head)).find("end_header") != std::string::npos);
+  CHECK(ply_error_of(write_text("fmt.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n"))
             .find("fmt.ply:2") != std::string::npos);
-  CHECK(error_of(write_text("type.ply",
-                            "ply\nformat ascii 1.0\nelement vertex 1\n"
-                            "property quad x\nend_header\n"))
+  CHECK(ply_error_of(write_text("type.ply",
+                                "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                "property quad x\nend_header\n"))
             .find("type.ply:4") != std::string::npos);
-  CHECK(error_of(write_text("noxyz.ply",
-                            "ply\nformat ascii 1.0\nelement vertex 1\n"
-                            "property float x\nend_header\n1\n"))
+  CHECK(ply_error_of(write_text("noxyz.ply",
+                                "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                "property float x\nend_header\n1\n"))
             .find("x, y or z") != std::string::npos);
-  const std::string e_num = error_of(write_text("num.ply", head + "end_header\n0 0 0\n1 zz 0\n"));
+  const std::string e_num =
+      ply_error_of(write_text("num.ply", head + "end_header\n0 0 0\n1 zz 0\n"));
   CHECK(e_num.find("num.ply:9") != std::string::npos);
-  const std::string e_nan = error_of(write_text("nan.ply", head + "end_header\n0 0 0\n1 nan 0\n"));
+  const std::string e_nan =
+      ply_error_of(write_text("nan.ply", head + "end_header\n0 0 0\n1 nan 0\n"));
   CHECK(e_nan.find("nan.ply:9") != std::string::npos);
   CHECK(e_nan.find("finite") != std::string::npos);
-  CHECK(error_of(write_text("short.ply", head + "end_header\n0 0 0\n1 0\n")).find("short.ply:9") !=
-        std::string::npos);
-  CHECK(error_of(write_text("eof.ply", head + "end_header\n0 0 0\n")).find("ends inside") !=
+  CHECK(ply_error_of(write_text("short.ply", head + "end_header\n0 0 0\n1 0\n"))
+            .find("short.ply:9") != std::string::npos);
+  CHECK(ply_error_of(write_text("eof.ply", head + "end_header\n0 0 0\n")).find("ends inside") !=
         std::string::npos);
   const std::string face_head = head + "element face 1\nproperty list uchar int vertex_indices\n";
-  CHECK(error_of(write_text("idx.ply", face_head + "end_header\n0 0 0\n1 0 0\n3 0 1 2\n"))
+  CHECK(ply_error_of(write_text("idx.ply", face_head + "end_header\n0 0 0\n1 0 0\n3 0 1 2\n"))
             .find("out of range") != std::string::npos);
-  CHECK(error_of(write_text("deg.ply", face_head + "end_header\n0 0 0\n1 0 0\n2 0 1\n"))
+  CHECK(ply_error_of(write_text("deg.ply", face_head + "end_header\n0 0 0\n1 0 0\n2 0 1\n"))
             .find("fewer than 3") != std::string::npos);
   // NaN in a binary body names the element.
   const auto p = tmp_path("bnan.ply");
   Eigen::MatrixXd V = tet_vertices();
   V(1, 1) = std::numeric_limits<double>::quiet_NaN();
   loft::write_ply(p, V, tet_faces());
-  CHECK(error_of(p).find("bnan.ply: vertex 1") != std::string::npos);
+  CHECK(ply_error_of(p).find("bnan.ply: vertex 1") != std::string::npos);
 }
 
 TEST_CASE("ply: writers reject bad input", "[io]") {

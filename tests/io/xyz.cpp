@@ -47,7 +47,7 @@ TEST_CASE("xyz: round trip keeps every bit", "[io]") {
   CHECK(back2.normals == N);
 }
 
-static std::string error_of(const std::string& path) {
+static std::string xyz_error_of(const std::string& path) {
   try {
     loft::read_xyz(path);
   } catch (const loft::IoError& e) {
@@ -58,18 +58,18 @@ static std::string error_of(const std::string& path) {
 
 TEST_CASE("xyz: malformed files name the file and line", "[io]") {
   const auto bad = write_text("bad.xyz", "1 2 3\n4 five 6\n");
-  CHECK(error_of(bad).find("bad.xyz:2") != std::string::npos);
-  CHECK(error_of(bad).find("five") != std::string::npos);
+  CHECK(xyz_error_of(bad).find("bad.xyz:2") != std::string::npos);
+  CHECK(xyz_error_of(bad).find("five") != std::string::npos);
   const auto cols = write_text("cols.xyz", "1 2 3\n4 5 6\n7 8\n");
-  CHECK(error_of(cols).find("cols.xyz:3") != std::string::npos);
+  CHECK(xyz_error_of(cols).find("cols.xyz:3") != std::string::npos);
   const auto nan = write_text("nan.xyz", "1 2 3\n4 nan 6\n");
-  CHECK(error_of(nan).find("nan.xyz:2") != std::string::npos);
-  CHECK(error_of(nan).find("finite") != std::string::npos);
+  CHECK(xyz_error_of(nan).find("nan.xyz:2") != std::string::npos);
+  CHECK(xyz_error_of(nan).find("finite") != std::string::npos);
   const auto inf = write_text("inf.xyz", "1 2 3\n4 5 1e999\n");
-  CHECK(error_of(inf).find("inf.xyz:2") != std::string::npos);
+  CHECK(xyz_error_of(inf).find("inf.xyz:2") != std::string::npos);
   const auto empty = write_text("empty.xyz", "# nothing\n\n");
-  CHECK(error_of(empty).find("no points") != std::string::npos);
-  CHECK(error_of(tmp_path("missing.xyz")).find("cannot open") != std::string::npos);
+  CHECK(xyz_error_of(empty).find("no points") != std::string::npos);
+  CHECK(xyz_error_of(tmp_path("missing.xyz")).find("cannot open") != std::string::npos);
   const auto glued = write_text("glued.xyz", "1 2 3x\n");
-  CHECK(error_of(glued).find("glued.xyz:1") != std::string::npos);
+  CHECK(xyz_error_of(glued).find("glued.xyz:1") != std::string::npos);
 }
