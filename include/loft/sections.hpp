@@ -1,12 +1,15 @@
 /// \file
 /// \brief Umbrella header of the sections module: reconstruction of a multi-labelled domain
 /// from cross-sections (dissertation 2.4–2.5). Part 1: input checks, the raw consistency
-/// report along plane–plane lines, and the plane arrangement of a padded box.
+/// report along plane–plane lines, the plane arrangement of a padded box, the native conforming
+/// tetrahedral mesh, its labelling and the per-plane check.
 #ifndef LOFT_SECTIONS_HPP
 #define LOFT_SECTIONS_HPP
 
 #include "loft/sections/arrangement.hpp"
 #include "loft/sections/consistency.hpp"
+#include "loft/sections/mesh_labels.hpp"
 #include "loft/sections/section_input.hpp"
+#include "loft/sections/section_mesh.hpp"
 
 #endif  // LOFT_SECTIONS_HPP

@@ -18,14 +18,6 @@ using V3 = Eigen::Vector3d;
 
 namespace {
 
-loft::CurvePlane<double> bare_plane(V3 n, double offset) {
-  loft::CurvePlane<double> p;
-  const double len = n.norm();
-  p.normal = n / len;
-  p.offset = offset / len;
-  return p;
-}
-
 Arr unit_box(const std::vector<loft::CurvePlane<double>>& planes) {
   Arr a;
   a.compute(planes, V3::Zero(), V3::Ones());
@@ -211,7 +203,7 @@ TEST_CASE("PlaneArrangement: cell counts of synthetic cases", "[sections][arrang
     check_invariants(a);
   }
   SECTION("one plane") {
-    const auto a = unit_box({bare_plane(V3(0, 0, 1), 0.25)});
+    const auto a = unit_box({sections_test::bare_plane(V3(0, 0, 1), 0.25)});
     REQUIRE(a.cells().size() == 2);
     CHECK(a.faces().size() == 11);
     CHECK(a.cells()[0].volume == Approx(0.25));
@@ -220,7 +212,8 @@ TEST_CASE("PlaneArrangement: cell counts of synthetic cases", "[sections][arrang
     check_invariants(a);
   }
   SECTION("two parallel planes") {
-    const auto a = unit_box({bare_plane(V3(0, 0, 1), 0.3), bare_plane(V3(0, 0, -2), -1.4)});
+    const auto a = unit_box({sections_test::bare_plane(V3(0, 0, 1), 0.3),
+                             sections_test::bare_plane(V3(0, 0, -2), -1.4)});
     REQUIRE(a.cells().size() == 3);
     // signs: below 0.3 is (-, +) (plane 1 is -z . x = -0.7), the middle (+, +), the top (+, -)
     CHECK(a.cells()[0].sign_string() == "-+");
@@ -233,8 +226,9 @@ TEST_CASE("PlaneArrangement: cell counts of synthetic cases", "[sections][arrang
     check_invariants(a);
   }
   SECTION("three mutually orthogonal planes") {
-    const auto a = unit_box(
-        {bare_plane(V3::UnitX(), 0.5), bare_plane(V3::UnitY(), 0.5), bare_plane(V3::UnitZ(), 0.5)});
+    const auto a = unit_box({sections_test::bare_plane(V3::UnitX(), 0.5),
+                             sections_test::bare_plane(V3::UnitY(), 0.5),
+                             sections_test::bare_plane(V3::UnitZ(), 0.5)});
     REQUIRE(a.cells().size() == 8);
     for (const auto& c : a.cells()) {
       CHECK(c.volume == Approx(0.125));
@@ -246,8 +240,9 @@ TEST_CASE("PlaneArrangement: cell counts of synthetic cases", "[sections][arrang
     check_invariants(a);
   }
   SECTION("three planes through one line") {
-    const auto a = unit_box(
-        {bare_plane(V3::UnitX(), 0.5), bare_plane(V3::UnitY(), 0.5), bare_plane(V3(1, -1, 0), 0)});
+    const auto a = unit_box({sections_test::bare_plane(V3::UnitX(), 0.5),
+                             sections_test::bare_plane(V3::UnitY(), 0.5),
+                             sections_test::bare_plane(V3(1, -1, 0), 0)});
     REQUIRE(a.cells().size() == 6);
     // the line x = y = 0.5 is one edge chain of all three planes: two vertices on the box
     int on_all = 0;
@@ -257,18 +252,21 @@ TEST_CASE("PlaneArrangement: cell counts of synthetic cases", "[sections][arrang
     check_invariants(a);
   }
   SECTION("three oblique planes in general position meeting inside the box") {
-    const auto a = unit_box({bare_plane(V3(1, 0.2, 0.1), 0.65), bare_plane(V3(-0.3, 1, 0.2), 0.45),
-                             bare_plane(V3(0.1, 0.3, 1), 0.7)});
+    const auto a = unit_box({sections_test::bare_plane(V3(1, 0.2, 0.1), 0.65),
+                             sections_test::bare_plane(V3(-0.3, 1, 0.2), 0.45),
+                             sections_test::bare_plane(V3(0.1, 0.3, 1), 0.7)});
     CHECK(a.cells().size() == 8);
     check_invariants(a);
   }
   SECTION("two planes whose line lies outside the box") {
-    const auto a = unit_box({bare_plane(V3::UnitX(), 0.2), bare_plane(V3(1, 0, 0.1), 0.9)});
+    const auto a = unit_box({sections_test::bare_plane(V3::UnitX(), 0.2),
+                             sections_test::bare_plane(V3(1, 0, 0.1), 0.9)});
     CHECK(a.cells().size() == 3);
     check_invariants(a);
   }
   SECTION("a plane that misses the box cuts nothing") {
-    const auto a = unit_box({bare_plane(V3::UnitZ(), 0.5), bare_plane(V3::UnitZ(), 2)});
+    const auto a = unit_box(
+        {sections_test::bare_plane(V3::UnitZ(), 0.5), sections_test::bare_plane(V3::UnitZ(), 2)});
     REQUIRE(a.cells().size() == 2);
     CHECK(!a.crosses_box(1));
     CHECK(a.cells()[0].sign_string() == "--");
@@ -277,8 +275,9 @@ TEST_CASE("PlaneArrangement: cell counts of synthetic cases", "[sections][arrang
   }
   SECTION("four planes with a triple point on a fourth plane") {
     // x = 0.5, y = 0.5, z = 0.5 and x + y + z = 1.5 through their common point
-    const auto a = unit_box({bare_plane(V3::UnitX(), 0.5), bare_plane(V3::UnitY(), 0.5),
-                             bare_plane(V3::UnitZ(), 0.5), bare_plane(V3(1, 1, 1), 1.5)});
+    const auto a = unit_box(
+        {sections_test::bare_plane(V3::UnitX(), 0.5), sections_test::bare_plane(V3::UnitY(), 0.5),
+         sections_test::bare_plane(V3::UnitZ(), 0.5), sections_test::bare_plane(V3(1, 1, 1), 1.5)});
     // the oblique plane splits the 6 octants it crosses (not (---) nor (+++)): 8 + 6
     CHECK(a.cells().size() == 14);
     check_invariants(a);
@@ -288,8 +287,9 @@ TEST_CASE("PlaneArrangement: cell counts of synthetic cases", "[sections][arrang
 TEST_CASE("PlaneArrangement: ids depend on the planes, not on their order",
           "[sections][arrangement]") {
   const std::vector<loft::CurvePlane<double>> planes{
-      bare_plane(V3(1, 0.2, 0.1), 0.65), bare_plane(V3(-0.3, 1, 0.2), 0.45),
-      bare_plane(V3(0.1, 0.3, 1), 0.7), bare_plane(V3(0, 0, 1), 0.2)};
+      sections_test::bare_plane(V3(1, 0.2, 0.1), 0.65),
+      sections_test::bare_plane(V3(-0.3, 1, 0.2), 0.45),
+      sections_test::bare_plane(V3(0.1, 0.3, 1), 0.7), sections_test::bare_plane(V3(0, 0, 1), 0.2)};
   const auto a = unit_box(planes);
   const std::vector<int> perm{2, 0, 3, 1};  // plane perm[i] of `planes` is plane i of `b`
   std::vector<loft::CurvePlane<double>> shuffled;
@@ -389,7 +389,7 @@ TEST_CASE("padded_box: the documented rule", "[sections][arrangement]") {
 TEST_CASE("PlaneArrangement: bad input", "[sections][arrangement]") {
   Arr a;
   CHECK(a.info() == loft::Info::NotComputed);
-  CHECK_THROWS_AS(a.compute({bare_plane(V3::UnitZ(), 0.5)}, V3::Ones(), V3::Zero()),
+  CHECK_THROWS_AS(a.compute({sections_test::bare_plane(V3::UnitZ(), 0.5)}, V3::Ones(), V3::Zero()),
                   loft::InvalidInput);
   loft::CurvePlane<double> bad;
   bad.normal = V3(0, 0, 2);

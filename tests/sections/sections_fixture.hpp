@@ -65,6 +65,15 @@ inline loft::CurvePlane<double> square_y(double y0, double z0, double z1, double
                        {{x0, y0, z0}, {x0, y0, z1}, {x1, y0, z1}, {x1, y0, z0}}, inside);
 }
 
+// A plane {n . x = offset} without curves, normalised.
+inline loft::CurvePlane<double> bare_plane(const Eigen::Vector3d& n, double offset) {
+  loft::CurvePlane<double> p;
+  const double len = n.norm();
+  p.normal = n / len;
+  p.offset = offset / len;
+  return p;
+}
+
 // A shipped Multitopo input ("mug", "liver", "ringc"), or "" when ../shared is absent.
 inline std::string multitopo_contour(const std::string& name) {
   const std::string file =

@@ -1,0 +1,23 @@
+# loft-sections: reconstruction from cross-sections (dissertation 2.4), part 1: input checks,
+# consistency report, plane arrangement and the conforming tet mesh (--until mesh).
+# Needs CLI11 and nlohmann_json; MIT only (no adapter).
+find_package(CLI11 QUIET CONFIG)
+find_package(nlohmann_json QUIET CONFIG)
+if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
+  message(STATUS "loft-sections: skipped (needs CLI11 and nlohmann_json)")
+  return()
+endif()
+add_executable(loft-sections main.cpp)
+target_link_libraries(loft-sections PRIVATE loft::loft loft_dev_flags CLI11::CLI11
+                                            nlohmann_json::nlohmann_json)
+
+if(LOFT_BUILD_TESTS)
+  # Exit codes, one-line errors, output files and STATS.json fields on small networks.
+  add_executable(loft-sections-tool-test tool_test.cpp)
+  target_link_libraries(loft-sections-tool-test PRIVATE loft::loft loft_dev_flags
+                                                        nlohmann_json::nlohmann_json)
+  add_test(NAME tools.loft_sections
+           COMMAND loft-sections-tool-test $<TARGET_FILE:loft-sections>
+                   ${CMAKE_CURRENT_BINARY_DIR}/tool_test)
+  set_tests_properties(tools.loft_sections PROPERTIES TIMEOUT 600)
+endif()

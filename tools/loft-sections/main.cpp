@@ -1,0 +1,213 @@
+// loft-sections: reconstruction of a multi-labelled domain from cross-sections (dissertation
+// 2.4), growing stage by stage. Part 1 runs up to the tetrahedral mesh (--until mesh): it reads
+// and checks the input, reports its consistency along plane-plane lines, builds the plane
+// arrangement and the conforming tet mesh, labels the plane vertices and checks every plane.
+#include <sys/stat.h>
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "loft/core/version.hpp"
+#include "loft/io/contour.hpp"
+#include "loft/sections.hpp"
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+nlohmann::json topology_json(const loft::LabelTopology& t) {  // per label: holes per component
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& comps : t.labels) {
+    nlohmann::json l = nlohmann::json::array();
+    for (const auto& c : comps) l.push_back(c.holes);
+    j.push_back(l);
+  }
+  return j;
+}
+
+// a colour per label (label 0 grey)
+void label_colour(int l, int rgb[3]) {
+  static const int pal[8][3] = {{180, 180, 180}, {228, 26, 28}, {55, 126, 184}, {77, 175, 74},
+                                {152, 78, 163},  {255, 127, 0}, {166, 86, 40},  {247, 129, 191}};
+  for (int c = 0; c < 3; ++c) rgb[c] = l < 0 ? 0 : pal[l % 8][c];
+}
+
+// the plane triangles, vertices coloured by label (ASCII PLY)
+void write_planes_ply(const std::string& file, const loft::SectionMesh<double>& m) {
+  std::ofstream f(file);
+  if (!f) throw loft::IoError(file, 0, "cannot open the file for writing");
+  f << "ply\nformat ascii 1.0\nelement vertex " << m.num_vertices()
+    << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\n"
+       "property uchar green\nproperty uchar blue\nproperty int label\nelement face "
+    << m.plane_triangles.rows() << "\nproperty list uchar int vertex_indices\nproperty int plane\n"
+    << "end_header\n";
+  char buf[160];
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    int rgb[3];
+    label_colour(m.vertex_label(v), rgb);
+    std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g %d %d %d %d\n", m.V(v, 0), m.V(v, 1), m.V(v, 2),
+                  rgb[0], rgb[1], rgb[2], m.vertex_label(v));
+    f << buf;
+  }
+  for (Eigen::Index t = 0; t < m.plane_triangles.rows(); ++t)
+    f << "3 " << m.plane_triangles(t, 0) << " " << m.plane_triangles(t, 1) << " "
+      << m.plane_triangles(t, 2) << " " << m.triangle_plane(t) << "\n";
+  if (!f) throw loft::IoError(file, 0, "write failed");
+}
+
+// the tetrahedra as a legacy VTK unstructured grid, with the cell of each tet and the label of
+// each vertex (-1: free)
+void write_tets_vtk(const std::string& file, const loft::SectionMesh<double>& m) {
+  std::ofstream f(file);
+  if (!f) throw loft::IoError(file, 0, "cannot open the file for writing");
+  f << "# vtk DataFile Version 3.0\nloft-sections tet mesh\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+    << "POINTS " << m.num_vertices() << " double\n";
+  char buf[128];
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", m.V(v, 0), m.V(v, 1), m.V(v, 2));
+    f << buf;
+  }
+  f << "CELLS " << m.num_tets() << " " << 5L * m.num_tets() << "\n";
+  for (int t = 0; t < m.num_tets(); ++t)
+    f << "4 " << m.T(t, 0) << " " << m.T(t, 1) << " " << m.T(t, 2) << " " << m.T(t, 3) << "\n";
+  f << "CELL_TYPES " << m.num_tets() << "\n";
+  for (int t = 0; t < m.num_tets(); ++t) f << "10\n";
+  f << "CELL_DATA " << m.num_tets() << "\nSCALARS cell int 1\nLOOKUP_TABLE default\n";
+  for (int t = 0; t < m.num_tets(); ++t) f << m.tet_cell(t) << "\n";
+  f << "POINT_DATA " << m.num_vertices() << "\nSCALARS label int 1\nLOOKUP_TABLE default\n";
+  for (int v = 0; v < m.num_vertices(); ++v) f << m.vertex_label(v) << "\n";
+  if (!f) throw loft::IoError(file, 0, "write failed");
+}
+
+int run(const std::string& in, const std::string& outdir, const std::string& stats_file,
+        const loft::NativeMesherParams<double>& mp) {
+  const auto t0 = Clock::now();
+  const auto input = loft::validate_sections_input(loft::read_contour<double>(in), {}, in);
+  const auto consistency = loft::section_consistency(input);
+  loft::require_consistent(consistency, in);
+  const auto t1 = Clock::now();
+  loft::PlaneArrangement<double> arr;
+  arr.compute(input);
+  const auto t2 = Clock::now();
+  auto mesh = loft::NativeMesher<double>(mp)(arr);
+  const auto t3 = Clock::now();
+  loft::label_section_mesh(mesh, input);
+  const auto checks = loft::section_plane_check(mesh, input);
+  const auto t4 = Clock::now();
+  write_planes_ply(outdir + "/planes.ply", mesh);
+  write_tets_vtk(outdir + "/tets.vtk", mesh);
+  const auto t5 = Clock::now();
+  if (!stats_file.empty()) {
+    nlohmann::json j;
+    j["planes"] = input.num_planes();
+    j["labels"] = input.num_labels;
+    j["cells"] = arr.cells().size();
+    j["tets"] = mesh.num_tets();
+    j["vertices"] = mesh.num_vertices();
+    j["resolution"] = mp.resolution;
+    j["label_conflicts"] = mesh.label_conflicts;
+    // per cell, the labels on its boundary; counted per set
+    std::vector<std::set<int>> cell_labels(arr.cells().size());
+    for (int t = 0; t < mesh.num_tets(); ++t)
+      for (int i = 0; i < 4; ++i) {
+        const int l = mesh.vertex_label(mesh.T(t, i));
+        if (l >= 0) cell_labels[std::size_t(mesh.tet_cell(t))].insert(l);
+      }
+    std::map<std::string, int> per_set;
+    for (const auto& s : cell_labels) {
+      std::string key;
+      for (int l : s) key += (key.empty() ? "" : ",") + std::to_string(l);
+      ++per_set[key];
+    }
+    j["cells_per_label_set"] = per_set;
+    nlohmann::json pc = nlohmann::json::array();
+    for (const auto& c : checks)
+      pc.push_back({{"plane", c.plane},
+                    {"ok", c.ok},
+                    {"input", topology_json(c.input)},
+                    {"mesh", topology_json(c.mesh)},
+                    {"differing_labels", c.differing},
+                    {"place", c.place}});
+    j["plane_check"] = pc;
+    nlohmann::json lines = nlohmann::json::array();
+    for (const auto& l : consistency.lines)
+      lines.push_back({{"planes", {l.plane_a, l.plane_b}},
+                       {"crossings", {l.crossings_a, l.crossings_b}},
+                       {"max_disagreement", l.max_length},
+                       {"consistent", l.consistent()}});
+    j["consistency"] = {{"consistent", consistency.consistent()},
+                        {"tolerance", consistency.tolerance},
+                        {"max_disagreement", consistency.max_length()},
+                        {"lines", lines}};
+    j["timings_s"] = {{"read", seconds(t0, t1)},  {"arrangement", seconds(t1, t2)},
+                      {"mesh", seconds(t2, t3)},  {"labelling", seconds(t3, t4)},
+                      {"write", seconds(t4, t5)}, {"total", seconds(t0, Clock::now())}};
+    std::ofstream f(stats_file);
+    if (!f) throw loft::IoError(stats_file, 0, "cannot open the file for writing");
+    f << j.dump(2) << "\n";
+    if (!f) throw loft::IoError(stats_file, 0, "write failed");
+  }
+  for (const auto& c : checks)
+    if (!c.ok) {
+      std::fprintf(stderr,
+                   "loft-sections: plane %d: the mesh does not have the region topology of the "
+                   "curves (%s); raise --resolution\n",
+                   c.plane, c.place.c_str());
+      return 3;
+    }
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "loft-sections: multi-labelled reconstruction from cross-sections (Huang 2019, "
+      "ch. 2.4); part 1, up to the tetrahedral mesh"};
+  std::string in, outdir, until = "mesh", mesher = "native", stats;
+  loft::NativeMesherParams<double> mp;
+  int threads = 0;
+  bool quiet = false;
+  app.add_option("input", in, "input .contour file")->required();
+  app.add_option("-o,--output", outdir, "output folder (created if missing)")->required();
+  app.add_option("--until", until, "last stage to run (only 'mesh' so far)");
+  app.add_option("--mesher", mesher, "tetrahedral mesher: native (tetgen: not available yet)");
+  app.add_option("--resolution", mp.resolution, "lattice cubes along the longest box side");
+  app.add_option("--stats", stats, "write counters and timings as JSON");
+  app.add_option("--threads", threads, "worker threads (0: all cores; part 1 runs on one)");
+  app.add_flag("--quiet", quiet, "no progress on stderr (part 1 prints none)");
+  app.set_version_flag("--version", std::string("loft-sections ") + loft::version_string());
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "loft-sections: %s (see --help)\n", e.what());
+    return 2;
+  }
+  try {
+    if (until != "mesh")
+      throw loft::InvalidInput("--until",
+                               "stage '" + until + "' is not implemented yet (only 'mesh')");
+    if (mesher == "tetgen")
+      throw loft::InvalidInput("--mesher", "the TetGen mesher is not available yet");
+    if (mesher != "native")
+      throw loft::InvalidInput("--mesher", "unknown mesher '" + mesher + "' (native)");
+    if (threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
+    mp.check();
+    ::mkdir(outdir.c_str(), 0755);
+    struct stat st;
+    if (::stat(outdir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      throw loft::IoError(outdir, 0, "cannot create the output folder");
+    return run(in, outdir, stats, mp);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "loft-sections: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,220 @@
+// ctest tools.loft_sections: runs the loft-sections executable on small networks it writes
+// itself, checks the exit codes, the one-line errors on bad input and options, the output files
+// and the fields of STATS.json.
+//
+// usage: loft-sections-tool-test <path to loft-sections> <work folder>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "loft/io/contour.hpp"
+
+namespace {
+int failures = 0;
+
+void check(bool ok, const std::string& what) {
+  if (!ok) {
+    ++failures;
+    std::cerr << "FAILED: " << what << "\n";
+  }
+}
+
+std::string read_all(const std::string& file) {
+  std::ifstream f(file);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+struct Run {
+  int code = -1;
+  std::string err;
+};
+
+Run run(const std::string& tool, const std::string& dir, const std::string& args) {
+  const std::string err = dir + "/stderr.txt";
+  const std::string cmd = "\"" + tool + "\" " + args + " > /dev/null 2> \"" + err + "\"";
+  const int st = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.err = read_all(err);
+  return r;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+void expect_error(const std::string& tool, const std::string& dir, const std::string& args,
+                  int expect, const std::string& what, const std::string& contains = "") {
+  const Run r = run(tool, dir, args);
+  check(r.code == expect, what + ": exit code " + std::to_string(r.code) + " (expected " +
+                              std::to_string(expect) + ")");
+  check(lines(r.err) == 1 && r.err.rfind("loft-sections: ", 0) == 0,
+        what + ": stderr should be one 'loft-sections: ...' line, got [" + r.err + "]");
+  if (!contains.empty())
+    check(r.err.find(contains) != std::string::npos,
+          what + ": stderr should mention '" + contains + "', got [" + r.err + "]");
+}
+
+// a square polygon plane: the square of side 1 at (u0, v0) in the plane of `axis` at `w`
+loft::CurvePlane<double> square(int axis, double w, double u0, double v0, double side = 1) {
+  loft::CurvePlane<double> p;
+  p.normal = Eigen::Vector3d::Unit(axis);
+  p.offset = w;
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+  p.vertices.resize(4, 3);
+  const double uv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (int i = 0; i < 4; ++i) {
+    p.vertices(i, axis) = w;
+    p.vertices(i, a) = u0 + side * uv[i][0];
+    p.vertices(i, b) = v0 + side * uv[i][1];
+  }
+  p.edges.resize(4, 2);
+  p.labels.resize(4, 2);
+  for (int i = 0; i < 4; ++i) {
+    p.edges.row(i) << i, (i + 1) % 4;
+    p.labels.row(i) << 1, 0;
+  }
+  return p;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::cerr << "usage: loft-sections-tool-test <loft-sections> <work folder>\n";
+    return 2;
+  }
+  const std::string tool = argv[1], dir = argv[2];
+  ::mkdir(dir.c_str(), 0755);
+  // two orthogonal squares that agree on their line (z = 0: x, y in [0, 1]; x = 0.5: y in
+  // [0, 1], z in [-0.5, 0.5])
+  loft::CurveNetwork<double> good;
+  good.planes.push_back(square(2, 0, 0, 0));
+  good.planes.push_back(square(0, 0.5, 0, -0.5));
+  loft::write_contour(dir + "/good.contour", good);
+  {
+    const std::string out = dir + "/out";
+    const Run r =
+        run(tool, dir,
+            "\"" + dir + "/good.contour\" -o \"" + out + "\" --until mesh --resolution 8 " +
+                "--stats \"" + dir + "/stats.json\" --quiet");
+    check(r.code == 0, "good input: exit code " + std::to_string(r.code) + " [" + r.err + "]");
+    check(r.err.empty(), "good input: no stderr, got [" + r.err + "]");
+    check(read_all(out + "/planes.ply").rfind("ply\n", 0) == 0, "planes.ply written");
+    check(read_all(out + "/tets.vtk").find("UNSTRUCTURED_GRID") != std::string::npos,
+          "tets.vtk written");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(read_all(dir + "/stats.json"));
+    } catch (const std::exception& e) {
+      check(false, std::string("stats.json parses: ") + e.what());
+    }
+    for (const char* key : {"planes", "labels", "cells", "tets", "vertices", "cells_per_label_set",
+                            "plane_check", "consistency", "timings_s"})
+      check(j.contains(key), std::string("stats has ") + key);
+    if (j.contains("cells")) {
+      check(j["planes"] == 2, "2 planes");
+      check(j["labels"] == 2, "2 labels");
+      check(j["cells"] == 4, "4 cells (two orthogonal planes)");
+      check(j["tets"].get<int>() > 6 * 8 * 8, "tets counted");
+      check(j["consistency"]["consistent"] == true, "consistent");
+      check(j["plane_check"].size() == 2 && j["plane_check"][0]["ok"] == true &&
+                j["plane_check"][1]["ok"] == true,
+            "plane check ok");
+      // every cell touches both squares' curves: all four cells see labels 0 and 1
+      check(j["cells_per_label_set"]["0,1"] == 4, "cells_per_label_set {0,1}: 4");
+      for (const char* t : {"read", "arrangement", "mesh", "labelling", "total"})
+        check(j["timings_s"].contains(t), std::string("timing ") + t);
+    }
+  }
+  // bad input: one line, exit 1
+  expect_error(tool, dir, "\"" + dir + "/missing.contour\" -o \"" + dir + "/o\"", 1, "missing file",
+               "cannot open");
+  {
+    std::ofstream(dir + "/malformed.contour") << "2\n0 0 1 0\n4 4\n0 0 0\n1 0\n";
+    expect_error(tool, dir, "\"" + dir + "/malformed.contour\" -o \"" + dir + "/o\"", 1,
+                 "malformed file");
+  }
+  {
+    auto bad = good;
+    bad.planes[1] = square(0, 0.5, 0.2, -0.5);  // shifted along the line by 0.2
+    loft::write_contour(dir + "/inconsistent.contour", bad);
+    expect_error(tool, dir, "\"" + dir + "/inconsistent.contour\" -o \"" + dir + "/o\"", 1,
+                 "inconsistent curves", "loft-repair");
+  }
+  {
+    auto bad = good;
+    bad.planes[0].vertices(2, 2) = 0.3;  // off its plane
+    loft::write_contour(dir + "/offplane.contour", bad);
+    expect_error(tool, dir, "\"" + dir + "/offplane.contour\" -o \"" + dir + "/o\"", 1,
+                 "curve off its plane", "away from the plane");
+  }
+  {
+    auto bad = good;
+    bad.planes[0].edges.conservativeResize(3, 2);
+    bad.planes[0].labels.conservativeResize(3, 2);
+    loft::write_contour(dir + "/open.contour", bad);
+    expect_error(tool, dir, "\"" + dir + "/open.contour\" -o \"" + dir + "/o\"", 1, "open curve",
+                 "open curve");
+  }
+  {
+    // label 1 outside a label-2 square and a label-0 square on one plane
+    loft::CurveNetwork<double> bad;
+    auto p = square(2, 0, 0, 0);
+    p.labels.col(0).setConstant(2);
+    p.labels.col(1).setConstant(1);
+    auto q = square(2, 0, 2, 0);
+    q.labels.col(0).setConstant(0);
+    q.labels.col(1).setConstant(1);
+    p.vertices.conservativeResize(8, 3);
+    p.vertices.bottomRows(4) = q.vertices;
+    p.edges.conservativeResize(8, 2);
+    p.edges.bottomRows(4) = q.edges.array() + 4;
+    p.labels.conservativeResize(8, 2);
+    p.labels.bottomRows(4) = q.labels;
+    bad.planes.push_back(p);
+    loft::write_contour(dir + "/boxlabel.contour", bad);
+    expect_error(tool, dir, "\"" + dir + "/boxlabel.contour\" -o \"" + dir + "/o\"", 1,
+                 "non-zero label on the box", "plane 0");
+  }
+  // a region thinner than the lattice: the per-plane check fails, exit 3
+  {
+    loft::CurveNetwork<double> thin;
+    thin.planes.push_back(square(2, 0.3, 0, 0.53, 1));
+    thin.planes[0].vertices(2, 1) = thin.planes[0].vertices(3, 1) = 0.5301;
+    thin.planes.push_back(square(2, 0.6, 0, 0));
+    loft::write_contour(dir + "/thin.contour", thin);
+    expect_error(tool, dir, "\"" + dir + "/thin.contour\" -o \"" + dir + "/o\" --resolution 8", 3,
+                 "per-plane check fails", "plane 0");
+  }
+  // options
+  const std::string g = "\"" + dir + "/good.contour\" -o \"" + dir + "/o\" ";
+  expect_error(tool, dir, g + "--until candidates", 1, "--until candidates", "not implemented");
+  expect_error(tool, dir, g + "--mesher tetgen", 1, "--mesher tetgen", "TetGen");
+  expect_error(tool, dir, g + "--mesher foo", 1, "--mesher foo", "unknown mesher");
+  expect_error(tool, dir, g + "--resolution 0", 1, "--resolution 0", "resolution");
+  expect_error(tool, dir, g + "--resolution x", 2, "--resolution x");
+  expect_error(tool, dir, g + "--threads -1", 1, "--threads -1", "--threads");
+  expect_error(tool, dir, g + "--bogus", 2, "unknown option");
+  expect_error(tool, dir, g + "--stats /nonexistent/dir/s.json --resolution 2", 1,
+               "unwritable stats", "cannot open");
+  {
+    const std::string vf = dir + "/version.txt";
+    const int st = std::system(("\"" + tool + "\" --version > \"" + vf + "\" 2>&1").c_str());
+    check(WIFEXITED(st) && WEXITSTATUS(st) == 0, "--version exits 0");
+    check(read_all(vf).rfind("loft-sections ", 0) == 0, "--version prints the version");
+  }
+  if (failures == 0) std::cout << "loft-sections tool test: all checks passed\n";
+  return failures == 0 ? 0 : 1;
+}
