@@ -14,6 +14,7 @@
 #include "loft/repair.hpp"
 #include "loft/repair/branch_and_bound.hpp"
 #include "loft/repair/line_agreement.hpp"
+#include "loft/repair/repair_report.hpp"
 
 namespace {
 // A hand-written QP backend: projected coordinate descent for bound-constrained problems
@@ -568,6 +569,82 @@ TEST_CASE("repair: a curve touching a line is kept off it", "[repair][pipeline][
   CHECK(cross.unmatched == 0);
   CHECK(cross.edge_crossings == 0);
   CHECK(loft_test::line_disagreement(out).differ == 0);
+}
+
+// The defect of issue 14, part 2: a plane whose repaired label reaches the boundary of its
+// domain. Plane 0 (z = 0) has two label-1 squares touching at a corner, plane 1 (x = 0.1) a
+// square reaching the top and bottom of the curves' bounding box, plane 2 (y = 0.05) a smaller
+// one. The repair grows plane 1's label 1 up to its domain boundary, where the PL interface used
+// to end as an open curve (loft-repair wrote the file, then --stats failed with "the boundary
+// cycle through edge 0 changes label from 0 to 1"). The output stage keeps the input labels on
+// the domain boundary, so every curve is closed and the report works.
+namespace {
+loft::CurveNetwork<double> boundary_defect_network() {
+  auto plane = [](const Eigen::Vector3d& n,
+                  const std::vector<std::vector<Eigen::Vector3d>>& loops) {
+    loft::CurvePlane<double> p;
+    p.normal = n;
+    int nv = 0;
+    for (const auto& l : loops) nv += int(l.size());
+    p.vertices.resize(nv, 3);
+    p.edges.resize(nv, 2);
+    p.labels.resize(nv, 2);
+    int v = 0;
+    for (const auto& l : loops) {
+      const int first = v;
+      for (std::size_t k = 0; k < l.size(); ++k, ++v) {
+        p.vertices.row(v) = l[k].transpose();
+        p.edges.row(v) << v, k + 1 == l.size() ? first : v + 1;
+        p.labels.row(v) << 1, 0;
+      }
+    }
+    return p;
+  };
+  using V = Eigen::Vector3d;
+  loft::CurveNetwork<double> net;
+  net.planes.push_back(
+      plane(V::UnitZ(), {{V(-0.9, -0.9, 0), V(0, -0.9, 0), V(0, 0, 0), V(-0.9, 0, 0)},
+                         {V(0, 0, 0), V(0.9, 0, 0), V(0.9, 0.9, 0), V(0, 0.9, 0)}}));
+  net.planes.push_back(plane(
+      V::UnitX(), {{V(0.1, -0.8, -0.8), V(0.1, 0.8, -0.8), V(0.1, 0.8, 0.8), V(0.1, -0.8, 0.8)}}));
+  net.planes.push_back(plane(V::UnitY(), {{V(-0.7, 0.05, -0.7), V(-0.7, 0.05, 0.7),
+                                           V(0.7, 0.05, 0.7), V(0.7, 0.05, -0.7)}}));
+  loft::normalize_curve_network(net, "boundary defect");
+  return net;
+}
+}  // namespace
+
+TEST_CASE("repair: a label reaching the domain boundary still gives closed curves",
+          "[repair][pipeline][report]") {
+  const auto net = boundary_defect_network();
+  auto p = small_params();
+  p.step = 0.05;
+  p.max_area = 0.005;
+  p.lambda = 0.001;  // the default; at 0.005 the label stays inside the domain
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, p);
+  const auto& s = repair.stats();
+  CHECK(s.inconsistent_before > 0);
+  CHECK(s.inconsistent_after == 0);
+  CHECK(s.boundary_labels_kept > 0);  // the repair did reach the boundary
+  // every curve is closed: no vertex of degree 1 (the reader's normalisation accepts it) ...
+  auto out = repair.result();
+  for (const auto& q : out.planes) {
+    std::vector<int> degree(std::size_t(q.vertices.rows()), 0);
+    for (Eigen::Index e = 0; e < q.edges.rows(); ++e) {
+      ++degree[std::size_t(q.edges(e, 0))];
+      ++degree[std::size_t(q.edges(e, 1))];
+    }
+    for (int d : degree) CHECK(d >= 2);
+  }
+  CHECK_NOTHROW(loft::normalize_curve_network(out, "output"));
+  // ... so the report (region topology from the curves) accepts it
+  loft::RepairReport report;
+  REQUIRE_NOTHROW(report = loft::repair_report(net, repair.result(), s.labels));
+  CHECK(report.planes.size() == 3);
+  // and the planes still agree exactly on their lines
+  CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
+  CHECK(loft_test::line_crossings(repair.result()).unmatched == 0);
 }
 
 TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {

@@ -16,6 +16,8 @@
 #include "loft/repair/topology_sites.hpp"
 
 namespace {
+bool line_open = false;  // a progress line without its newline is on stderr
+
 // per label, the hole counts of its components (sorted)
 nlohmann::json topology_json(const loft::LabelTopology& t) {
   nlohmann::json j = nlohmann::json::array();
@@ -120,10 +122,14 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
   loft::write_contour(out, repair.result());
   if (!obj.empty()) loft::write_contour_obj(obj, repair.result());
   if (!stats_file.empty()) {
-    const auto r0 = std::chrono::steady_clock::now();
-    const auto report = loft::repair_report(net, repair.result(), s.labels);
-    const double time_report =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    // The report and the site analysis are optional: if either fails, the repaired network is
+    // already written, so the run keeps the repair's exit code; the failure is one warning line
+    // on stderr and a `report_error` / `topology_sites_error` field in STATS.json.
+    auto warn = [](const char* what, const std::exception& e) {
+      std::fprintf(stderr, "%sloft-repair: warning: %s failed, the repair is written: %s\n",
+                   line_open ? "\n" : "", what, e.what());
+      line_open = false;
+    };
     nlohmann::json j;
     j["planes"] = s.planes;
     j["labels"] = s.labels;
@@ -138,20 +144,32 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
     j["qp_solves"] = s.qp_solves;
     j["runs"] = s.runs;
     j["unshared_line_points"] = s.unshared_line_points;
+    j["line_crossings"] = s.line_crossings;
+    j["line_edges_skipped"] = s.line_edges_skipped;
+    j["boundary_labels_kept"] = s.boundary_labels_kept;
     j["qp_backend"] = backend_name;
-    j["topology_changes"] = report.topology_changes;
-    j["max_hausdorff"] = report.max_hausdorff;
-    nlohmann::json planes = nlohmann::json::array();
-    for (std::size_t k = 0; k < report.planes.size(); ++k) {
-      const auto& pr = report.planes[k];
-      planes.push_back({{"plane", k},
-                        {"hausdorff", pr.hausdorff},
-                        {"topology_before", topology_json(pr.before)},
-                        {"topology_after", topology_json(pr.after)},
-                        {"changed", pr.changed()},
-                        {"changed_labels", pr.changed_labels}});
+    const auto r0 = std::chrono::steady_clock::now();
+    try {
+      const auto report = loft::repair_report(net, repair.result(), s.labels);
+      nlohmann::json planes = nlohmann::json::array();
+      for (std::size_t k = 0; k < report.planes.size(); ++k) {
+        const auto& pr = report.planes[k];
+        planes.push_back({{"plane", k},
+                          {"hausdorff", pr.hausdorff},
+                          {"topology_before", topology_json(pr.before)},
+                          {"topology_after", topology_json(pr.after)},
+                          {"changed", pr.changed()},
+                          {"changed_labels", pr.changed_labels}});
+      }
+      j["topology_changes"] = report.topology_changes;
+      j["max_hausdorff"] = report.max_hausdorff;
+      j["planes_report"] = planes;
+    } catch (const std::exception& e) {
+      warn("the report (--stats planes_report)", e);
+      j["report_error"] = e.what();
     }
-    j["planes_report"] = planes;
+    const double time_report =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     if (keep_topology)
       j["keep_topology"] = {{"rounds", kept.rounds},
                             {"kept_sites", kept.kept_sites},
@@ -159,7 +177,12 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
                             {"changed", pairs_json(kept.changed)},
                             {"unforced", pairs_json(kept.unforced)}};
     const auto t0 = std::chrono::steady_clock::now();
-    j["topology_sites"] = sites_json<Backend>(repair, params);
+    try {
+      j["topology_sites"] = sites_json<Backend>(repair, params);
+    } catch (const std::exception& e) {
+      warn("the topology site analysis (--stats topology_sites)", e);
+      j["topology_sites_error"] = e.what();
+    }
     const double time_sites =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j["timings_s"] = {{"preprocess", s.time_preprocess}, {"initial", s.time_initial},
@@ -208,7 +231,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "loft-repair: %s (see --help)\n", e.what());
     return 2;
   }
-  static bool line_open = false;  // a progress line without its newline is on stderr
   try {
     params.check();
     if (!(shape_bound >= 0) || !std::isfinite(shape_bound))

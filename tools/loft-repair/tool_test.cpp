@@ -209,6 +209,48 @@ int main(int argc, char** argv) {
     }
   }
 
+  // issue 14, part 2: a network whose repair grows a label up to a plane's domain boundary (the
+  // PL interface used to end there as an open curve, and --stats then failed after the output
+  // was written): the run with --stats succeeds, its report is complete, the output reads back
+  {
+    const std::string bin = dir + "/boundary.contour", bout = dir + "/boundary_out.contour",
+                      bst = dir + "/boundary_stats.json";
+    {
+      std::ofstream f(bin);
+      f << "3\n0 0 1 0\n8 8\n-0.9 -0.9 0\n0 -0.9 0\n0 0 0\n-0.9 0 0\n0 0 0\n0.9 0 0\n"
+           "0.9 0.9 0\n0 0.9 0\n0 1 1 0\n1 2 1 0\n2 3 1 0\n3 0 1 0\n4 5 1 0\n5 6 1 0\n"
+           "6 7 1 0\n7 4 1 0\n"
+           "1 0 0 -0.1\n4 4\n0.1 -0.8 -0.8\n0.1 0.8 -0.8\n0.1 0.8 0.8\n0.1 -0.8 0.8\n"
+           "0 1 1 0\n1 2 1 0\n2 3 1 0\n3 0 1 0\n"
+           "0 1 0 -0.05\n4 4\n-0.7 0.05 -0.7\n-0.7 0.05 0.7\n0.7 0.05 0.7\n0.7 0.05 -0.7\n"
+           "0 1 1 0\n1 2 1 0\n2 3 1 0\n3 0 1 0\n";
+    }
+    std::remove(bst.c_str());
+    const Run br = run(tool, dir,
+                       "-i \"" + bin + "\" -o \"" + bout + "\" --stats \"" + bst +
+                           "\" --quiet --step 0.05 --max-area 0.005 --lambda 0.001 --threads 1");
+    check(br.code == 0, "boundary network with --stats: exit code " + std::to_string(br.code) +
+                            ", stderr [" + br.err + "]");
+    check(br.err.empty(), "boundary network: no warning, got [" + br.err + "]");
+    nlohmann::json b;
+    try {
+      b = nlohmann::json::parse(read_all(bst));
+    } catch (const std::exception& e) {
+      check(false, std::string("boundary STATS.json does not parse: ") + e.what());
+    }
+    check(b.contains("planes_report") && b["planes_report"].size() == 3 &&
+              !b.contains("report_error") && !b.contains("topology_sites_error"),
+          "boundary network: the report is complete");
+    check(b.value("boundary_labels_kept", 0) > 0, "boundary network: a label reached the boundary");
+    check(b.value("inconsistent_after", -1) == 0, "boundary network: consistent");
+    try {
+      const auto back = loft::read_contour<double>(bout);
+      check(back.planes.size() == 3, "boundary network: the output has 3 planes");
+    } catch (const std::exception& e) {
+      check(false, std::string("boundary network: the output does not read back: ") + e.what());
+    }
+  }
+
   // progress goes to stderr without --quiet
   const Run loud = run(tool, dir, "-i \"" + in + "\" -o \"" + out + "\"" + params);
   check(loud.code == 0 && !loud.err.empty(), "without --quiet: exit 0 and progress on stderr");

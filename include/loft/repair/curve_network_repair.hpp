@@ -110,6 +110,9 @@ struct RepairStats {
   /// Line segments left without a common crossing because their ends are inconsistent (0 when
   /// `inconsistent_after == 0`).
   int line_edges_skipped = 0;
+  /// Vertices on the boundary of a plane's domain given back their input label so that the
+  /// output curves are closed (`keep_boundary_labels`; 0 unless a label reached the boundary).
+  int boundary_labels_kept = 0;
   double time_preprocess = 0;  ///< seconds: discretisation, functions, energies
   double time_initial = 0;     ///< seconds: initial labels
   double time_update = 0;      ///< seconds: reductions and greedy updates
@@ -126,7 +129,8 @@ struct RepairStats {
 /// vertices plus the fraction η of the line vertices nearest to them, 3.5) → `SchurReduction`
 /// (eqs. 3.7–3.8) → `GreedyLabelSolver` (3.4.2) → extension to all vertices → re-run with the
 /// newly inconsistent vertices until none is left → `pl_interface` + `taubin_fair` per plane,
-/// from `f + g` made equal on the shared vertices (`agree_on_shared_vertices`), with every
+/// from `f + g` with the input labels on the domain boundary (`keep_boundary_labels`, so the
+/// curves are closed) made equal on the shared vertices (`agree_on_shared_vertices`), with every
 /// crossing of a curve with an intersection line at one common point written identically in
 /// all planes through the line (`line_crossing_points`, `extract_agreeing_curves`).
 ///
@@ -411,8 +415,10 @@ class CurveNetworkRepair {
     const auto t3 = clock::now();
     m_stats.time_update = secs(t2, t3);
 
-    // output curves: the functions made equal on the shared vertices, the crossings of the
-    // curves with the lines computed once, written identically in every plane through a line
+    // output curves: the input labels kept on the domain boundary (closed curves), the
+    // functions made equal on the shared vertices, the crossings of the curves with the lines
+    // computed once, written identically in every plane through a line
+    m_stats.boundary_labels_kept = keep_boundary_labels(m_disc, m_F, Fm, params.epsilon);
     agree_on_shared_vertices(m_disc, Fm);
     const auto crossings = line_crossing_points(m_disc, Fm);
     m_stats.line_crossings = int(crossings.points.size());

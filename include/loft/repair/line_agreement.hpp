@@ -35,6 +35,65 @@ struct LineCrossingPoints {
   int skipped = 0;
 };
 
+/// Gives every vertex on the boundary of a plane's domain its input label, so that the output
+/// curves are closed: where the repair's change lets another label reach the domain boundary,
+/// its PL interface would end there as an open curve (which the `.contour` reader,
+/// `normalize_curve_network` and `curve_plane_topology` reject); with the input label on the
+/// boundary the curve closes just inside it. A boundary vertex whose label is not the input's
+/// gets that label's value raised to `margin` above the largest other value. A shared vertex is
+/// changed only if all its planes have the same input label there (then on each of them, so they
+/// stay consistent).
+///
+/// \param disc the discretisation
+/// \param F0 per plane, the input functions (`#V × n`, `−∞` for absent labels)
+/// \param F per plane, the repaired functions, changed in place
+/// \param margin > 0, in the units of the functions
+/// \return the number of (plane, vertex) values raised
+template <class Scalar, class Matrix>
+int keep_boundary_labels(const Discretization<Scalar>& disc, const std::vector<Matrix>& F0,
+                         std::vector<Matrix>& F, Scalar margin) {
+  auto argmax = [](const Matrix& M, Eigen::Index v) {
+    int best = 0;
+    for (Eigen::Index i = 1; i < M.cols(); ++i)
+      if (M(v, i) > M(v, best)) best = int(i);
+    return best;
+  };
+  int raised = 0;
+  for (std::size_t p = 0; p < disc.planes.size(); ++p) {
+    const auto& pm = disc.planes[p];
+    // boundary edges: edges of exactly one triangle
+    std::map<std::pair<int, int>, int> count;
+    for (Eigen::Index t = 0; t < pm.triangles.rows(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int a = pm.triangles(t, k), b = pm.triangles(t, (k + 1) % 3);
+        ++count[{std::min(a, b), std::max(a, b)}];
+      }
+    std::vector<char> boundary(std::size_t(pm.vertices.rows()), 0);
+    for (const auto& c : count)
+      if (c.second == 1)
+        boundary[std::size_t(c.first.first)] = boundary[std::size_t(c.first.second)] = 1;
+    for (Eigen::Index v = 0; v < pm.vertices.rows(); ++v) {
+      if (!boundary[std::size_t(v)]) continue;
+      const int l0 = argmax(F0[p], v);
+      const int g = pm.shared[std::size_t(v)];
+      if (g >= 0) {
+        bool same = true;
+        for (const auto& h : disc.holders[std::size_t(g)])
+          same = same && argmax(F0[std::size_t(h.first)], h.second) == l0;
+        if (!same) continue;
+      }
+      auto& Fp = F[p];
+      Scalar other = -std::numeric_limits<Scalar>::infinity();
+      for (Eigen::Index i = 0; i < Fp.cols(); ++i)
+        if (i != l0) other = std::max(other, Fp(v, i));
+      if (Fp(v, l0) > other) continue;
+      Fp(v, l0) = other + margin;
+      ++raised;
+    }
+  }
+  return raised;
+}
+
 /// Makes the per-plane vector functions equal on every shared vertex whose planes agree on its
 /// label (what the repair guarantees when `inconsistent_after == 0`), so that the curves of all
 /// planes through a line cross it at the same points.
