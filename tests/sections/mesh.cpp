@@ -245,6 +245,88 @@ TEST_CASE("section_plane_check: a region thinner than the lattice fails, named",
   CHECK(chk[1].ok);
 }
 
+TEST_CASE("NativeMesher: refinement near the curves stays conforming and is local",
+          "[sections][mesh]") {
+  loft::CurveNetwork<double> net;
+  net.planes.push_back(sections_test::square_z(0, 1, 0, 1, 0));
+  net.planes.push_back(sections_test::square_x(0.5, 0, 1, -0.5, 0.5));
+  const auto in = loft::validate_sections_input(net);
+  Arr a;
+  a.compute(in);
+  loft::NativeMesherParams<double> p;
+  p.resolution = 4;
+  const loft::NativeMesher<double> mesher(p);
+  const auto coarse = mesher(a);
+  const auto fine = mesher.mesh(a, {0, 1}, 16);
+  const auto only0 = mesher.mesh(a, {0}, 16);
+  check_mesh(a, fine);
+  check_mesh(a, only0);
+  CHECK(fine.num_tets() > 4 * coarse.num_tets());
+  CHECK(only0.num_tets() < fine.num_tets());
+  CHECK(only0.num_tets() > coarse.num_tets());
+  // near plane 0's square the edges are at most the curve size (longest box side / 16): a
+  // tet is bisected while its refinement edge (its longest) exceeds that and its centroid is
+  // within 3 lengths of a curve, so a piece whose centroid is within 0.05 comes from a fine one;
+  // the coarse mesh has far longer edges there
+  auto dist_square0 = [](const V3& x) {  // to the boundary of [0,1]^2 x {0}
+    const double dx = std::max({-x(0), x(0) - 1, 0.0}), dy = std::max({-x(1), x(1) - 1, 0.0});
+    const double in_x = std::min(std::abs(x(0)), std::abs(1 - x(0)));
+    const double in_y = std::min(std::abs(x(1)), std::abs(1 - x(1)));
+    const double planar = (dx > 0 || dy > 0) ? std::hypot(dx, dy) : std::min(in_x, in_y);
+    return std::hypot(planar, x(2));
+  };
+  auto longest = [&](const Mesh& m, double lo, double hi) {
+    double best = 0;
+    for (int t = 0; t < m.num_tets(); ++t) {
+      V3 c = V3::Zero();
+      for (int i = 0; i < 4; ++i) c += m.V.row(m.T(t, i)).transpose() / 4;
+      const double d = dist_square0(c);
+      if (d < lo || d > hi) continue;
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          best = std::max(best, (m.V.row(m.T(t, i)) - m.V.row(m.T(t, j))).norm());
+    }
+    return best;
+  };
+  const double hc = (a.box_hi() - a.box_lo()).maxCoeff() / 16;
+  CHECK(longest(only0, 0, 0.05) > 0);
+  CHECK(longest(only0, 0, 0.05) <= hc * (1 + 1e-9));
+  CHECK(longest(coarse, 0, 0.3) > 3 * hc);
+  CHECK_THROWS_AS(mesher.mesh(a, {0}, 2), loft::InvalidInput);  // below the resolution
+}
+
+TEST_CASE("mesh_and_check: local refinement where the per-plane check fails", "[sections][mesh]") {
+  loft::CurveNetwork<double> net;
+  net.planes.push_back(sections_test::square_z(0, 1, 0.53, 0.55, 0.3));  // a 1 x 0.02 strip
+  net.planes.push_back(sections_test::square_z(0, 1, 0, 1, 0.6));
+  const auto in = loft::validate_sections_input(net);
+  Arr a;
+  a.compute(in);
+  loft::NativeMesherParams<double> p;
+  p.resolution = 8;
+  const loft::NativeMesher<double> mesher(p);
+  const auto none = loft::mesh_and_check(a, in, mesher, 0);
+  CHECK(!none.ok());
+  CHECK(none.rounds == 0);
+  CHECK(!none.checks[0].ok);
+  CHECK(none.checks[1].ok);
+  try {
+    loft::require_plane_check(none, "strip");
+    FAIL("no error");
+  } catch (const loft::NumericalError& e) {
+    CHECK(e.where() == "strip: plane 0");
+    CHECK(e.message().find("near (") != std::string::npos);
+  }
+  const auto r = loft::mesh_and_check(a, in, mesher, 3);
+  CHECK(r.ok());
+  CHECK(r.rounds == 2);
+  CHECK(r.curve_resolution == 32);
+  CHECK(r.refined_planes == std::vector<int>{0});
+  CHECK_NOTHROW(loft::require_plane_check(r));
+  check_mesh(a, r.mesh);
+  CHECK_THROWS_AS(loft::mesh_and_check(a, in, mesher, -1), loft::InvalidInput);
+}
+
 TEST_CASE("NativeMesher: bad parameters and an uncomputed arrangement", "[sections][mesh]") {
   Arr a;
   CHECK_THROWS_AS(loft::NativeMesher<double>()(a), loft::LogicError);

@@ -87,7 +87,7 @@ void write_tets_vtk(const std::string& file, const loft::SectionMesh<double>& m)
 }
 
 int run(const std::string& in, const std::string& outdir, const std::string& stats_file,
-        const loft::NativeMesherParams<double>& mp) {
+        const loft::NativeMesherParams<double>& mp, int rounds) {
   const auto t0 = Clock::now();
   const auto input = loft::validate_sections_input(loft::read_contour<double>(in), {}, in);
   const auto consistency = loft::section_consistency(input);
@@ -96,10 +96,10 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
   loft::PlaneArrangement<double> arr;
   arr.compute(input);
   const auto t2 = Clock::now();
-  auto mesh = loft::NativeMesher<double>(mp)(arr);
-  const auto t3 = Clock::now();
-  loft::label_section_mesh(mesh, input);
-  const auto checks = loft::section_plane_check(mesh, input);
+  // mesh, label, check, and refine where the check fails
+  const auto meshing = loft::mesh_and_check(arr, input, loft::NativeMesher<double>(mp), rounds);
+  const auto& mesh = meshing.mesh;
+  const auto& checks = meshing.checks;
   const auto t4 = Clock::now();
   write_planes_ply(outdir + "/planes.ply", mesh);
   write_tets_vtk(outdir + "/tets.vtk", mesh);
@@ -113,6 +113,9 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
     j["vertices"] = mesh.num_vertices();
     j["resolution"] = mp.resolution;
     j["label_conflicts"] = mesh.label_conflicts;
+    j["refinement"] = {{"rounds", meshing.rounds},
+                       {"curve_resolution", meshing.curve_resolution},
+                       {"planes", meshing.refined_planes}};
     // per cell, the labels on its boundary; counted per set
     std::vector<std::set<int>> cell_labels(arr.cells().size());
     for (int t = 0; t < mesh.num_tets(); ++t)
@@ -146,22 +149,20 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
                         {"tolerance", consistency.tolerance},
                         {"max_disagreement", consistency.max_length()},
                         {"lines", lines}};
-    j["timings_s"] = {{"read", seconds(t0, t1)},  {"arrangement", seconds(t1, t2)},
-                      {"mesh", seconds(t2, t3)},  {"labelling", seconds(t3, t4)},
-                      {"write", seconds(t4, t5)}, {"total", seconds(t0, Clock::now())}};
+    j["timings_s"] = {{"read", seconds(t0, t1)},   {"arrangement", seconds(t1, t2)},
+                      {"mesh", meshing.time_mesh}, {"labelling", meshing.time_labelling},
+                      {"write", seconds(t4, t5)},  {"total", seconds(t0, Clock::now())}};
     std::ofstream f(stats_file);
     if (!f) throw loft::IoError(stats_file, 0, "cannot open the file for writing");
     f << j.dump(2) << "\n";
     if (!f) throw loft::IoError(stats_file, 0, "write failed");
   }
-  for (const auto& c : checks)
-    if (!c.ok) {
-      std::fprintf(stderr,
-                   "loft-sections: plane %d: the mesh does not have the region topology of the "
-                   "curves (%s); raise --resolution\n",
-                   c.plane, c.place.c_str());
-      return 3;
-    }
+  try {
+    loft::require_plane_check(meshing, in);
+  } catch (const loft::Error& e) {
+    std::fprintf(stderr, "loft-sections: %s\n", e.what());
+    return 3;
+  }
   return 0;
 }
 }  // namespace
@@ -172,13 +173,17 @@ int main(int argc, char** argv) {
       "ch. 2.4); part 1, up to the tetrahedral mesh"};
   std::string in, outdir, until = "mesh", mesher = "native", stats;
   loft::NativeMesherParams<double> mp;
-  int threads = 0;
+  mp.resolution = 32;
+  mp.curve_resolution = 0;  // refinement only where the per-plane check fails
+  int threads = 0, rounds = 2;
   bool quiet = false;
   app.add_option("input", in, "input .contour file")->required();
   app.add_option("-o,--output", outdir, "output folder (created if missing)")->required();
   app.add_option("--until", until, "last stage to run (only 'mesh' so far)");
   app.add_option("--mesher", mesher, "tetrahedral mesher: native (tetgen: not available yet)");
   app.add_option("--resolution", mp.resolution, "lattice cubes along the longest box side");
+  app.add_option("--refine-rounds", rounds,
+                 "local refinement rounds where the per-plane check fails (default 2)");
   app.add_option("--stats", stats, "write counters and timings as JSON");
   app.add_option("--threads", threads, "worker threads (0: all cores; part 1 runs on one)");
   app.add_flag("--quiet", quiet, "no progress on stderr (part 1 prints none)");
@@ -200,12 +205,13 @@ int main(int argc, char** argv) {
     if (mesher != "native")
       throw loft::InvalidInput("--mesher", "unknown mesher '" + mesher + "' (native)");
     if (threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
+    if (rounds < 0) throw loft::InvalidInput("--refine-rounds", "must be >= 0");
     mp.check();
     ::mkdir(outdir.c_str(), 0755);
     struct stat st;
     if (::stat(outdir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
       throw loft::IoError(outdir, 0, "cannot create the output folder");
-    return run(in, outdir, stats, mp);
+    return run(in, outdir, stats, mp, rounds);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "loft-sections: %s\n", e.what());
     return 1;

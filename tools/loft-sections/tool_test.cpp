@@ -120,8 +120,8 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       check(false, std::string("stats.json parses: ") + e.what());
     }
-    for (const char* key : {"planes", "labels", "cells", "tets", "vertices", "cells_per_label_set",
-                            "plane_check", "consistency", "timings_s"})
+    for (const char* key : {"planes", "labels", "cells", "tets", "vertices", "refinement",
+                            "cells_per_label_set", "plane_check", "consistency", "timings_s"})
       check(j.contains(key), std::string("stats has ") + key);
     if (j.contains("cells")) {
       check(j["planes"] == 2, "2 planes");

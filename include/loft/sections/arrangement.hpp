@@ -233,6 +233,8 @@ class PlaneArrangement {
   const Vec3& box_lo() const { return m_lo; }                          ///< lower corner of the box
   const Vec3& box_hi() const { return m_hi; }                          ///< upper corner of the box
   Scalar tolerance() const { return m_eps; }  ///< the absolute tolerance used
+  /// The number of planes.
+  std::size_t num_planes() const { return m_planes.size(); }
   /// Whether plane `k` crosses the interior of the box (planes that do not cut no cell).
   bool crosses_box(int k) const { return m_crosses.at(std::size_t(k)) != 0; }
 

@@ -6,6 +6,7 @@
 #define LOFT_SECTIONS_MESH_LABELS_HPP
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -164,6 +165,80 @@ std::vector<PlaneCheck> section_plane_check(const SectionMesh<Scalar>& m,
     out.push_back(std::move(pc));
   }
   return out;
+}
+
+/// A labelled, checked section mesh (the result of `mesh_and_check`).
+template <class Scalar = double>
+struct SectionMeshing {
+  SectionMesh<Scalar> mesh;         ///< the labelled mesh of the last round
+  std::vector<PlaneCheck> checks;   ///< the per-plane check of the last round
+  int rounds = 0;                   ///< refinement rounds that were run (0: none needed)
+  int curve_resolution = 0;         ///< the curve resolution of the last round (0: none)
+  std::vector<int> refined_planes;  ///< planes whose curves were refined, ascending
+  double time_mesh = 0;             ///< seconds spent meshing, over all rounds
+  double time_labelling = 0;        ///< seconds spent labelling and checking, all rounds
+  /// Whether every plane passed the check.
+  bool ok() const {
+    for (const auto& c : checks)
+      if (!c.ok) return false;
+    return true;
+  }
+};
+
+/// Meshes, labels and checks, refining locally where the per-plane check fails: round 0 meshes
+/// with the mesher's parameters; after a failing round the curves of every failing plane (so
+/// far) are refined, to `curve_resolution = 2 · resolution` in round 1 and twice the previous
+/// value in each further round, and the mesh is rebuilt and re-checked.
+///
+/// \tparam Mesher a mesher policy with `mesh(arrangement, planes, curve_resolution)` and
+///         `params.resolution` (as `NativeMesher`)
+/// \param arr the arrangement of the input
+/// \param in the input
+/// \param mesher the mesher
+/// \param max_rounds refinement rounds at most (>= 0)
+/// \return the mesh and checks of the last round (`ok()` may be false: see `require_plane_check`)
+/// \throws loft::InvalidInput if `max_rounds < 0`; as the mesher
+template <class Scalar, class Mesher>
+SectionMeshing<Scalar> mesh_and_check(const PlaneArrangement<Scalar>& arr,
+                                      const SectionInput<Scalar>& in, const Mesher& mesher,
+                                      int max_rounds = 2) {
+  if (max_rounds < 0) throw InvalidInput("loft::mesh_and_check", "max_rounds must be >= 0");
+  SectionMeshing<Scalar> r;
+  for (int round = 0;; ++round) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r.mesh = mesher.mesh(arr, r.refined_planes, r.curve_resolution);
+    const auto t1 = std::chrono::steady_clock::now();
+    label_section_mesh(r.mesh, in);
+    r.checks = section_plane_check(r.mesh, in);
+    const auto t2 = std::chrono::steady_clock::now();
+    r.time_mesh += std::chrono::duration<double>(t1 - t0).count();
+    r.time_labelling += std::chrono::duration<double>(t2 - t1).count();
+    r.rounds = round;
+    if (r.ok() || round == max_rounds) return r;
+    for (const auto& c : r.checks)
+      if (!c.ok && std::find(r.refined_planes.begin(), r.refined_planes.end(), c.plane) ==
+                       r.refined_planes.end())
+        r.refined_planes.push_back(c.plane);
+    std::sort(r.refined_planes.begin(), r.refined_planes.end());
+    r.curve_resolution =
+        r.curve_resolution == 0 ? 2 * mesher.params.resolution : 2 * r.curve_resolution;
+  }
+}
+
+/// Throws unless every plane passed the check: the message names the first failing plane and
+/// the place.
+/// \param r a result of `mesh_and_check`
+/// \param where prefix of the error (e.g. the file name)
+/// \throws loft::NumericalError naming the plane, the differing labels and the place
+template <class Scalar>
+void require_plane_check(const SectionMeshing<Scalar>& r,
+                         const std::string& where = "loft::sections mesh") {
+  for (const auto& c : r.checks)
+    if (!c.ok)
+      throw NumericalError(where + ": plane " + std::to_string(c.plane),
+                           "the mesh does not have the region topology of the curves (" + c.place +
+                               ") after " + std::to_string(r.rounds) +
+                               " refinement round(s); raise the resolution");
 }
 
 }  // namespace loft

@@ -57,6 +57,12 @@ struct NativeMesherParams {
   /// Lattice cubes along the longest side of the box (the other sides get as many cubes as
   /// keep them closest to cubic), >= 1.
   int resolution = 32;
+  /// Near the curves the mesh is refined until its edges are at most `longest box side /
+  /// curve_resolution` long; 0: no refinement (a uniform lattice). 0 or >= `resolution`.
+  int curve_resolution = 0;
+  /// Grading of the refinement: a tetrahedron whose refinement edge is longer than the curve
+  /// size is bisected while its centroid lies within `length / grading` of a curve. In (0, 2].
+  Scalar grading = Scalar(2);
   /// A lattice or cut vertex closer than `snap ·` box diagonal to a plane counts as on it (no
   /// cut there). In (0, 1e-3].
   Scalar snap = Scalar(1e-9);
@@ -66,6 +72,9 @@ struct NativeMesherParams {
     const std::string w = "loft::NativeMesherParams";
     if (resolution < 1 || resolution > 4096)
       throw InvalidInput(w, "resolution must be in [1, 4096]");
+    if (curve_resolution != 0 && (curve_resolution < resolution || curve_resolution > 65536))
+      throw InvalidInput(w, "curve_resolution must be 0 or in [resolution, 65536]");
+    if (!(grading > 0) || !(grading <= 2)) throw InvalidInput(w, "grading must be in (0, 2]");
     if (!(snap > 0) || !(snap <= Scalar(1e-3))) throw InvalidInput(w, "snap must be in (0, 1e-3]");
   }
 };
@@ -95,19 +104,37 @@ class NativeMesher {
   /// \throws loft::InvalidInput on bad parameters; loft::LogicError if the arrangement is not
   ///         computed; loft::NumericalError if a tetrahedron has no cell
   SectionMesh<Scalar> operator()(const PlaneArrangement<Scalar>& arr) const {
+    std::vector<int> all;
+    if (params.curve_resolution > 0)
+      for (std::size_t k = 0; k < arr.num_planes(); ++k) all.push_back(int(k));
+    return mesh(arr, all, params.curve_resolution);
+  }
+
+  /// Meshes the box, refining only near the curves (arcs) of the planes `refine_planes` until
+  /// the edges there are at most `longest side / curve_resolution` (0: no refinement); the
+  /// per-plane check uses this to refine where it fails.
+  /// \throws as `operator()`
+  SectionMesh<Scalar> mesh(const PlaneArrangement<Scalar>& arr,
+                           const std::vector<int>& refine_planes, int curve_resolution) const {
     params.check();
+    if (curve_resolution != 0 && curve_resolution < params.resolution)
+      throw InvalidInput("loft::NativeMesher", "curve_resolution must be 0 or >= resolution");
     if (arr.info() != Info::Success)
       throw LogicError("loft::NativeMesher", "the arrangement is not computed");
     const Vec3 lo = arr.box_lo(), hi = arr.box_hi(), ext = hi - lo;
     const Scalar h = ext.maxCoeff() / Scalar(params.resolution);
     std::array<int, 3> n;
     for (int d = 0; d < 3; ++d) n[std::size_t(d)] = std::max(1, int(std::lround(ext(d) / h)));
-    const auto grid = grid_tetrahedralization<Scalar>(n[0], n[1], n[2], lo, hi);
-    m_pos.clear();
-    for (Eigen::Index i = 0; i < grid.V.rows(); ++i) m_pos.push_back(grid.V.row(i).transpose());
+    kuhn_lattice(n, lo, hi);
+    if (curve_resolution > 0 && !refine_planes.empty())
+      refine(arr, refine_planes, ext.maxCoeff() / Scalar(curve_resolution), h);
     m_tets.clear();
-    for (Eigen::Index t = 0; t < grid.S.rows(); ++t)
-      m_tets.push_back({grid.S(t, 0), grid.S(t, 1), grid.S(t, 2), grid.S(t, 3)});
+    for (const auto& bt : m_btets) {
+      Tet t = bt.v;
+      if (orient(t) < 0) std::swap(t[2], t[3]);
+      m_tets.push_back(t);
+    }
+    m_btets.clear();
     m_planes.assign(m_pos.size(), {});
     const Scalar eps = params.snap * ext.norm();
     const std::size_t np = arr.cells().empty() ? 0 : arr.cells()[0].signs.size();
@@ -119,6 +146,183 @@ class NativeMesher {
 
  private:
   using Tet = std::array<int, 4>;
+  // a tetrahedron for bisection: vertices in Maubach order, refinement edge (v[0], v[tag])
+  struct BTet {
+    Tet v;
+    int tag;
+    bool settled = false;  // checked against the size rule and kept; children start unsettled
+  };
+
+  // the Kuhn tetrahedra of the lattice, vertices along the monotone path of each cube, tag 3
+  void kuhn_lattice(const std::array<int, 3>& n, const Vec3& lo, const Vec3& hi) const {
+    const int sx = 1, sy = n[0] + 1, sz = (n[0] + 1) * (n[1] + 1);
+    m_pos.assign(std::size_t(sz) * std::size_t(n[2] + 1), Vec3::Zero());
+    for (int k = 0; k <= n[2]; ++k)
+      for (int j = 0; j <= n[1]; ++j)
+        for (int i = 0; i <= n[0]; ++i)
+          m_pos[std::size_t(i * sx + j * sy + k * sz)] =
+              Vec3(lo(0) + (hi(0) - lo(0)) * Scalar(i) / Scalar(n[0]),
+                   lo(1) + (hi(1) - lo(1)) * Scalar(j) / Scalar(n[1]),
+                   lo(2) + (hi(2) - lo(2)) * Scalar(k) / Scalar(n[2]));
+    static constexpr int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                                        {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    const int step[3] = {sx, sy, sz};
+    m_btets.clear();
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i)
+          for (const auto& p : perms) {
+            BTet t;
+            t.v[0] = i * sx + j * sy + k * sz;
+            for (int a = 0; a < 3; ++a) t.v[std::size_t(a + 1)] = t.v[std::size_t(a)] + step[p[a]];
+            t.tag = 3;
+            m_btets.push_back(t);
+          }
+  }
+
+  static std::uint64_t ekey(int a, int b) {
+    if (a > b) std::swap(a, b);
+    return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+  }
+
+  // Maubach bisection of t into two children appended to out
+  void bisect(const BTet& t, std::vector<BTet>& out,
+              std::unordered_map<std::uint64_t, int>& mid) const {
+    const int k = t.tag;
+    const int a = t.v[0], b = t.v[std::size_t(k)];
+    auto it = mid.find(ekey(a, b));
+    int z;
+    if (it != mid.end()) {
+      z = it->second;
+    } else {
+      z = int(m_pos.size());
+      const int lo = std::min(a, b), hi = std::max(a, b);
+      m_pos.push_back((m_pos[std::size_t(lo)] + m_pos[std::size_t(hi)]) / 2);
+      mid.emplace(ekey(a, b), z);
+    }
+    // the children and the tets around (a, b) may have bisected edges: check them next
+    m_touched.resize(m_pos.size(), 0);
+    m_touched[std::size_t(z)] = 1;
+    for (int v : t.v) m_touched[std::size_t(v)] = 1;
+    const int nt = k > 1 ? k - 1 : 3;
+    BTet c1, c2;
+    // c1 = (x0, ..., x_{k-1}, z, x_{k+1}, ..., x3); c2 = (x1, ..., x_k, z, x_{k+1}, ..., x3)
+    for (int i = 0; i < 4; ++i) {
+      c1.v[std::size_t(i)] = i < k ? t.v[std::size_t(i)] : i == k ? z : t.v[std::size_t(i)];
+      c2.v[std::size_t(i)] = i < k ? t.v[std::size_t(i + 1)] : i == k ? z : t.v[std::size_t(i)];
+    }
+    c1.tag = c2.tag = nt;
+    out.push_back(c1);
+    out.push_back(c2);
+  }
+
+  // bisects the tetrahedra near the arcs of the arrangement until their refinement edges are
+  // at most hc there (graded), keeping the mesh conforming (no edge of a tet is bisected)
+  void refine(const PlaneArrangement<Scalar>& arr, const std::vector<int>& planes, Scalar hc,
+              Scalar h0) const {
+    // the curve segments in buckets of side h0
+    std::vector<std::pair<Vec3, Vec3>> segs;
+    for (const auto& arc : arr.arcs()) {
+      if (std::find(planes.begin(), planes.end(), arc.plane) == planes.end()) continue;
+      const Eigen::Index np = arc.points.rows();
+      for (Eigen::Index r = 0; r + (arc.closed ? 0 : 1) < np; ++r)
+        segs.push_back({arc.points.row(r).transpose(), arc.points.row((r + 1) % np).transpose()});
+    }
+    if (segs.empty()) return;
+    const Vec3 lo = arr.box_lo();
+    const Vec3 ext = arr.box_hi() - lo;
+    std::array<int, 3> nb;
+    for (int d = 0; d < 3; ++d) nb[std::size_t(d)] = std::max(1, int(std::ceil(ext(d) / h0)));
+    auto cell = [&](const Vec3& x, int d) {
+      return std::clamp(int(std::floor((x(d) - lo(d)) / h0)), 0, nb[std::size_t(d)] - 1);
+    };
+    const std::size_t nbuckets = static_cast<std::size_t>(nb[0]) * static_cast<std::size_t>(nb[1]) *
+                                 static_cast<std::size_t>(nb[2]);
+    std::vector<std::vector<int>> bucket(nbuckets);
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      const Vec3 a = segs[i].first.cwiseMin(segs[i].second);
+      const Vec3 b = segs[i].first.cwiseMax(segs[i].second);
+      for (int z = cell(a, 2); z <= cell(b, 2); ++z)
+        for (int y = cell(a, 1); y <= cell(b, 1); ++y)
+          for (int x = cell(a, 0); x <= cell(b, 0); ++x)
+            bucket[std::size_t(x + nb[0] * (y + nb[1] * z))].push_back(int(i));
+    }
+    auto near = [&](const Vec3& p, Scalar r) {
+      const Vec3 a = p - Vec3::Constant(r), b = p + Vec3::Constant(r);
+      for (int z = cell(a, 2); z <= cell(b, 2); ++z)
+        for (int y = cell(a, 1); y <= cell(b, 1); ++y)
+          for (int x = cell(a, 0); x <= cell(b, 0); ++x)
+            for (int i : bucket[std::size_t(x + nb[0] * (y + nb[1] * z))]) {
+              const Vec3& s0 = segs[std::size_t(i)].first;
+              const Vec3 ab = segs[std::size_t(i)].second - s0;
+              const Scalar l2 = ab.squaredNorm();
+              const Scalar t =
+                  l2 > 0 ? std::clamp((p - s0).dot(ab) / l2, Scalar(0), Scalar(1)) : Scalar(0);
+              if ((s0 + t * ab - p).norm() <= r) return true;
+            }
+      return false;
+    };
+    std::unordered_map<std::uint64_t, int> mid;
+    for (int level = 0; level < 64; ++level) {
+      // mark by the size rule
+      std::vector<BTet> next;
+      next.reserve(m_btets.size() + m_btets.size() / 2);
+      bool any = false;
+      for (const BTet& t : m_btets) {
+        const Vec3& a = m_pos[std::size_t(t.v[0])];
+        const Scalar len = (m_pos[std::size_t(t.v[std::size_t(t.tag)])] - a).norm();
+        bool split = false;
+        if (!t.settled && len > hc * Scalar(1.0001)) {
+          Vec3 c = Vec3::Zero();
+          for (int v : t.v) c += m_pos[std::size_t(v)];
+          c /= 4;
+          split = near(c, len / params.grading + len);
+        }
+        if (split) {
+          bisect(t, next, mid);
+          any = true;
+        } else {
+          next.push_back(t);
+          next.back().settled = true;  // same size and place: the rule keeps it later too
+        }
+      }
+      m_btets.swap(next);
+      if (!any) break;
+      // closure: bisect every tetrahedron that has a bisected edge, in place (a child replaces
+      // its parent and is checked again at once; the other child is appended)
+      std::vector<BTet> kids;
+      for (int pass = 0;; ++pass) {
+        if (pass > 1000)
+          throw NumericalError("loft::NativeMesher", "the bisection closure does not terminate");
+        bool changed = false;
+        std::vector<char> touched;
+        touched.swap(m_touched);
+        touched.resize(m_pos.size(), 0);
+        auto flagged = [&](int v) {
+          return touched[std::size_t(v)] ||
+                 (std::size_t(v) < m_touched.size() && m_touched[std::size_t(v)]);
+        };
+        for (std::size_t i = 0; i < m_btets.size(); ++i) {
+          const BTet t = m_btets[i];
+          if (!flagged(t.v[0]) && !flagged(t.v[1]) && !flagged(t.v[2]) && !flagged(t.v[3]))
+            continue;
+          bool hanging = false;
+          for (int x = 0; x < 4 && !hanging; ++x)
+            for (int y = x + 1; y < 4 && !hanging; ++y)
+              hanging = mid.count(ekey(t.v[std::size_t(x)], t.v[std::size_t(y)])) > 0;
+          if (!hanging) continue;
+          kids.clear();
+          bisect(t, kids, mid);
+          m_btets[i] = kids[0];
+          m_btets.push_back(kids[1]);
+          changed = true;
+          --i;  // check the first child again
+        }
+        if (!changed) break;
+      }
+      m_touched.assign(m_pos.size(), 0);
+    }
+  }
 
   Scalar orient(const Tet& t) const {
     const Vec3& a = m_pos[std::size_t(t[0])];
@@ -330,6 +534,8 @@ class NativeMesher {
 
   // scratch state of one call (the mesher is not reentrant across threads)
   mutable std::vector<Vec3> m_pos;
+  mutable std::vector<BTet> m_btets;
+  mutable std::vector<char> m_touched;
   mutable std::vector<Tet> m_tets;
   mutable std::vector<std::vector<int>> m_planes;
 };
