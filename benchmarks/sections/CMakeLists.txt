@@ -1,0 +1,3 @@
+# Cross-section reconstruction, part 1: each stage on the shipped Multitopo inputs (mug, liver).
+# Run with --benchmark_out=sections.json --benchmark_out_format=json to write JSON.
+loft_add_benchmark(bench_sections sections.cpp)

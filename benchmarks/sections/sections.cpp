@@ -1,0 +1,87 @@
+// The stages of loft-sections part 1 on the shipped Multitopo inputs: read + checks +
+// consistency report, plane arrangement, and mesh + labelling + per-plane check with local
+// refinement (the defaults of loft-sections). The published program's whole run took 26 s (mug)
+// and 3 min (liver) on this machine.
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <string>
+
+#include "loft/io/contour.hpp"
+#include "loft/sections.hpp"
+
+namespace {
+std::string shipped(const char* name) {
+  const std::string file =
+      std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/Multitopo/data/" + name + ".contour";
+  std::ifstream probe(file);
+  return probe ? file : std::string();
+}
+
+void read_and_check(benchmark::State& state, const char* name) {
+  const std::string file = shipped(name);
+  if (file.empty()) {
+    state.SkipWithError("shipped data absent");
+    return;
+  }
+  for (auto _ : state) {
+    const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
+    const auto rep = loft::section_consistency(in);
+    benchmark::DoNotOptimize(rep.lines.data());
+  }
+}
+
+void arrangement(benchmark::State& state, const char* name) {
+  const std::string file = shipped(name);
+  if (file.empty()) {
+    state.SkipWithError("shipped data absent");
+    return;
+  }
+  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
+  std::size_t cells = 0;
+  for (auto _ : state) {
+    loft::PlaneArrangement<double> arr;
+    arr.compute(in);
+    cells = arr.cells().size();
+    benchmark::ClobberMemory();
+  }
+  state.counters["cells"] = double(cells);
+}
+
+// state.range(0): refinement rounds (0: the uniform lattice only)
+void mesh(benchmark::State& state, const char* name) {
+  const std::string file = shipped(name);
+  if (file.empty()) {
+    state.SkipWithError("shipped data absent");
+    return;
+  }
+  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
+  loft::PlaneArrangement<double> arr;
+  arr.compute(in);
+  const loft::NativeMesher<double> mesher;  // resolution 32
+  loft::SectionMeshing<double> r;
+  for (auto _ : state) {
+    r = loft::mesh_and_check(arr, in, mesher, int(state.range(0)));
+    benchmark::ClobberMemory();
+  }
+  state.counters["tets"] = r.mesh.num_tets();
+  state.counters["vertices"] = r.mesh.num_vertices();
+  state.counters["rounds"] = r.rounds;
+  state.counters["ok"] = r.ok();
+  state.counters["mesh_s"] = r.time_mesh;
+  state.counters["labelling_s"] = r.time_labelling;
+}
+}  // namespace
+
+BENCHMARK_CAPTURE(read_and_check, mug, "mug")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(read_and_check, liver, "liver")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(arrangement, mug, "mug")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(arrangement, liver, "liver")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(mesh, mug, "mug")->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(mesh, liver, "liver")
+    ->Arg(0)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+BENCHMARK_MAIN();
