@@ -361,3 +361,36 @@ TEST_CASE("NativeMesher: shipped mug conforms", "[sections][mesh][data]") {
           loft::plane_label_at(in.network.planes[std::size_t(vp[0])], V3(m.V.row(v).transpose())));
   }
 }
+
+TEST_CASE("mesh_and_check: the shipped liver passes at the defaults", "[sections][mesh][data]") {
+  const std::string file = sections_test::multitopo_contour("liver");
+  if (file.empty()) {
+    WARN("shared data absent (LOFT_SHARED_DIR): skipping liver");
+    return;
+  }
+  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
+  Arr a;
+  a.compute(in);
+  const auto r = loft::mesh_and_check(a, in, loft::NativeMesher<double>());
+  CHECK(r.ok());
+  CHECK(r.rounds == 1);  // plane 1 fails on the uniform lattice (label 3), passes refined
+  CHECK(r.refined_planes == std::vector<int>{1});
+  for (const auto& c : r.checks) CHECK(c.mesh == c.input);
+  // every plane vertex carries the input label at its point: on one plane by point location,
+  // on a line the label of its lowest plane, which the other plane agrees with except at the
+  // label conflicts that the consistency tolerance allows
+  int disagree = 0;
+  for (int v = 0; v < r.mesh.num_vertices(); ++v) {
+    const auto& vp = r.mesh.vertex_planes[std::size_t(v)];
+    const V3 x = r.mesh.V.row(v).transpose();
+    if (vp.empty()) continue;
+    CHECK(r.mesh.vertex_label(v) == loft::plane_label_at(in.network.planes[std::size_t(vp[0])], x));
+    bool differs = false;
+    for (std::size_t i = 1; i < vp.size(); ++i)
+      differs |=
+          loft::plane_label_at(in.network.planes[std::size_t(vp[i])], x) != r.mesh.vertex_label(v);
+    disagree += differs;
+  }
+  CHECK(disagree == r.mesh.label_conflicts);
+  CHECK(disagree <= 2);
+}
