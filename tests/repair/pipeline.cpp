@@ -647,6 +647,43 @@ TEST_CASE("repair: a label reaching the domain boundary still gives closed curve
   CHECK(loft_test::line_crossings(repair.result()).unmatched == 0);
 }
 
+// newliver at sizes relative to its diagonal D = 2.973 (step 0.01 D, area 1e-4 D^2, the default
+// lambda 0.001: what loft-repair does without parameters): CGAL leaves unshared Steiner points on
+// lines, and curves cross the lines on edges split by them. Their function values are the
+// interpolation between the shared vertices around them, and the crossings on the split edges
+// are the common points, so the agreement is exact there too.
+TEST_CASE("repair: newliver at relative sizes agrees exactly on its lines",
+          "[repair][pipeline][data][agree]") {
+  const std::string file = loft_test::shipped_contour("newliver");
+  if (file.empty()) {
+    WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
+    return;
+  }
+  if (std::getenv("LOFT_SANITIZER_BUILD")) {
+    WARN("newliver at relative sizes skipped under the sanitizer build (~30 s)");
+    return;
+  }
+  const auto net = loft::read_contour<double>(file);
+  loft::RepairParams<double> p;
+  p.step = 0.029731031391724373;    // 0.01 D
+  p.max_area = 0.0008839342276157;  // 1e-4 D^2
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, p);
+  const auto& s = repair.stats();
+  CHECK(s.inconsistent_after == 0);
+  CHECK(s.unshared_line_points > 0);
+  const auto steiner = loft::line_steiner_points(repair.discretization());
+  int on_lines = 0;
+  for (const auto& plane : steiner)
+    for (const auto& seg : plane) on_lines += seg.first >= 0;
+  CHECK(on_lines == s.unshared_line_points);
+  const auto cross = loft_test::line_crossings(repair.result());
+  CHECK(cross.on_line > 0);
+  CHECK(cross.unmatched == 0);
+  CHECK(cross.edge_crossings == 0);
+  CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
+}
+
 TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
   const std::string file = loft_test::shipped_contour("Bermano");
   if (file.empty()) {

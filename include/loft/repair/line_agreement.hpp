@@ -33,7 +33,51 @@ struct LineCrossingPoints {
   /// Line edges whose ends are inconsistent (the planes disagree on a label there); they get no
   /// common point (each plane keeps its own, so the curves may disagree there).
   int skipped = 0;
+  /// Per plane and mesh vertex, `line_steiner_points`: for an unshared vertex on a line, the
+  /// line edge `(g1, g2)` it splits; `(-1, -1)` otherwise.
+  std::vector<std::vector<std::pair<int, int>>> steiner;
 };
+
+/// The vertices that the triangulator put on an intersection line and the discretisation could
+/// not share with the other planes (`Discretization::unshared_line_points`): per plane and mesh
+/// vertex, the two consecutive shared vertices `(g1, g2)`, `g1 < g2`, of the line between which
+/// it lies; `(-1, -1)` for every other vertex. A vertex is on a line if it is within `1e-7` of the
+/// plane's domain diagonal from it (the discretisation's own test).
+template <class Scalar>
+std::vector<std::vector<std::pair<int, int>>> line_steiner_points(
+    const Discretization<Scalar>& disc) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  std::vector<std::vector<std::pair<int, int>>> out(disc.planes.size());
+  for (std::size_t p = 0; p < disc.planes.size(); ++p) {
+    const auto& pm = disc.planes[p];
+    out[p].assign(std::size_t(pm.vertices.rows()), {-1, -1});
+    if (pm.vertices.rows() == 0) continue;
+    const auto P = pm.positions();
+    const Scalar tol = Scalar(1e-7) * (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm();
+    for (const auto& line : disc.lines) {
+      if ((line.plane_a != int(p) && line.plane_b != int(p)) || line.points.size() < 2) continue;
+      const Vec3 x0 = disc.points.row(line.points.front()).transpose();
+      Vec3 d = disc.points.row(line.points.back()).transpose() - x0;
+      if (!(d.norm() > 0)) continue;
+      d.normalize();
+      std::vector<Scalar> t(line.points.size());
+      for (std::size_t k = 0; k < t.size(); ++k)
+        t[k] = d.dot(disc.points.row(line.points[k]).transpose() - x0);
+      for (Eigen::Index v = 0; v < pm.vertices.rows(); ++v) {
+        if (pm.shared[std::size_t(v)] >= 0 || out[p][std::size_t(v)].first >= 0) continue;
+        const Vec3 r = P.row(v).transpose() - x0;
+        const Scalar tv = d.dot(r);
+        if ((r - tv * d).norm() > tol || !(tv > t.front()) || !(tv < t.back())) continue;
+        const std::size_t k =
+            std::size_t(std::upper_bound(t.begin(), t.end(), tv) - t.begin());  // t[k-1] <= tv
+        if (k == 0 || k >= t.size()) continue;
+        const int g1 = line.points[k - 1], g2 = line.points[k];
+        out[p][std::size_t(v)] = {std::min(g1, g2), std::max(g1, g2)};
+      }
+    }
+  }
+  return out;
+}
 
 /// Gives every vertex on the boundary of a plane's domain its input label, so that the output
 /// curves are closed: where the repair's change lets another label reach the domain boundary,
@@ -102,7 +146,11 @@ int keep_boundary_labels(const Discretization<Scalar>& disc, const std::vector<M
 /// the holders' values (the common label keeps the largest mean: a label that is largest on
 /// every plane is largest in the sum). A label present on some holders only is moved by the same
 /// amount as the largest value of its plane and kept strictly below it, so no vertex label
-/// changes. Inconsistent shared vertices are left as they are.
+/// changes. Inconsistent shared vertices are left as they are. Then every unshared vertex that
+/// the triangulator put on a line (`line_steiner_points`) between consistent shared vertices
+/// `g1`, `g2` gets the linear interpolation of its plane's values at them, with the labels other
+/// than those of `g1` and `g2` kept strictly below, so that along the line each plane's function
+/// is the same linear interpolation as in the planes without that vertex.
 ///
 /// \param disc the discretisation (`holders`)
 /// \param F per plane, `#V × n` functions (`−∞` for labels absent on the plane), changed in place
@@ -157,6 +205,50 @@ int agree_on_shared_vertices(const Discretization<Scalar>& disc, std::vector<Mat
         else
           x = std::min(x - pmax + cmax, below);
       }
+    }
+  }
+  // unshared vertices on lines: the linear interpolation between the shared vertices around them
+  const auto steiner = line_steiner_points(disc);
+  auto label_at = [&](const Matrix& Fp, Eigen::Index v) {
+    int best = 0;
+    for (Eigen::Index i = 1; i < Fp.cols(); ++i)
+      if (Fp(v, i) > Fp(v, best)) best = int(i);
+    return best;
+  };
+  for (std::size_t p = 0; p < steiner.size(); ++p) {
+    const auto& pm = disc.planes[p];
+    auto& Fp = F[p];
+    for (Eigen::Index v = 0; v < pm.vertices.rows(); ++v) {
+      const auto seg = steiner[p][std::size_t(v)];
+      if (seg.first < 0) continue;
+      int v1 = -1, v2 = -1;
+      bool consistent = true;
+      for (int end = 0; end < 2; ++end) {
+        const auto& hs = disc.holders[std::size_t(end == 0 ? seg.first : seg.second)];
+        int mine = -1, l0 = -1;
+        for (const auto& h : hs) {
+          const int l = label_at(F[std::size_t(h.first)], h.second);
+          if (l0 < 0) l0 = l;
+          consistent = consistent && l == l0;
+          if (h.first == int(p)) mine = h.second;
+        }
+        (end == 0 ? v1 : v2) = mine;
+      }
+      if (!consistent || v1 < 0 || v2 < 0) continue;
+      const Eigen::Matrix<Scalar, 2, 1> a = pm.vertices.row(v1).transpose(),
+                                        b = pm.vertices.row(v2).transpose(),
+                                        x = pm.vertices.row(v).transpose();
+      const Scalar len = (b - a).norm();
+      if (!(len > 0)) continue;
+      const Scalar t = std::clamp((x - a).norm() / len, Scalar(0), Scalar(1));
+      const int i = label_at(Fp, v1), j = label_at(Fp, v2);
+      for (Eigen::Index k = 0; k < Fp.cols(); ++k)
+        if (std::isfinite(double(Fp(v, k)))) Fp(v, k) = (Scalar(1) - t) * Fp(v1, k) + t * Fp(v2, k);
+      const Scalar top = std::max(Fp(v, i), Fp(v, j));
+      const Scalar below = top - Scalar(1e-12) * (Scalar(1) + std::abs(top));
+      for (Eigen::Index k = 0; k < Fp.cols(); ++k)
+        if (k != i && k != j && std::isfinite(double(Fp(v, k))))
+          Fp(v, k) = std::min(Fp(v, k), below);
     }
   }
   return left;
@@ -221,6 +313,7 @@ LineCrossingPoints<Scalar> line_crossing_points(const Discretization<Scalar>& di
       const Eigen::Matrix<Scalar, 3, 1> b = disc.points.row(g2).transpose();
       out.points[{g1, g2}] = (Scalar(1) - t) * a + t * b;
     }
+  out.steiner = line_steiner_points(disc);
   return out;
 }
 
@@ -263,12 +356,29 @@ CurvePlane<Scalar> extract_agreeing_curves(const Discretization<Scalar>& disc, i
   // the common crossing of each point on a line edge
   std::vector<const Vec3*> common(std::size_t(nq), nullptr);
   auto shared = [&](int v) { return pm.shared[std::size_t(v)]; };
+  const std::pair<int, int> none(-1, -1);
+  auto steiner = [&](int v) {
+    const auto& st = crossings.steiner;
+    return std::size_t(plane) < st.size() && std::size_t(v) < st[std::size_t(plane)].size()
+               ? st[std::size_t(plane)][std::size_t(v)]
+               : none;
+  };
+  // the line edge (g1, g2) that holds the mesh edge (a, b), through unshared line vertices
+  auto line_edge = [&](int a, int b) {
+    const int ga = shared(a), gb = shared(b);
+    if (ga >= 0 && gb >= 0) return std::make_pair(std::min(ga, gb), std::max(ga, gb));
+    const auto sa = steiner(a), sb = steiner(b);
+    if (ga >= 0 && sb.first >= 0) return ga == sb.first || ga == sb.second ? sb : none;
+    if (gb >= 0 && sa.first >= 0) return gb == sa.first || gb == sa.second ? sa : none;
+    if (sa.first >= 0 && sa == sb) return sa;
+    return none;
+  };
   for (Eigen::Index q = 0; q < nq; ++q) {
     const auto& pr = iface.primal[std::size_t(q)];
     if (pr.dimension != 1) continue;
-    const int ga = shared(pr.vertices[0]), gb = shared(pr.vertices[1]);
-    if (ga < 0 || gb < 0) continue;
-    auto it = crossings.points.find({std::min(ga, gb), std::max(ga, gb)});
+    const auto key = line_edge(pr.vertices[0], pr.vertices[1]);
+    if (key.first < 0) continue;
+    auto it = crossings.points.find(key);
     if (it == crossings.points.end()) continue;
     common[std::size_t(q)] = &it->second;
     iface.vertices.row(q) = pm.to_plane(it->second).transpose();
@@ -307,13 +417,18 @@ CurvePlane<Scalar> extract_agreeing_curves(const Discretization<Scalar>& disc, i
       w[2] = (e1.x() * r.y() - e1.y() * r.x()) / den;
       w[0] = 1 - w[1] - w[2];
     }
-    // the vertices carrying the point; on a line if they are shared and on one line
+    // the vertices carrying the point; on a line if they are on one line (shared, or unshared
+    // points of a line)
     int sup[3], ns = 0;
     for (int k = 0; k < m; ++k)
-      if (w[k] > min_fraction / 10) sup[ns++] = shared(pr.vertices[std::size_t(k)]);
+      if (w[k] > min_fraction / 10) sup[ns++] = pr.vertices[std::size_t(k)];
     bool on_line = ns >= 1 && ns <= 2;
-    for (int k = 0; k < ns; ++k) on_line = on_line && sup[k] >= 0;
-    if (on_line && ns == 2) on_line = same_line(sup[0], sup[1]);
+    for (int k = 0; k < ns; ++k)
+      on_line = on_line && (shared(sup[k]) >= 0 || steiner(sup[k]).first >= 0);
+    if (on_line && ns == 2)
+      on_line = shared(sup[0]) >= 0 && shared(sup[1]) >= 0
+                    ? same_line(shared(sup[0]), shared(sup[1]))
+                    : line_edge(sup[0], sup[1]).first >= 0;
     if (!on_line) continue;
     Vec2 centre = Vec2::Zero();
     for (int k = 0; k < m; ++k) centre += P[k];
