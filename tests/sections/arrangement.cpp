@@ -414,6 +414,21 @@ TEST_CASE("PlaneArrangement: shipped inputs", "[sections][arrangement][data]") {
     a.compute(in);
     CHECK(a.cells().size() == nc.second);
     check_invariants(a);
+    // brute force: the sign vectors met on a 48^3 grid of points are exactly the cells'
+    std::set<std::vector<signed char>> seen, cells;
+    for (const auto& c : a.cells()) cells.insert(c.signs);
+    const int n = 48;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) {
+          const V3 t((i + 0.5) / n, (j + 0.5) / n, (k + 0.5) / n);
+          const V3 x = a.box_lo() + t.cwiseProduct(a.box_hi() - a.box_lo());
+          std::vector<signed char> sg;
+          for (const auto& p : in.network.planes)
+            sg.push_back(p.normal.dot(x) >= p.offset ? 1 : -1);
+          seen.insert(sg);
+        }
+    CHECK(seen == cells);
     check_arcs(a, in.network.planes);
   }
 }
