@@ -684,6 +684,62 @@ TEST_CASE("repair: newliver at relative sizes agrees exactly on its lines",
   CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
 }
 
+// issue 14, part 3: sizes relative to the input (loft-repair's defaults)
+TEST_CASE("repair: step and area relative to the input's size", "[repair][pipeline]") {
+  auto net = loft_test::nested_network(0.05, 1);
+  const double D = loft_test::network_diagonal(net);
+  CHECK(loft::curve_network_diagonal(net) == Approx(D).epsilon(1e-12));
+  loft::RepairParams<double> base;
+  base.lambda = 0.004;
+  const auto p = loft::with_relative_sizes(base, net);
+  CHECK(p.step == Approx(0.01 * D).epsilon(1e-12));
+  CHECK(p.max_area == Approx(1e-4 * D * D).epsilon(1e-12));
+  CHECK(p.lambda == 0.004);  // other fields kept
+  // the same shape in other units gets the same discretisation relative to its size
+  auto big = net;
+  for (auto& plane : big.planes) {
+    plane.vertices *= 30;
+    plane.offset *= 30;
+  }
+  const auto q = loft::with_relative_sizes(base, big);
+  CHECK(q.step == Approx(30 * p.step).epsilon(1e-12));
+  CHECK(q.max_area == Approx(900 * p.max_area).epsilon(1e-12));
+  loft::RelativeSizes<double> rel;
+  rel.step = 0.02;
+  rel.max_area = 0;
+  const auto r = loft::with_relative_sizes(base, net, rel);
+  CHECK(r.step == Approx(0.02 * D).epsilon(1e-12));
+  CHECK(r.max_area == 0);  // no bound
+  rel.step = 0;
+  CHECK_THROWS_AS(loft::with_relative_sizes(base, net, rel), loft::InvalidInput);
+  CHECK_THROWS_AS(loft::with_relative_sizes(base, loft::CurveNetwork<double>{}),
+                  loft::InvalidInput);
+}
+
+// Bermano with no parameter but the defaults (relative sizes, lambda 0.001, the CGAL quality
+// bound 0.125), as `loft-repair -i Bermano.contour -o out.contour` runs it: consistent, exact on
+// the lines.
+TEST_CASE("repair: shipped Bermano data at the default parameters", "[repair][pipeline][data]") {
+  const std::string file = loft_test::shipped_contour("Bermano");
+  if (file.empty()) {
+    WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
+    return;
+  }
+  if (std::getenv("LOFT_SANITIZER_BUILD")) {
+    WARN("Bermano at the default parameters skipped under the sanitizer build");
+    return;
+  }
+  const auto net = loft::read_contour<double>(file);
+  const auto p = loft::with_relative_sizes(loft::RepairParams<double>{}, net);
+  CHECK(p.step == Approx(0.01 * loft_test::network_diagonal(net)));
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair(loft::CgalTriangulator{0.125});
+  repair.compute(net, p);
+  CHECK(repair.stats().inconsistent_before > 0);
+  CHECK(repair.stats().inconsistent_after == 0);
+  CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
+  CHECK(loft_test::line_crossings(repair.result()).unmatched == 0);
+}
+
 TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
   const std::string file = loft_test::shipped_contour("Bermano");
   if (file.empty()) {

@@ -148,6 +148,10 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
     j["line_edges_skipped"] = s.line_edges_skipped;
     j["boundary_labels_kept"] = s.boundary_labels_kept;
     j["qp_backend"] = backend_name;
+    j["diagonal"] = loft::curve_network_diagonal(net);
+    j["step"] = params.step;
+    j["max_area"] = params.max_area;
+    j["lambda"] = params.lambda;
     const auto r0 = std::chrono::steady_clock::now();
     try {
       const auto report = loft::repair_report(net, repair.result(), s.labels);
@@ -204,19 +208,49 @@ int main(int argc, char** argv) {
   loft::RepairParams<double> params;
   bool quiet = false;
   double shape_bound = 0.125;
+  loft::RelativeSizes<double> rel;
+  double step = 0, max_area = 0;
+  app.footer(
+      "D is the bounding-box diagonal of all curve vertices of the input: without --step and "
+      "--max-area the discretisation follows the input's size (step 0.01 D, area 1e-4 D^2), "
+      "whatever its unit. The published parameters of the shipped inputs are Bermano: --step "
+      "0.5 --max-area 1 --lambda 0.005 --shape-bound 0, newliver: --step 0.03 --max-area 0.001 "
+      "--lambda 0.005.");
   app.add_option("-i,--input", in, "input .contour file")->required();
   app.add_option("-o,--output", out, "output .contour file")->required();
-  app.add_option("--lambda", params.lambda, "weight lambda of the magnitude term (eq. 3.2)");
-  app.add_option("--step", params.step, "sampling step along intersection lines");
-  app.add_option("--max-area", params.max_area, "largest triangle area (<= 0: none)");
-  app.add_option("--eta", params.eta, "fraction of line vertices added to the reduced set");
-  app.add_option("--max-iter", params.max_iterations, "greedy label flips at most");
-  app.add_option("--threads", params.threads, "worker threads (0: all cores)");
-  app.add_option("--qp", qp, "QP backend")->check(CLI::IsMember({"active-set", "admm"}));
+  app.add_option("--lambda", params.lambda,
+                 "weight lambda of the magnitude term (eq. 3.2; absolute, not scaled with D)")
+      ->capture_default_str();
+  auto* step_opt = app.add_option(
+      "--step", step,
+      "sampling step along intersection lines, in input units (default: see --step-fraction)");
+  auto* step_rel =
+      app.add_option("--step-fraction", rel.step, "without --step: the step as a fraction of D")
+          ->capture_default_str();
+  auto* area_opt =
+      app.add_option("--max-area", max_area,
+                     "largest triangle area, in squared input units, <= 0: none (default: see "
+                     "--area-fraction)");
+  auto* area_rel = app.add_option("--area-fraction", rel.max_area,
+                                  "without --max-area: the largest area as a fraction of D^2, <= "
+                                  "0: none")
+                       ->capture_default_str();
+  step_opt->excludes(step_rel);
+  area_opt->excludes(area_rel);
+  app.add_option("--eta", params.eta, "fraction of line vertices added to the reduced set")
+      ->capture_default_str();
+  app.add_option("--max-iter", params.max_iterations, "greedy label flips at most per run")
+      ->capture_default_str();
+  app.add_option("--threads", params.threads, "worker threads (0: all cores)")
+      ->capture_default_str();
+  app.add_option("--qp", qp, "QP backend")
+      ->check(CLI::IsMember({"active-set", "admm"}))
+      ->capture_default_str();
   app.add_option("--obj", obj, "write the repaired curves as OBJ polylines");
   app.add_option("--stats", stats, "write counters and timings as JSON");
   app.add_option("--shape-bound", shape_bound,
-                 "CGAL mesh shape bound (0.125 ~ 20.7 degrees; 0: no quality refinement)");
+                 "CGAL mesh shape bound (0.125 ~ 20.7 degrees; 0: no quality refinement)")
+      ->capture_default_str();
   bool keep_topology = false;
   app.add_flag("--region-moves", params.region_moves,
                "greedy: also grow/shrink labels over whole planes (stronger, slower search)");
@@ -232,7 +266,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    params.check();
+    rel.check();
     if (!(shape_bound >= 0) || !std::isfinite(shape_bound))
       throw loft::InvalidInput("--shape-bound", "must be >= 0 and finite");
     if (params.threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
@@ -244,6 +278,11 @@ int main(int argc, char** argv) {
         return true;
       };
     const auto net = loft::read_contour<double>(in);
+    // sizes relative to the input unless given in input units
+    params = loft::with_relative_sizes(params, net, rel);
+    if (*step_opt) params.step = step;
+    if (*area_opt) params.max_area = max_area;
+    params.check();
     const int rc = qp == "admm" ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp,
                                                             shape_bound, keep_topology)
                                 : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp,

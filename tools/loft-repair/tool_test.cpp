@@ -251,6 +251,65 @@ int main(int argc, char** argv) {
     }
   }
 
+  // issue 14, part 3: without --step and --max-area the sizes follow the input (step 0.01 D,
+  // area 1e-4 D^2, D the bounding-box diagonal of the curve vertices, computed here from the
+  // file); the effective values are in STATS.json; --step overrides, --step with
+  // --step-fraction is a command-line error; --help names the defaults
+  {
+    const auto input = loft::read_contour<double>(in);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (const auto& p : input.planes)
+      for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+        lo = lo.cwiseMin(p.vertices.row(i).transpose());
+        hi = hi.cwiseMax(p.vertices.row(i).transpose());
+      }
+    const double D = (hi - lo).norm();
+    const std::string st3 = dir + "/stats_relative.json";
+    std::remove(st3.c_str());
+    const Run rr = run(tool, dir,
+                       "-i \"" + in + "\" -o \"" + out + "\" --stats \"" + st3 +
+                           "\" --quiet --lambda 0.005 --threads 1");
+    check(rr.code == 0,
+          "relative sizes: exit code " + std::to_string(rr.code) + ", stderr [" + rr.err + "]");
+    nlohmann::json r;
+    try {
+      r = nlohmann::json::parse(read_all(st3));
+    } catch (const std::exception& e) {
+      check(false, std::string("relative sizes: STATS.json does not parse: ") + e.what());
+    }
+    check(std::abs(r.value("step", 0.0) - 0.01 * D) <= 1e-12 * D,
+          "relative sizes: step " + std::to_string(r.value("step", 0.0)) +
+              " = 0.01 D = " + std::to_string(0.01 * D));
+    check(std::abs(r.value("max_area", 0.0) - 1e-4 * D * D) <= 1e-12 * D * D,
+          "relative sizes: max_area " + std::to_string(r.value("max_area", 0.0)) + " = 1e-4 D^2");
+    check(r.value("inconsistent_after", -1) == 0, "relative sizes: consistent");
+    check(j.value("step", 0.0) == 0.15 && j.value("max_area", 0.0) == 0.02,
+          "absolute --step 0.15 --max-area 0.02 are used as given");
+    const Run half = run(tool, dir,
+                         "-i \"" + in + "\" -o \"" + out + "\" --stats \"" + st3 +
+                             "\" --quiet --lambda 0.005 --threads 1 --step-fraction 0.02 "
+                             "--area-fraction 0");
+    nlohmann::json h;
+    try {
+      h = nlohmann::json::parse(read_all(st3));
+    } catch (const std::exception&) {
+    }
+    check(half.code == 0 && std::abs(h.value("step", 0.0) - 0.02 * D) <= 1e-12 * D &&
+              h.value("max_area", -1.0) == 0.0,
+          "--step-fraction 0.02 --area-fraction 0: step 0.02 D, no area bound");
+    expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --step 0.1 --step-fraction 0.02",
+                 2, "--step with --step-fraction");
+    expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --step-fraction 0", -1,
+                 "--step-fraction 0");
+    const std::string help = dir + "/help.txt";
+    std::system(("\"" + tool + "\" --help > \"" + help + "\" 2>&1").c_str());
+    const std::string ht = read_all(help);
+    for (const char* s : {"--step-fraction FLOAT=0.01", "--area-fraction FLOAT=0.0001",
+                          "--lambda FLOAT=0.001", "--eta FLOAT=0.1", "--max-iter INT=30",
+                          "--shape-bound FLOAT=0.125", "bounding-box diagonal"})
+      check(ht.find(s) != std::string::npos, std::string("--help names ") + s);
+  }
+
   // progress goes to stderr without --quiet
   const Run loud = run(tool, dir, "-i \"" + in + "\" -o \"" + out + "\"" + params);
   check(loud.code == 0 && !loud.err.empty(), "without --quiet: exit 0 and progress on stderr");

@@ -42,8 +42,10 @@ namespace loft {
 /// Parameters of `loft::CurveNetworkRepair` (the `fcm` options in brackets).
 template <class Scalar = double>
 struct RepairParams {
-  Scalar lambda = Scalar(0.001);    ///< λ of eq. 3.2 (`-l`), > 0
-  Scalar step = Scalar(0.02);       ///< sampling step along intersection lines (`-s`), > 0
+  Scalar lambda = Scalar(0.001);  ///< λ of eq. 3.2 (`-l`), > 0
+  /// Sampling step along intersection lines (`-s`), > 0, in input units; `with_relative_sizes`
+  /// sets it (and `max_area`) relative to the input's size.
+  Scalar step = Scalar(0.02);
   Scalar max_area = Scalar(0.001);  ///< largest triangle area (`-t ...a<A>`), <= 0: none
   Scalar eta = Scalar(0.1);         ///< fraction η of the line vertices added to I (`-p`), [0, 1]
   int max_iterations = 30;          ///< greedy flips at most per run (`-m`), >= 0
@@ -76,6 +78,56 @@ struct RepairParams {
     if (fairing_iterations < 0) throw InvalidInput(w, "fairing_iterations must be >= 0");
   }
 };
+
+/// The diagonal of the bounding box of all curve vertices of a network (0 if it has none).
+template <class Scalar>
+Scalar curve_network_diagonal(const CurveNetwork<Scalar>& net) {
+  Eigen::Matrix<Scalar, 3, 1> lo =
+      Eigen::Matrix<Scalar, 3, 1>::Constant(std::numeric_limits<Scalar>::max());
+  Eigen::Matrix<Scalar, 3, 1> hi = -lo;
+  bool any = false;
+  for (const auto& p : net.planes)
+    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+      lo = lo.cwiseMin(p.vertices.row(i).transpose());
+      hi = hi.cwiseMax(p.vertices.row(i).transpose());
+      any = true;
+    }
+  return any ? (hi - lo).norm() : Scalar(0);
+}
+
+/// Sizes of the discretisation relative to the input (`with_relative_sizes`), so that the same
+/// values suit inputs in any unit. The defaults are close to the published parameters of the
+/// shipped inputs: Bermano (diagonal D = 93.0) step 0.5 = 0.0054 D, area 1 = 1.2e-4 D²;
+/// newliver (D = 2.97) step 0.03 = 0.0101 D, area 0.001 = 1.1e-4 D².
+template <class Scalar = double>
+struct RelativeSizes {
+  Scalar step = Scalar(0.01);      ///< line sampling step as a fraction of D, > 0
+  Scalar max_area = Scalar(1e-4);  ///< largest triangle area as a fraction of D², <= 0: none
+
+  /// \throws loft::InvalidInput naming the bad field
+  void check() const {
+    const std::string w = "loft::RelativeSizes";
+    if (!(step > 0) || !std::isfinite(double(step))) throw InvalidInput(w, "step must be > 0");
+    if (!std::isfinite(double(max_area))) throw InvalidInput(w, "max_area must be finite");
+  }
+};
+
+/// `params` with `step = rel.step · D` and `max_area = rel.max_area · D²` (no bound if
+/// `rel.max_area <= 0`), D the bounding-box diagonal of the curve vertices of `net`
+/// (`curve_network_diagonal`); the other fields are kept.
+/// \throws loft::InvalidInput on bad fractions or a network without vertices
+template <class Scalar>
+RepairParams<Scalar> with_relative_sizes(RepairParams<Scalar> params,
+                                         const CurveNetwork<Scalar>& net,
+                                         const RelativeSizes<Scalar>& rel = {}) {
+  rel.check();
+  const Scalar d = curve_network_diagonal(net);
+  if (!(d > 0))
+    throw InvalidInput("loft::with_relative_sizes", "the network has no extent (no vertices)");
+  params.step = rel.step * d;
+  params.max_area = rel.max_area > 0 ? rel.max_area * d * d : Scalar(0);
+  return params;
+}
 
 /// A label fixed at a mesh vertex off the intersection lines (`CurveNetworkRepair::compute`).
 struct FixedLabel {
