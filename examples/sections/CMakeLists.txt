@@ -1,0 +1,3 @@
+# sections_demo: draws the labelled planes and arrangement cells of a cross-section input as SVG
+# (docs/images/sections_mug_planes.svg).
+loft_add_example(sections_demo sections_demo.cpp)
