@@ -471,20 +471,22 @@ class CurveNetworkRepair {
     // functions made equal on the shared vertices, the crossings of the curves with the lines
     // computed once, written identically in every plane through a line
     m_stats.boundary_labels_kept = keep_boundary_labels(m_disc, m_F, Fm, params.epsilon);
-    agree_on_shared_vertices(m_disc, Fm);
-    const auto crossings = line_crossing_points(m_disc, Fm);
+    const auto steiner = line_steiner_points(m_disc);
+    agree_on_shared_vertices(m_disc, Fm, &steiner);
+    const auto crossings = line_crossing_points(m_disc, Fm, Scalar(1e-5), &steiner);
     m_stats.line_crossings = int(crossings.points.size());
     m_stats.line_edges_skipped = crossings.skipped;
     m_result = CurveNetwork<Scalar>{};
     m_result.planes.resize(std::size_t(np));
-    for (int p = 0; p < np; ++p) {
-      report_progress(params.progress, "repair.output", double(p) / np);
+    report_progress(params.progress, "repair.output", 0.0);
+    // the planes are independent here too: parallel tasks, each writing its own plane
+    run_tasks(np, std::max(1, std::min(threads, np)), [&](int p) {
       auto& out = m_result.planes[std::size_t(p)];
       out = extract_agreeing_curves(m_disc, p, Fm[std::size_t(p)], crossings,
                                     params.fairing_iterations);
       out.offset = net.planes[std::size_t(p)].offset;
       collapse_coincident(out);
-    }
+    });
     const auto t4 = clock::now();
     m_stats.time_output = secs(t3, t4);
     m_stats.time_total = secs(t0, t4);

@@ -106,16 +106,22 @@ int keep_boundary_labels(const Discretization<Scalar>& disc, const std::vector<M
   for (std::size_t p = 0; p < disc.planes.size(); ++p) {
     const auto& pm = disc.planes[p];
     // boundary edges: edges of exactly one triangle
-    std::map<std::pair<int, int>, int> count;
+    std::vector<std::pair<int, int>> edges;
+    edges.reserve(std::size_t(3 * pm.triangles.rows()));
     for (Eigen::Index t = 0; t < pm.triangles.rows(); ++t)
       for (int k = 0; k < 3; ++k) {
         const int a = pm.triangles(t, k), b = pm.triangles(t, (k + 1) % 3);
-        ++count[{std::min(a, b), std::max(a, b)}];
+        edges.push_back({std::min(a, b), std::max(a, b)});
       }
+    std::sort(edges.begin(), edges.end());
     std::vector<char> boundary(std::size_t(pm.vertices.rows()), 0);
-    for (const auto& c : count)
-      if (c.second == 1)
-        boundary[std::size_t(c.first.first)] = boundary[std::size_t(c.first.second)] = 1;
+    for (std::size_t i = 0; i < edges.size();) {
+      std::size_t j = i;
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      if (j - i == 1)
+        boundary[std::size_t(edges[i].first)] = boundary[std::size_t(edges[i].second)] = 1;
+      i = j;
+    }
     for (Eigen::Index v = 0; v < pm.vertices.rows(); ++v) {
       if (!boundary[std::size_t(v)]) continue;
       const int l0 = argmax(F0[p], v);
@@ -154,9 +160,12 @@ int keep_boundary_labels(const Discretization<Scalar>& disc, const std::vector<M
 ///
 /// \param disc the discretisation (`holders`)
 /// \param F per plane, `#V × n` functions (`−∞` for labels absent on the plane), changed in place
+/// \param steiner `line_steiner_points(disc)` if already computed (else computed here)
 /// \return the number of shared vertices left as they are (inconsistent)
 template <class Scalar, class Matrix>
-int agree_on_shared_vertices(const Discretization<Scalar>& disc, std::vector<Matrix>& F) {
+int agree_on_shared_vertices(
+    const Discretization<Scalar>& disc, std::vector<Matrix>& F,
+    const std::vector<std::vector<std::pair<int, int>>>* steiner = nullptr) {
   int left = 0;
   std::vector<Scalar> mean;
   std::vector<int> count;
@@ -208,18 +217,22 @@ int agree_on_shared_vertices(const Discretization<Scalar>& disc, std::vector<Mat
     }
   }
   // unshared vertices on lines: the linear interpolation between the shared vertices around them
-  const auto steiner = line_steiner_points(disc);
+  std::vector<std::vector<std::pair<int, int>>> own;
+  if (!steiner) {
+    own = line_steiner_points(disc);
+    steiner = &own;
+  }
   auto label_at = [&](const Matrix& Fp, Eigen::Index v) {
     int best = 0;
     for (Eigen::Index i = 1; i < Fp.cols(); ++i)
       if (Fp(v, i) > Fp(v, best)) best = int(i);
     return best;
   };
-  for (std::size_t p = 0; p < steiner.size(); ++p) {
+  for (std::size_t p = 0; p < steiner->size(); ++p) {
     const auto& pm = disc.planes[p];
     auto& Fp = F[p];
     for (Eigen::Index v = 0; v < pm.vertices.rows(); ++v) {
-      const auto seg = steiner[p][std::size_t(v)];
+      const auto seg = (*steiner)[p][std::size_t(v)];
       if (seg.first < 0) continue;
       int v1 = -1, v2 = -1;
       bool consistent = true;
@@ -264,10 +277,13 @@ int agree_on_shared_vertices(const Discretization<Scalar>& disc, std::vector<Mat
 /// \param disc the discretisation (`lines`, `holders`, `points`)
 /// \param F per plane, the functions (`#V × n`)
 /// \param min_fraction smallest distance of a crossing from either end, relative to the segment
+/// \param steiner `line_steiner_points(disc)` if already computed (else computed here); stored
+///        in the result
 template <class Scalar, class Matrix>
-LineCrossingPoints<Scalar> line_crossing_points(const Discretization<Scalar>& disc,
-                                                const std::vector<Matrix>& F,
-                                                Scalar min_fraction = Scalar(1e-5)) {
+LineCrossingPoints<Scalar> line_crossing_points(
+    const Discretization<Scalar>& disc, const std::vector<Matrix>& F,
+    Scalar min_fraction = Scalar(1e-5),
+    const std::vector<std::vector<std::pair<int, int>>>* steiner = nullptr) {
   LineCrossingPoints<Scalar> out;
   auto label = [&](int plane, int v) {
     const auto& Fp = F[std::size_t(plane)];
@@ -313,7 +329,7 @@ LineCrossingPoints<Scalar> line_crossing_points(const Discretization<Scalar>& di
       const Eigen::Matrix<Scalar, 3, 1> b = disc.points.row(g2).transpose();
       out.points[{g1, g2}] = (Scalar(1) - t) * a + t * b;
     }
-  out.steiner = line_steiner_points(disc);
+  out.steiner = steiner ? *steiner : line_steiner_points(disc);
   return out;
 }
 
