@@ -41,8 +41,8 @@ void label_section_mesh(SectionMesh<Scalar>& m, const SectionInput<Scalar>& in) 
   const auto& planes = in.network.planes;
   m.vertex_label = Eigen::VectorXi::Constant(m.V.rows(), -1);
   m.label_conflicts = 0;
-  std::vector<PlaneFrame<Scalar>> frames;
-  for (const auto& p : planes) frames.emplace_back(p.normal);
+  std::vector<PlaneLocator<Scalar>> locators;
+  for (const auto& p : planes) locators.emplace_back(p);
   const Eigen::Matrix<Scalar, 2, 1> dir(std::cos(Scalar(0.3)), std::sin(Scalar(0.3)));
   for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
     const auto& vp = m.vertex_planes[std::size_t(v)];
@@ -58,10 +58,8 @@ void label_section_mesh(SectionMesh<Scalar>& m, const SectionInput<Scalar>& in) 
             "loft::label_section_mesh",
             "a vertex lies on plane " + std::to_string(k) + " that the input does not have");
       const auto& p = planes[std::size_t(k)];
-      const int l = p.edges.rows() == 0
-                        ? 0
-                        : plane_label_at_2d(p, frames[std::size_t(k)],
-                                            frames[std::size_t(k)].project(x), dir, 0);
+      const auto& loc = locators[std::size_t(k)];
+      const int l = p.edges.rows() == 0 ? 0 : loc.label(loc.frame().project(x), dir, 0);
       if (label < 0)
         label = l;
       else if (l != label) {

@@ -77,6 +77,48 @@ int plane_label_at_2d(const CurvePlane<Scalar>& p, const PlaneFrame<Scalar>& fr,
   return label;
 }
 
+/// `plane_label_at_2d` for many points of one plane: the curve edges are projected into the
+/// plane frame once. Gives exactly the labels of `plane_label_at_2d`.
+template <class Scalar = double>
+class PlaneLocator {
+ public:
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;  ///< a point in the plane frame
+  /// \param p the plane (kept by reference: it must outlive the locator)
+  explicit PlaneLocator(const CurvePlane<Scalar>& p) : m_plane(p), m_frame(p.normal) {
+    for (Eigen::Index e = 0; e < p.edges.rows(); ++e) {
+      m_a.push_back(m_frame.project(p.vertices.row(p.edges(e, 0)).transpose()));
+      m_b.push_back(m_frame.project(p.vertices.row(p.edges(e, 1)).transpose()));
+    }
+  }
+  const PlaneFrame<Scalar>& frame() const { return m_frame; }  ///< the plane frame
+  /// The label at `q` (frame coordinates) seen along `dir`, or `none` if no edge is hit.
+  int label(const Vec2& q, const Vec2& dir, int none) const {
+    auto cross2 = [](const Vec2& a, const Vec2& b) { return a(0) * b(1) - a(1) * b(0); };
+    Scalar best = std::numeric_limits<Scalar>::infinity();
+    int label = none;
+    for (std::size_t e = 0; e < m_a.size(); ++e) {
+      const Vec2 ab = m_b[e] - m_a[e];
+      const Scalar den = cross2(dir, ab);
+      if (den == Scalar(0)) continue;
+      const Vec2 aq = m_a[e] - q;
+      const Scalar s = cross2(aq, ab) / den;
+      const Scalar t = cross2(aq, dir) / den;
+      if (!(s > 0) || t < 0 || t >= 1) continue;
+      if (s < best) {
+        best = s;
+        label = cross2(ab, q - m_a[e]) > 0 ? m_plane.labels(Eigen::Index(e), 0)
+                                           : m_plane.labels(Eigen::Index(e), 1);
+      }
+    }
+    return label;
+  }
+
+ private:
+  const CurvePlane<Scalar>& m_plane;
+  PlaneFrame<Scalar> m_frame;
+  std::vector<Vec2> m_a, m_b;
+};
+
 /// The label of the curve-network region of plane `p` that contains the point `q` (a 3D point,
 /// projected onto the plane): a ray from `q` in the plane, in the fixed direction
 /// `(cos 0.3, sin 0.3)` of the plane frame, finds the first curve edge, and the label on `q`'s
