@@ -24,13 +24,18 @@ foreach(_h IN LISTS _hdrs)
     list(APPEND _core_srcs "${_src}")
   endif()
 endforeach()
+# -O0: the check is about includes and warnings, and parsing is all its cost; code generation at
+# -O3 added 27 % (3.6 s -> 2.6 s per header, docs/development.md). The tests compile every
+# header again at the build's own level.
 add_library(loft_header_check OBJECT ${_core_srcs})
 target_link_libraries(loft_header_check PRIVATE loft::loft loft_dev_flags)
+target_compile_options(loft_header_check PRIVATE -O0)
 if(_adapters_used)
   list(REMOVE_DUPLICATES _adapters_used)
   foreach(_a IN LISTS _adapters_used)
     add_library(loft_header_check_${_a} OBJECT ${_adapter_srcs_${_a}})
     target_link_libraries(loft_header_check_${_a} PRIVATE loft::${_a} loft_dev_flags)
+    target_compile_options(loft_header_check_${_a} PRIVATE -O0)
     add_dependencies(loft_header_check loft_header_check_${_a})
   endforeach()
 endif()
