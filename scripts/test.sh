@@ -45,7 +45,7 @@ stage "install dependencies" bash scripts/install-deps.sh || exit 1
 
 echo "== build (Release)"
 stage "configure (Release)" configure build/test build/test.configure.log \
-  -DCMAKE_BUILD_TYPE=Release -DLOFT_BUILD_BENCHMARKS=ON || { report_times; exit 1; }
+  -DCMAKE_BUILD_TYPE=Release -DLOFT_BUILD_BENCHMARKS=ON -DLOFT_WITH_TETGEN=ON || { report_times; exit 1; }
 stage "build (Release)" cmake --build build/test -j"$JOBS" || { report_times; exit 1; }
 echo "== ctest (Release)"
 stage "ctest (Release)" run_ctest build/test build/test.ctest.log || status=1
