@@ -62,6 +62,9 @@ struct FrontierNetwork {
   /// Per arrangement face, the ids of its segments, ascending (faces of the box have none: the
   /// box is labelled 0).
   std::vector<std::vector<int>> face_segments;
+  /// Per plane triangle (row of `SectionMesh::plane_triangles`), its arrangement face (added by
+  /// part 2: `frontier_network` fills it; empty when not computed).
+  Eigen::VectorXi triangle_face;
 };
 
 /// A closed loop on the boundary of a cell: a boundary curve of one label's region there.
