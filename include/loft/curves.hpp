@@ -10,5 +10,6 @@
 #include "loft/curves/curve_network.hpp"
 #include "loft/curves/curve_topology.hpp"
 #include "loft/curves/flood_labels.hpp"
+#include "loft/curves/topology_constraints.hpp"
 
 #endif  // LOFT_CURVES_HPP

@@ -1,6 +1,6 @@
 /// \file
 /// \brief The io module: point files (`.xyz`, `.ply`), meshes (`.ply`, `.obj`) and polylines
-/// (`.obj`, `.svg`). See docs/formats.md.
+/// (`.obj`, `.svg`), topology constraints (protocol files). See docs/formats.md.
 #ifndef LOFT_IO_HPP
 #define LOFT_IO_HPP
 
@@ -8,6 +8,7 @@
 #include "loft/io/obj.hpp"
 #include "loft/io/ply.hpp"
 #include "loft/io/svg.hpp"
+#include "loft/io/topology_protocol.hpp"
 #include "loft/io/xyz.hpp"
 
 #endif  // LOFT_IO_HPP
