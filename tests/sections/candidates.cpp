@@ -193,3 +193,323 @@ TEST_CASE("cell fields: a thin slab is linear in the height", "[sections][fields
   CHECK(tested > 10);
   CHECK(worst < 0.05);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Candidates
+
+#include "loft/sections/candidates.hpp"
+
+namespace {
+
+std::vector<loft::CellCandidates> all_candidates(const CellCase& c,
+                                                 const loft::CandidateParams& p = {}) {
+  return loft::enumerate_cells(c.fields, c.net, p);
+}
+
+// The invariants of a cell's candidates: ranked, distinct identities, each loop in exactly
+// one patch of its label, patches of genus 0 (unless fallback), boundary labels kept.
+void check_candidates(const loft::CellField& f, const loft::CellCandidates& cc) {
+  CHECK(cc.cell == f.cell);
+  CHECK(cc.labels == f.labels);
+  CHECK(cc.loops.size() == f.loops.size());
+  if (f.num_labels() < 2) {
+    CHECK(cc.candidates.empty());
+    return;
+  }
+  REQUIRE(!cc.candidates.empty());
+  std::set<std::vector<std::vector<std::pair<std::vector<int>, int>>>> seen;
+  for (std::size_t r = 0; r < cc.candidates.size(); ++r) {
+    const auto& c = cc.candidates[r];
+    CHECK(c.rank == int(r));
+    if (r > 0) CHECK(cc.candidates[r - 1].score >= c.score);
+    CHECK(c.offset.size() == f.num_labels());
+    REQUIRE(c.patches.size() == std::size_t(f.num_labels()));
+    std::vector<std::vector<std::pair<std::vector<int>, int>>> id(c.patches.size());
+    for (int i = 0; i < f.num_labels(); ++i) {
+      std::vector<int> count(f.loops.size(), 0);
+      int prev_first = -1;
+      for (const auto& p : c.patches[std::size_t(i)]) {
+        REQUIRE(!p.loops.empty());
+        CHECK(std::is_sorted(p.loops.begin(), p.loops.end()));
+        CHECK(p.loops.front() > prev_first);
+        prev_first = p.loops.front();
+        if (!c.fallback) CHECK(p.euler == 2 - int(p.loops.size()));
+        for (int l : p.loops) {
+          REQUIRE(l >= 0);
+          REQUIRE(l < int(f.loops.size()));
+          CHECK(f.loops[std::size_t(l)].label == i);
+          ++count[std::size_t(l)];
+        }
+        id[std::size_t(i)].push_back({p.loops, p.euler});
+      }
+      for (std::size_t l = 0; l < f.loops.size(); ++l)
+        CHECK(count[l] == (f.loops[l].label == i ? 1 : 0));
+    }
+    CHECK(seen.insert(id).second);
+    // the labelling keeps every boundary vertex's label
+    const Eigen::VectorXi L = loft::candidate_labels(f, c);
+    int changed = 0;
+    for (Eigen::Index v = 0; v < L.size(); ++v)
+      if (f.fixed(v) >= 0) changed += L(v) != f.labels[std::size_t(f.fixed(v))];
+    CHECK(changed == 0);
+  }
+}
+
+// The patches of one label of a candidate as loop sets.
+std::set<std::vector<int>> grouping(const loft::CellCandidate& c, int label) {
+  std::set<std::vector<int>> g;
+  for (const auto& p : c.patches[std::size_t(label)]) g.insert(p.loops);
+  return g;
+}
+
+// The loops of a local label, in order.
+std::vector<int> loop_ids(const loft::CellField& f, int label) {
+  std::vector<int> out;
+  for (std::size_t l = 0; l < f.loops.size(); ++l)
+    if (f.loops[l].label == label) out.push_back(int(l));
+  return out;
+}
+
+// Glues one candidate per cell along the shared frontier segments and returns, for global label
+// g, the genus of each closed component (-1 for a component that stays open). Euler
+// characteristic of the union: the patches' sum, minus one per shared open segment, plus
+// (multiplicity - 1) per point (a point lies on one loop per cell around it).
+std::vector<int> glued_genera(const CellCase& cs, const std::vector<loft::CellCandidates>& cc,
+                              const std::vector<int>& pick, int g) {
+  // nodes: (cell, patch) of label g
+  std::vector<int> parent;
+  std::vector<int> euler;
+  std::map<int, std::vector<int>> seg_nodes;  // segment -> nodes containing it
+  std::map<int, std::set<int>> point_nodes;   // point -> nodes (count with multiplicity)
+  std::map<int, int> point_mult;
+  auto find = [&](int x) {
+    while (parent[std::size_t(x)] != x)
+      x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
+    return x;
+  };
+  for (std::size_t c = 0; c < cc.size(); ++c) {
+    const int l = cc[c].local_label(g);
+    if (l < 0) continue;
+    const auto& cand = cc[c].candidates[std::size_t(pick[c])];
+    for (const auto& p : cand.patches[std::size_t(l)]) {
+      const int node = int(parent.size());
+      parent.push_back(node);
+      euler.push_back(p.euler);
+      for (int loop : p.loops)
+        for (int s : cc[c].loops[std::size_t(loop)].segments) {
+          seg_nodes[s].push_back(node);
+          const auto& seg = cs.net.segments[std::size_t(s)];
+          if (!seg.closed)
+            for (int q : {seg.start, seg.end}) point_nodes[q].insert(node);
+        }
+    }
+    // each loop passes each of its points once: multiplicity = loops through the point
+    for (const auto& loop : cc[c].loops) {
+      if (loop.label != l) continue;
+      std::set<int> pts;
+      for (int s : loop.segments) {
+        const auto& seg = cs.net.segments[std::size_t(s)];
+        if (!seg.closed) pts.insert({seg.start, seg.end});
+      }
+      for (int q : pts) ++point_mult[q];
+    }
+  }
+  for (const auto& kv : seg_nodes)
+    for (std::size_t k = 1; k < kv.second.size(); ++k) {
+      const int a = find(kv.second[0]), b = find(kv.second[k]);
+      if (a != b) parent[std::size_t(a)] = b;
+    }
+  std::map<int, int> chi;
+  std::map<int, bool> open;
+  for (std::size_t x = 0; x < parent.size(); ++x) chi[find(int(x))] += euler[x];
+  for (const auto& kv : seg_nodes) {
+    const int root = find(kv.second[0]);
+    if (kv.second.size() != 2) open[root] = true;
+    if (!cs.net.segments[std::size_t(kv.first)].closed) chi[root] -= 1;
+  }
+  for (const auto& kv : point_mult) chi[find(*point_nodes[kv.first].begin())] += kv.second - 1;
+  std::vector<int> out;
+  for (const auto& kv : chi) out.push_back(open[kv.first] ? -1 : (2 - kv.second) / 2);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("ray lattices: counts, symmetry, deduplication", "[sections][candidates]") {
+  CHECK(loft::symmetric_ray_directions(2).size() == 2);
+  CHECK(loft::symmetric_ray_directions(3).size() == 6);
+  CHECK(loft::symmetric_ray_directions(4).size() == 18);
+  CHECK(loft::symmetric_ray_directions(6).size() == 140);
+  // (1,-1,0) x 6, (2,-1,-1) x 3, (-2,1,1) x 3; (2,-2,0) is not primitive
+  CHECK(loft::symmetric_ray_directions(3, 2).size() == 12);
+  CHECK(loft::orthant_ray_directions(3, 2).size() == 12);
+  CHECK(loft::orthant_ray_directions(6, 2).size() == 602);
+  CHECK(loft::orthant_ray_directions(3, 1).size() == 6);
+  for (const auto& dirs :
+       {loft::symmetric_ray_directions(4, 2), loft::orthant_ray_directions(4, 3)}) {
+    // a permutation of the labels maps the set onto itself; no two are parallel
+    std::set<std::vector<double>> set;
+    for (const auto& d : loft::unique_directions(dirs, 4)) {
+      const Eigen::VectorXd u = d.normalized();
+      set.insert({u(0), u(1), u(2), u(3)});
+    }
+    CHECK(set.size() == dirs.size());
+    for (const auto& d : loft::unique_directions(dirs, 4)) {
+      const Eigen::VectorXd u = d.normalized();
+      bool found = false;
+      for (const auto& s : set)
+        found = found || (std::abs(s[0] - u(2)) + std::abs(s[1] - u(0)) + std::abs(s[2] - u(3)) +
+                          std::abs(s[3] - u(1))) < 1e-12;
+      CHECK(found);
+    }
+  }
+  Eigen::VectorXd d(3);
+  d << 1, -1, 0;
+  CHECK(loft::unique_directions({d, 2 * d, -d, d + Eigen::VectorXd::Ones(3)}, 3).size() == 2);
+  CHECK_THROWS_AS(loft::unique_directions({Eigen::VectorXd::Ones(3)}, 3), loft::InvalidInput);
+}
+
+TEST_CASE("candidates: two disks give a tube and two caps", "[sections][candidates]") {
+  const auto c = cell_case(candidates_test::two_disks(), 12);
+  const auto cc = all_candidates(c);
+  for (std::size_t k = 0; k < cc.size(); ++k) check_candidates(c.fields[k], cc[k]);
+  const auto& f = c.fields[1];
+  const auto& mid = cc[1];
+  const auto a = loop_ids(f, 1);
+  REQUIRE(a.size() == 2);
+  REQUIRE(mid.candidates.size() == 2);
+  std::set<std::set<std::vector<int>>> groupings;
+  for (const auto& cand : mid.candidates) {
+    CHECK(!cand.fallback);
+    groupings.insert(grouping(cand, 1));
+    CHECK(grouping(cand, 0).size() == grouping(cand, 1).size());
+  }
+  CHECK(groupings.count({{a[0], a[1]}}) == 1);    // the tube
+  CHECK(groupings.count({{a[0]}, {a[1]}}) == 1);  // two caps
+  // the outer cells: one disk (cap) each
+  for (int k : {0, 2}) {
+    REQUIRE(cc[std::size_t(k)].candidates.size() == 1);
+    CHECK(cc[std::size_t(k)].candidates[0].patches[1].size() == 1);
+    CHECK(cc[std::size_t(k)].candidates[0].patches[1][0].euler == 1);
+  }
+}
+
+TEST_CASE("candidates: two disks below one join both or one", "[sections][candidates]") {
+  const auto c = cell_case(candidates_test::two_and_one(), 16);
+  const auto cc = all_candidates(c);
+  for (std::size_t k = 0; k < cc.size(); ++k) check_candidates(c.fields[k], cc[k]);
+  const auto& f = c.fields[1];
+  const auto a = loop_ids(f, 1);
+  REQUIRE(a.size() == 3);
+  // which loop is the upper disk: the one on plane 1's face
+  int top = -1;
+  for (int l : a)
+    if (c.arr
+            .faces()[std::size_t(
+                c.net.segments[std::size_t(f.loops[std::size_t(l)].segments[0])].face)]
+            .wall == 1)
+      top = l;
+  REQUIRE(top >= 0);
+  std::vector<int> low;
+  for (int l : a)
+    if (l != top) low.push_back(l);
+  std::set<std::set<std::vector<int>>> groupings;
+  for (const auto& cand : cc[1].candidates) groupings.insert(grouping(cand, 1));
+  CHECK(groupings.count({{a[0], a[1], a[2]}}) == 1);  // pants: both lower disks join the upper
+  const bool one = groupings.count({{std::min(low[0], top), std::max(low[0], top)}, {low[1]}}) ||
+                   groupings.count({{std::min(low[1], top), std::max(low[1], top)}, {low[0]}});
+  CHECK(one);  // only one of them joins
+}
+
+TEST_CASE("candidates: three labels as in figure 2.2", "[sections][candidates]") {
+  const auto c = cell_case(candidates_test::nested_disks(), 16);
+  const auto cc = all_candidates(c);
+  for (std::size_t k = 0; k < cc.size(); ++k) check_candidates(c.fields[k], cc[k]);
+  const auto& mid = cc[1];
+  REQUIRE(mid.labels == std::vector<int>{0, 1, 2});
+  // red (1) a tube, blue (2) two annuli (inner and outer wall), outside (0) a tube
+  bool tunnel = false, caps = false;
+  for (const auto& cand : mid.candidates) {
+    const auto red = grouping(cand, 1), blue = grouping(cand, 2), out = grouping(cand, 0);
+    if (red.size() == 1 && blue.size() == 2 && out.size() == 1) tunnel = true;
+    if (red.size() == 2) caps = true;
+  }
+  CHECK(tunnel);
+  CHECK(caps);
+}
+
+TEST_CASE("candidates: gluing the cells of a cut torus reaches genus 1", "[sections][candidates]") {
+  const auto c = cell_case(candidates_test::torus_sections({0.42, 0.5, 0.58}), 20);
+  const auto cc = all_candidates(c);
+  REQUIRE(cc.size() == 4);
+  for (std::size_t k = 0; k < cc.size(); ++k) {
+    check_candidates(c.fields[k], cc[k]);
+    for (const auto& cand : cc[k].candidates)  // genus never appears inside one cell
+      for (const auto& P : cand.patches)
+        for (const auto& p : P) CHECK(p.euler == 2 - int(p.loops.size()));
+  }
+  // exhaustive gluing
+  std::vector<int> pick(cc.size(), 0);
+  std::set<std::vector<int>> reached;
+  for (;;) {
+    reached.insert(glued_genera(c, cc, pick, 1));
+    std::size_t k = 0;
+    while (k < cc.size() && ++pick[k] == int(cc[k].candidates.size())) pick[k++] = 0;
+    if (k == cc.size()) break;
+  }
+  CHECK(reached.count({1}) == 1);  // one closed component of genus 1: the torus
+  for (const auto& r : reached)
+    for (int g : r) CHECK(g >= 0);  // every gluing closes up
+}
+
+TEST_CASE("candidates: relabelling a cell and the thread count do not change them",
+          "[sections][candidates]") {
+  const auto c = cell_case(candidates_test::nested_disks(), 12);
+  const auto& f = c.fields[1];
+  REQUIRE(f.num_labels() == 3);
+  loft::CandidateParams p;
+  const auto base = loft::enumerate_cell(f, c.net, p);
+  // permute the local labels: 0 -> 2, 1 -> 0, 2 -> 1
+  const int perm[3] = {2, 0, 1};
+  loft::CellField g = f;
+  for (Eigen::Index v = 0; v < g.F.rows(); ++v)
+    for (int l = 0; l < 3; ++l) g.F(v, perm[l]) = f.F(v, l);
+  for (Eigen::Index v = 0; v < g.fixed.size(); ++v)
+    if (f.fixed(v) >= 0) g.fixed(v) = perm[f.fixed(v)];
+  for (auto& loop : g.loops) loop.label = perm[loop.label];
+  for (int l = 0; l < 3; ++l) g.labels[std::size_t(perm[l])] = f.labels[std::size_t(l)];
+  for (const auto lattice : {loft::RayLattice::dissertation, loft::RayLattice::published}) {
+    p.rays = lattice;
+    const auto x = loft::enumerate_cell(f, c.net, p);
+    const auto y = loft::enumerate_cell(g, c.net, p);
+    REQUIRE(x.candidates.size() == y.candidates.size());
+    for (std::size_t r = 0; r < x.candidates.size(); ++r) {
+      CHECK(x.candidates[r].score == Approx(y.candidates[r].score).epsilon(1e-9));
+      for (int l = 0; l < 3; ++l) {
+        const auto& px = x.candidates[r].patches[std::size_t(l)];
+        const auto& py = y.candidates[r].patches[std::size_t(perm[l])];
+        REQUIRE(px.size() == py.size());
+        for (std::size_t k = 0; k < px.size(); ++k) {
+          CHECK(px[k].loops == py[k].loops);
+          CHECK(px[k].euler == py[k].euler);
+        }
+      }
+    }
+  }
+  // threads
+  loft::CandidateParams p1, p2;
+  p1.threads = 1;
+  p2.threads = 3;
+  const auto a = loft::enumerate_cells(c.fields, c.net, p1);
+  const auto b = loft::enumerate_cells(c.fields, c.net, p2);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    REQUIRE(a[k].candidates.size() == b[k].candidates.size());
+    for (std::size_t r = 0; r < a[k].candidates.size(); ++r) {
+      CHECK(a[k].candidates[r].score == b[k].candidates[r].score);
+      CHECK(a[k].candidates[r].offset == b[k].candidates[r].offset);
+      for (std::size_t l = 0; l < a[k].candidates[r].patches.size(); ++l)
+        CHECK(grouping(a[k].candidates[r], int(l)) == grouping(b[k].candidates[r], int(l)));
+    }
+  }
+}

@@ -416,12 +416,80 @@ inline void record_sample(BestMap& best, std::vector<int>& key, const LabelTopol
   else
     it->second.absorb(score, ray, interval, 1);
 }
+
+/// Samples and sweeps the rays `dirs` in parallel (batches of rays between progress reports;
+/// inside a batch every thread takes the next unswept ray, so rays of unequal cost balance).
+/// Each thread owns a copy of `local`; `on_sample(local, inc, topology, score, ray, interval)`
+/// receives every sampled interval (`inc.tracked` is the tracked state of that labelling for
+/// K = 3), and `merge(local)` is called once per thread under a lock. `rays` receives the rays
+/// without their events. \return the counters
+template <class DerivedF, class Local, class OnSample, class Merge>
+EnumerationStats sweep_rays(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
+                            const Eigen::VectorXd& w, const std::vector<Eigen::VectorXd>& dirs,
+                            const EnumerationOptions& opts, std::vector<Ray>& rays,
+                            const Local& local, OnSample on_sample, Merge merge) {
+  const int threads = opts.rays.threads > 0 ? opts.rays.threads : default_thread_count();
+  const VertexNeighbours nb(cx);
+  EnumerationStats total;
+  std::mutex mutex;
+  rays.assign(dirs.size(), Ray());
+  const LinkTable links(cx);
+  SweepStart start;
+  if (!dirs.empty()) {
+    SingleLabelScratch sc;
+    sc.init(cx);
+    start = make_sweep_start(cx, nb, F, dirs[0], sc);
+  }
+  const std::ptrdiff_t batch = std::max(1, 16 * threads);
+  for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(dirs.size()); b0 += batch) {
+    report_progress(opts.rays.progress, "topology.enumerate", double(b0) / double(dirs.size()));
+    const std::ptrdiff_t b1 = std::min<std::ptrdiff_t>(b0 + batch, dirs.size());
+    std::atomic<std::ptrdiff_t> next(b0);
+    parallel_for(
+        0, std::min<std::ptrdiff_t>(threads, b1 - b0),
+        [&](std::ptrdiff_t, std::ptrdiff_t) {
+          LinkScratch ls;
+          SingleLabelScratch sc;
+          sc.init(cx);
+          IncrementalTopology inc(cx);
+          EnumerationStats st;
+          std::vector<int> L;
+          Local mine = local;
+          for (std::ptrdiff_t r = next++; r < b1; r = next++) {
+            auto& ray = rays[static_cast<std::size_t>(r)];
+            ray =
+                sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts.rays, ls, L, &links);
+            sweep_ray_to(
+                cx, nb, F, w, ray, opts, sc, inc, st,
+                [&](const LabelTopology& t, double score, int k) {
+                  on_sample(mine, inc, t, score, static_cast<int>(r), k);
+                },
+                &start);
+            ++st.rays;
+            ray.events.clear();
+            ray.events.shrink_to_fit();
+          }
+          st.local_updates = inc.stats.local;
+          st.flood_updates = inc.stats.flooded;
+          st.over_budget = inc.stats.over_budget;
+          st.at_boundary = inc.stats.at_boundary;
+          st.ambiguous = inc.stats.ambiguous;
+          std::lock_guard<std::mutex> lock(mutex);
+          total.add(st);
+          merge(mine);
+        },
+        threads, 1);
+  }
+  report_progress(opts.rays.progress, "topology.enumerate", 1.0);
+  return total;
+}
 }  // namespace detail
 
 /// Enumerates topologically distinct interface sets of `F` (dissertation 2.4.1): samples the
-/// rays of `opts.rays`, takes the labelling at the midpoint of every interval, its per-label
-/// topology (as `loft::label_topology`) and its score h (eq. 2.4, weights `w`), and keeps each
-/// distinct topology once with its best score. Returned ranked by decreasing score.
+/// rays of `opts.rays` (the lattice `ray_directions(n, b)` or `opts.rays.directions`), takes the
+/// labelling at the midpoint of every interval, its per-label topology (as `loft::label_topology`)
+/// and its score h (eq. 2.4, weights `w`), and keeps each distinct topology once with its best
+/// score. Returned ranked by decreasing score.
 ///
 /// Along a ray the labelling, the score and the per-label vertex sets are updated event by
 /// event; only the labels touched by a critical event are re-analysed, in time proportional to
@@ -442,71 +510,29 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
                                                          " entries, the complex " +
                                                          std::to_string(cx.num_vertices()));
   detail::check_ray_input(cx, F, "loft::enumerate_topologies");
-  const auto dirs = ray_directions(static_cast<int>(F.cols()), opts.rays.b);
-  const int threads = opts.rays.threads > 0 ? opts.rays.threads : default_thread_count();
-  const detail::VertexNeighbours nb(cx);
+  const auto dirs = detail::sweep_directions(static_cast<int>(F.cols()), opts.rays);
   detail::BestMap best;
-  EnumerationStats total;
-  std::mutex stats_mutex;
-  std::vector<Ray> rays(dirs.size());
-  const detail::LinkTable links(cx);
-  detail::SweepStart start;
-  if (!dirs.empty()) {
-    detail::SingleLabelScratch sc;
-    sc.init(cx);
-    start = detail::make_sweep_start(cx, nb, F, dirs[0], sc);
-  }
-  // Batches of rays (progress and cancellation between batches); inside a batch every thread
-  // takes the next unswept ray, so rays of unequal cost balance.
-  const std::ptrdiff_t batch = std::max(1, 16 * threads);
-  for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(dirs.size()); b0 += batch) {
-    report_progress(opts.rays.progress, "topology.enumerate", double(b0) / double(dirs.size()));
-    const std::ptrdiff_t b1 = std::min<std::ptrdiff_t>(b0 + batch, dirs.size());
-    std::atomic<std::ptrdiff_t> next(b0);
-    parallel_for(
-        0, std::min<std::ptrdiff_t>(threads, b1 - b0),
-        [&](std::ptrdiff_t, std::ptrdiff_t) {
-          detail::LinkScratch ls;
-          detail::SingleLabelScratch sc;
-          sc.init(cx);
-          detail::IncrementalTopology inc(cx);
-          EnumerationStats st;
-          std::vector<int> L, key;
-          detail::BestMap mine;
-          for (std::ptrdiff_t r = next++; r < b1; r = next++) {
-            auto& ray = rays[static_cast<std::size_t>(r)];
-            ray = detail::sample_ray_impl(cx, F, dirs[static_cast<std::size_t>(r)], opts.rays, ls,
-                                          L, &links);
-            detail::sweep_ray_to(
-                cx, nb, F, w, ray, opts, sc, inc, st,
-                [&](const LabelTopology& t, double score, int k) {
-                  detail::record_sample(mine, key, t, score, static_cast<int>(r), k);
-                },
-                &start);
-            ++st.rays;
-            ray.events.clear();
-            ray.events.shrink_to_fit();
-          }
-          st.local_updates = inc.stats.local;
-          st.flood_updates = inc.stats.flooded;
-          st.over_budget = inc.stats.over_budget;
-          st.at_boundary = inc.stats.at_boundary;
-          st.ambiguous = inc.stats.ambiguous;
-          std::lock_guard<std::mutex> lock(stats_mutex);
-          total.add(st);
-          for (auto& kv : mine) {
-            const detail::BestSample& b = kv.second;
-            auto it = best.find(kv.first);
-            if (it == best.end())
-              best.emplace(kv.first, std::move(kv.second));
-            else
-              it->second.absorb(b.score, b.ray, b.interval, b.samples);
-          }
-        },
-        threads, 1);
-  }
-  report_progress(opts.rays.progress, "topology.enumerate", 1.0);
+  std::vector<Ray> rays;
+  struct Local {
+    std::vector<int> key;
+    detail::BestMap mine;
+  };
+  const EnumerationStats total = detail::sweep_rays(
+      cx, F, w, dirs, opts, rays, Local{},
+      [](Local& loc, detail::IncrementalTopology&, const LabelTopology& t, double score, int r,
+         int k) { detail::record_sample(loc.mine, loc.key, t, score, r, k); },
+      [&](Local& loc) {
+        for (auto& kv : loc.mine) {
+          const detail::BestSample& b = kv.second;
+          auto it = best.find(kv.first);
+          if (it == best.end())
+            best.emplace(kv.first, std::move(kv.second));
+          else
+            it->second.absorb(b.score, b.ray, b.interval, b.samples);
+        }
+      });
   if (opts.stats) *opts.stats = total;
+  const int threads = opts.rays.threads > 0 ? opts.rays.threads : default_thread_count();
   std::vector<TopologyCandidate> out;
   out.reserve(best.size());
   for (auto& kv : best) {

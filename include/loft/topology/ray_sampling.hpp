@@ -34,6 +34,10 @@ struct RaySamplingOptions {
   double box_max = 1.0;       ///< upper end of the box, > box_min
   int threads = 0;            ///< threads over rays (0: all cores)
   ProgressCallback progress;  ///< stage "topology.rays"; may cancel
+  /// Explicit ray directions (n entries each) instead of `ray_directions(n, b)`; empty: the
+  /// lattice. They are used as `unique_directions` returns them (centred, a direction parallel
+  /// to an earlier one dropped), and ray indices refer to that list.
+  std::vector<Eigen::VectorXd> directions;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     if (b < 1) throw InvalidInput("loft::RaySamplingOptions::b", "must be >= 1");
@@ -108,7 +112,131 @@ inline std::vector<Eigen::VectorXd> ray_directions(int n, int b = 1) {
   return out;
 }
 
+/// The label-symmetric lattice of the hyperplane orthogonal to (1,…,1): the points of the root
+/// lattice \f$A_{n-1} = \{m \in \mathbb{Z}^n : \sum_i m_i = 0\}\f$ with \f$|m_i| \le b\f$,
+/// without the origin, each direction once (only primitive \f$m\f$, gcd 1). Permuting the labels
+/// permutes the directions among themselves, so an enumeration with them does not depend on
+/// the numbering of the labels. n = 2: 2 directions; b = 1: the vectors with k entries +1 and k
+/// entries −1 (n = 3: 6, n = 4: 18, n = 6: 140, n = 8: 1106).
+/// \throws loft::InvalidInput if `n < 2`, `b < 1` or there would be more than 5·10^7 candidates
+inline std::vector<Eigen::VectorXd> symmetric_ray_directions(int n, int b = 1) {
+  if (n < 2) throw InvalidInput("loft::symmetric_ray_directions", "need at least 2 labels");
+  if (b < 1) throw InvalidInput("loft::symmetric_ray_directions", "b must be >= 1");
+  double total = 1;
+  for (int k = 0; k < n; ++k) total *= 2 * b + 1;
+  if (total > 5e7) throw InvalidInput("loft::symmetric_ray_directions", "(2b+1)^n is too large");
+  std::vector<Eigen::VectorXd> out;
+  std::vector<int> m(static_cast<std::size_t>(n), -b);
+  auto gcd = [](int a, int c) {
+    a = a < 0 ? -a : a;
+    c = c < 0 ? -c : c;
+    while (c) {
+      const int r = a % c;
+      a = c;
+      c = r;
+    }
+    return a;
+  };
+  for (;;) {
+    int sum = 0, g = 0;
+    for (int x : m) sum += x, g = gcd(g, x);
+    if (sum == 0 && g == 1) {
+      Eigen::VectorXd d(n);
+      for (int k = 0; k < n; ++k) d(k) = m[static_cast<std::size_t>(k)];
+      out.push_back(d);
+    }
+    int k = 0;
+    while (k < n && m[static_cast<std::size_t>(k)] == b) m[static_cast<std::size_t>(k++)] = -b;
+    if (k == n) break;
+    ++m[static_cast<std::size_t>(k)];
+  }
+  return out;
+}
+
+/// The lattice of the published program (Multitopo's `-d`): the primitive integer vectors of
+/// \f$\{0..d\}^n\f$ with minimum 0 (not all zero), scaled to maximum 1. No two are parallel
+/// after centring. Label-symmetric too. d = 2: n = 3 gives 12 directions, n = 6 gives 602.
+/// \throws loft::InvalidInput if `n < 2`, `d < 1` or there would be more than 5·10^7 candidates
+inline std::vector<Eigen::VectorXd> orthant_ray_directions(int n, int d = 2) {
+  if (n < 2) throw InvalidInput("loft::orthant_ray_directions", "need at least 2 labels");
+  if (d < 1) throw InvalidInput("loft::orthant_ray_directions", "d must be >= 1");
+  double total = 1;
+  for (int k = 0; k < n; ++k) total *= d + 1;
+  if (total > 5e7) throw InvalidInput("loft::orthant_ray_directions", "(d+1)^n is too large");
+  std::vector<Eigen::VectorXd> out;
+  std::vector<int> m(static_cast<std::size_t>(n), 0);
+  for (;;) {
+    int lo = d, hi = 0, g = 0;
+    for (int x : m) {
+      lo = x < lo ? x : lo;
+      hi = x > hi ? x : hi;
+      int a = g, c = x;
+      while (c) {
+        const int r = a % c;
+        a = c;
+        c = r;
+      }
+      g = a;
+    }
+    if (lo == 0 && hi > 0 && g == 1) {
+      Eigen::VectorXd v(n);
+      for (int k = 0; k < n; ++k) v(k) = double(m[static_cast<std::size_t>(k)]) / hi;
+      out.push_back(v);
+    }
+    int k = 0;
+    while (k < n && m[static_cast<std::size_t>(k)] == d) m[static_cast<std::size_t>(k++)] = 0;
+    if (k == n) break;
+    ++m[static_cast<std::size_t>(k)];
+  }
+  return out;
+}
+
+/// Directions made ready for sweeping: each centred (its mean subtracted: only the part
+/// orthogonal to (1,…,1) matters), and a direction that is a positive multiple of an earlier
+/// one (within 1e-12 relative) dropped, so that parallel directions are shot once.
+/// \throws loft::InvalidInput if a direction has not `n` entries, is not finite or is parallel
+///         to (1,…,1)
+inline std::vector<Eigen::VectorXd> unique_directions(const std::vector<Eigen::VectorXd>& dirs,
+                                                      int n) {
+  std::vector<Eigen::VectorXd> out, unit;
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    const std::string where = "loft::unique_directions: direction " + std::to_string(k);
+    if (dirs[k].size() != n)
+      throw InvalidInput(
+          where, "has " + std::to_string(dirs[k].size()) + " entries, need " + std::to_string(n));
+    Eigen::VectorXd d = dirs[k];
+    double mean = 0;
+    for (Eigen::Index i = 0; i < d.size(); ++i) mean += d(i) / double(n);
+    double lo = 0, hi = 0, norm2 = 0;
+    for (Eigen::Index i = 0; i < d.size(); ++i) {
+      d(i) -= mean;
+      if (!std::isfinite(d(i))) throw InvalidInput(where, "is not finite");
+      lo = i == 0 ? d(i) : std::min(lo, d(i));
+      hi = i == 0 ? d(i) : std::max(hi, d(i));
+      norm2 += d(i) * d(i);
+    }
+    if (!(hi - lo > 0)) throw InvalidInput(where, "is zero or parallel to (1,...,1)");
+    const Eigen::VectorXd u = d / std::sqrt(norm2);
+    bool dup = false;
+    for (const auto& w : unit) {
+      double diff = 0;
+      for (Eigen::Index i = 0; i < u.size(); ++i) diff = std::max(diff, std::abs(u(i) - w(i)));
+      dup = dup || diff <= 1e-12;
+    }
+    if (dup) continue;
+    unit.push_back(u);
+    out.push_back(d);
+  }
+  return out;
+}
+
 namespace detail {
+/// The directions of `opts` for n labels: `unique_directions(opts.directions)` or the lattice.
+inline std::vector<Eigen::VectorXd> sweep_directions(int n, const RaySamplingOptions& opts) {
+  return opts.directions.empty() ? ray_directions(n, opts.b)
+                                 : unique_directions(opts.directions, n);
+}
+
 // Plain loops instead of Eigen reductions on dynamic vectors: GCC 12 with AVX-512 reports false
 // maybe-uninitialized warnings inside Eigen's vectorised reductions.
 inline double vmin(const Eigen::VectorXd& d) {
@@ -269,14 +397,15 @@ Ray sample_ray(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F
   return detail::sample_ray_impl(cx, F, d, opts, sc, L);
 }
 
-/// Samples all rays of `ray_directions(n, opts.b)` (in that order), in parallel.
+/// Samples all rays of `ray_directions(n, opts.b)` (or of `opts.directions`, see
+/// `RaySamplingOptions::directions`), in that order, in parallel.
 /// \throws loft::InvalidInput as `sample_ray`; loft::Cancelled if the progress callback asks
 template <class DerivedF>
 std::vector<Ray> sample_rays(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
                              const RaySamplingOptions& opts = {}) {
   opts.check();
   detail::check_ray_input(cx, F, "loft::sample_rays");
-  const auto dirs = ray_directions(static_cast<int>(F.cols()), opts.b);
+  const auto dirs = detail::sweep_directions(static_cast<int>(F.cols()), opts);
   std::vector<Ray> rays(dirs.size());
   const int threads = opts.threads > 0 ? opts.threads : default_thread_count();
   const detail::LinkTable links(cx);
