@@ -89,6 +89,10 @@ if(LOFT_SANITIZE)
   target_link_options(loft_dev_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(LOFT_BUILD_TESTS OR LOFT_BUILD_EXAMPLES OR LOFT_BUILD_TOOLS OR LOFT_BUILD_BENCHMARKS)
+  loft_dev_instances(vipss)
+endif()
+
 # ---------------------------------------------------------------- install
 if(LOFT_INSTALL)
   set(LOFT_CMAKE_DIR "${CMAKE_INSTALL_DATADIR}/cmake/loft")

@@ -25,3 +25,20 @@ function(loft_add_subdirectories)
     endif()
   endforeach()
 endfunction()
+
+# Shared explicit instantiations (cmake/instances/): the heavy templates that several of loft's
+# own executables use with the same arguments, compiled once per build. A target that links
+# loft_<name>_instances gets the matching LOFT_<NAME>_EXTERN_TEMPLATES definition, which makes the
+# header declare those instantiations `extern`. Off (-DLOFT_SHARED_INSTANCES=OFF): every
+# executable compiles its own, as a user's program does.
+option(LOFT_SHARED_INSTANCES "Compile the heavy default instantiations once for loft's own executables" ON)
+function(loft_dev_instances name)
+  string(TOUPPER "${name}" _N)
+  if(LOFT_SHARED_INSTANCES)
+    add_library(loft_${name}_instances STATIC "${PROJECT_SOURCE_DIR}/cmake/instances/${name}.cpp")
+    target_link_libraries(loft_${name}_instances PUBLIC loft::loft loft_dev_flags)
+    target_compile_definitions(loft_${name}_instances INTERFACE LOFT_${_N}_EXTERN_TEMPLATES=1)
+  else()
+    add_library(loft_${name}_instances INTERFACE)
+  endif()
+endfunction()

@@ -1,1 +1,1 @@
-loft_add_benchmark(bench_vipss vipss.cpp)
+loft_add_benchmark(bench_vipss vipss.cpp LIBS loft_vipss_instances)

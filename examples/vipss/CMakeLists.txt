@@ -1,2 +1,2 @@
-loft_add_example(loft-vipss-curve-svg curve_svg.cpp)
-loft_add_example(loft-vipss-custom-policy custom_policy.cpp)
+loft_add_example(loft-vipss-curve-svg curve_svg.cpp LIBS loft_vipss_instances)
+loft_add_example(loft-vipss-custom-policy custom_policy.cpp LIBS loft_vipss_instances)

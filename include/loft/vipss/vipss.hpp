@@ -203,12 +203,7 @@ class Vipss {
   ///   callback cancels
   template <class Derived>
   Vipss& compute(const Eigen::MatrixBase<Derived>& P, const VipssParams<Scalar>& params = {}) {
-    using Index = Eigen::Index;
-    using Clock = std::chrono::steady_clock;
-    const auto t_start = Clock::now();
-    auto seconds = [](Clock::time_point a, Clock::time_point b) {
-      return std::chrono::duration<double>(b - a).count();
-    };
+    const auto t_start = std::chrono::steady_clock::now();
     m_info = Info::NotComputed;
     m_timings = VipssTimings{};
     params.check();
@@ -216,135 +211,9 @@ class Vipss {
     if (Dim != Dynamic && P.cols() != Dim)
       throw InvalidInput(where, "points have " + std::to_string(P.cols()) +
                                     " columns, Vipss<Dim> expects " + std::to_string(Dim));
-    const Index d = P.cols(), n_in = P.rows();
-    if (d < 1) throw InvalidInput(where, "points have no columns");
+    if (P.cols() < 1) throw InvalidInput(where, "points have no columns");
     check_finite(P, where, "point");
-    if (n_in < d + 1)
-      throw InvalidInput(where, "need at least Dim + 1 = " + std::to_string(d + 1) +
-                                    " points for the linear polynomial part, got " +
-                                    std::to_string(n_in));
-    const Matrix X = P.template cast<Scalar>();
-    const Vector lo = X.colwise().minCoeff().transpose(), hi = X.colwise().maxCoeff().transpose();
-    const Scalar diag = (hi - lo).norm();
-    if (!(diag > Scalar(0))) throw InvalidInput(where, "all points are equal");
-
-    // Duplicates.
-    const std::vector<Index> rep = detail::duplicate_representatives(
-        X, static_cast<double>(params.duplicate_tolerance * diag));
-    std::vector<Index> unique, slot(static_cast<std::size_t>(n_in), -1);
-    for (Index i = 0; i < n_in; ++i) {
-      const Index r = rep[static_cast<std::size_t>(i)];
-      if (r == i) {
-        slot[static_cast<std::size_t>(i)] = static_cast<Index>(unique.size());
-        unique.push_back(i);
-      } else if (!params.merge_duplicates) {
-        throw InvalidInput(where, "points " + std::to_string(r) + " and " + std::to_string(i) +
-                                      " are duplicates (closer than duplicate_tolerance × "
-                                      "bounding-box diagonal); set merge_duplicates to merge them");
-      }
-    }
-    for (Index i = 0; i < n_in; ++i)
-      slot[static_cast<std::size_t>(i)] =
-          slot[static_cast<std::size_t>(rep[static_cast<std::size_t>(i)])];
-    const Index n = static_cast<Index>(unique.size());
-    if (n < d + 1)
-      throw InvalidInput(where,
-                         "after merging duplicates " + std::to_string(n) +
-                             " points remain, fewer than Dim + 1 = " + std::to_string(d + 1));
-
-    // Normalisation into [-1, 1]^d.
-    const Vector shift = (lo + hi) / Scalar(2);
-    const Scalar w = Scalar(2) / (hi - lo).maxCoeff();
-    Matrix Xn(n, d);
-    for (Index i = 0; i < n; ++i)
-      Xn.row(i) = w * (X.row(unique[static_cast<std::size_t>(i)]) - shift.transpose());
-    const Scalar lam = params.lambda * std::pow(w, Scalar(Kernel::homogeneity));
-    m_scale = w;
-
-    Vector g(d * n), s = Vector::Zero(n), a = Vector::Zero(n), b = Vector::Zero(d * n);
-    Vector c = Vector::Zero(d);
-    Scalar dconst = 0, energy_n = 0;
-    m_iterations = 0;
-    m_start_energies.clear();
-    m_winning_start = 0;
-    m_eigen_info = Info::Success;
-
-    // Affine rank: points on a hyperplane give that hyperplane (appendix A.2).
-    const Vector mean = Xn.colwise().mean().transpose();
-    const Matrix centered = Xn.rowwise() - mean.transpose();
-    Eigen::JacobiSVD<Matrix> svd(centered, Eigen::ComputeFullV);
-    const Vector sv = svd.singularValues();
-    const Scalar rank_tol = Scalar(1e-9) * sv(0);
-    if (d >= 2 && sv(d - 2) <= rank_tol)
-      throw InvalidInput(where,
-                         "the points span an affine subspace of dimension < Dim - 1: no unique "
-                         "implicit surface");
-    report_progress(params.progress, "vipss.build_h", 0.0);
-    if (d >= 2 && sv(d - 1) <= rank_tol) {
-      Vector nv = svd.matrixV().col(d - 1);
-      Index big = 0;
-      nv.cwiseAbs().maxCoeff(&big);
-      if (nv(big) < 0) nv = -nv;
-      for (Index i = 0; i < n; ++i) g.segment(i * d, d) = nv;
-      c = nv;
-      dconst = -nv.dot(mean);
-      m_timings.build_h = seconds(t_start, Clock::now());
-      report_progress(params.progress, "vipss.build_h", 1.0);
-    } else {
-      run_general(Xn, lam, params, g, s, a, b, c, dconst, energy_n, t_start);
-    }
-
-    // Orientation: f > 0 around the bounding box.
-    PointMatrix Bm(n, d);
-    for (Index i = 0; i < n; ++i)
-      for (Index k = 0; k < d; ++k) Bm(i, k) = b(i * d + k);
-    PointMatrix centers = Xn;
-    Point cp = c, zero_shift = Point::Zero(d);
-    Function fn(centers, a, Bm, cp, dconst, zero_shift, Scalar(1));
-    std::vector<Point> probes;
-    for (Index k = 0; k < d; ++k)
-      for (int sgn = -1; sgn <= 1; sgn += 2) {
-        Point q = Point::Zero(d);
-        q(k) = Scalar(1.5) * sgn;
-        probes.push_back(q);
-      }
-    if (d <= 6)
-      for (Index mask = 0; mask < (Index(1) << d); ++mask) {
-        Point q(d);
-        for (Index k = 0; k < d; ++k) q(k) = ((mask >> k) & 1) ? Scalar(1.5) : Scalar(-1.5);
-        probes.push_back(q);
-      }
-    int votes = 0;
-    Scalar sum = 0;
-    for (const auto& q : probes) {
-      const Scalar f = fn.value(q);
-      votes += f > 0 ? 1 : (f < 0 ? -1 : 0);
-      sum += f;
-    }
-    if (votes < 0 || (votes == 0 && sum < 0)) {
-      g = -g;
-      s = -s;
-      a = -a;
-      Bm = -Bm;
-      cp = -cp;
-      dconst = -dconst;
-    }
-    Point shift_p = shift;
-    m_function = Function(centers, a, Bm, cp, dconst, shift_p, w);
-
-    // Outputs in input order and coordinates.
-    m_normals.resize(n_in, d);
-    m_values.resize(n_in);
-    for (Index i = 0; i < n_in; ++i) {
-      const Index u = slot[static_cast<std::size_t>(i)];
-      m_normals.row(i) = g.segment(u * d, d).transpose();
-      m_values(i) = s(u) / w;
-    }
-    m_energy = energy_n * w;
-    for (auto& e : m_start_energies) e *= w;
-    m_timings.total = seconds(t_start, Clock::now());
-    m_info = Info::Success;
-    return *this;
+    return compute_matrix(P.template cast<Scalar>(), params, t_start);
   }
 
   /// `Success` after a successful `compute`, `NotComputed` before.
@@ -398,6 +267,12 @@ class Vipss {
   LinearSolver& linear_solver() noexcept { return m_solver; }
 
  private:
+  // The part of `compute` that does not depend on the input's expression type: defined below
+  // the class (not inline), so that `LOFT_VIPSS_EXTERN_TEMPLATES` can keep it out of a
+  // translation unit.
+  Vipss& compute_matrix(const Matrix& X, const VipssParams<Scalar>& params,
+                        std::chrono::steady_clock::time_point t_start);
+
   void ensure() const {
     if (m_info != Info::Success) throw LogicError("loft::Vipss", "compute() has not succeeded");
   }
@@ -521,6 +396,152 @@ class Vipss {
   Info m_eigen_info = Info::NotComputed;
 };
 
+template <int Dim, class Scalar, class Kernel, class LinearSolver, class EigenPolicy,
+          class Optimizer>
+Vipss<Dim, Scalar, Kernel, LinearSolver, EigenPolicy, Optimizer>&
+Vipss<Dim, Scalar, Kernel, LinearSolver, EigenPolicy, Optimizer>::compute_matrix(
+    const Matrix& X, const VipssParams<Scalar>& params,
+    std::chrono::steady_clock::time_point t_start) {
+  using Index = Eigen::Index;
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  const std::string where = "loft::Vipss::compute";
+  const Index d = X.cols(), n_in = X.rows();
+  if (n_in < d + 1)
+    throw InvalidInput(where, "need at least Dim + 1 = " + std::to_string(d + 1) +
+                                  " points for the linear polynomial part, got " +
+                                  std::to_string(n_in));
+  const Vector lo = X.colwise().minCoeff().transpose(), hi = X.colwise().maxCoeff().transpose();
+  const Scalar diag = (hi - lo).norm();
+  if (!(diag > Scalar(0))) throw InvalidInput(where, "all points are equal");
+
+  // Duplicates.
+  const std::vector<Index> rep =
+      detail::duplicate_representatives(X, static_cast<double>(params.duplicate_tolerance * diag));
+  std::vector<Index> unique, slot(static_cast<std::size_t>(n_in), -1);
+  for (Index i = 0; i < n_in; ++i) {
+    const Index r = rep[static_cast<std::size_t>(i)];
+    if (r == i) {
+      slot[static_cast<std::size_t>(i)] = static_cast<Index>(unique.size());
+      unique.push_back(i);
+    } else if (!params.merge_duplicates) {
+      throw InvalidInput(where, "points " + std::to_string(r) + " and " + std::to_string(i) +
+                                    " are duplicates (closer than duplicate_tolerance × "
+                                    "bounding-box diagonal); set merge_duplicates to merge them");
+    }
+  }
+  for (Index i = 0; i < n_in; ++i)
+    slot[static_cast<std::size_t>(i)] =
+        slot[static_cast<std::size_t>(rep[static_cast<std::size_t>(i)])];
+  const Index n = static_cast<Index>(unique.size());
+  if (n < d + 1)
+    throw InvalidInput(where, "after merging duplicates " + std::to_string(n) +
+                                  " points remain, fewer than Dim + 1 = " + std::to_string(d + 1));
+
+  // Normalisation into [-1, 1]^d.
+  const Vector shift = (lo + hi) / Scalar(2);
+  const Scalar w = Scalar(2) / (hi - lo).maxCoeff();
+  Matrix Xn(n, d);
+  for (Index i = 0; i < n; ++i)
+    Xn.row(i) = w * (X.row(unique[static_cast<std::size_t>(i)]) - shift.transpose());
+  const Scalar lam = params.lambda * std::pow(w, Scalar(Kernel::homogeneity));
+  m_scale = w;
+
+  Vector g(d * n), s = Vector::Zero(n), a = Vector::Zero(n), b = Vector::Zero(d * n);
+  Vector c = Vector::Zero(d);
+  Scalar dconst = 0, energy_n = 0;
+  m_iterations = 0;
+  m_start_energies.clear();
+  m_winning_start = 0;
+  m_eigen_info = Info::Success;
+
+  // Affine rank: points on a hyperplane give that hyperplane (appendix A.2).
+  const Vector mean = Xn.colwise().mean().transpose();
+  const Matrix centered = Xn.rowwise() - mean.transpose();
+  Eigen::JacobiSVD<Matrix> svd(centered, Eigen::ComputeFullV);
+  const Vector sv = svd.singularValues();
+  const Scalar rank_tol = Scalar(1e-9) * sv(0);
+  if (d >= 2 && sv(d - 2) <= rank_tol)
+    throw InvalidInput(where,
+                       "the points span an affine subspace of dimension < Dim - 1: no unique "
+                       "implicit surface");
+  report_progress(params.progress, "vipss.build_h", 0.0);
+  if (d >= 2 && sv(d - 1) <= rank_tol) {
+    Vector nv = svd.matrixV().col(d - 1);
+    Index big = 0;
+    nv.cwiseAbs().maxCoeff(&big);
+    if (nv(big) < 0) nv = -nv;
+    for (Index i = 0; i < n; ++i) g.segment(i * d, d) = nv;
+    c = nv;
+    dconst = -nv.dot(mean);
+    m_timings.build_h = seconds(t_start, Clock::now());
+    report_progress(params.progress, "vipss.build_h", 1.0);
+  } else {
+    run_general(Xn, lam, params, g, s, a, b, c, dconst, energy_n, t_start);
+  }
+
+  // Orientation: f > 0 around the bounding box.
+  PointMatrix Bm(n, d);
+  for (Index i = 0; i < n; ++i)
+    for (Index k = 0; k < d; ++k) Bm(i, k) = b(i * d + k);
+  PointMatrix centers = Xn;
+  Point cp = c, zero_shift = Point::Zero(d);
+  Function fn(centers, a, Bm, cp, dconst, zero_shift, Scalar(1));
+  std::vector<Point> probes;
+  for (Index k = 0; k < d; ++k)
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      Point q = Point::Zero(d);
+      q(k) = Scalar(1.5) * sgn;
+      probes.push_back(q);
+    }
+  if (d <= 6)
+    for (Index mask = 0; mask < (Index(1) << d); ++mask) {
+      Point q(d);
+      for (Index k = 0; k < d; ++k) q(k) = ((mask >> k) & 1) ? Scalar(1.5) : Scalar(-1.5);
+      probes.push_back(q);
+    }
+  int votes = 0;
+  Scalar sum = 0;
+  for (const auto& q : probes) {
+    const Scalar f = fn.value(q);
+    votes += f > 0 ? 1 : (f < 0 ? -1 : 0);
+    sum += f;
+  }
+  if (votes < 0 || (votes == 0 && sum < 0)) {
+    g = -g;
+    s = -s;
+    a = -a;
+    Bm = -Bm;
+    cp = -cp;
+    dconst = -dconst;
+  }
+  Point shift_p = shift;
+  m_function = Function(centers, a, Bm, cp, dconst, shift_p, w);
+
+  // Outputs in input order and coordinates.
+  m_normals.resize(n_in, d);
+  m_values.resize(n_in);
+  for (Index i = 0; i < n_in; ++i) {
+    const Index u = slot[static_cast<std::size_t>(i)];
+    m_normals.row(i) = g.segment(u * d, d).transpose();
+    m_values(i) = s(u) / w;
+  }
+  m_energy = energy_n * w;
+  for (auto& e : m_start_energies) e *= w;
+  m_timings.total = seconds(t_start, Clock::now());
+  m_info = Info::Success;
+  return *this;
+}
+
 }  // namespace loft
+
+// The project's own build compiles the default VIPSS pipelines once (see
+// docs/development.md) and declares them here so that other translation units do not.
+#ifdef LOFT_VIPSS_EXTERN_TEMPLATES
+extern template class loft::Vipss<2>;
+extern template class loft::Vipss<3>;
+#endif
 
 #endif  // LOFT_VIPSS_VIPSS_HPP
