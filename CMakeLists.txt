@@ -114,15 +114,19 @@ if(LOFT_INSTALL)
 endif()
 
 # ---------------------------------------------------------------- own targets
+# Tools first, then tests: Make starts the targets in this order, and the tools hold some of the
+# most expensive translation units (docs/development.md, "the tail of the build").
 if(LOFT_BUILD_TESTS)
   enable_testing()
+endif()
+if(LOFT_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(LOFT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(LOFT_BUILD_EXAMPLES)
   add_subdirectory(examples)
-endif()
-if(LOFT_BUILD_TOOLS)
-  add_subdirectory(tools)
 endif()
 if(LOFT_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -14,11 +14,24 @@ function(loft_dev_executable name)
   endif()
 endfunction()
 
-# loft_add_subdirectories(): add_subdirectory() for every direct subfolder of the current source
-# folder that has a CMakeLists.txt, in sorted order (adding a module needs no edit of the parent).
+# loft_add_subdirectories([FIRST <names...>]): add_subdirectory() for every direct subfolder of the
+# current source folder that has a CMakeLists.txt, the FIRST ones first, then the others in sorted
+# order (adding a module needs no edit of the parent). Make starts the targets of earlier folders
+# first: folders with the most expensive translation units go FIRST, so that on two cores the
+# longest compiles do not start last with the other core idle (docs/development.md).
 function(loft_add_subdirectories)
-  file(GLOB _dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
-  list(SORT _dirs)
+  cmake_parse_arguments(ARG "" "" "FIRST" ${ARGN})
+  file(GLOB _all LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
+  list(SORT _all)
+  set(_dirs "")
+  foreach(_f IN LISTS ARG_FIRST)
+    list(APPEND _dirs "${CMAKE_CURRENT_SOURCE_DIR}/${_f}")
+  endforeach()
+  foreach(_d IN LISTS _all)
+    if(NOT _d IN_LIST _dirs)
+      list(APPEND _dirs "${_d}")
+    endif()
+  endforeach()
   foreach(_d IN LISTS _dirs)
     if(IS_DIRECTORY "${_d}" AND EXISTS "${_d}/CMakeLists.txt")
       add_subdirectory("${_d}")

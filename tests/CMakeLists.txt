@@ -22,4 +22,4 @@ function(loft_add_test name)
 endfunction()
 
 # Each module has <dir>/<module>/CMakeLists.txt; adding one needs no edit here.
-loft_add_subdirectories()
+loft_add_subdirectories(FIRST vipss repair sections qp)
