@@ -173,8 +173,10 @@ TEST_CASE("report: Hausdorff distance on analytic cases", "[repair][report]") {
   }
   SECTION("square inscribed in a circle") {
     // a unit circle (fine polygon) and its inscribed square: both directed distances are
-    // 1 − cos(π/4) (edge midpoint of the square, and the circle point above it).
-    add_polygon(pa, ea, circle(0, 0, 1, 4000), 1, 0);
+    // 1 − cos(π/4) (edge midpoint of the square, and the circle point above it). 1000 sides:
+    // a multiple of 8, so the polygon has a vertex on the circle above each edge midpoint and
+    // the expected value is exact (4000 sides took two minutes under the sanitizers).
+    add_polygon(pa, ea, circle(0, 0, 1, 1000), 1, 0);
     add_polygon(pb, eb, circle(0, 0, 1, 4), 1, 0);
     const double expect = 1 - std::cos(M_PI / 4);
     const double h = loft::curve_hausdorff(plane_z(pa, ea), plane_z(pb, eb));
