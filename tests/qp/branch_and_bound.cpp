@@ -174,8 +174,10 @@ TEST_CASE("BranchAndBoundLabels on a LabelProblem matches exhaustive enumeration
     int P, V, L;
     unsigned seed;
   };
-  for (const Case c : {Case{2, 8, 3, 1}, Case{2, 12, 2, 2}, Case{3, 10, 2, 3}, Case{1, 7, 3, 4},
-                       Case{3, 7, 3, 5}, Case{2, 9, 3, 6}}) {
+  // Exhaustive enumeration solves L^V QPs per case (3^9 = 19683 took most of a minute under
+  // the sanitizers): up to 6561 here.
+  for (const Case c : {Case{2, 8, 3, 1}, Case{2, 11, 2, 2}, Case{3, 10, 2, 3}, Case{1, 7, 3, 4},
+                       Case{3, 7, 3, 5}, Case{2, 8, 3, 6}}) {
     const Toy toy(c.P, c.V, c.L, c.seed);
     loft::ActiveSetQp<double> as;
     std::vector<int> ex_labels;
