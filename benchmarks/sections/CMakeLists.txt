@@ -1,3 +1,5 @@
 # Cross-section reconstruction, part 1: each stage on the shipped Multitopo inputs (mug, liver).
 # Run with --benchmark_out=sections.json --benchmark_out_format=json to write JSON.
 loft_add_benchmark(bench_sections sections.cpp)
+# Part 3: the selection (CandidateSelection::solve) on synthetic grids and on mug/liver.
+loft_add_benchmark(bench_selection selection.cpp)
