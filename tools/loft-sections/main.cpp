@@ -12,6 +12,7 @@
 #include <set>
 #include <string>
 
+#include "candidates_stage.hpp"
 #include "loft/core/version.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/sections.hpp"
@@ -87,7 +88,8 @@ void write_tets_vtk(const std::string& file, const loft::SectionMesh<double>& m)
 }
 
 int run(const std::string& in, const std::string& outdir, const std::string& stats_file,
-        const loft::NativeMesherParams<double>& mp, int rounds) {
+        const loft::NativeMesherParams<double>& mp, int rounds, const std::string& until,
+        const candidates_stage::Options& co, int threads) {
   const auto t0 = Clock::now();
   const auto input = loft::validate_sections_input(loft::read_contour<double>(in), {}, in);
   const auto consistency = loft::section_consistency(input);
@@ -104,6 +106,9 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
   write_planes_ply(outdir + "/planes.ply", mesh);
   write_tets_vtk(outdir + "/tets.vtk", mesh);
   const auto t5 = Clock::now();
+  candidates_stage::Result cand;  // part 2: only on a mesh that passed the per-plane check
+  const bool candidates = until == "candidates" && meshing.ok();
+  if (candidates) cand = candidates_stage::run(arr, mesh, co, threads);
   if (!stats_file.empty()) {
     nlohmann::json j;
     j["planes"] = input.num_planes();
@@ -152,6 +157,7 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
     j["timings_s"] = {{"read", seconds(t0, t1)},   {"arrangement", seconds(t1, t2)},
                       {"mesh", meshing.time_mesh}, {"labelling", meshing.time_labelling},
                       {"write", seconds(t4, t5)},  {"total", seconds(t0, Clock::now())}};
+    if (candidates) candidates_stage::add_stats(j, cand, co);
     std::ofstream f(stats_file);
     if (!f) throw loft::IoError(stats_file, 0, "cannot open the file for writing");
     f << j.dump(2) << "\n";
@@ -179,13 +185,15 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("input", in, "input .contour file")->required();
   app.add_option("-o,--output", outdir, "output folder (created if missing)")->required();
-  app.add_option("--until", until, "last stage to run (only 'mesh' so far)");
+  app.add_option("--until", until, "last stage to run: mesh (default) or candidates");
   app.add_option("--mesher", mesher, "tetrahedral mesher: native (tetgen: not available yet)");
   app.add_option("--resolution", mp.resolution, "lattice cubes along the longest box side");
   app.add_option("--refine-rounds", rounds,
                  "local refinement rounds where the per-plane check fails (default 2)");
   app.add_option("--stats", stats, "write counters and timings as JSON");
   app.add_option("--threads", threads, "worker threads (0: all cores; part 1 runs on one)");
+  candidates_stage::Options co;
+  candidates_stage::add_options(app, co);
   app.add_flag("--quiet", quiet, "no progress on stderr (part 1 prints none)");
   app.set_version_flag("--version", std::string("loft-sections ") + loft::version_string());
   try {
@@ -197,9 +205,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (until != "mesh")
+    if (until != "mesh" && until != "candidates")
       throw loft::InvalidInput("--until",
-                               "stage '" + until + "' is not implemented yet (only 'mesh')");
+                               "stage '" + until + "' is not implemented yet (mesh, candidates)");
+    candidates_stage::params(co, threads);  // checks --rays and --density
     if (mesher == "tetgen")
       throw loft::InvalidInput("--mesher", "the TetGen mesher is not available yet");
     if (mesher != "native")
@@ -211,7 +220,7 @@ int main(int argc, char** argv) {
     struct stat st;
     if (::stat(outdir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
       throw loft::IoError(outdir, 0, "cannot create the output folder");
-    return run(in, outdir, stats, mp, rounds);
+    return run(in, outdir, stats, mp, rounds, until, co, threads);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "loft-sections: %s\n", e.what());
     return 1;

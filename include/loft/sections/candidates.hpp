@@ -115,8 +115,10 @@ inline CellCandidates enumerate_cell(const CellField& field, const FrontierNetwo
     if (field.F.rows() != field.V.rows() || field.F.cols() != K)
       throw LogicError("loft::enumerate_cell",
                        "the field of cell " + std::to_string(field.cell) + " is not solved");
-    const SimplexMesh<double, 3, 3, int> view(field.V, field.T);
-    const SimplicialComplex cx(view);
+    const SimplicialComplex& cx = field.complex;
+    if (cx.num_vertices() != int(field.V.rows()))
+      throw LogicError("loft::enumerate_cell", "the complex of cell " + std::to_string(field.cell) +
+                                                   " does not match its mesh");
     std::unordered_map<int, int> local;
     local.reserve(field.vertices.size());
     for (std::size_t v = 0; v < field.vertices.size(); ++v) local[field.vertices[v]] = int(v);

@@ -21,10 +21,12 @@
 
 #include "loft/core/error.hpp"
 #include "loft/core/parallel.hpp"
+#include "loft/core/simplex_mesh.hpp"
 #include "loft/sections/arrangement.hpp"
 #include "loft/sections/cell_candidates.hpp"
 #include "loft/sections/frontier.hpp"
 #include "loft/sections/section_mesh.hpp"
+#include "loft/topology/simplicial_complex.hpp"
 
 namespace loft {
 
@@ -56,9 +58,12 @@ struct CellField {
   /// `#v` weights of eq. 2.4: the volume of the tetrahedra incident on a free vertex, 0 on a
   /// fixed one.
   Eigen::VectorXd weights;
-  std::vector<CellLoop>
-      loops;              ///< the cell's loops (`cell_loops`), ordered by (label, first segment)
-  int num_free() const {  ///< number of free (interior, unconstrained) vertices
+  /// The combinatorics of the local tetrahedra (its boundary is the cell's boundary).
+  SimplicialComplex complex;
+  /// The cell's loops (`cell_loops`), ordered by (label, first segment).
+  std::vector<CellLoop> loops;
+  /// Number of free (interior, unconstrained) vertices.
+  int num_free() const {
     int n = 0;
     for (Eigen::Index v = 0; v < fixed.size(); ++v) n += fixed(v) < 0;
     return n;
@@ -185,26 +190,10 @@ CellField make_cell_field(const PlaneArrangement<Scalar>& arr, const SectionMesh
   for (Eigen::Index v = 0; v < nv; ++v)
     c.V.row(v) = m.V.row(c.vertices[std::size_t(v)]).template cast<double>();
   // boundary vertices: on a tet face that belongs to one tet of the cell
+  c.complex = SimplicialComplex(SimplexMesh<double, 3, 3, int>(c.V, c.T));
   std::vector<char> boundary(std::size_t(nv), 0);
-  {
-    std::vector<std::array<int, 3>> faces;
-    faces.reserve(tets.size() * 4);
-    static constexpr int fv[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-    for (Eigen::Index t = 0; t < c.T.rows(); ++t)
-      for (const auto& f : fv) {
-        std::array<int, 3> s{c.T(t, f[0]), c.T(t, f[1]), c.T(t, f[2])};
-        std::sort(s.begin(), s.end());
-        faces.push_back(s);
-      }
-    std::sort(faces.begin(), faces.end());
-    for (std::size_t i = 0; i < faces.size();) {
-      std::size_t j = i;
-      while (j < faces.size() && faces[j] == faces[i]) ++j;
-      if (j - i == 1)
-        for (int v : faces[i]) boundary[std::size_t(v)] = 1;
-      i = j;
-    }
-  }
+  for (Eigen::Index v = 0; v < nv; ++v)
+    boundary[std::size_t(v)] = c.complex.is_boundary_vertex(int(v));
   std::vector<int> glabel(std::size_t(nv), -1);
   for (Eigen::Index v = 0; v < nv; ++v) {
     if (!boundary[std::size_t(v)]) continue;
@@ -289,22 +278,15 @@ inline void solve_cell_field(CellField& c) {
     return;
   }
   if (nfree == 0) return;
-  // the edges, each once
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(std::size_t(c.T.rows()) * 6);
-  for (Eigen::Index t = 0; t < c.T.rows(); ++t)
-    for (int a = 0; a < 4; ++a)
-      for (int b = a + 1; b < 4; ++b) {
-        const int x = c.T(t, a), y = c.T(t, b);
-        edges.push_back({std::min(x, y), std::max(x, y)});
-      }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  // the edges of the complex, each once
+  if (c.complex.num_vertices() != int(nv))
+    c.complex = SimplicialComplex(SimplexMesh<double, 3, 3, int>(c.V, c.T));
   std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(edges.size() * 3);
+  trip.reserve(std::size_t(c.complex.num_edges()) * 2);
   Eigen::VectorXd diag = Eigen::VectorXd::Zero(nfree);
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(nfree, K - 1);
-  for (const auto& e : edges) {
+  for (int ei = 0; ei < c.complex.num_edges(); ++ei) {
+    const std::pair<int, int> e(c.complex.edge(ei)[0], c.complex.edge(ei)[1]);
     const int a = idx[std::size_t(e.first)], b = idx[std::size_t(e.second)];
     if (a >= 0) diag(a) += 1;
     if (b >= 0) diag(b) += 1;

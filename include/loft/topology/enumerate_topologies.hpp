@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <unordered_map>
@@ -433,7 +434,22 @@ EnumerationStats sweep_rays(const SimplicialComplex& cx, const Eigen::MatrixBase
   EnumerationStats total;
   std::mutex mutex;
   rays.assign(dirs.size(), Ray());
-  const LinkTable links(cx);
+  // A vertex whose largest value leads the others by at least the box width never changes
+  // label in the box (the one-hot rows of Dirichlet vertices): no link needed for it.
+  std::vector<char> steady(static_cast<std::size_t>(cx.num_vertices()), 0);
+  const double width = opts.rays.box_max - opts.rays.box_min;
+  for (int v = 0; v < cx.num_vertices(); ++v) {
+    double a = -std::numeric_limits<double>::infinity(), b = a;
+    for (Eigen::Index k = 0; k < F.cols(); ++k) {
+      const double x = static_cast<double>(F(v, k));
+      if (x > a)
+        b = a, a = x;
+      else if (x > b)
+        b = x;
+    }
+    steady[static_cast<std::size_t>(v)] = a - b >= width;
+  }
+  const LinkTable links(cx, &steady);
   SweepStart start;
   if (!dirs.empty()) {
     SingleLabelScratch sc;

@@ -153,7 +153,10 @@ inline bool is_event(const SimplicialComplex& cx, int v, const int* L, int label
 class LinkTable {
  public:
   /// Collects every vertex's link (and, K = 3, the boundary part of boundary vertices' links).
-  explicit LinkTable(const SimplicialComplex& cx) : m_cx(&cx), m_k3(cx.simplex_dimension() == 3) {
+  /// \param skip optional, `#V` flags: vertices that never change label (no `is_event` is asked
+  ///   of them) get an empty entry, which saves the work for them
+  explicit LinkTable(const SimplicialComplex& cx, const std::vector<char>* skip = nullptr)
+      : m_cx(&cx), m_k3(cx.simplex_dimension() == 3) {
     LinkScratch sc;
     const int nv = cx.num_vertices();
     m_voff.assign(1, 0);
@@ -162,6 +165,14 @@ class LinkTable {
     m_bvoff.assign(1, 0);
     m_beoff.assign(1, 0);
     for (int v = 0; v < nv; ++v) {
+      if (skip && (*skip)[static_cast<std::size_t>(v)]) {
+        m_voff.push_back(static_cast<int>(m_verts.size()));
+        m_eoff.push_back(static_cast<int>(m_edges.size()));
+        m_toff.push_back(static_cast<int>(m_tris.size()));
+        m_bvoff.push_back(static_cast<int>(m_bverts.size()));
+        m_beoff.push_back(static_cast<int>(m_bedges.size()));
+        continue;
+      }
       collect_link(cx, v, nullptr, -1, sc);
       const std::vector<int> verts = sc.verts;
       auto local = [&](int u) {
