@@ -513,3 +513,151 @@ TEST_CASE("candidates: relabelling a cell and the thread count do not change the
     }
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Scribbles and the candidate file
+
+#include <sstream>
+
+#include "loft/sections/candidates_io.hpp"
+
+TEST_CASE("scribbles: only their cell changes, loops stay, the constraint holds",
+          "[sections][candidates][scribbles]") {
+  auto c = cell_case(candidates_test::two_disks(), 12);
+  const loft::CandidateParams p;
+  auto cells = all_candidates(c, p);
+  const auto before_fields = c.fields;
+  const auto before = cells;
+  REQUIRE(before[1].candidates.size() == 2);
+  // a label-1 point at the centre of the middle cell: the two caps would leave it an island
+  const std::vector<loft::Scribble> s{{Eigen::Vector3d(0.5, 0.5, 0.5), 1}};
+  const auto touched = loft::apply_scribbles(c.arr, c.meshing.mesh, c.net, s, p, c.fields, cells);
+  CHECK(touched == std::vector<int>{1});
+  const auto& f = c.fields[1];
+  REQUIRE(f.scribble_vertices.size() == 1);
+  const int v = f.scribble_vertices[0];
+  CHECK(f.fixed(v) == 1);
+  CHECK((f.V.row(v).transpose() - s[0].point).norm() < 0.1);
+  check_field(f);
+  check_candidates(f, cells[1]);
+  // the loops do not change, the other cells are untouched
+  REQUIRE(cells[1].loops.size() == before[1].loops.size());
+  for (std::size_t l = 0; l < cells[1].loops.size(); ++l) {
+    CHECK(cells[1].loops[l].label == before[1].loops[l].label);
+    CHECK(cells[1].loops[l].segments == before[1].loops[l].segments);
+  }
+  for (int k : {0, 2}) {
+    CHECK(cells[std::size_t(k)].candidates.size() == before[std::size_t(k)].candidates.size());
+    CHECK(c.fields[std::size_t(k)].F == before_fields[std::size_t(k)].F);
+  }
+  // every candidate has label 1 at the scribble (a cap may bulge up to it, an island is not
+  // admissible); the tube is still there
+  const auto a = loop_ids(f, 1);
+  REQUIRE(!cells[1].candidates.empty());
+  bool tube = false;
+  for (const auto& cand : cells[1].candidates) {
+    CHECK(!cand.fallback);
+    CHECK(loft::candidate_labels(f, cand)(v) == 1);
+    tube = tube || grouping(cand, 1) == std::set<std::vector<int>>{{a[0], a[1]}};
+  }
+  CHECK(tube);
+  CHECK(f.F != before_fields[1].F);
+  // a label that is not on the cell's boundary adds a column; it can only be an island there
+  const std::vector<loft::Scribble> s2{{Eigen::Vector3d(0.5, 0.5, 0.5), 2}};
+  loft::apply_scribbles(c.arr, c.meshing.mesh, c.net, s2, p, c.fields, cells);
+  CHECK(c.fields[1].labels == std::vector<int>{0, 1, 2});
+  CHECK(c.fields[1].num_labels() == 3);
+  check_field(c.fields[1]);
+  REQUIRE(cells[1].candidates.size() == 1);
+  CHECK(cells[1].candidates[0].fallback);
+  // on the boundary (plane z = 0.3) or outside the box: rejected
+  const std::vector<loft::Scribble> bad{{Eigen::Vector3d(0.5, 0.5, 0.3), 1}};
+  CHECK_THROWS_AS(loft::apply_scribbles(c.arr, c.meshing.mesh, c.net, bad, p, c.fields, cells),
+                  loft::InvalidInput);
+  const std::vector<loft::Scribble> out{{Eigen::Vector3d(5, 5, 5), 1}};
+  CHECK_THROWS_AS(loft::apply_scribbles(c.arr, c.meshing.mesh, c.net, out, p, c.fields, cells),
+                  loft::InvalidInput);
+}
+
+TEST_CASE("candidate file: round trip and malformed input", "[sections][candidates][io]") {
+  const auto c = cell_case(candidates_test::nested_disks(), 12);
+  const auto cells = all_candidates(c);
+  std::stringstream ss;
+  loft::write_cell_candidates(ss, cells);
+  const std::string text = ss.str();
+  std::istringstream in(text);
+  const auto back = loft::read_cell_candidates(in, "x.cand");
+  REQUIRE(back.size() == cells.size());
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    CHECK(back[k].cell == cells[k].cell);
+    CHECK(back[k].labels == cells[k].labels);
+    REQUIRE(back[k].loops.size() == cells[k].loops.size());
+    for (std::size_t l = 0; l < cells[k].loops.size(); ++l) {
+      CHECK(back[k].loops[l].label == cells[k].loops[l].label);
+      CHECK(back[k].loops[l].segments == cells[k].loops[l].segments);
+    }
+    REQUIRE(back[k].candidates.size() == cells[k].candidates.size());
+    for (std::size_t r = 0; r < cells[k].candidates.size(); ++r) {
+      const auto& x = cells[k].candidates[r];
+      const auto& y = back[k].candidates[r];
+      CHECK(x.score == y.score);  // 17 digits: exact
+      CHECK(x.offset == y.offset);
+      CHECK(x.rank == y.rank);
+      CHECK(x.fallback == y.fallback);
+      REQUIRE(x.patches.size() == y.patches.size());
+      for (std::size_t i = 0; i < x.patches.size(); ++i) {
+        REQUIRE(x.patches[i].size() == y.patches[i].size());
+        for (std::size_t q = 0; q < x.patches[i].size(); ++q) {
+          CHECK(x.patches[i][q].loops == y.patches[i][q].loops);
+          CHECK(x.patches[i][q].euler == y.patches[i][q].euler);
+        }
+      }
+    }
+  }
+  // malformed: each error names the file and the line
+  auto line_of = [&](const std::string& needle) {
+    const auto pos = text.find(needle);
+    REQUIRE(pos != std::string::npos);
+    return 1 + std::count(text.begin(), text.begin() + long(pos), '\n');
+  };
+  auto expect = [&](const std::string& bad, long line) {
+    std::istringstream b(bad);
+    try {
+      loft::read_cell_candidates(b, "x.cand");
+      FAIL("no error for line " << line);
+    } catch (const loft::IoError& e) {
+      CHECK(e.where() == "x.cand:" + std::to_string(line));
+    }
+  };
+  {
+    std::string bad = text;
+    bad.replace(0, std::string("loft-cell-candidates 1").size(), "loft-cell-candidates 2");
+    expect(bad, 1);
+  }
+  {
+    std::string bad = text;
+    const auto pos = bad.find("patch ");
+    bad.replace(pos, 5, "ptach");
+    expect(bad, line_of("patch "));
+  }
+  {
+    std::string bad = text;
+    const auto pos = bad.find("candidate 0 ");
+    const auto eol = bad.find('\n', pos);
+    bad.replace(pos, eol - pos, "candidate 0 nan 0 offset 0 0 0");
+    expect(bad, line_of("candidate 0 "));
+  }
+  {  // truncated: the end of the file is the line after the last
+    const std::string bad = text.substr(0, text.size() - 4);
+    expect(bad, std::count(bad.begin(), bad.end(), '\n') + 1);
+  }
+  {  // a patch loop of another label
+    std::string bad = text;
+    const auto pos = bad.find("label 1 ");
+    const auto p2 = bad.find("patch ", pos);
+    const auto eol = bad.find('\n', p2);
+    bad.replace(p2, eol - p2, "patch 1 1 0");  // loop 0 is a loop of label 0
+    expect(bad, 1 + std::count(bad.begin(), bad.begin() + long(p2), '\n'));
+  }
+  CHECK_THROWS_AS(loft::read_cell_candidates(std::string("/nonexistent/x.cand")), loft::IoError);
+}

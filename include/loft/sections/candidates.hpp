@@ -211,6 +211,39 @@ inline std::vector<CellCandidates> enumerate_cells(
   return out;
 }
 
+/// Applies scribbles (2.5): every cell that contains one of `scribbles` gets its field rebuilt
+/// with them as Dirichlet constraints (`make_cell_field`: snapped to the nearest free vertex; a
+/// label not yet in the cell adds a column), re-solved and re-enumerated; the other cells are
+/// left as they are. The loops of a cell do not change (its boundary does not). A scribble
+/// outside the box is an error.
+/// \param fields all cells' fields (updated in place)
+/// \param cells all cells' candidates (updated in place)
+/// \return the cells that were recomputed, ascending
+/// \throws loft::InvalidInput on a scribble outside the box or as `make_cell_field`
+template <class Scalar>
+std::vector<int> apply_scribbles(const PlaneArrangement<Scalar>& arr, const SectionMesh<Scalar>& m,
+                                 const FrontierNetwork& net, const std::vector<Scribble>& scribbles,
+                                 const CandidateParams& params, std::vector<CellField>& fields,
+                                 std::vector<CellCandidates>& cells) {
+  std::vector<int> touched;
+  for (std::size_t k = 0; k < scribbles.size(); ++k) {
+    const int c = arr.cell_of(scribbles[k].point.template cast<Scalar>());
+    if (c < 0)
+      throw InvalidInput("loft::apply_scribbles: scribble " + std::to_string(k),
+                         "lies outside the box");
+    touched.push_back(c);
+  }
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  for (int c : touched) {
+    CellField f = make_cell_field(arr, m, c, &net, scribbles);
+    solve_cell_field(f);
+    cells.at(std::size_t(c)) = enumerate_cell(f, net, params);
+    fields.at(std::size_t(c)) = std::move(f);
+  }
+  return touched;
+}
+
 /// The labelling of a candidate on demand: the global label of every vertex of the cell's mesh
 /// (`field.vertices` order) at the candidate's offset (ties to the lowest local label, as the
 /// zero-offset sample).
