@@ -688,6 +688,14 @@ TEST_CASE("selection: a ring of cells is a torus or, constrained to genus 0, bre
   CHECK(seven.score == 32);
   CHECK(seven.labels[1].genera == std::vector<int>(6, 0));
   CHECK(g2.picks == g2.closest[0].picks);
+  // a fallback candidate is usable, and reported when picked
+  {
+    Instance fb = in;
+    fb.cells[3].candidates[std::size_t(1 - tube_rank(in, 3))].fallback = true;
+    loft::CandidateSelection s2(fb.net, fb.cells);
+    CHECK(s2.solve(constrain("1=0")).fallback_cells == std::vector<int>{3});
+    CHECK(s2.solve(constrain("1=1")).fallback_cells.empty());
+  }
   // the memory guard: one state per step is not exact, and says so
   loft::SelectionOptions few;
   few.max_states = 1;
