@@ -1,0 +1,201 @@
+// TetgenMesher (adapters/tetgen_mesher.hpp, AGPL TetGen): the same invariants as the native
+// mesher (mesh_checks.hpp: volumes, shared faces, no tet across a plane, planes covered by
+// their triangles, tets in their cells), labels at plane vertices equal the input labels, and
+// the curves embedded as mesh vertices.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "loft/adapters/tetgen_mesher.hpp"
+#include "loft/io/contour.hpp"
+#include "loft/sections/mesh_labels.hpp"
+#include "mesh_checks.hpp"
+#include "sections_fixture.hpp"
+
+namespace {
+using TV3 = Eigen::Vector3d;
+using TArr = loft::PlaneArrangement<double>;
+
+// every plane vertex carries the input label at its point (lowest plane on lines); returns
+// the number of vertices whose other planes disagree (the label conflicts)
+int check_plane_labels(const loft::SectionMesh<double>& m, const loft::SectionInput<double>& in) {
+  int disagree = 0, wrong = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    const auto& vp = m.vertex_planes[std::size_t(v)];
+    const TV3 x = m.V.row(v).transpose();
+    if (vp.empty()) {
+      wrong += m.vertex_label(v) != (m.on_box[std::size_t(v)] ? 0 : -1);
+      continue;
+    }
+    wrong += m.vertex_label(v) != loft::plane_label_at(in.network.planes[std::size_t(vp[0])], x);
+    bool differs = false;
+    for (std::size_t i = 1; i < vp.size(); ++i)
+      differs |=
+          loft::plane_label_at(in.network.planes[std::size_t(vp[i])], x) != m.vertex_label(v);
+    disagree += differs;
+  }
+  CHECK(wrong == 0);
+  CHECK(disagree == m.label_conflicts);
+  return disagree;
+}
+
+// the number of curve vertices of the planes that are no mesh vertex but lie inside a face
+// farther than `margin` from its boundary (they must all be mesh vertices)
+int missing_curve_vertices(const TArr& a, const loft::SectionInput<double>& in,
+                           const loft::SectionMesh<double>& m, double margin) {
+  int missing = 0;
+  const double tol = 1e-9 * (a.box_hi() - a.box_lo()).norm();
+  for (const auto& arc : a.arcs())
+    for (Eigen::Index r = 1; r + 1 < arc.points.rows(); ++r) {
+      const TV3 x = arc.points.row(r).transpose();
+      const auto& f = a.faces()[std::size_t(arc.face)];
+      double d = 1e300;
+      for (std::size_t i = 0; i < f.vertices.size(); ++i) {
+        const TV3 p = a.vertices()[std::size_t(f.vertices[i])].position;
+        const TV3 q = a.vertices()[std::size_t(f.vertices[(i + 1) % f.vertices.size()])].position;
+        const double t = std::clamp((x - p).dot(q - p) / (q - p).squaredNorm(), 0.0, 1.0);
+        d = std::min(d, (p + t * (q - p) - x).norm());
+      }
+      if (d <= 2 * margin) continue;
+      bool found = false;
+      for (int v = 0; v < m.num_vertices() && !found; ++v)
+        found = (m.V.row(v).transpose() - x).norm() <= tol;
+      missing += !found;
+    }
+  (void)in;
+  return missing;
+}
+}  // namespace
+
+TEST_CASE("TetgenMesher: oblique planes without curves conform", "[sections][tetgen]") {
+  TArr a;
+  a.compute(
+      {sections_test::bare_plane(TV3(1, 0.2, 0.1), 0.65),
+       sections_test::bare_plane(TV3(-0.3, 1, 0.2), 0.45),
+       sections_test::bare_plane(TV3(0.1, 0.3, 1), 0.7),
+       sections_test::bare_plane(TV3(1, 1, 1), 1.5), sections_test::bare_plane(TV3(1, -1, 0), 0)},
+      TV3::Zero(), TV3(1, 0.8, 1.2));
+  const loft::TetgenMesher<double> mesher;
+  const auto m = mesher(a);
+  REQUIRE(m.num_tets() > 0);
+  sections_test::check_mesh(a, m);
+  // every cell has tetrahedra (one region per cell)
+  std::vector<int> per_cell(a.cells().size(), 0);
+  for (int t = 0; t < m.num_tets(); ++t) ++per_cell[std::size_t(m.tet_cell(t))];
+  for (int c : per_cell) CHECK(c > 0);
+  // deterministic
+  const auto again = mesher(a);
+  CHECK(again.T == m.T);
+  CHECK(again.V == m.V);
+}
+
+TEST_CASE("TetgenMesher: two squares, curves embedded, labels and check", "[sections][tetgen]") {
+  loft::CurveNetwork<double> net;
+  net.planes.push_back(sections_test::square_z(0.1, 0.9, 0.1, 0.9, 0));
+  net.planes.push_back(sections_test::square_x(0.5, 0.1, 0.9, -0.5, 0.5));
+  const auto in = loft::validate_sections_input(net);
+  TArr a;
+  a.compute(in);
+  const loft::TetgenMesher<double> mesher;
+  auto m = mesher(a);
+  sections_test::check_mesh(a, m);
+  loft::label_section_mesh(m, in);
+  CHECK(check_plane_labels(m, in) == 0);
+  CHECK(missing_curve_vertices(
+            a, in, m, mesher.params.boundary_margin * (a.box_hi() - a.box_lo()).norm()) == 0);
+  for (const auto& c : loft::section_plane_check(m, in)) {
+    CHECK(c.ok);
+    CHECK(c.mesh == c.input);
+  }
+  // local refinement of plane 1 only: more vertices on plane 1, the same on plane 0's interior
+  const auto fine = mesher.mesh(a, {1}, 16);
+  sections_test::check_mesh(a, fine);
+  auto on_plane = [](const loft::SectionMesh<double>& mm, int k) {
+    int n = 0;
+    for (const auto& vp : mm.vertex_planes) n += vp == std::vector<int>{k};
+    return n;
+  };
+  CHECK(on_plane(fine, 1) > 2 * on_plane(m, 1));
+  // analytic, on a mesh refined on both planes (the unrefined one has no vertex inside the
+  // square off its curve): plane 0 vertices strictly inside its square are 1, outside 0
+  auto both = mesher.mesh(a, {0, 1}, 16);
+  sections_test::check_mesh(a, both);
+  loft::label_section_mesh(both, in);
+  CHECK(check_plane_labels(both, in) == 0);
+  int inside = 0, outside = 0;
+  for (int v = 0; v < both.num_vertices(); ++v) {
+    const auto& vp = both.vertex_planes[std::size_t(v)];
+    if (vp != std::vector<int>{0}) continue;
+    const TV3 x = both.V.row(v).transpose();
+    const double d = std::min({x(0) - 0.1, 0.9 - x(0), x(1) - 0.1, 0.9 - x(1)});
+    if (std::abs(d) < 1e-9) continue;
+    CHECK(both.vertex_label(v) == (d > 0 ? 1 : 0));
+    (d > 0 ? inside : outside)++;
+  }
+  CHECK(inside > 0);
+  CHECK(outside > 0);
+  // every plane-1 triangle within the refined faces is at most the requested area (h^2 / 2)
+  const double h = (a.box_hi() - a.box_lo()).maxCoeff() / 16;
+  double largest = 0;
+  for (Eigen::Index t = 0; t < fine.plane_triangles.rows(); ++t) {
+    if (fine.triangle_plane(t) != 1) continue;
+    const TV3 x0 = fine.V.row(fine.plane_triangles(t, 0)).transpose();
+    const TV3 x1 = fine.V.row(fine.plane_triangles(t, 1)).transpose();
+    const TV3 x2 = fine.V.row(fine.plane_triangles(t, 2)).transpose();
+    largest = std::max(largest, (x1 - x0).cross(x2 - x0).norm() / 2);
+  }
+  CHECK(largest <= h * h / 2 * (1 + 1e-9));
+}
+
+TEST_CASE("TetgenMesher: bad parameters and an uncomputed arrangement", "[sections][tetgen]") {
+  TArr a;
+  CHECK_THROWS_AS(loft::TetgenMesher<double>()(a), loft::LogicError);
+  a.compute({}, TV3::Zero(), TV3::Ones());
+  loft::TetgenMesherParams<double> p;
+  p.radius_edge = 0.5;
+  CHECK_THROWS_AS(loft::TetgenMesher<double>(p)(a), loft::InvalidInput);
+  p = {};
+  p.max_volume = 2;
+  CHECK_THROWS_AS(loft::TetgenMesher<double>(p)(a), loft::InvalidInput);
+  p = {};
+  CHECK_THROWS_AS(loft::TetgenMesher<double>(p).mesh(a, {}, -1), loft::InvalidInput);
+  // a global volume bound gives more, smaller tetrahedra
+  p.max_volume = 1e-3;
+  const auto bounded = loft::TetgenMesher<double>(p)(a);
+  sections_test::check_mesh(a, bounded);
+  double vmax = 0;
+  for (int t = 0; t < bounded.num_tets(); ++t)
+    vmax = std::max(vmax, sections_test::tet_volume(bounded, t));
+  CHECK(vmax <= 1e-3 * (1 + 1e-9));
+}
+
+namespace {
+void tetgen_shipped(const char* name) {
+  const std::string file = sections_test::multitopo_contour(name);
+  if (file.empty()) {
+    WARN("shared data absent (LOFT_SHARED_DIR): skipping " << name);
+    return;
+  }
+  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
+  TArr a;
+  a.compute(in);
+  auto m = loft::TetgenMesher<double>()(a);
+  sections_test::check_mesh(a, m);
+  loft::label_section_mesh(m, in);
+  CHECK(check_plane_labels(m, in) <= 3);
+}
+}  // namespace
+
+// Not ringc: with this build's coordinates (-march=native contracts to FMA) TetGen 1.5.0 aborts
+// the process on it (an assert in fillregion; see docs/sections.md).
+TEST_CASE("TetgenMesher: shipped mug conforms and carries the input labels",
+          "[sections][tetgen][data]") {
+  tetgen_shipped("mug");
+}
+
+TEST_CASE("TetgenMesher: shipped liver conforms and carries the input labels",
+          "[sections][tetgen][data]") {
+  tetgen_shipped("liver");
+}
