@@ -200,7 +200,9 @@ int main(int argc, char** argv) {
   }
   // options
   const std::string g = "\"" + dir + "/good.contour\" -o \"" + dir + "/o\" ";
-  expect_error(tool, dir, g + "--until candidates", 1, "--until candidates", "not implemented");
+  expect_error(tool, dir, g + "--until surface", 1, "--until surface", "not implemented");
+  expect_error(tool, dir, g + "--until candidates --rays foo", 1, "--rays foo", "--rays");
+  expect_error(tool, dir, g + "--until candidates --density -1", 1, "--density -1", "--density");
   expect_error(tool, dir, g + "--mesher tetgen", 1, "--mesher tetgen", "TetGen");
   expect_error(tool, dir, g + "--mesher foo", 1, "--mesher foo", "unknown mesher");
   expect_error(tool, dir, g + "--resolution 0", 1, "--resolution 0", "resolution");
@@ -209,6 +211,78 @@ int main(int argc, char** argv) {
   expect_error(tool, dir, g + "--bogus", 2, "unknown option");
   expect_error(tool, dir, g + "--stats /nonexistent/dir/s.json --resolution 2", 1,
                "unwritable stats", "cannot open");
+  // part 2: candidates of two parallel squares (the middle cell: a tube or two caps)
+  {
+    loft::CurveNetwork<double> two;
+    two.planes.push_back(square(2, 0, 0, 0));
+    two.planes.push_back(square(2, 0.8, 0, 0));
+    loft::write_contour(dir + "/two.contour", two);
+    const std::string t = "\"" + dir + "/two.contour\" -o \"" + dir + "/o2\" --resolution 10 ";
+    auto stats = [&](const std::string& file) {
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(read_all(file));
+      } catch (const std::exception& e) {
+        check(false, file + " parses: " + e.what());
+      }
+      return j;
+    };
+    Run r = run(tool, dir,
+                t + "--until candidates --stats \"" + dir + "/c.json\" --save-candidates \"" + dir +
+                    "/c.cand\"");
+    check(r.code == 0, "candidates: exit code " + std::to_string(r.code) + " [" + r.err + "]");
+    nlohmann::json j = stats(dir + "/c.json");
+    check(j.contains("per_cell") && j["per_cell"].size() == 3, "per_cell: 3 cells");
+    if (j.contains("per_cell") && j["per_cell"].size() == 3) {
+      const auto& mid = j["per_cell"][1];
+      check(mid["id"] == 1 && mid["labels"] == nlohmann::json({0, 1}), "middle cell labels");
+      check(mid["loops"] == 4, "middle cell: 4 loops (2 per label)");
+      check(mid["rays"] == 2, "K = 2: 2 rays");
+      check(mid["candidates"] == 2, "middle cell: tube and two caps");
+      check(mid["fallback"] == false, "no fallback");
+      check(j["per_cell"][0]["candidates"] == 1, "outer cell: one cap");
+      check(j["timings_s"].contains("fields") && j["timings_s"].contains("enumeration"),
+            "timings fields, enumeration");
+    }
+    check(read_all(dir + "/c.cand").rfind("loft-cell-candidates 1\n", 0) == 0,
+          "candidate file written");
+    r = run(tool, dir,
+            t + "--until candidates --stats \"" + dir + "/l.json\" --load-candidates \"" + dir +
+                "/c.cand\"");
+    check(r.code == 0, "load candidates: exit code " + std::to_string(r.code) + " [" + r.err + "]");
+    const nlohmann::json l = stats(dir + "/l.json");
+    if (l.contains("per_cell") && j.contains("per_cell"))
+      for (std::size_t c = 0; c < 3; ++c)
+        check(l["per_cell"][c]["candidates"] == j["per_cell"][c]["candidates"],
+              "loaded candidates per cell");
+    r = run(tool, dir, t + "--until candidates --rays published --stats \"" + dir + "/p.json\"");
+    check(r.code == 0, "published rays: exit code " + std::to_string(r.code));
+    const nlohmann::json pj = stats(dir + "/p.json");
+    check(pj.contains("per_cell") && pj["per_cell"][1]["rays"] == 2, "published: K = 2, 2 rays");
+    {
+      std::ofstream f(dir + "/scrib.txt");
+      f << "# x y z label\n0.5 0.5 0.4 1\n";
+    }
+    r = run(tool, dir,
+            t + "--until candidates --scribbles \"" + dir + "/scrib.txt\" --stats \"" + dir +
+                "/s.json\"");
+    check(r.code == 0, "scribbles: exit code " + std::to_string(r.code) + " [" + r.err + "]");
+    const nlohmann::json sj = stats(dir + "/s.json");
+    check(sj.contains("per_cell") && sj["per_cell"][1]["scribble_vertices"] == 1,
+          "scribble snapped in the middle cell");
+    {
+      std::ofstream f(dir + "/badscrib.txt");
+      f << "0.5 0.5 0.4 1\n0.5 0.5 x 1\n";
+    }
+    expect_error(tool, dir, t + "--until candidates --scribbles \"" + dir + "/badscrib.txt\"", 1,
+                 "malformed scribbles", "badscrib.txt:2");
+    {
+      std::ofstream f(dir + "/bad.cand");
+      f << "loft-cell-candidates 1\ncells 3\ncell 0 labels 2 0 1 loops x\n";
+    }
+    expect_error(tool, dir, t + "--until candidates --load-candidates \"" + dir + "/bad.cand\"", 1,
+                 "malformed candidate file", "bad.cand:3");
+  }
   {
     const std::string vf = dir + "/version.txt";
     const int st = std::system(("\"" + tool + "\" --version > \"" + vf + "\" 2>&1").c_str());
