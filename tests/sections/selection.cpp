@@ -13,6 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "candidates_fixture.hpp"
+#include "loft/sections/candidates.hpp"
+#include "loft/sections/cell_field.hpp"
+#include "loft/sections/frontier.hpp"
+#include "loft/sections/mesh_labels.hpp"
 #include "loft/sections/selection.hpp"
 
 namespace selection_test {
@@ -779,6 +784,52 @@ TEST_CASE("selection: inconsistent input, pins and constraints are rejected by n
   other.cells[0].loops[0].segments = {1};
   CHECK_THROWS_AS(sel.set_candidates(other.cells[0]), loft::InvalidInput);
   CHECK_THROWS_AS(sel.topology({0, 0, 0}), loft::InvalidInput);
+}
+
+TEST_CASE("selection: the cut torus of part 2 constrained to genus 1 and to genus 0",
+          "[sections][selection]") {
+  // the whole pipeline on a torus cut by three planes (as the part-2 gluing test)
+  const auto in = loft::validate_sections_input(candidates_test::torus_sections({0.42, 0.5, 0.58}));
+  loft::PlaneArrangement<double> arr;
+  arr.compute(in);
+  loft::NativeMesherParams<double> mp;
+  mp.resolution = 20;
+  const auto meshing = loft::mesh_and_check(arr, in, loft::NativeMesher<double>(mp), 2);
+  REQUIRE(meshing.ok());
+  const auto net = loft::frontier_network(arr, meshing.mesh);
+  const auto fields = loft::cell_fields(arr, meshing.mesh, net);
+  const auto cells = loft::enumerate_cells(fields, net, loft::CandidateParams{});
+  loft::CandidateSelection sel(net, cells);
+  const auto g1 = sel.solve(constrain("1=1"));
+  const auto g0 = sel.solve(constrain("1=0"));
+  REQUIRE(g1.constraints_met);
+  REQUIRE(g0.constraints_met);
+  CHECK(g1.labels[1].genera == std::vector<int>{1});
+  CHECK(g0.labels[1].genera == std::vector<int>{0});
+  CHECK(g1.picks != g0.picks);
+  // each is the best of its kind: exhaustive over the candidate combinations
+  std::vector<int> pick(cells.size(), 0);
+  double best1 = -1e300, best0 = -1e300;
+  for (;;) {
+    std::vector<int> p = pick;
+    double s = 0;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (cells[c].single_label()) {
+        p[c] = -1;
+        continue;
+      }
+      s += cells[c].candidates[std::size_t(p[c])].score;
+    }
+    const auto t = sel.topology(p);
+    if (t[1].genera == std::vector<int>{1}) best1 = std::max(best1, s);
+    if (t[1].genera == std::vector<int>{0}) best0 = std::max(best0, s);
+    std::size_t k = 0;
+    while (k < cells.size() && ++pick[k] >= std::max<int>(1, int(cells[k].candidates.size())))
+      pick[k++] = 0;
+    if (k == cells.size()) break;
+  }
+  CHECK(g1.score == Approx(best1).epsilon(1e-12));
+  CHECK(g0.score == Approx(best0).epsilon(1e-12));
 }
 
 }  // namespace selection_test
