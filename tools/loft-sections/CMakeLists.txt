@@ -1,6 +1,6 @@
 # loft-sections: reconstruction from cross-sections (dissertation 2.4), part 1: input checks,
 # consistency report, plane arrangement and the conforming tet mesh (--until mesh).
-# Needs CLI11 and nlohmann_json; MIT only (no adapter).
+# Needs CLI11 and nlohmann_json; MIT unless built with loft::tetgen (--mesher tetgen, AGPL).
 find_package(CLI11 QUIET CONFIG)
 find_package(nlohmann_json QUIET CONFIG)
 if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
@@ -10,6 +10,9 @@ endif()
 add_executable(loft-sections main.cpp)
 target_link_libraries(loft-sections PRIVATE loft::loft loft_dev_flags CLI11::CLI11
                                             nlohmann_json::nlohmann_json)
+if(TARGET loft::tetgen)  # --mesher tetgen; the binary is then bound by TetGen's AGPL
+  target_link_libraries(loft-sections PRIVATE loft::tetgen)
+endif()
 
 if(LOFT_BUILD_TESTS)
   # Exit codes, one-line errors, output files and STATS.json fields on small networks.

@@ -16,9 +16,28 @@
 #include "loft/core/version.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/sections.hpp"
+#ifdef LOFT_HAVE_TETGEN
+#include "loft/adapters/tetgen_mesher.hpp"  // AGPL, only when built with loft::tetgen
+#endif
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+std::string g_mesher = "native";  // --mesher
+
+// the mesh stage with the mesher of --mesher (tetgen: --resolution is the refinement base)
+loft::SectionMeshing<double> mesh_stage(const loft::PlaneArrangement<double>& arr,
+                                        const loft::SectionInput<double>& input,
+                                        const loft::NativeMesherParams<double>& mp, int rounds) {
+#ifdef LOFT_HAVE_TETGEN
+  if (g_mesher == "tetgen") {
+    loft::TetgenMesherParams<double> tp;
+    tp.resolution = mp.resolution;
+    return loft::mesh_and_check(arr, input, loft::TetgenMesher<double>(tp), rounds);
+  }
+#endif
+  return loft::mesh_and_check(arr, input, loft::NativeMesher<double>(mp), rounds);
+}
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
@@ -99,7 +118,7 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
   arr.compute(input);
   const auto t2 = Clock::now();
   // mesh, label, check, and refine where the check fails
-  const auto meshing = loft::mesh_and_check(arr, input, loft::NativeMesher<double>(mp), rounds);
+  const auto meshing = mesh_stage(arr, input, mp, rounds);
   const auto& mesh = meshing.mesh;
   const auto& checks = meshing.checks;
   const auto t4 = Clock::now();
@@ -186,7 +205,8 @@ int main(int argc, char** argv) {
   app.add_option("input", in, "input .contour file")->required();
   app.add_option("-o,--output", outdir, "output folder (created if missing)")->required();
   app.add_option("--until", until, "last stage to run: mesh (default) or candidates");
-  app.add_option("--mesher", mesher, "tetrahedral mesher: native (tetgen: not available yet)");
+  app.add_option("--mesher", mesher,
+                 "tetrahedral mesher: native (default) or tetgen (AGPL; only when built with it)");
   app.add_option("--resolution", mp.resolution, "lattice cubes along the longest box side");
   app.add_option("--refine-rounds", rounds,
                  "local refinement rounds where the per-plane check fails (default 2)");
@@ -209,10 +229,14 @@ int main(int argc, char** argv) {
       throw loft::InvalidInput("--until",
                                "stage '" + until + "' is not implemented yet (mesh, candidates)");
     candidates_stage::params(co, threads);  // checks --rays and --density
+#ifndef LOFT_HAVE_TETGEN
     if (mesher == "tetgen")
-      throw loft::InvalidInput("--mesher", "the TetGen mesher is not available yet");
-    if (mesher != "native")
-      throw loft::InvalidInput("--mesher", "unknown mesher '" + mesher + "' (native)");
+      throw loft::InvalidInput("--mesher",
+                               "this build has no TetGen (configure with -DLOFT_WITH_TETGEN=ON)");
+#endif
+    if (mesher != "native" && mesher != "tetgen")
+      throw loft::InvalidInput("--mesher", "unknown mesher '" + mesher + "' (native, tetgen)");
+    g_mesher = mesher;
     if (threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
     if (rounds < 0) throw loft::InvalidInput("--refine-rounds", "must be >= 0");
     mp.check();
