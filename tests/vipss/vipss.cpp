@@ -39,8 +39,62 @@ TEST_CASE("vipss: sphere gives outward radial normals and interpolates", "[vipss
     CHECK(f.value((2.0 * 0.97) * dir) < 0);
     CHECK(f.value((2.0 * 1.03) * dir) > 0);
   }
-  CHECK(v.iterations() >= 0);
+  // The statistics describe the run: one start per default offset, the reported energy is the
+  // least start energy and belongs to the winning start, which converged within the cap.
+  const loft::VipssParams<double> defaults;
+  const auto& st = v.stats();
+  REQUIRE(st.start_energies.size() == defaults.offsets.size());
   CHECK(v.energy() > 0);
+  CHECK(v.energy() == Approx(st.start_energies[std::size_t(st.winning_start)]).epsilon(1e-12));
+  for (double e : st.start_energies) CHECK(e >= v.energy() * (1 - 1e-12));
+  CHECK(st.iterations > 0);
+  CHECK(st.iterations < defaults.max_iterations);
+  CHECK(st.optimizer_info == loft::Info::Success);
+  CHECK(st.eigen_info == loft::Info::Success);
+  CHECK(st.timings.total >= st.timings.optimize);
+}
+
+TEST_CASE("vipss: a hit cap gives NoConvergence and keeps every result", "[vipss]") {
+  const Eigen::MatrixXd P = sphere_points(60);
+  {
+    loft::VipssParams<double> capped;
+    capped.max_iterations = 1;
+    capped.drop_ratio = 0;  // no start is dropped: the cap is the only reason to stop
+    const loft::Vipss<3> v(P, capped);
+    CHECK(v.info() == loft::Info::NoConvergence);
+    CHECK(v.stats().optimizer_info == loft::Info::NoConvergence);
+    CHECK(v.stats().eigen_info == loft::Info::Success);
+    CHECK(v.iterations() <= 1);
+    REQUIRE(v.normals().rows() == P.rows());
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      CHECK(v.normals().row(i).norm() == Approx(1.0).epsilon(1e-12));
+      CHECK(std::abs(v.function().value(P.row(i).transpose())) < 1e-9);  // still interpolates
+    }
+  }
+  {
+    loft::VipssParams<double> eigen_capped;
+    eigen_capped.eigen_max_iterations = 1;
+    const loft::Vipss<3> v(P, eigen_capped);
+    CHECK(v.stats().eigen_info == loft::Info::NoConvergence);
+    CHECK(v.info() == loft::Info::NoConvergence);
+    CHECK(v.normals().rows() == P.rows());
+  }
+}
+
+TEST_CASE("vipss: every result accessor throws LogicError before compute", "[vipss]") {
+  const loft::Vipss<3> v;
+  CHECK(v.info() == loft::Info::NotComputed);
+  CHECK_THROWS_AS(v.normals(), loft::LogicError);
+  CHECK_THROWS_AS(v.values(), loft::LogicError);
+  CHECK_THROWS_AS(v.energy(), loft::LogicError);
+  CHECK_THROWS_AS(v.function(), loft::LogicError);
+  CHECK_THROWS_AS(v.scale(), loft::LogicError);
+  CHECK_THROWS_AS(v.stats(), loft::LogicError);
+  CHECK_THROWS_AS(v.iterations(), loft::LogicError);
+  CHECK_THROWS_AS(v.timings(), loft::LogicError);
+  CHECK_THROWS_AS(v.start_energies(), loft::LogicError);
+  CHECK_THROWS_AS(v.winning_start(), loft::LogicError);
+  CHECK_THROWS_AS(v.eigen_info(), loft::LogicError);
 }
 
 TEST_CASE("vipss: circle in 2D", "[vipss]") {
@@ -209,8 +263,8 @@ double parity_energy(const std::string& file) {
 }  // namespace
 
 TEST_CASE("vipss: energy <= the published program's at lambda 0", "[vipss][parity]") {
-  // Energies g^T H g of adshhzy/VIPSS on this machine (shared/notes/anchors-vipss.md), with H on
-  // the input coordinates.
+  // Energies g^T H g that the published VIPSS program (github.com/adshhzy/VIPSS) reaches on
+  // these files, with H on the input coordinates.
   CHECK(parity_energy("torus_n50.xyz") <= 4.763255);
   CHECK(parity_energy("torus_half241.xyz") <= 4.756683);
 }

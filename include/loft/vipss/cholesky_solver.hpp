@@ -23,19 +23,18 @@ namespace loft {
 /// | member | meaning |
 /// | --- | --- |
 /// | `using Scalar`, `using Matrix` (`Eigen::Matrix<Scalar, Dynamic, Dynamic>`) | types |
-/// | `Info compute(Matrix&& A)` | factor the SPD matrix `A` (only its lower triangle is read); may
-/// keep `A`'s storage; `Success` or `NumericalIssue` | | `void solve_in_place(Eigen::Ref<Matrix> B)
-/// const` | \f$B\leftarrow A^{-1}B\f$ | | `void solve_lower_in_place(Eigen::Ref<Matrix> B) const` |
-/// \f$B\leftarrow L^{-1}B\f$ for a factor with \f$A=LL^T\f$ | | `Eigen::Index rows() const` | the
-/// order of `A` |
+/// | `Info compute(Matrix&& A)` | factor the SPD matrix `A` (only its lower triangle is read); may keep `A`'s storage; `Success` or `NumericalIssue` |
+/// | `void solve_in_place(Eigen::Ref<Matrix> B) const` | \f$B\leftarrow A^{-1}B\f$ |
+/// | `void solve_lower_in_place(Eigen::Ref<Matrix> B) const` | \f$B\leftarrow L^{-1}B\f$ for a factor with \f$A=LL^T\f$ |
+/// | `Eigen::Index rows() const` | the order of `A` |
 ///
 /// Models: this class (Eigen only).
 /// A policy object is copied into `loft::Vipss`, and a fresh copy is used per factorisation.
 template <class Scalar_ = double>
 class CholeskySolver {
  public:
-  using Scalar = Scalar_;
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Scalar = Scalar_;                                                ///< floating-point type
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
 
   /// \param threads threads for the panel solves (0 = all cores); products use Eigen's threads
   /// \param block block size of the factorisation

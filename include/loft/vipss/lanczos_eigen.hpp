@@ -32,19 +32,17 @@ namespace loft {
 /// | --- | --- |
 /// | `Eigen::Index count() const` | number of matrices \f$H_j\f$ (one per offset) |
 /// | `Eigen::Index rows() const` | their order `N = Dim·n` |
-/// | `void apply_inverse(const Eigen::Ref<const Matrix>& X, Eigen::Ref<Matrix> Y) const` |
-/// `Y.col(j)` \f$=H_j^{-1}\f$`X.col(j)` for `N × count()` `X` (cheap: one block product) | |
-/// `Matrix dense(Eigen::Index j) const` | \f$H_j\f$ as a dense matrix (\f$O(N^3)\f$, for reference
-/// policies) |
+/// | `void apply_inverse(const Eigen::Ref<const Matrix>& X, Eigen::Ref<Matrix> Y) const` | `Y.col(j)` \f$=H_j^{-1}\f$`X.col(j)` for `N × count()` `X` (cheap: one block product) |
+/// | `Matrix dense(Eigen::Index j) const` | \f$H_j\f$ as a dense matrix (\f$O(N^3)\f$, for reference policies) |
 ///
 /// Return `Success`, or `NoConvergence` (the vectors are then the best approximations found).
 /// Models: this class and `loft::DenseEigen` (the reference).
 template <class Scalar_ = double>
 class LanczosEigen {
  public:
-  using Scalar = Scalar_;
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Scalar = Scalar_;                                                ///< floating-point type
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< dense vector
 
   /// \param basis maximum Krylov basis size before a thick restart
   /// \param keep Ritz vectors kept at a restart
@@ -149,8 +147,8 @@ class LanczosEigen {
 template <class Scalar_ = double>
 class DenseEigen {
  public:
-  using Scalar = Scalar_;
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Scalar = Scalar_;                                                ///< floating-point type
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
   /// See the eigen policy concept (`loft::LanczosEigen`).
   template <class Family>
   Info compute(const Family& family, Eigen::Ref<Matrix> V, const VipssParams<Scalar>&) {

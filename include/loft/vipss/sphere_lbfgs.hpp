@@ -47,8 +47,7 @@ bool normalize_blocks(const Vec& u, Out& g, Eigen::Index dim) {
 /// | --- | --- |
 /// | `Eigen::Index rows() const` | `N = Dim·n` |
 /// | `int dim() const` | `Dim` |
-/// | `Scalar energy(const Eigen::Ref<const Vector>& g, Eigen::Ref<Vector> hg) const` | returns
-/// \f$g^THg\f$ and sets `hg` \f$=Hg\f$ (the Euclidean gradient is `2 hg`) |
+/// | `Scalar energy(const Eigen::Ref<const Vector>& g, Eigen::Ref<Vector> hg) const` | returns \f$g^THg\f$ and sets `hg` \f$=Hg\f$ (the Euclidean gradient is `2 hg`) |
 ///
 /// Models: this class. An optional `minimize_batch(obj, G, params)` (all starts as the columns of
 /// `G`, returning one result per column) is used when present. This class's `minimize_batch`
@@ -57,9 +56,9 @@ bool normalize_blocks(const Vec& u, Out& g, Eigen::Index dim) {
 template <class Scalar_ = double>
 class SphereLbfgs {
  public:
-  using Scalar = Scalar_;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Scalar = Scalar_;                                                ///< floating-point type
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< dense vector
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
 
   /// \param memory number of L-BFGS correction pairs
   explicit SphereLbfgs(int memory = 10) : m_memory(std::max(1, memory)) {}

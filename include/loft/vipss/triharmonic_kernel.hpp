@@ -31,10 +31,8 @@ struct kernel_scalar<T, std::void_t<typename T::Scalar>> {
 /// | --- | --- |
 /// | `phi(rho)` | \f$\varphi(\rho)\f$ |
 /// | `d1(rho)` | \f$\varphi'(\rho)/\rho\f$, so that \f$\nabla\psi(r)=\mathrm{d1}\,r\f$ |
-/// | `d2(rho, rho_inv)` | \f$(\varphi''(\rho)-\varphi'(\rho)/\rho)/\rho^2\f$, so that the Hessian
-/// is \f$\nabla^2\psi(r)=\mathrm{d1}\,I+\mathrm{d2}\,rr^T\f$; `rho_inv` is \f$1/\rho\f$, or 0 at
-/// \f$\rho=0\f$, where `d2`\f$\cdot rr^T\f$ must vanish | | `static constexpr int homogeneity` |
-/// \f$h\f$ with \f$\psi(wr)=w^h\psi(r)\f$ (appendix A.3: \f$\lambda\f$ scales by \f$w^h\f$) |
+/// | `d2(rho, rho_inv)` | \f$(\varphi''(\rho)-\varphi'(\rho)/\rho)/\rho^2\f$, so that the Hessian is \f$\nabla^2\psi(r)=\mathrm{d1}\,I+\mathrm{d2}\,rr^T\f$; `rho_inv` is \f$1/\rho\f$, or 0 at \f$\rho=0\f$, where `d2`\f$\cdot rr^T\f$ must vanish |
+/// | `static constexpr int homogeneity` | \f$h\f$ with \f$\psi(wr)=w^h\psi(r)\f$ (appendix A.3: \f$\lambda\f$ scales by \f$w^h\f$) |
 ///
 /// The kernel must be conditionally positive definite of order at most 2 (the polynomial part of
 /// the interpolant is linear). For the triharmonic kernel \f$\varphi=\rho^3\f$,

@@ -77,7 +77,7 @@ struct has_minimize_batch<
 template <class System, class LinearSolver, class Scalar>
 class OffsetFamily {
  public:
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
   OffsetFamily(const System& sys, std::vector<Scalar> lambdas, std::vector<LinearSolver> g)
       : m_sys(sys), m_lambdas(std::move(lambdas)), m_g(std::move(g)) {}
   Eigen::Index count() const { return static_cast<Eigen::Index>(m_lambdas.size()); }
@@ -118,8 +118,8 @@ class OffsetFamily {
 template <class LinearSolver, class Scalar>
 class InverseObjective {
  public:
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< dense vector
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
   InverseObjective(const LinearSolver& s, int dim) : m_s(s), m_dim(dim) {}
   Eigen::Index rows() const { return m_s.rows(); }
   int dim() const { return m_dim; }
@@ -173,11 +173,11 @@ class Vipss {
   static_assert(Dim == Dynamic || Dim >= 1, "loft::Vipss: Dim must be >= 1 or loft::Dynamic");
 
  public:
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< dense vector
   /// `#P × Dim` points or normals.
   using PointMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Dim>;
-  using Point = Eigen::Matrix<Scalar, Dim, 1>;
+  using Point = Eigen::Matrix<Scalar, Dim, 1>;  ///< one point
   /// The interpolant type returned by `function()`.
   using Function = HermiteInterpolant<Dim, Scalar, Kernel>;
 
@@ -205,7 +205,7 @@ class Vipss {
   Vipss& compute(const Eigen::MatrixBase<Derived>& P, const VipssParams<Scalar>& params = {}) {
     const auto t_start = std::chrono::steady_clock::now();
     m_info = Info::NotComputed;
-    m_timings = VipssTimings{};
+    m_stats = VipssStats<Scalar>{};
     params.check();
     const std::string where = "loft::Vipss::compute";
     if (Dim != Dynamic && P.cols() != Dim)
@@ -216,7 +216,12 @@ class Vipss {
     return compute_matrix(P.template cast<Scalar>(), params, t_start);
   }
 
-  /// `Success` after a successful `compute`, `NotComputed` before.
+  /// The outcome of the last `compute`:
+  /// - `NotComputed` before `compute`, or after a `compute` that threw;
+  /// - `NoConvergence` when the optimiser of the winning start stopped at
+  ///   `VipssParams::max_iterations` (or was dropped), or the eigen policy did not converge
+  ///   (its best approximations were used); every result is available and is the best found;
+  /// - `Success` otherwise.
   Info info() const noexcept { return m_info; }
   /// `#P × Dim` unit normals \f$g_i\f$, input order, outward for closed surfaces.
   /// \throws loft::LogicError before `compute`
@@ -237,28 +242,40 @@ class Vipss {
     ensure();
     return m_energy;
   }
-  /// Optimiser iterations of the winning start.
-  /// \throws loft::LogicError before `compute`
-  int iterations() const {
-    ensure();
-    return m_iterations;
-  }
-  /// Wall-clock seconds per stage.
-  const VipssTimings& timings() const noexcept { return m_timings; }
   /// The interpolant \f$f_{s,g}\f$ (eq. 4.4), a copyable value.
   /// \throws loft::LogicError before `compute`
   const Function& function() const {
     ensure();
     return m_function;
   }
-  /// Final energy of each start (one per offset), input coordinates.
-  const std::vector<Scalar>& start_energies() const noexcept { return m_start_energies; }
-  /// Index of the offset whose start won.
-  Eigen::Index winning_start() const noexcept { return m_winning_start; }
-  /// Status of the eigen policy (`NoConvergence`: its best approximations were used).
-  Info eigen_info() const noexcept { return m_eigen_info; }
   /// The normalisation scale \f$w\f$ (input → \f$[-1,1]^d\f$).
-  Scalar scale() const noexcept { return m_scale; }
+  /// \throws loft::LogicError before `compute`
+  Scalar scale() const {
+    ensure();
+    return m_scale;
+  }
+  /// Statistics of the last `compute` (iterations, per-start energies, policy statuses, timings).
+  /// \throws loft::LogicError before `compute`
+  const VipssStats<Scalar>& stats() const {
+    ensure();
+    return m_stats;
+  }
+  /// Optimiser iterations of the winning start (`stats().iterations`).
+  /// \throws loft::LogicError before `compute`
+  int iterations() const { return stats().iterations; }
+  /// Wall-clock seconds per stage (`stats().timings`).
+  /// \throws loft::LogicError before `compute`
+  const VipssTimings& timings() const { return stats().timings; }
+  /// Final energy of each start, one per offset, input coordinates (`stats().start_energies`).
+  /// \throws loft::LogicError before `compute`
+  const std::vector<Scalar>& start_energies() const { return stats().start_energies; }
+  /// Index of the offset whose start won (`stats().winning_start`).
+  /// \throws loft::LogicError before `compute`
+  Eigen::Index winning_start() const { return stats().winning_start; }
+  /// Status of the eigen policy (`stats().eigen_info`; `NoConvergence`: its best approximations
+  /// were used).
+  /// \throws loft::LogicError before `compute`
+  Info eigen_info() const { return stats().eigen_info; }
   /// The policy objects.
   EigenPolicy& eigen_policy() noexcept { return m_eigen; }
   /// The policy objects.
@@ -274,7 +291,8 @@ class Vipss {
                         std::chrono::steady_clock::time_point t_start);
 
   void ensure() const {
-    if (m_info != Info::Success) throw LogicError("loft::Vipss", "compute() has not succeeded");
+    if (m_info == Info::NotComputed)
+      throw LogicError("loft::Vipss", "compute() has not been called or did not finish");
   }
 
   template <class TP>
@@ -290,7 +308,7 @@ class Vipss {
     const Index n = Xn.rows(), d = Xn.cols(), N = d * n;
     System sys(Xn, m_solver, params.threads);
     auto t1 = Clock::now();
-    m_timings.build_h = seconds(t_start, t1);
+    m_stats.timings.build_h = seconds(t_start, t1);
     report_progress(params.progress, "vipss.build_h", 1.0);
     report_progress(params.progress, "vipss.init", 0.0);
 
@@ -301,11 +319,11 @@ class Vipss {
     for (Scalar l : lambdas) gf.push_back(sys.factor_g(l));
     detail::OffsetFamily<System, LinearSolver, Scalar> family(sys, lambdas, std::move(gf));
     Matrix V(N, family.count());
-    m_eigen_info = m_eigen.compute(family, V, params);
-    if (m_eigen_info != Info::Success && m_eigen_info != Info::NoConvergence)
-      throw NumericalError("loft::Vipss", "the eigen policy failed", m_eigen_info);
+    m_stats.eigen_info = m_eigen.compute(family, V, params);
+    if (m_stats.eigen_info != Info::Success && m_stats.eigen_info != Info::NoConvergence)
+      throw NumericalError("loft::Vipss", "the eigen policy failed", m_stats.eigen_info);
     auto t2 = Clock::now();
-    m_timings.init = seconds(t1, t2);
+    m_stats.timings.init = seconds(t1, t2);
     report_progress(params.progress, "vipss.init", 1.0);
     report_progress(params.progress, "vipss.optimize", 0.0);
 
@@ -351,18 +369,19 @@ class Vipss {
       Vector gj = V.col(j), hg(N);
       for (Index i = 0; i < n; ++i) gj.segment(i * d, d).normalize();
       const Scalar e = obj.energy(gj, hg);
-      m_start_energies.push_back(e);
+      m_stats.start_energies.push_back(e);
       if (e < best) {
         best = e;
         g = gj;
         b = hg;
-        m_iterations = r.iterations;
-        m_winning_start = j;
+        m_stats.iterations = r.iterations;
+        m_stats.optimizer_info = r.info;
+        m_stats.winning_start = j;
       }
     }
     energy_n = g.dot(b);
     auto t3 = Clock::now();
-    m_timings.optimize = seconds(t2, t3);
+    m_stats.timings.optimize = seconds(t2, t3);
     report_progress(params.progress, "vipss.optimize", 1.0);
     report_progress(params.progress, "vipss.build_function", 0.0);
 
@@ -376,7 +395,7 @@ class Vipss {
     c = -y.head(d);
     dconst = -y(d);
     s = lam * x;
-    m_timings.build_function = seconds(t3, Clock::now());
+    m_stats.timings.build_function = seconds(t3, Clock::now());
     report_progress(params.progress, "vipss.build_function", 1.0);
   }
 
@@ -388,12 +407,8 @@ class Vipss {
   Vector m_values;
   Scalar m_energy = 0;
   Scalar m_scale = 1;
-  int m_iterations = 0;
-  VipssTimings m_timings;
+  VipssStats<Scalar> m_stats;
   Function m_function;
-  std::vector<Scalar> m_start_energies;
-  Eigen::Index m_winning_start = 0;
-  Info m_eigen_info = Info::NotComputed;
 };
 
 template <int Dim, class Scalar, class Kernel, class LinearSolver, class EigenPolicy,
@@ -452,10 +467,10 @@ Vipss<Dim, Scalar, Kernel, LinearSolver, EigenPolicy, Optimizer>::compute_matrix
   Vector g(d * n), s = Vector::Zero(n), a = Vector::Zero(n), b = Vector::Zero(d * n);
   Vector c = Vector::Zero(d);
   Scalar dconst = 0, energy_n = 0;
-  m_iterations = 0;
-  m_start_energies.clear();
-  m_winning_start = 0;
-  m_eigen_info = Info::Success;
+  m_stats.start_energies.clear();
+  m_stats.winning_start = 0;
+  m_stats.eigen_info = Info::Success;
+  m_stats.optimizer_info = Info::Success;
 
   // Affine rank: points on a hyperplane give that hyperplane (appendix A.2).
   const Vector mean = Xn.colwise().mean().transpose();
@@ -476,7 +491,7 @@ Vipss<Dim, Scalar, Kernel, LinearSolver, EigenPolicy, Optimizer>::compute_matrix
     for (Index i = 0; i < n; ++i) g.segment(i * d, d) = nv;
     c = nv;
     dconst = -nv.dot(mean);
-    m_timings.build_h = seconds(t_start, Clock::now());
+    m_stats.timings.build_h = seconds(t_start, Clock::now());
     report_progress(params.progress, "vipss.build_h", 1.0);
   } else {
     run_general(Xn, lam, params, g, s, a, b, c, dconst, energy_n, t_start);
@@ -529,9 +544,11 @@ Vipss<Dim, Scalar, Kernel, LinearSolver, EigenPolicy, Optimizer>::compute_matrix
     m_values(i) = s(u) / w;
   }
   m_energy = energy_n * w;
-  for (auto& e : m_start_energies) e *= w;
-  m_timings.total = seconds(t_start, Clock::now());
-  m_info = Info::Success;
+  for (auto& e : m_stats.start_energies) e *= w;
+  m_stats.timings.total = seconds(t_start, Clock::now());
+  m_info = (m_stats.optimizer_info == Info::Success && m_stats.eigen_info == Info::Success)
+               ? Info::Success
+               : Info::NoConvergence;
   return *this;
 }
 

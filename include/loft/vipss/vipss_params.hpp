@@ -1,5 +1,6 @@
 /// \file
-/// \brief `loft::VipssParams`: the parameters of `loft::Vipss`, and `loft::VipssTimings`.
+/// \brief `loft::VipssParams`: the parameters of `loft::Vipss`; `loft::VipssTimings` and
+/// `loft::VipssStats`: what a run reports.
 #ifndef LOFT_VIPSS_VIPSS_PARAMS_HPP
 #define LOFT_VIPSS_VIPSS_PARAMS_HPP
 
@@ -7,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "loft/core/error.hpp"
+#include "loft/core/info.hpp"
 #include "loft/core/progress.hpp"
 
 namespace loft {
@@ -83,6 +87,25 @@ struct VipssTimings {
   double optimize = 0;        ///< optimisation of eq. 4.9 from every start
   double build_function = 0;  ///< s (eq. 4.11) and the coefficients of eq. 4.4
   double total = 0;           ///< the whole `compute`
+};
+
+/// Statistics of one `loft::Vipss::compute` (`loft::Vipss::stats()`).
+template <class Scalar = double>
+struct VipssStats {
+  /// Optimiser iterations of the winning start (0 when the points lie on a hyperplane).
+  int iterations = 0;
+  /// Final energy of each start, one per offset, in the input coordinates (empty when the points
+  /// lie on a hyperplane).
+  std::vector<Scalar> start_energies;
+  /// Index of the offset whose start won.
+  Eigen::Index winning_start = 0;
+  /// Status the eigen policy returned (`NoConvergence`: its best approximations were used).
+  Info eigen_info = Info::NotComputed;
+  /// Status the optimiser returned for the winning start (`NoConvergence`: the iteration cap was
+  /// hit or the start was dropped).
+  Info optimizer_info = Info::NotComputed;
+  /// Wall-clock seconds per stage.
+  VipssTimings timings;
 };
 
 /// What an optimiser policy reports for one start.
