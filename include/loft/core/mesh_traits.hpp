@@ -14,8 +14,8 @@
 /// | `static int ambient_dimension(const Mesh&)` | the run-time ambient dimension |
 /// | `static Index num_vertices(const Mesh&)` | `#V` |
 /// | `static Index num_simplices(const Mesh&)` | `#S`, the number of top simplices |
-/// | `static Index simplex_vertex(const Mesh&, Index s, int k)` | vertex `k` (0..K) of simplex `s`
-/// | | `static Scalar coordinate(const Mesh&, Index v, int d)` | coordinate `d` of vertex `v` |
+/// | `static Index simplex_vertex(const Mesh&, Index s, int k)` | vertex `k` (0..K) of simplex `s` |
+/// | `static Scalar coordinate(const Mesh&, Index v, int d)` | coordinate `d` of vertex `v` |
 ///
 /// `loft::SimplexMesh` (simplex_mesh.hpp) is the default model; the OpenMesh adapter is another.
 /// `loft::is_mesh_v<Mesh>` tells whether a type models the concept, and `LOFT_ASSERT_MESH(Mesh)`
