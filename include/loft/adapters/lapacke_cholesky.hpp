@@ -34,8 +34,8 @@ class LapackeCholesky {
                 "loft::LapackeCholesky: only Scalar = double is supported (dpotrf/dpotrs)");
 
  public:
-  using Scalar = Scalar_;
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Scalar = Scalar_;                                                ///< floating-point type
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
 
   /// An empty solver; call `compute`.
   LapackeCholesky() = default;

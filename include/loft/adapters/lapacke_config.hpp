@@ -9,12 +9,15 @@
 #include <limits>
 #include <string>
 
+/// \cond LOFT_INTERNAL
+// LAPACKE's complex types as the C++ ones (must precede <lapacke.h>).
 #ifndef lapack_complex_float
 #define lapack_complex_float std::complex<float>
 #endif
 #ifndef lapack_complex_double
 #define lapack_complex_double std::complex<double>
 #endif
+/// \endcond
 #include <lapacke.h>
 
 #include <Eigen/Core>

@@ -38,8 +38,8 @@ class LapackeEigen {
                 "loft::LapackeEigen: only Scalar = double is supported (dsyevr)");
 
  public:
-  using Scalar = Scalar_;
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Scalar = Scalar_;                                                ///< floating-point type
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
 
   /// Fills column `j` of the `N × family.count()` matrix `V` with a unit eigenvector of the
   /// smallest eigenvalue of `family.dense(j)`.

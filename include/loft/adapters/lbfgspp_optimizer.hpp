@@ -63,8 +63,8 @@ class LbfgsppOptimizer {
                 "loft::LbfgsppOptimizer: Scalar must be a floating-point type");
 
  public:
-  using Scalar = Scalar_;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Scalar = Scalar_;                                   ///< floating-point type
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< dense vector
 
   /// \param memory number of L-BFGS correction pairs (LBFGS++'s `m`)
   /// \param max_linesearch trial steps per line search (LBFGS++'s `max_linesearch`)

@@ -49,8 +49,8 @@ class NloptOptimizer {
                 "loft::NloptOptimizer: only Scalar = double is supported (NLopt works in double)");
 
  public:
-  using Scalar = Scalar_;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Scalar = Scalar_;                                   ///< floating-point type
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< dense vector
 
   /// \param memory L-BFGS correction pairs (NLopt's `vector_storage`; 0 = NLopt's heuristic)
   /// \throws loft::InvalidInput if `memory < 0`

@@ -87,19 +87,24 @@ TriangleMesh<double> from_openmesh(const OMesh& m) {
 /// OpenMesh's circulation order (counter-clockwise).
 template <class Traits>
 struct mesh_traits<OpenMesh::TriMesh_ArrayKernelT<Traits>> {
-  using Mesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
-  using Scalar = typename Mesh::Point::value_type;
-  using Index = int;
-  static constexpr int dimension = 3;
-  static constexpr int simplex_dimension = 2;
+  using Mesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;  ///< the modelled type
+  using Scalar = typename Mesh::Point::value_type;      ///< coordinate type
+  using Index = int;                                    ///< index type
+  static constexpr int dimension = 3;                   ///< ambient dimension
+  static constexpr int simplex_dimension = 2;           ///< triangles
+  /// Always 3.
   static int ambient_dimension(const Mesh&) noexcept { return 3; }
+  /// `#V`.
   static Index num_vertices(const Mesh& m) noexcept { return static_cast<Index>(m.n_vertices()); }
+  /// `#F`, the number of triangles.
   static Index num_simplices(const Mesh& m) noexcept { return static_cast<Index>(m.n_faces()); }
+  /// Vertex `k` (0..2) of face `s`, in the face's circulation order.
   static Index simplex_vertex(const Mesh& m, Index s, int k) {
     auto it = m.cfv_iter(m.face_handle(static_cast<unsigned>(s)));
     for (int i = 0; i < k; ++i) ++it;
     return it->idx();
   }
+  /// Coordinate `d` of vertex `v`.
   static Scalar coordinate(const Mesh& m, Index v, int d) {
     return m.point(m.vertex_handle(static_cast<unsigned>(v)))[d];
   }

@@ -25,9 +25,9 @@ namespace detail {
 template <class Family, class Scalar_>
 class SpectraOffsetOp {
  public:
-  using Scalar = Scalar_;
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Scalar = Scalar_;                                                ///< floating-point type
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< dense vector
   SpectraOffsetOp(const Family& family, Eigen::Index j)
       : m_family(family),
         m_j(j),
@@ -77,9 +77,9 @@ class SpectraEigen {
                 "loft::SpectraEigen: Scalar must be a floating-point type");
 
  public:
-  using Scalar = Scalar_;
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Scalar = Scalar_;                                                ///< floating-point type
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< dense vector
 
   /// \param ncv Krylov subspace dimension of Spectra (clamped to the matrix order; >= 2)
   /// \throws loft::InvalidInput if `ncv < 2`

@@ -35,16 +35,16 @@ class SimplexMesh {
   static_assert(Dim == Dynamic || Dim >= K, "loft::SimplexMesh: need Dim >= K");
 
  public:
-  using Scalar = Scalar_;
-  using Index = Index_;
+  using Scalar = Scalar_;  ///< coordinate type
+  using Index = Index_;    ///< integer type of vertex and simplex indices
   /// `#V × Dim` vertex positions.
   using VertexMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Dim>;
   /// `#S × (K+1)` simplex vertex indices.
   using SimplexMatrix = Eigen::Matrix<Index, Eigen::Dynamic, K + 1>;
-  using VertexRef = Eigen::Ref<const VertexMatrix>;
-  using SimplexRef = Eigen::Ref<const SimplexMatrix>;
-  static constexpr int dimension = Dim;
-  static constexpr int simplex_dimension = K;
+  using VertexRef = Eigen::Ref<const VertexMatrix>;    ///< how the vertices are held (no copy)
+  using SimplexRef = Eigen::Ref<const SimplexMatrix>;  ///< how the simplices are held (no copy)
+  static constexpr int dimension = Dim;                ///< ambient dimension, or `loft::Dynamic`
+  static constexpr int simplex_dimension = K;          ///< `K`: 2 triangles, 3 tetrahedra
 
   /// \param V `#V × Dim` vertex positions
   /// \param S `#S × (K+1)` vertex indices of each simplex, 0-based
@@ -89,17 +89,22 @@ class SimplexMesh {
 /// `mesh_traits` for `SimplexMesh`.
 template <class Scalar_, int Dim, int K, class Index_>
 struct mesh_traits<SimplexMesh<Scalar_, Dim, K, Index_>> {
-  using Mesh = SimplexMesh<Scalar_, Dim, K, Index_>;
-  using Scalar = Scalar_;
-  using Index = Index_;
-  static constexpr int dimension = Dim;
-  static constexpr int simplex_dimension = K;
+  using Mesh = SimplexMesh<Scalar_, Dim, K, Index_>;  ///< the modelled type
+  using Scalar = Scalar_;                             ///< coordinate type
+  using Index = Index_;                               ///< index type
+  static constexpr int dimension = Dim;               ///< ambient dimension, or `loft::Dynamic`
+  static constexpr int simplex_dimension = K;         ///< `K`
+  /// The run-time ambient dimension.
   static int ambient_dimension(const Mesh& m) noexcept { return m.ambient_dimension(); }
+  /// `#V`.
   static Index num_vertices(const Mesh& m) noexcept { return m.num_vertices(); }
+  /// `#S`.
   static Index num_simplices(const Mesh& m) noexcept { return m.num_simplices(); }
+  /// Vertex `k` (0..K) of simplex `s`.
   static Index simplex_vertex(const Mesh& m, Index s, int k) noexcept {
     return m.simplices()(s, k);
   }
+  /// Coordinate `d` of vertex `v`.
   static Scalar coordinate(const Mesh& m, Index v, int d) noexcept { return m.vertices()(v, d); }
 };
 

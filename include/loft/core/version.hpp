@@ -13,8 +13,10 @@
 /// The version as one integer, `major * 10000 + minor * 100 + patch`.
 #define LOFT_VERSION (LOFT_VERSION_MAJOR * 10000 + LOFT_VERSION_MINOR * 100 + LOFT_VERSION_PATCH)
 
+/// \cond LOFT_INTERNAL
 #define LOFT_DETAIL_STR2(x) #x
 #define LOFT_DETAIL_STR(x) LOFT_DETAIL_STR2(x)
+/// \endcond
 /// The version as a string literal, for example `"0.1.0"`.
 #define LOFT_VERSION_STRING           \
   LOFT_DETAIL_STR(LOFT_VERSION_MAJOR) \

@@ -108,8 +108,8 @@ Scalar curves_diagonal(const CurvePlane<Scalar>& a, const CurvePlane<Scalar>& b)
 /// Each directed part is computed by branch and bound over halved pieces of the edges, using
 /// that the distance to a curve set is 1-Lipschitz along a segment; the result `h` is certified:
 /// `h ≤ H ≤ h + tolerance` for the true distance `H`, where the absolute tolerance is
-/// `rel_tolerance` times the bounding-box diagonal of both curve sets. Cost: O(#E_a · #E_b) per
-/// pass plus O(#E_b) per halving.
+/// `rel_tolerance` times the bounding-box diagonal of both curve sets. Cost: `O(#E_a · #E_b)` per
+/// pass plus `O(#E_b)` per halving.
 ///
 /// \param a,b the two curve networks (e.g. one plane before and after the repair)
 /// \param rel_tolerance accuracy relative to the bounding-box diagonal, > 0

@@ -43,10 +43,10 @@ struct MeshTopology {
 /// connected component (never from one global Euler characteristic), as
 /// \f$g = (2 - \chi - b)/2\f$ for an orientable component with \f$b\f$ boundary loops.
 ///
-/// \param num_vertices `#V`
+/// \param num_vertices the number of vertices `#V`
 /// \param F `#F × 3` 0-based triangles
 /// \return the summary
-/// \throws loft::InvalidInput if `F` does not have 3 columns or holds an index outside [0, #V)
+/// \throws loft::InvalidInput if `F` does not have 3 columns or holds an index outside `[0, #V)`
 template <class DerivedF>
 MeshTopology mesh_topology(Eigen::Index num_vertices, const Eigen::MatrixBase<DerivedF>& F) {
   const std::string where = "loft::mesh_topology";

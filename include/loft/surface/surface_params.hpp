@@ -1,5 +1,5 @@
 /// \file
-/// \brief `loft::SurfaceParams` and `loft::SurfaceStats`: options and counters of marching
+/// \brief `loft::SurfaceParams` and `loft::SurfaceStats`: parameters and counters of marching
 /// cubes / squares.
 #ifndef LOFT_SURFACE_SURFACE_PARAMS_HPP
 #define LOFT_SURFACE_SURFACE_PARAMS_HPP
@@ -27,7 +27,8 @@ enum class SurfaceMode {
   FullGrid
 };
 
-/// Options of `loft::marching_cubes` and `loft::marching_squares` (plain struct, `check()`).
+/// Parameters of `loft::marching_cubes` and `loft::marching_squares` (plain struct; `check()`
+/// names the offending field).
 template <class Scalar = double>
 struct SurfaceParams {
   /// Cells along the longest side of the padded bounding box (the published VIPSS program's
@@ -47,9 +48,11 @@ struct SurfaceParams {
   int seed_search_radius = 2;
   /// `FollowSeeds`: how far the walk may leave the padded box, relative to its longest side.
   Scalar walk_margin = Scalar(1);
-  /// Explicit box (`Dim` entries each). When both are set, they replace the padded bounding box
-  /// of the seeds (no padding is added).
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> box_min, box_max;
+  /// Explicit box: lower corner (`Dim` entries). When `box_min` and `box_max` are both set, they
+  /// replace the padded bounding box of the seeds (no padding is added).
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> box_min;
+  /// Explicit box: upper corner (`Dim` entries); see `box_min`.
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> box_max;
   /// Threads for the evaluation (0 = all cores).
   int threads = 0;
   /// Progress callback, stages `"surface.walk"`, `"surface.grid"` and `"surface.refine"`.
