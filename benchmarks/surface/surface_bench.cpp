@@ -1,6 +1,6 @@
 // Surfacing speed (issue 4). The published VIPSS program spent 35 s (n = 1000) and 72 s
-// (n = 2000) surfacing at grid 100 on this machine (../shared/notes/anchors-vipss.md); the
-// target is at least 20x less. Run:
+// (n = 2000) surfacing at grid 100 on the same machine
+// (benchmarks/surface/README.md); the target is at least 20x less. Run:
 //   bench_surface --benchmark_out=bench_surface.json --benchmark_out_format=json
 // Wall time (UseRealTime) is what the anchors report; the machine is shared, so compare quiet runs.
 #include <benchmark/benchmark.h>
