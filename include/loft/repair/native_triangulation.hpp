@@ -52,11 +52,12 @@ class CdtMesh {
   static constexpr unsigned char kConstrained = 1;  // blocks flips; a segment for refinement
   static constexpr unsigned char kInput = 2;        // lies on an input segment
 
-  std::vector<std::array<double, 2>> P;          // vertex positions
-  std::vector<char> vinput;                      // input vertex (or segment crossing)
-  std::vector<int> vt;                           // a triangle incident to each vertex
-  std::vector<std::array<int, 3>> tv;            // triangle vertices (CCW); kGhost allowed
-  std::vector<std::array<int, 3>> tn;            // neighbour across the edge opposite tv[i]
+  std::vector<std::array<double, 2>> P;  // vertex positions
+  std::vector<char> vinput;              // input vertex (or segment crossing)
+  std::vector<std::array<int, 2>> par;   // refinement: ends of the segment a split point is on
+  std::vector<int> vt;                   // a triangle incident to each vertex
+  std::vector<std::array<int, 3>> tv;    // triangle vertices (CCW); kGhost allowed
+  std::vector<std::array<int, 3>> tn;    // neighbour across the edge opposite tv[i]
   std::vector<std::array<unsigned char, 3>> tc;  // edge flags (both sides kept equal)
   std::vector<int> touched;                      // triangles changed since last cleared
   int last = 0;                                  // walk hint
@@ -349,6 +350,7 @@ class CdtMesh {
     const int id = int(P.size());
     P.push_back(p);
     vinput.push_back(is_input ? 1 : 0);
+    par.push_back({-1, -1});
     vt.push_back(t);
     std::vector<std::pair<int, int>> stack;
     if (w == kOnEdge)
@@ -389,6 +391,15 @@ class CdtMesh {
     int t, i;
     if (!find_edge(p, q, t, i)) throw NumericalError("loft::NativeTriangulator", "edge lost");
     set_flag(t, i, static_cast<unsigned char>(tc[t][i] | f));
+  }
+
+  double dist2(int a, int b) const {
+    const double dx = P[a][0] - P[b][0], dy = P[a][1] - P[b][1];
+    return dx * dx + dy * dy;
+  }
+  double dist2p(int a, const std::array<double, 2>& x) const {
+    const double dx = P[a][0] - x[0], dy = P[a][1] - x[1];
+    return dx * dx + dy * dy;
   }
 
   // intersection of segment a-b with segment c-d (they cross properly)
@@ -464,8 +475,14 @@ class CdtMesh {
           // crossing a constrained edge: split both at the intersection point
           const unsigned char g = tc[t][ei];
           const auto x = intersection(a, b, v1, v2);
+          // an intersection point within rounding of an end point is that end point (e.g. a
+          // segment given twice, whose first copy was already split at a rounded crossing)
+          const double tol2 = 1e-20 * std::max(dist2(a, b), dist2(v1, v2));
+          int snap = -1;
+          for (int c : {v1, v2, a, b})
+            if (snap < 0 && dist2p(c, x) <= tol2) snap = c;
           unconstrain(t, ei);
-          const int xi = insert_point(x, vt[v1], true);
+          const int xi = snap >= 0 ? snap : insert_point(x, vt[v1], true);
           vinput[xi] = 1;
           if (xi != v1) insert_segment(v1, xi, g, depth + 1);
           if (xi != v2) insert_segment(xi, v2, g, depth + 1);
@@ -638,6 +655,7 @@ struct NativeTriangulator {
     for (int k = 0; k < nu; ++k)
       m.P[std::size_t(k)] = {px(uniq[std::size_t(k)]), py(uniq[std::size_t(k)])};
     m.vinput.assign(std::size_t(nu), 1);
+    m.par.assign(std::size_t(nu), {-1, -1});
     m.vt.assign(std::size_t(nu), -1);
     double lo[2] = {m.P[0][0], m.P[0][1]}, hi[2] = {lo[0], lo[1]};
     for (const auto& p : m.P)
@@ -828,6 +846,7 @@ struct NativeTriangulator {
       if (L < 2 * tiny) return false;
       double s = 0.5;
       const bool ia = m.vinput[std::size_t(a)] != 0, ib = m.vinput[std::size_t(b)] != 0;
+      const std::size_t before = m.P.size();
       if (ia != ib) {  // concentric shells around the input vertex
         const double d = std::exp2(std::round(std::log2(L / 2)));
         s = ia ? d / L : 1 - d / L;
@@ -848,26 +867,34 @@ struct NativeTriangulator {
         if (m.orient_p(a, b, x.data()) < 0) return false;
       }
       if ((x[0] == pa[0] && x[1] == pa[1]) || (x[0] == pb[0] && x[1] == pb[1])) return false;
-      // split the edge in place when x lies exactly on a-b; otherwise insert x as a free point
-      // and recover the two halves (so the triangulation stays exactly constrained Delaunay)
+      // split the edge in place when the four new triangles are valid (x lies on a-b up to
+      // rounding); otherwise insert x as a free point and recover the two halves
       const bool in_place =
-          m.orient_p(a, b, x.data()) == 0 && m.orient_p(w, a, x.data()) > 0 &&
-          m.orient2d_x(w, x, b) > 0 &&
+          m.orient_p(w, a, x.data()) > 0 && m.orient2d_x(w, x, b) > 0 &&
           (z < 0 || (m.orient_p(z, b, x.data()) > 0 && m.orient2d_x(z, x, a) > 0));
       if (in_place) {
         std::vector<std::pair<int, int>> stack;
         const int id = int(m.P.size());
         m.P.push_back(x);
         m.vinput.push_back(0);
+        m.par.push_back({-1, -1});
         m.vt.push_back(t);
         m.split_edge(t, i, id, stack);
-        m.legalize(stack);
+        // x may lie off a-b by rounding, so the edges at x are checked too (Lawson's flips
+        // from any triangulation reach the constrained Delaunay one)
+        std::vector<std::pair<int, int>> all;
+        for (const auto& e : stack)
+          for (int k = 0; k < 3; ++k) all.push_back({e.first, k});
+        m.make_delaunay(std::move(all));
       } else {
         m.unconstrain(t, i);
         const int id = m.insert_point(x, m.vt[std::size_t(a)], false);
         if (id != a) m.insert_segment(a, id, f);
         if (id != b) m.insert_segment(id, b, f);
       }
+      if (m.P.size() > before)
+        m.par.back() = (ia && ib) ? std::array<int, 2>{a, b}
+                                  : (ia ? m.par[std::size_t(b)] : m.par[std::size_t(a)]);
       ++inserted;
       return true;
     };
@@ -904,6 +931,34 @@ struct NativeTriangulator {
       if ((m.tc[std::size_t(t)][std::size_t(M::nx(k))] & M::kConstrained) &&
           (m.tc[std::size_t(t)][std::size_t(M::pv(k))] & M::kConstrained))
         return false;
+      // inside the wedge of a small input angle: every vertex is the apex o or a split point
+      // of one of two segments from o that meet at less than 60° (no refinement can help)
+      for (int c = 0; c < 3; ++c) {
+        const auto& pc = m.par[std::size_t(v[c])];
+        if (m.vinput[std::size_t(v[c])] || pc[0] < 0) continue;
+        for (int o : {pc[0], pc[1]}) {
+          std::array<int, 2> s1 = pc, s2 = {-1, -1};
+          bool all = true;
+          for (int d = 0; d < 3 && all; ++d) {
+            const int x = v[d];
+            if (x == o) continue;
+            const auto& px2 = m.par[std::size_t(x)];
+            if (m.vinput[std::size_t(x)] || px2[0] < 0 || (px2[0] != o && px2[1] != o)) {
+              all = false;
+              break;
+            }
+            if (px2 != s1) s2 = px2;
+          }
+          if (!all || s2[0] < 0) continue;
+          const int e1 = s1[0] == o ? s1[1] : s1[0], e2 = s2[0] == o ? s2[1] : s2[0];
+          const auto &po = m.P[std::size_t(o)], &p1 = m.P[std::size_t(e1)],
+                     &p2 = m.P[std::size_t(e2)];
+          const double ux = p1[0] - po[0], uy = p1[1] - po[1], wx = p2[0] - po[0],
+                       wy = p2[1] - po[1];
+          const double dot = ux * wx + uy * wy;
+          if (dot > 0 && dot * dot > 0.25 * (ux * ux + uy * uy) * (wx * wx + wy * wy)) return false;
+        }
+      }
       return true;
     };
     std::vector<int> cavity, seen_mark;
