@@ -24,3 +24,14 @@ if(LOFT_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/tool_test)
   set_tests_properties(tools.loft_sections PROPERTIES TIMEOUT 600)
 endif()
+
+if(LOFT_BUILD_TESTS)
+  # Part 3: --until selection (constraints, protocol files, pins, exit 4 with STATS).
+  add_executable(loft-sections-selection-test selection_tool_test.cpp)
+  target_link_libraries(loft-sections-selection-test PRIVATE loft::loft loft_dev_flags
+                                                             nlohmann_json::nlohmann_json)
+  add_test(NAME tools.loft_sections_selection
+           COMMAND loft-sections-selection-test $<TARGET_FILE:loft-sections>
+                   ${CMAKE_CURRENT_BINARY_DIR}/selection_test)
+  set_tests_properties(tools.loft_sections_selection PROPERTIES TIMEOUT 300)
+endif()

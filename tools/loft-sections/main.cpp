@@ -19,6 +19,7 @@
 #ifdef LOFT_HAVE_TETGEN
 #include "loft/adapters/tetgen_mesher.hpp"  // AGPL, only when built with loft::tetgen
 #endif
+#include "selection_stage.hpp"
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -108,7 +109,7 @@ void write_tets_vtk(const std::string& file, const loft::SectionMesh<double>& m)
 
 int run(const std::string& in, const std::string& outdir, const std::string& stats_file,
         const loft::NativeMesherParams<double>& mp, int rounds, const std::string& until,
-        const candidates_stage::Options& co, int threads) {
+        const candidates_stage::Options& co, const selection_stage::Options& so, int threads) {
   const auto t0 = Clock::now();
   const auto input = loft::validate_sections_input(loft::read_contour<double>(in), {}, in);
   const auto consistency = loft::section_consistency(input);
@@ -126,8 +127,11 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
   write_tets_vtk(outdir + "/tets.vtk", mesh);
   const auto t5 = Clock::now();
   candidates_stage::Result cand;  // part 2: only on a mesh that passed the per-plane check
-  const bool candidates = until == "candidates" && meshing.ok();
+  const bool candidates = (until == "candidates" || until == "selection") && meshing.ok();
   if (candidates) cand = candidates_stage::run(arr, mesh, co, threads);
+  selection_stage::Result sel;  // part 3
+  const bool selected = until == "selection" && candidates;
+  if (selected) sel = selection_stage::run(cand.net, cand.cells, so, input.num_labels);
   if (!stats_file.empty()) {
     nlohmann::json j;
     j["planes"] = input.num_planes();
@@ -177,6 +181,7 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
                       {"mesh", meshing.time_mesh}, {"labelling", meshing.time_labelling},
                       {"write", seconds(t4, t5)},  {"total", seconds(t0, Clock::now())}};
     if (candidates) candidates_stage::add_stats(j, cand, co);
+    if (selected) selection_stage::add_stats(j, sel);
     std::ofstream f(stats_file);
     if (!f) throw loft::IoError(stats_file, 0, "cannot open the file for writing");
     f << j.dump(2) << "\n";
@@ -187,6 +192,10 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
   } catch (const loft::Error& e) {
     std::fprintf(stderr, "loft-sections: %s\n", e.what());
     return 3;
+  }
+  if (selected && !sel.sel.constraints_met) {  // STATS is written
+    std::fprintf(stderr, "loft-sections: %s\n", selection_stage::unmet_message(sel).c_str());
+    return 4;
   }
   return 0;
 }
@@ -204,7 +213,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("input", in, "input .contour file")->required();
   app.add_option("-o,--output", outdir, "output folder (created if missing)")->required();
-  app.add_option("--until", until, "last stage to run: mesh (default) or candidates");
+  app.add_option("--until", until, "last stage to run: mesh (default), candidates or selection");
   app.add_option("--mesher", mesher,
                  "tetrahedral mesher: native (default) or tetgen (AGPL; only when built with it)");
   app.add_option("--resolution", mp.resolution, "lattice cubes along the longest box side");
@@ -214,6 +223,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "worker threads (0: all cores; part 1 runs on one)");
   candidates_stage::Options co;
   candidates_stage::add_options(app, co);
+  selection_stage::Options so;
+  selection_stage::add_options(app, so);
   app.add_flag("--quiet", quiet, "no progress on stderr (part 1 prints none)");
   app.set_version_flag("--version", std::string("loft-sections ") + loft::version_string());
   try {
@@ -225,9 +236,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (until != "mesh" && until != "candidates")
-      throw loft::InvalidInput("--until",
-                               "stage '" + until + "' is not implemented yet (mesh, candidates)");
+    if (until != "mesh" && until != "candidates" && until != "selection")
+      throw loft::InvalidInput(
+          "--until", "stage '" + until + "' is not implemented yet (mesh, candidates, selection)");
+    selection_stage::check(so);             // --topology, --constrain, --pin
     candidates_stage::params(co, threads);  // checks --rays and --density
 #ifndef LOFT_HAVE_TETGEN
     if (mesher == "tetgen")
@@ -244,7 +256,7 @@ int main(int argc, char** argv) {
     struct stat st;
     if (::stat(outdir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
       throw loft::IoError(outdir, 0, "cannot create the output folder");
-    return run(in, outdir, stats, mp, rounds, until, co, threads);
+    return run(in, outdir, stats, mp, rounds, until, co, so, threads);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "loft-sections: %s\n", e.what());
     return 1;

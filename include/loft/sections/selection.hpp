@@ -1280,6 +1280,17 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
       break;
     }
   }
+  for (int i = 0; i < n; ++i) {  // nothing found within max_distance: the best (or pinned) ones
+    const int c = dp_cells[std::size_t(i)];
+    if (picks[std::size_t(c)] >= 0) continue;
+    const auto& opts = options_of[std::size_t(i)];
+    int b = opts[0];
+    for (int r : opts)
+      if (m_cells[std::size_t(c)].candidates[std::size_t(r)].score >
+          m_cells[std::size_t(c)].candidates[std::size_t(b)].score)
+        b = r;
+    picks[std::size_t(c)] = b;
+  }
   res.picks = picks;
   res.score = 0;
   for (int c = 0; c < ncell; ++c) {
