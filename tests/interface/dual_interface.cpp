@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <type_traits>
 
 #include <Eigen/Geometry>
 
@@ -10,6 +11,17 @@
 #include "loft/interface/dual_interface.hpp"
 #include "loft/interface/grid_mesh.hpp"
 #include "loft/interface/labels.hpp"
+#include "loft/interface/pl_interface.hpp"
+#include "loft/interface/taubin_fair.hpp"
+
+// The former *Options names still name the *Params structs (deprecated, so user code that uses
+// them compiles with a warning).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+static_assert(std::is_same_v<loft::DualInterfaceOptions, loft::DualInterfaceParams>);
+static_assert(std::is_same_v<loft::PLInterfaceOptions, loft::PLInterfaceParams>);
+static_assert(std::is_same_v<loft::FairingOptions, loft::FairingParams>);
+#pragma GCC diagnostic pop
 
 TEST_CASE("dual_interface K=2: n=2 gives the dual level set, closed and oriented", "[interface]") {
   auto g = loft::grid_triangulation<double>(20, 20, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
@@ -54,7 +66,7 @@ TEST_CASE("dual_interface K=3: triangulated sphere is watertight with chi = 2", 
   loft::SimplexMesh<double, 3, 3> mesh(g.V, g.S);
   Eigen::VectorXi L(g.V.rows());
   for (int v = 0; v < g.V.rows(); ++v) L(v) = g.V.row(v).norm() < 0.55 ? 1 : 0;
-  loft::DualInterfaceOptions o;
+  loft::DualInterfaceParams o;
   o.triangulate = true;
   auto D = loft::dual_interface(mesh, L, o);
   REQUIRE(D.triangles.rows() > 0);
@@ -86,7 +98,7 @@ TEST_CASE("dual_interface K=3 orientation: normals point from the first label to
     Eigen::VectorXi L(g.V.rows());
     for (int v = 0; v < g.V.rows(); ++v)
       L(v) = variant == 0 ? (g.V.row(v).norm() < r ? 1 : 0) : (g.V(v, 2) > 0.05 ? 1 : 0);
-    loft::DualInterfaceOptions o;
+    loft::DualInterfaceParams o;
     o.triangulate = true;
     auto D = loft::dual_interface(mesh, L, o);
     REQUIRE(D.num_polygons() > 0);
@@ -146,7 +158,7 @@ TEST_CASE("dual_interface K=3: three labels touching the boundary", "[interface]
   loft::SimplexMesh<double, 3, 3> mesh(g.V, g.S);
   Eigen::VectorXi L(g.V.rows());
   for (int v = 0; v < g.V.rows(); ++v) L(v) = g.V(v, 0) > 0.1 ? 0 : (g.V(v, 1) > 0.1 ? 1 : 2);
-  loft::DualInterfaceOptions o;
+  loft::DualInterfaceParams o;
   o.triangulate = true;
   auto D = loft::dual_interface(mesh, L, o);
   loft::SimplicialComplex cx(mesh);

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 
 #include <Eigen/Dense>
 
@@ -73,7 +74,7 @@ TEST_CASE("taubin_fair keeps points on their primal simplices and does not shrin
   auto I = loft::pl_interface(mesh, F, Eigen::Vector3d(0, 0, 0.1));
   REQUIRE(I.cells.rows() > 10);
   auto J = I;
-  loft::FairingOptions opts;
+  loft::FairingParams opts;
   opts.iterations = 20;
   loft::taubin_fair(mesh, J, opts);
   CHECK(J.cells == I.cells);
@@ -107,7 +108,7 @@ TEST_CASE("taubin_fair keeps points on their primal simplices and does not shrin
 
   SECTION("fix_boundary keeps curve ends, and bad options throw") {
     auto K2 = I;
-    loft::FairingOptions o;
+    loft::FairingParams o;
     o.fix_boundary = true;
     loft::taubin_fair(mesh, K2, o);
     std::vector<int> val(I.vertices.rows(), 0);
@@ -116,6 +117,23 @@ TEST_CASE("taubin_fair keeps points on their primal simplices and does not shrin
       if (val[q] == 1) CHECK((K2.vertices.row(q) - I.vertices.row(q)).norm() == 0.0);
     o.mu = -0.1;
     CHECK_THROWS_AS(loft::taubin_fair(mesh, K2, o), loft::InvalidInput);
+    // where() names the offending field.
+    auto where_of = [](const loft::FairingParams& p) {
+      try {
+        p.check();
+      } catch (const loft::InvalidInput& e) {
+        return e.where();
+      }
+      return std::string("no error");
+    };
+    loft::FairingParams bad_mu, bad_lambda, bad_iterations;
+    bad_mu.mu = -0.1;
+    bad_lambda.lambda = 0;
+    bad_iterations.iterations = -1;
+    CHECK(where_of(bad_mu) == "loft::FairingParams::mu");
+    CHECK(where_of(bad_lambda) == "loft::FairingParams::lambda");
+    CHECK(where_of(bad_iterations) == "loft::FairingParams::iterations");
+    CHECK(where_of(loft::FairingParams{}) == "no error");
   }
 }
 

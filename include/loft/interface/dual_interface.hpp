@@ -19,14 +19,15 @@
 
 namespace loft {
 
-/// Options of `loft::dual_interface`.
-struct DualInterfaceOptions {
+/// Parameters of `loft::dual_interface` (no field can be out of range, so there is no `check()`).
+struct DualInterfaceParams {
   /// K = 3: also split every dual polygon into triangles (a fan around the midpoint of its primal
   /// edge), filling `triangles` and `triangle_labels`.
   bool triangulate = false;
-  /// Does nothing (no field can be out of range); present for the params convention.
-  void check() const {}
 };
+
+/// The former name of `loft::DualInterfaceParams`.
+using DualInterfaceOptions [[deprecated("use loft::DualInterfaceParams")]] = DualInterfaceParams;
 
 /// A piecewise-constant (dual) interface set: one dual cell per primal edge whose endpoints carry
 /// different labels. K = 2: segments (polylines dual to triangle edges); K = 3: polygons dual to
@@ -38,10 +39,10 @@ struct DualInterface {
   Eigen::Matrix<Scalar, Eigen::Dynamic, Dim> vertices;
   /// `#D` records: the primal simplex each dual vertex is the barycentre of.
   std::vector<PrimalSimplex> primal;
-  /// `#P + 1` offsets into `polygon_vertices` (CSR): polygon p is
-  /// `polygon_vertices[polygon_offsets[p] .. polygon_offsets[p+1])`, in cyclic order. For K = 3
-  /// in Dim = 3 the order is such that the polygon's normal (right-hand rule) points from the
-  /// primal edge's first vertex `a` to `b`, i.e. from the region of `polygon_labels(p, 0)` into
+  /// `#P + 1` offsets into `polygon_vertices` (CSR): polygon p is made of the entries
+  /// `polygon_vertices[k]` for `polygon_offsets[p] <= k < polygon_offsets[p+1]`, in cyclic order.
+  /// For K = 3 in Dim = 3 the order is such that the polygon's normal (right-hand rule) points from
+  /// the primal edge's first vertex `a` to `b`, i.e. from the region of `polygon_labels(p, 0)` into
   /// that of `polygon_labels(p, 1)`.
   std::vector<int> polygon_offsets{0};
   /// Concatenated vertex indices of all polygons (segments when K = 2).
@@ -77,7 +78,7 @@ struct DualInterface {
 template <class Mesh>
 DualInterface<typename mesh_traits<Mesh>::Scalar, mesh_traits<Mesh>::dimension,
               mesh_traits<Mesh>::simplex_dimension>
-dual_interface(const Mesh& mesh, const Eigen::VectorXi& L, const DualInterfaceOptions& opts = {}) {
+dual_interface(const Mesh& mesh, const Eigen::VectorXi& L, const DualInterfaceParams& opts = {}) {
   LOFT_ASSERT_MESH(Mesh);
   using T = mesh_traits<Mesh>;
   using Scalar = typename T::Scalar;
@@ -85,7 +86,6 @@ dual_interface(const Mesh& mesh, const Eigen::VectorXi& L, const DualInterfaceOp
   constexpr int K = T::simplex_dimension;
   static_assert(K == 2 || K == 3, "loft::dual_interface: simplex_dimension must be 2 or 3");
   const char* where = "loft::dual_interface";
-  opts.check();
   const SimplicialComplex cx(mesh);
   if (L.size() != cx.num_vertices())
     throw InvalidInput(where, "labels have " + std::to_string(L.size()) + " entries, the mesh " +

@@ -30,13 +30,14 @@ struct PrimalSimplex {
   int simplex = -1;
 };
 
-/// Options of `loft::pl_interface`. There are none yet; the struct keeps the signature stable.
-struct PLInterfaceOptions {
+/// Parameters of `loft::pl_interface` (no field can be out of range, so there is no `check()`).
+struct PLInterfaceParams {
   /// Validate `F` and `c` (sizes, finiteness). Turn off only for inputs already checked.
   bool check_input = true;
-  /// Does nothing (no field can be out of range); present for the params convention.
-  void check() const {}
 };
+
+/// The former name of `loft::PLInterfaceParams`.
+using PLInterfaceOptions [[deprecated("use loft::PLInterfaceParams")]] = PLInterfaceParams;
 
 /// A piecewise-linear interface set: a curve network (K = 2) or a triangle complex (K = 3).
 ///
@@ -114,7 +115,7 @@ template <class Mesh, class DerivedF, class DerivedC>
 PLInterface<typename mesh_traits<Mesh>::Scalar, mesh_traits<Mesh>::dimension,
             mesh_traits<Mesh>::simplex_dimension>
 pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
-             const Eigen::MatrixBase<DerivedC>& c, const PLInterfaceOptions& opts = {}) {
+             const Eigen::MatrixBase<DerivedC>& c, const PLInterfaceParams& opts = {}) {
   LOFT_ASSERT_MESH(Mesh);
   using T = mesh_traits<Mesh>;
   using Scalar = typename T::Scalar;
@@ -122,7 +123,6 @@ pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
   constexpr int K = T::simplex_dimension;
   static_assert(K == 2 || K == 3, "loft::pl_interface: simplex_dimension must be 2 or 3");
   const char* where = "loft::pl_interface";
-  opts.check();
   if (F.rows() != static_cast<Eigen::Index>(T::num_vertices(mesh)))
     throw InvalidInput(where, "F has " + std::to_string(F.rows()) + " rows, the mesh has " +
                                   std::to_string(T::num_vertices(mesh)) + " vertices");

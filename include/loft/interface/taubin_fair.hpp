@@ -18,19 +18,23 @@
 namespace loft {
 
 /// Parameters of `loft::taubin_fair`.
-struct FairingOptions {
+struct FairingParams {
   int iterations = 10;        ///< number of (lambda, mu) double steps, >= 0
   double lambda = 0.5;        ///< shrinking step, in (0, 1]
   double mu = -0.53;          ///< inflating step, < -lambda (Taubin's non-shrinking condition)
   bool fix_boundary = false;  ///< keep points on the boundary of the interface set fixed
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const char* w = "loft::FairingOptions";
-    if (iterations < 0) throw InvalidInput(w, "iterations must be >= 0");
-    if (!(lambda > 0 && lambda <= 1)) throw InvalidInput(w, "lambda must lie in (0, 1]");
-    if (!(mu < -lambda)) throw InvalidInput(w, "mu must be < -lambda");
+    const std::string w = "loft::FairingParams::";
+    if (iterations < 0) throw InvalidInput(w + "iterations", "must be >= 0");
+    if (!(lambda > 0 && lambda <= 1)) throw InvalidInput(w + "lambda", "must lie in (0, 1]");
+    if (!(mu < -lambda)) throw InvalidInput(w + "mu", "must be < -lambda");
   }
 };
+
+/// The former name of `loft::FairingParams`, kept so that existing code compiles; new code uses
+/// `FairingParams`.
+using FairingOptions = FairingParams;
 
 namespace detail {
 /// Moves `x` (size dim) to the point of the simplex `P` (rows = dimension + 1 vertices) given by
@@ -86,7 +90,7 @@ void clamp_to_simplex(Scalar* x, const Scalar* P, int m, int dim) {
 /// \throws loft::InvalidInput if `opts` is invalid or `iface` does not match `mesh`
 template <class Mesh, class Scalar, int Dim, int K>
 void taubin_fair(const Mesh& mesh, PLInterface<Scalar, Dim, K>& iface,
-                 const FairingOptions& opts = {}) {
+                 const FairingParams& opts = {}) {
   LOFT_ASSERT_MESH(Mesh);
   using T = mesh_traits<Mesh>;
   const char* where = "loft::taubin_fair";
