@@ -693,6 +693,16 @@ TEST_CASE("selection: a ring of cells is a torus or, constrained to genus 0, bre
   CHECK(seven.score == 32);
   CHECK(seven.labels[1].genera == std::vector<int>(6, 0));
   CHECK(g2.picks == g2.closest[0].picks);
+  // no topology within the distance limit: not met, nothing closest, the best picks
+  {
+    loft::SelectionOptions near;
+    near.max_distance = 1;
+    const auto far = sel.solve(constrain("1=5"), {}, near);
+    CHECK(!far.constraints_met);
+    CHECK(far.closest.empty());
+    CHECK(far.score == 60);
+    CHECK(far.distance == 4);
+  }
   // a fallback candidate is usable, and reported when picked
   {
     Instance fb = in;
