@@ -3,56 +3,24 @@
 // (3D: .ply or .obj) or closed polylines (2D: .obj or .svg), optional oriented points
 // (*_normal.ply) and a JSON record of the run. See docs/vipss.md ("Usage").
 //
-// Exit codes: 0 done, 1 bad input (one-line message on stderr), 2 usage error.
-
-#include <unistd.h>
+// Exit codes: 0 done, 1 bad input (one-line message on stderr), 2 usage error (one line naming
+// the flag). Progress is drawn on stderr only when it is a terminal.
 
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
-#include <fstream>
-#include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "common/tool_support.hpp"
 #include "loft/io.hpp"
 #include "loft/surface.hpp"
 #include "loft/vipss.hpp"
 
 namespace {
-
-bool g_bar_drawn = false;  // a progress line is on stderr without its newline yet
-
-const char* kUsage =
-    "usage: loft-vipss INPUT(.xyz|.ply) -o OUTPUT [options]\n"
-    "\n"
-    "Computes VIPSS normals and the implicit function of unoriented points, then the zero\n"
-    "level set: a closed, oriented triangle mesh (3D, OUTPUT .ply or .obj) or closed polylines\n"
-    "(2D, OUTPUT .obj or .svg).\n"
-    "\n"
-    "options:\n"
-    "  -o, --output FILE     mesh / polylines to write (required unless --no-surface)\n"
-    "  --lambda L            smoothing parameter lambda >= 0 (default 0: interpolation)\n"
-    "  --grid N              grid cells along the longest side of the padded box (default 100)\n"
-    "  --normals FILE.ply    write the oriented points x y z nx ny nz\n"
-    "  --stats FILE.json     write counts, energy, timings and mesh topology as JSON\n"
-    "  --no-surface          skip surfacing (normals / stats only)\n"
-    "  --full-grid           scan the whole grid instead of following the surface from the points\n"
-    "  --ascii               write ASCII PLY instead of binary little-endian\n"
-    "  --threads T           threads (default 0: all cores)\n"
-    "  --quiet               no progress bar and no summary\n"
-    "  -h, --help            show this help\n"
-    "\n"
-    "exit codes: 0 done, 1 bad input, 2 usage error\n";
-
-struct UsageError {
-  std::string message;
-};
 
 struct Options {
   std::string input, output, normals, stats;
@@ -70,119 +38,6 @@ std::string lower_extension(const std::string& path) {
   return e;
 }
 
-double parse_number(const std::string& opt, const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v))
-    throw UsageError{opt + " expects a number, got '" + s + "'"};
-  return v;
-}
-
-int parse_int(const std::string& opt, const std::string& s) {
-  char* end = nullptr;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || v < -1000000000L || v > 1000000000L)
-    throw UsageError{opt + " expects an integer, got '" + s + "'"};
-  return static_cast<int>(v);
-}
-
-Options parse(int argc, char** argv, bool& help) {
-  Options o;
-  std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError{a + " needs a value"};
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      help = true;
-      return o;
-    } else if (a == "-o" || a == "--output") {
-      o.output = value();
-    } else if (a == "--lambda") {
-      o.lambda = parse_number(a, value());
-      if (o.lambda < 0) throw UsageError{"--lambda must be >= 0"};
-    } else if (a == "--grid") {
-      o.grid = parse_int(a, value());
-      if (o.grid < 2 || o.grid > 2000) throw UsageError{"--grid must be in [2, 2000]"};
-    } else if (a == "--normals") {
-      o.normals = value();
-    } else if (a == "--stats") {
-      o.stats = value();
-    } else if (a == "--threads") {
-      o.threads = parse_int(a, value());
-      if (o.threads < 0) throw UsageError{"--threads must be >= 0"};
-    } else if (a == "--no-surface") {
-      o.no_surface = true;
-    } else if (a == "--full-grid") {
-      o.full_grid = true;
-    } else if (a == "--ascii") {
-      o.ascii = true;
-    } else if (a == "--quiet" || a == "-q") {
-      o.quiet = true;
-    } else if (a.size() > 1 && a[0] == '-') {
-      throw UsageError{"unknown option " + a};
-    } else {
-      positional.push_back(a);
-    }
-  }
-  if (positional.size() != 1)
-    throw UsageError{positional.empty() ? "missing INPUT" : "more than one INPUT given"};
-  o.input = positional[0];
-  if (o.output.empty() && !o.no_surface) throw UsageError{"missing -o OUTPUT (or --no-surface)"};
-  return o;
-}
-
-/// Progress bar on stderr, redrawn in place; only used when stderr is a terminal.
-class ProgressBar {
- public:
-  bool operator()(const std::string& stage, double fraction) {
-    const int pct = static_cast<int>(std::lround(100 * std::clamp(fraction, 0.0, 1.0)));
-    if (stage == m_stage && pct == m_pct) return true;
-    if (stage != m_stage && !m_stage.empty()) std::fprintf(stderr, "\n");
-    m_stage = stage;
-    m_pct = pct;
-    const int width = 30, fill = pct * width / 100;
-    std::fprintf(stderr, "\r%-16s [%.*s%*s] %3d%%", stage.c_str(), fill,
-                 "##############################", width - fill, "", pct);
-    std::fflush(stderr);
-    g_bar_drawn = true;
-    return true;
-  }
-  void finish() {
-    if (!m_stage.empty()) std::fprintf(stderr, "\n");
-    m_stage.clear();
-    g_bar_drawn = false;
-  }
-
- private:
-  std::string m_stage;
-  int m_pct = -1;
-};
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\')
-      out += '\\', out += c;
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else
-      out += c;
-  }
-  return out + "\"";
-}
-
 struct SurfaceSummary {
   bool computed = false;
   long vertices = 0, faces = 0, polylines = 0;
@@ -195,17 +50,13 @@ struct SurfaceSummary {
 };
 
 template <int Dim>
-int run(const Options& o, const loft::PointSet& ps, bool show_bar) {
+int run(const Options& o, const loft::PointSet& ps, loft::VipssParams<double> vp,
+        loft_tool::Progress& progress) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  ProgressBar bar;
-  loft::ProgressCallback cb;
-  if (show_bar) cb = [&bar](const std::string& s, double f) { return bar(s, f); };
+  const loft::ProgressCallback cb = progress.callback();
 
   Eigen::Matrix<double, Eigen::Dynamic, Dim> P = ps.points;
-  loft::VipssParams<double> vp;
-  vp.lambda = o.lambda;
-  vp.threads = o.threads;
   vp.progress = cb;
   loft::Vipss<Dim, double> vipss;
   vipss.compute(P, vp);
@@ -257,55 +108,55 @@ int run(const Options& o, const loft::PointSet& ps, bool show_bar) {
     sum.evaluations = st.evaluations;
     sum.seconds = st.seconds;
   }
-  if (show_bar) bar.finish();
+  progress.break_line();
   const double total = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto& tm = vipss.timings();
 
   if (!o.stats.empty()) {
-    std::ostringstream j;
-    j << "{\n  \"input\": " << json_string(o.input) << ",\n  \"points\": " << P.rows()
-      << ",\n  \"dimension\": " << Dim << ",\n  \"lambda\": " << json_number(o.lambda)
-      << ",\n  \"energy\": " << json_number(vipss.energy())
-      << ",\n  \"iterations\": " << vipss.iterations() << ",\n  \"grid\": " << o.grid
-      << ",\n  \"threads\": " << o.threads
-      << ",\n  \"timings_s\": {\"build_h\": " << json_number(tm.build_h)
-      << ", \"init\": " << json_number(tm.init) << ", \"optimize\": " << json_number(tm.optimize)
-      << ", \"build_function\": " << json_number(tm.build_function)
-      << ", \"vipss\": " << json_number(tm.total) << ", \"surface\": " << json_number(sum.seconds)
-      << ", \"total\": " << json_number(total) << "},\n  \"surface\": ";
+    using loft_tool::json_number;
+    nlohmann::json j;
+    j["input"] = o.input;
+    j["points"] = P.rows();
+    j["dimension"] = Dim;
+    j["lambda"] = json_number(o.lambda);
+    j["energy"] = json_number(vipss.energy());
+    j["iterations"] = vipss.iterations();
+    j["info"] = loft::to_string(vipss.info());
+    j["grid"] = o.grid;
+    j["threads"] = o.threads;
+    j["timings_s"] = {
+        {"build_h", json_number(tm.build_h)},   {"init", json_number(tm.init)},
+        {"optimize", json_number(tm.optimize)}, {"build_function", json_number(tm.build_function)},
+        {"vipss", json_number(tm.total)},       {"surface", json_number(sum.seconds)},
+        {"total", json_number(total)}};
     if (!sum.computed) {
-      j << "null";
+      j["surface"] = nullptr;
     } else {
-      j << "{\"output\": " << json_string(o.output) << ", \"vertices\": " << sum.vertices;
+      nlohmann::json sj;
+      sj["output"] = o.output;
+      sj["vertices"] = sum.vertices;
       if (Dim == 3)
-        j << ", \"faces\": " << sum.faces;
+        sj["faces"] = sum.faces;
       else
-        j << ", \"polylines\": " << sum.polylines;
-      j << ", \"components\": " << sum.components << ", \"genus\": [";
-      for (std::size_t c = 0; c < sum.genus.size(); ++c) j << (c ? ", " : "") << sum.genus[c];
-      j << "]";
-      if (Dim == 3) {
-        j << ", \"component_faces\": [";
-        for (std::size_t c = 0; c < sum.component_faces.size(); ++c)
-          j << (c ? ", " : "") << sum.component_faces[c];
-        j << "]";
-      }
-      j << ", \"closed\": " << (sum.closed ? "true" : "false")
-        << ", \"manifold\": " << (sum.manifold ? "true" : "false")
-        << ", \"oriented\": " << (sum.oriented ? "true" : "false")
-        << ", \"walk_hit_limit\": " << (sum.hit_limit ? "true" : "false")
-        << ", \"evaluations\": " << sum.evaluations << "}";
+        sj["polylines"] = sum.polylines;
+      sj["components"] = sum.components;
+      sj["genus"] = sum.genus;
+      if (Dim == 3) sj["component_faces"] = sum.component_faces;
+      sj["closed"] = sum.closed;
+      sj["manifold"] = sum.manifold;
+      sj["oriented"] = sum.oriented;
+      sj["walk_hit_limit"] = sum.hit_limit;
+      sj["evaluations"] = sum.evaluations;
+      j["surface"] = sj;
     }
-    j << "\n}\n";
-    std::ofstream out(o.stats);
-    if (!out) throw loft::IoError(o.stats, 0, "cannot open for writing");
-    out << j.str();
-    if (!out) throw loft::IoError(o.stats, 0, "write error");
+    loft_tool::write_json(o.stats, j);
   }
   if (!o.quiet) {
     std::fprintf(stderr, "loft-vipss: %ld points (%dD), energy %.10g, %d iterations, vipss %.3f s",
                  static_cast<long>(P.rows()), Dim, static_cast<double>(vipss.energy()),
                  vipss.iterations(), tm.total);
+    if (vipss.info() != loft::Info::Success)
+      std::fprintf(stderr, " (%s: an iteration cap was hit)", loft::to_string(vipss.info()));
     if (sum.computed) {
       std::fprintf(stderr, ", surface %.3f s: %ld vertices, %s %d component(s)", sum.seconds,
                    sum.vertices, sum.closed ? "closed," : "OPEN,", sum.components);
@@ -322,25 +173,62 @@ int run(const Options& o, const loft::PointSet& ps, bool show_bar) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const loft_tool::Tool tool = [] {
+    loft_tool::Tool t("loft-vipss");
+    t.map_field("loft::VipssParams::lambda", "--lambda");
+    t.map_field("loft::VipssParams::threads", "--threads");
+    t.map_field("loft::SurfaceParams::resolution", "--grid");
+    return t;
+  }();
+  CLI::App app{
+      "loft-vipss: VIPSS normals and implicit function of unoriented points (Huang 2019, ch. 4), "
+      "then its zero level set: a closed, oriented triangle mesh (3D, OUTPUT .ply or .obj) or "
+      "closed polylines (2D, OUTPUT .obj or .svg)."};
+  app.footer("exit codes: 0 done, 1 bad input, 2 usage error");
   Options o;
-  try {
-    bool help = false;
-    o = parse(argc, argv, help);
-    if (help) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (!o.output.empty()) {
-      const std::string e = lower_extension(o.output);
-      if (e != ".ply" && e != ".obj" && e != ".svg")
-        throw UsageError{"OUTPUT must end in .ply or .obj (3D), .obj or .svg (2D)"};
-    }
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "loft-vipss: %s\n%s", e.message.c_str(),
-                 "usage: loft-vipss INPUT(.xyz|.ply) -o OUTPUT [options]; see --help\n");
-    return 2;
+  app.add_option("input,-i,--input", o.input, "unoriented points, .xyz or .ply (INPUT)")
+      ->required();
+  app.add_option("-o,--output", o.output,
+                 "mesh (3D: .ply or .obj) or polylines (2D: .obj or .svg) to write; required "
+                 "unless --no-surface");
+  app.add_option("--lambda", o.lambda,
+                 "smoothing parameter lambda >= 0 in input units (0: interpolation)")
+      ->capture_default_str();
+  app.add_option("--grid", o.grid, "grid cells along the longest side of the padded box")
+      ->check(CLI::Range(2, 2000))
+      ->capture_default_str();
+  app.add_option("--normals", o.normals, "write the oriented points x y z nx ny nz (.ply)");
+  app.add_option("--stats", o.stats, "write counts, energy, timings and mesh topology as JSON");
+  app.add_flag("--no-surface", o.no_surface, "skip surfacing (normals / stats only)");
+  app.add_flag("--full-grid", o.full_grid,
+               "scan the whole grid instead of following the surface from the points");
+  app.add_flag("--ascii", o.ascii, "write ASCII PLY instead of binary little-endian");
+  app.add_option("--threads", o.threads, "threads (0: all cores)")->capture_default_str();
+  app.add_flag("-q,--quiet", o.quiet, "no progress and no summary");
+  tool.add_version_flag(app);
+  if (const int rc = tool.parse_command_line(app, argc, argv); rc >= 0) return rc;
+  if (o.output.empty() && !o.no_surface) {
+    tool.usage_error("missing -o OUTPUT (or --no-surface)");
+    return loft_tool::kUsage;
   }
+  if (!o.output.empty()) {
+    const std::string e = lower_extension(o.output);
+    if (e != ".ply" && e != ".obj" && e != ".svg") {
+      tool.usage_error("-o: OUTPUT must end in .ply or .obj (3D), .obj or .svg (2D)");
+      return loft_tool::kUsage;
+    }
+  }
+  loft_tool::Progress progress(!o.quiet && loft_tool::stderr_is_terminal());
   try {
+    // Parameters are checked before any input is read, so that a bad flag value is a usage error.
+    loft::VipssParams<double> vp;
+    vp.lambda = o.lambda;
+    vp.threads = o.threads;
+    vp.check();
+    loft::SurfaceParams<double> sp;
+    sp.resolution = o.grid;
+    sp.check();
+
     const std::string ext = lower_extension(o.input);
     loft::PointSet ps;
     if (ext == ".ply")
@@ -351,22 +239,20 @@ int main(int argc, char** argv) {
       throw loft::IoError(o.input, 0, "unknown input format (expected .xyz or .ply)");
     if (!o.quiet)
       for (const auto& n : ps.notes) std::fprintf(stderr, "loft-vipss: note: %s\n", n.c_str());
-    const bool bar = !o.quiet && isatty(STDERR_FILENO);
     const std::string oext = lower_extension(o.output);
     if (ps.dimension() == 3) {
       if (!o.no_surface && oext == ".svg")
         throw loft::InvalidInput(o.output, "3D input: write the mesh as .ply or .obj, not .svg");
-      return run<3>(o, ps, bar);
+      return run<3>(o, ps, vp, progress);
     }
     if (ps.dimension() == 2) {
       if (!o.no_surface && oext == ".ply")
         throw loft::InvalidInput(o.output, "2D input: write the curves as .obj or .svg, not .ply");
-      return run<2>(o, ps, bar);
+      return run<2>(o, ps, vp, progress);
     }
     throw loft::InvalidInput(o.input, "points have dimension " + std::to_string(ps.dimension()) +
                                           "; loft-vipss handles 2D and 3D input");
-  } catch (const std::exception& e) {  // loft::Error and the rest: one line, exit code 1
-    std::fprintf(stderr, "%sloft-vipss: %s\n", g_bar_drawn ? "\n" : "", e.what());
-    return 1;
+  } catch (const std::exception& e) {  // one line; 2 for a mapped parameter, else 1
+    return tool.report_error(e, &progress);
   }
 }
