@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "loft/io/contour.hpp"
 #include "loft/sections/consistency.hpp"
@@ -199,4 +201,112 @@ TEST_CASE("section_consistency: shipped inputs", "[sections][consistency][data]"
     CHECK(!rep.consistent());
     CHECK_THROWS_AS(loft::require_consistent(rep), loft::InvalidInput);
   }
+}
+
+namespace {
+// the formats note's two squares (n.x + d = 0 convention) between an empty plane without
+// vertices (2 z - 0.5 = 0, i.e. z = 0.25) and an empty plane with vertices on x = 0.8
+const char* kSquaresAndEmptyPlanes = R"(4
+0 0 2 -0.5
+0 0
+0 0 1 0
+4 4
+0 0 0
+1 0 0
+1 1 0
+0 1 0
+0 1 1 0
+1 2 1 0
+2 3 1 0
+3 0 1 0
+1 0 0 -0.5
+4 4
+0.5 0 -0.5
+0.5 1 -0.5
+0.5 1 0.5
+0.5 0 0.5
+0 1 1 0
+1 2 1 0
+2 3 1 0
+3 0 1 0
+2 0 0 -9
+2 0
+0.8 0 0
+0.8 1 0
+)";
+
+loft::CurveNetwork<double> parse_contour_text(const std::string& s,
+                                              std::vector<bool>* f = nullptr) {
+  std::istringstream in(s);
+  return loft::read_contour<double>(in, "t.contour", f);
+}
+
+std::string contour_error(const std::string& s) {
+  try {
+    parse_contour_text(s);
+  } catch (const loft::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replace_once(std::string s, const std::string& a, const std::string& b) {
+  const std::size_t at = s.find(a);
+  REQUIRE(at != std::string::npos);
+  return s.replace(at, a.size(), b);
+}
+}  // namespace
+
+TEST_CASE("read_contour: empty planes are read and are valid sections input",
+          "[sections][input][contour]") {
+  std::vector<bool> flipped;
+  const auto net = parse_contour_text(kSquaresAndEmptyPlanes, &flipped);
+  REQUIRE(net.planes.size() == 4);
+  // plane 0: no vertices, offset from d in the file's convention (n.x + d = 0): z = 0.25
+  CHECK(net.planes[0].normal.isApprox(Eigen::Vector3d::UnitZ()));
+  CHECK(net.planes[0].offset == Approx(0.25));
+  CHECK(net.planes[0].edges.rows() == 0);
+  CHECK(net.planes[0].vertices.rows() == 0);
+  // plane 3: offset from its vertices (d = -9 is ignored), vertices dropped
+  CHECK(net.planes[3].normal.isApprox(Eigen::Vector3d::UnitX()));
+  CHECK(net.planes[3].offset == Approx(0.8));
+  CHECK(net.planes[3].vertices.rows() == 0);
+  // the planes with curves as before, flags per plane of the file
+  CHECK(net.planes[1].edges.rows() == 4);
+  CHECK(net.planes[2].offset == Approx(0.5));
+  CHECK(flipped == std::vector<bool>{false, false, false, false});
+  const auto in = loft::validate_sections_input(net);
+  CHECK(in.empty == std::vector<bool>{true, false, false, true});
+  CHECK(in.num_labels == 2);
+  // the n.x = d convention (the second square written as x = 0.5 with d = 0.5): the empty
+  // plane's d is read the other way round, z = 0.25 again
+  std::string eq = replace_once(kSquaresAndEmptyPlanes, "1 0 0 -0.5\n", "1 0 0 0.5\n");
+  eq = replace_once(eq, "0 0 2 -0.5\n", "0 0 2 0.5\n");
+  CHECK(parse_contour_text(eq).planes[0].offset == Approx(0.25));
+  // write and read back
+  std::ostringstream out;
+  loft::write_contour(out, net);
+  const auto back = parse_contour_text(out.str());
+  REQUIRE(back.planes.size() == 4);
+  CHECK(back.planes[0].offset == Approx(0.25));
+  CHECK(back.planes[0].normal.isApprox(Eigen::Vector3d::UnitZ()));
+  CHECK(back.planes[3].offset == Approx(0.8));
+  CHECK(back.planes[1].vertices == net.planes[1].vertices);
+}
+
+TEST_CASE("read_contour: errors with empty planes name the plane of the file",
+          "[sections][input][contour]") {
+  using Catch::Matchers::Contains;
+  // no curves at all
+  CHECK_THAT(contour_error("2\n0 0 1 0\n0 0\n1 0 0 0\n0 0\n"), Contains("no curves on any plane"));
+  // an open curve on plane 2 (after an empty plane): named as plane 2 of the file
+  const std::string open =
+      replace_once(kSquaresAndEmptyPlanes, "0.5 0 0.5\n0 1 1 0\n1 2 1 0\n2 3 1 0\n3 0 1 0\n",
+                   "0.5 0 0.5\n0 1 1 0\n1 2 1 0\n2 3 1 0\n2 0 1 0\n");
+  CHECK_THAT(contour_error(open), Contains("plane 2"));
+  // vertices of an empty plane off one plane
+  CHECK_THAT(contour_error(replace_once(kSquaresAndEmptyPlanes, "0.8 1 0\n", "0.9 1 0\n")),
+             Contains("plane 3"));
+  CHECK_THAT(contour_error(replace_once(kSquaresAndEmptyPlanes, "0.8 1 0\n", "0.9 1 0\n")),
+             Contains("away from the plane"));
 }

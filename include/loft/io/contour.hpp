@@ -90,6 +90,15 @@ class ContourTokens {
 /// normals: `d` is ignored and the offset recomputed from the vertices. The side labels are then
 /// checked and normalised by `loft::normalize_curve_network` (labels(e, 0) on the left of
 /// `normal × (x_b − x_a)`).
+///
+/// **Empty planes.** A plane with no edges (the format allows 0 vertices and 0 edges) is
+/// returned with a unit normal, no vertices and no edges (for the reconstruction from cross
+/// sections it is all label 0). Its offset comes from its vertices if it has any (they must lie
+/// on one plane within the tolerance of `normalize_curve_network`); otherwise from `d`, in the
+/// sign convention of the file's planes with curves (the one that their `d` and vertices
+/// agree with best), `a x + b y + c z + d = 0` if that is undecided. At least one plane must
+/// have curves. Networks with empty planes are valid input of `validate_sections_input`; the
+/// repair (`CurveNetworkRepair`) rejects them.
 /// \param in the stream
 /// \param name the file name used in error messages
 /// \param flipped if not null, receives for each plane whether its labels were swapped
@@ -105,13 +114,14 @@ CurveNetwork<Scalar> read_contour(std::istream& in, const std::string& name = "<
   if (np <= 0) throw IoError(name, t.token_line(), "the number of planes must be positive");
   if (np > 100000) throw IoError(name, t.token_line(), "implausible number of planes");
   net.planes.resize(static_cast<std::size_t>(np));
+  std::vector<Scalar> d_hint(static_cast<std::size_t>(np), Scalar(0));
   for (long k = 0; k < np; ++k) {
     auto& p = net.planes[static_cast<std::size_t>(k)];
     const std::string pk = "plane " + std::to_string(k) + " ";
     for (int d = 0; d < 3; ++d) p.normal(d) = t.number<Scalar>(pk + "normal coefficient");
     const long line = t.token_line();
     if (p.normal.norm() == Scalar(0)) throw IoError(name, line, pk + "has a zero normal");
-    (void)t.number<Scalar>(pk + "offset");
+    d_hint[static_cast<std::size_t>(k)] = t.number<Scalar>(pk + "offset");
     const long nv = t.number<long>(pk + "vertex count");
     const long ne = t.number<long>(pk + "edge count");
     if (nv < 0 || ne < 0 || nv > 100000000 || ne > 100000000)
@@ -140,8 +150,70 @@ CurveNetwork<Scalar> read_contour(std::istream& in, const std::string& name = "<
     }
   }
   if (!t.at_end()) throw IoError(name, t.line(), "unexpected data after the last plane");
-  auto f = normalize_curve_network(net, name);
-  if (flipped) *flipped = f;
+  // the planes with curves are normalised together; errors name the plane of the file
+  CurveNetwork<Scalar> curves;
+  std::vector<std::size_t> index;
+  for (std::size_t k = 0; k < net.planes.size(); ++k)
+    if (net.planes[k].edges.rows() > 0) {
+      curves.planes.push_back(net.planes[k]);
+      index.push_back(k);
+    }
+  if (curves.planes.empty()) throw InvalidInput(name, "no curves on any plane");
+  std::vector<bool> f;
+  try {
+    f = normalize_curve_network(curves, name);
+  } catch (const InvalidInput& e) {
+    std::string w = e.where();
+    const std::string key = name + ": plane ";
+    if (w.compare(0, key.size(), key) == 0) {
+      const std::size_t j = std::stoul(w.substr(key.size()));
+      if (j < index.size()) w = key + std::to_string(index[j]);
+    }
+    throw InvalidInput(w, e.message());
+  }
+  // the sign convention of d: n.x + d = 0 (sum of |n.v + d|) or n.x = d (sum of |n.v - d|)
+  Scalar plus = 0, minus = 0;
+  for (std::size_t j = 0; j < index.size(); ++j) {
+    const auto& raw = net.planes[index[j]];
+    const Scalar len = raw.normal.norm();
+    const Scalar c = curves.planes[j].offset * len;  // n_raw . x on the plane
+    plus += std::abs(c + d_hint[index[j]]);
+    minus += std::abs(c - d_hint[index[j]]);
+  }
+  const Scalar sign = minus < plus ? Scalar(1) : Scalar(-1);
+  // the bounding box diagonal of the curves (tolerance of vertices on an empty plane)
+  Eigen::Matrix<Scalar, 3, 1> lo = curves.planes[0].vertices.row(0).transpose(), hi = lo;
+  for (const auto& p : curves.planes)
+    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+      lo = lo.cwiseMin(p.vertices.row(i).transpose());
+      hi = hi.cwiseMax(p.vertices.row(i).transpose());
+    }
+  const Scalar diag = (hi - lo).norm();
+  for (std::size_t k = 0; k < net.planes.size(); ++k) {
+    auto& p = net.planes[k];
+    if (p.edges.rows() > 0) continue;
+    const Scalar len = p.normal.norm();
+    p.normal /= len;
+    if (p.vertices.rows() > 0) {
+      Eigen::Matrix<Scalar, 3, 1> c = Eigen::Matrix<Scalar, 3, 1>::Zero();
+      for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) c += p.vertices.row(i).transpose();
+      p.offset = p.normal.dot(c / Scalar(p.vertices.rows()));
+      for (Eigen::Index i = 0; i < p.vertices.rows(); ++i)
+        if (std::abs(p.normal.dot(p.vertices.row(i).transpose()) - p.offset) > Scalar(1e-4) * diag)
+          throw InvalidInput(name + ": plane " + std::to_string(k),
+                             "vertex " + std::to_string(i) + " lies away from the plane");
+    } else {
+      p.offset = sign * d_hint[k] / len;
+    }
+    p.vertices.resize(0, 3);
+    p.edges.resize(0, 2);
+    p.labels.resize(0, 2);
+  }
+  for (std::size_t j = 0; j < index.size(); ++j) net.planes[index[j]] = curves.planes[j];
+  if (flipped) {
+    flipped->assign(net.planes.size(), false);
+    for (std::size_t j = 0; j < index.size(); ++j) (*flipped)[index[j]] = f[j];
+  }
   return net;
 }
 

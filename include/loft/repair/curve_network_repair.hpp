@@ -33,6 +33,7 @@
 #include "loft/repair/initial_labels.hpp"
 #include "loft/repair/label_problem.hpp"
 #include "loft/repair/line_agreement.hpp"
+#include "loft/repair/native_triangulation.hpp"
 #include "loft/repair/qp/active_set_qp.hpp"
 #include "loft/repair/schur_reduction.hpp"
 #include "loft/repair/signed_distances.hpp"
@@ -187,9 +188,11 @@ struct RepairStats {
 /// all planes through the line (`line_crossing_points`, `extract_agreeing_curves`).
 ///
 /// \tparam Scalar floating-point type
-/// \tparam Triangulator a model of the triangulator concept (planar_triangulation.hpp)
+/// \tparam Triangulator a model of the triangulator concept (planar_triangulation.hpp); default
+///         `loft::NativeTriangulator` (MIT, loft's own code)
 /// \tparam QpBackend a model of the `QpBackend` concept (default constructible)
-template <class Scalar, class Triangulator, class QpBackend = ActiveSetQp<Scalar>>
+template <class Scalar, class Triangulator = NativeTriangulator,
+          class QpBackend = ActiveSetQp<Scalar>>
 class CurveNetworkRepair {
  public:
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
@@ -210,8 +213,9 @@ class CurveNetworkRepair {
   ///        e.g. `keep_unforced_topology` (topology_sites.hpp) fixes the vertices of topology
   ///        changes that consistency does not force.
   /// \return `*this`
-  /// \throws loft::InvalidInput on bad parameters, input (naming the plane) or fixed labels
-  ///         (naming the entry); loft::NumericalError if a factorisation or QP fails;
+  /// \throws loft::InvalidInput on bad parameters, input (naming the plane; also a plane without
+  ///         curves) or fixed labels (naming the entry); loft::NumericalError if a
+  ///         factorisation or QP fails;
   ///         loft::Cancelled
   CurveNetworkRepair& compute(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params,
                               const std::vector<FixedLabel>& fixed = {}) {
@@ -220,6 +224,11 @@ class CurveNetworkRepair {
       return std::chrono::duration<double>(b - a).count();
     };
     params.check();
+    for (std::size_t k = 0; k < net.planes.size(); ++k)  // read_contour accepts empty planes
+      if (net.planes[k].edges.rows() == 0)
+        throw InvalidInput("loft::CurveNetworkRepair: plane " + std::to_string(k),
+                           "the plane has no curves (the repair needs curves on every plane; "
+                           "empty planes are input of the reconstruction from cross-sections)");
     m_info = Info::NotComputed;
     m_stats = RepairStats{};
     m_lp = LabelProblem<Scalar>{};
