@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <set>
 #include <string>
@@ -660,4 +661,78 @@ TEST_CASE("candidate file: round trip and malformed input", "[sections][candidat
     expect(bad, 1 + std::count(bad.begin(), bad.begin() + long(p2), '\n'));
   }
   CHECK_THROWS_AS(loft::read_cell_candidates(std::string("/nonexistent/x.cand")), loft::IoError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The shipped inputs
+
+namespace {
+// Multitopo's candidate counts per cell for liver (first line: the cell count), or empty.
+std::vector<int> published_liver_counts() {
+  std::ifstream f(std::string(LOFT_SHARED_DIR) +
+                  "/data/anchor-xsec/Viewer/TestData/liver/suf/Cell2NTopo_vec.txt");
+  std::vector<int> v;
+  int n = 0, x = 0;
+  if (!(f >> n)) return v;
+  while (f >> x) v.push_back(x);
+  if (int(v.size()) != n) v.clear();
+  return v;
+}
+}  // namespace
+
+TEST_CASE("candidates: mug (resolution 16), invariants and the published counts",
+          "[sections][candidates][data]") {
+  const std::string file = sections_test::multitopo_contour("mug");
+  if (file.empty()) {
+    WARN("skipped: mug.contour not found under ../shared");
+    return;
+  }
+  const auto c = cell_case(loft::read_contour<double>(file), 16);
+  const auto cc = all_candidates(c);
+  REQUIRE(cc.size() == 16);
+  std::vector<int> counts;
+  for (std::size_t k = 0; k < cc.size(); ++k) {
+    check_candidates(c.fields[k], cc[k]);
+    counts.push_back(int(cc[k].candidates.size()));
+  }
+  std::sort(counts.begin(), counts.end());
+  // Multitopo on mug: 8 cells with 1 candidate, 8 with 2 (docs/sections.md)
+  CHECK(counts == std::vector<int>{1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2});
+}
+
+TEST_CASE("candidates: liver (native mesher) against the published per-cell counts",
+          "[sections][candidates][data]") {
+  const std::string file = sections_test::multitopo_contour("liver");
+  const auto published = published_liver_counts();
+  if (file.empty() || published.empty()) {
+    WARN("skipped: liver.contour or Cell2NTopo_vec.txt not found under ../shared");
+    return;
+  }
+  // resolution 16 keeps the case cheap; docs/sections.md has the counts at the defaults
+  const auto c = cell_case(loft::read_contour<double>(file), 16);
+  const auto cc = all_candidates(c);
+  REQUIRE(cc.size() == published.size());  // 15 cells, as the published program
+  std::vector<int> ours;
+  int single = 0, fallback = 0;
+  for (std::size_t k = 0; k < cc.size(); ++k) {
+    check_candidates(c.fields[k], cc[k]);
+    ours.push_back(int(cc[k].candidates.size()));
+    single += cc[k].single_label();
+    for (const auto& cand : cc[k].candidates) fallback += cand.fallback;
+  }
+  std::vector<int> theirs = published;
+  std::sort(ours.begin(), ours.end());
+  std::sort(theirs.begin(), theirs.end());
+  INFO("ours " << Catch::Detail::stringify(ours) << " published "
+               << Catch::Detail::stringify(theirs));
+  // cells cannot be matched one to one: the one-label cells (0 candidates) agree in number,
+  // nothing falls back, the maxima and the sorted counts are close
+  CHECK(single == int(std::count(theirs.begin(), theirs.end(), 0)));
+  CHECK(std::count(ours.begin(), ours.end(), 0) == single);
+  CHECK(fallback == 0);
+  CHECK(ours.back() >= theirs.back() / 2);
+  CHECK(ours.back() <= 2 * theirs.back());
+  int l1 = 0;
+  for (std::size_t k = 0; k < ours.size(); ++k) l1 += std::abs(ours[k] - theirs[k]);
+  CHECK(l1 <= 10);
 }
