@@ -58,7 +58,7 @@ void mesh(benchmark::State& state, const char* name) {
   const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
   loft::PlaneArrangement<double> arr;
   arr.compute(in);
-  const loft::NativeMesher<double> mesher;  // resolution 32
+  const loft::NativeMesher<double> mesher;  // the defaults (resolution 16, grading 16)
   loft::SectionMeshing<double> r;
   for (auto _ : state) {
     r = loft::mesh_and_check(arr, in, mesher, int(state.range(0)));

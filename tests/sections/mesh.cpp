@@ -250,8 +250,10 @@ TEST_CASE("mesh_and_check: the shipped liver passes at the defaults", "[sections
   a.compute(in);
   const auto r = loft::mesh_and_check(a, in, loft::NativeMesher<double>());
   CHECK(r.ok());
-  CHECK(r.rounds == 1);  // plane 1 fails on the uniform lattice (label 3), passes refined
-  CHECK(r.refined_planes == std::vector<int>{1});
+  // on the uniform lattice of resolution 16 planes 0, 1 and 3 fail; one round of refinement
+  // near their curves passes
+  CHECK(r.rounds == 1);
+  CHECK(r.refined_planes == std::vector<int>{0, 1, 3});
   for (const auto& c : r.checks) CHECK(c.mesh == c.input);
   // every plane vertex carries the input label at its point: on one plane by point location,
   // on a line the label of its lowest plane, which the other plane agrees with except at the

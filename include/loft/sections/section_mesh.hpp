@@ -55,14 +55,17 @@ struct SectionMesh {
 template <class Scalar = double>
 struct NativeMesherParams {
   /// Lattice cubes along the longest side of the box (the other sides get as many cubes as
-  /// keep them closest to cubic), >= 1.
-  int resolution = 32;
+  /// keep them closest to cubic), >= 1. The default 16 with the local refinement of
+  /// `mesh_and_check` passes the per-plane check on every shipped input with fewer tetrahedra
+  /// than a finer lattice (docs/sections.md).
+  int resolution = 16;
   /// Near the curves the mesh is refined until its edges are at most `longest box side /
   /// curve_resolution` long; 0: no refinement (a uniform lattice). 0 or >= `resolution`.
   int curve_resolution = 0;
-  /// Grading of the refinement: a tetrahedron whose refinement edge is longer than the curve
-  /// size is bisected while its centroid lies within `length / grading` of a curve. In (0, 2].
-  Scalar grading = Scalar(2);
+  /// Grading of the refinement: a tetrahedron whose refinement edge (of length `l`) is longer
+  /// than the curve size is bisected while its centroid lies within `(1 + 1 / grading) · l` of
+  /// a curve, so a larger value gives a narrower band of fine tetrahedra. In (0, 16].
+  Scalar grading = Scalar(16);
   /// A lattice or cut vertex closer than `snap ·` box diagonal to a plane counts as on it (no
   /// cut there). In (0, 1e-3].
   Scalar snap = Scalar(1e-9);
@@ -74,7 +77,7 @@ struct NativeMesherParams {
       throw InvalidInput(w, "resolution must be in [1, 4096]");
     if (curve_resolution != 0 && (curve_resolution < resolution || curve_resolution > 65536))
       throw InvalidInput(w, "curve_resolution must be 0 or in [resolution, 65536]");
-    if (!(grading > 0) || !(grading <= 2)) throw InvalidInput(w, "grading must be in (0, 2]");
+    if (!(grading > 0) || !(grading <= 16)) throw InvalidInput(w, "grading must be in (0, 16]");
     if (!(snap > 0) || !(snap <= Scalar(1e-3))) throw InvalidInput(w, "snap must be in (0, 1e-3]");
   }
 };
