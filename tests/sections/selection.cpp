@@ -219,7 +219,7 @@ inline Instance columns(int NX, int NY, int w, int H, const std::vector<Ball>& b
         loop.label = k;
         const auto& sg0 = in.net.segments[std::size_t(s0)];
         if (sg0.closed) {
-          loop.segments = {s0};
+          loop.segments = std::vector<int>{s0};
           done.insert(s0);
           cc.loops.push_back(loop);
           continue;
@@ -485,7 +485,7 @@ TEST_CASE("selection: exhaustive search on random column instances", "[sections]
         lc.label = L;
         if (set < 3) {
           lc.genera = combos_all[rng() % combos_all.size()].topo[std::size_t(L)];
-          if (lc.genera.empty()) lc.genera = {0};
+          if (lc.genera.empty()) lc.genera.push_back(0);
           if (rng() % 3 == 0) lc.genera[rng() % lc.genera.size()] = -1;
         } else {
           const int cnt = 1 + int(rng() % 2);
@@ -587,7 +587,7 @@ inline Instance ring(int n, const std::vector<double>& tube, const std::vector<d
   for (int i = 0; i < n; ++i) {
     loft::CellCandidates cc;
     cc.cell = i;
-    cc.labels = {0, 1};
+    cc.labels = std::vector<int>{0, 1};
     const int a = (i + n - 1) % n, b = i;  // the faces before and after
     cc.loops = {{0, {a}}, {0, {b}}, {1, {a}}, {1, {b}}};
     loft::CellCandidate t, c;
@@ -750,8 +750,8 @@ TEST_CASE("selection: inconsistent input, pins and constraints are rejected by n
   {  // a segment in one cell only: the surface would be open
     Instance x = in;
     x.net.segments.push_back(x.net.segments[0]);
-    x.cells[0].loops[0].segments = {4};
-    x.cells[0].loops[2].segments = {4};
+    x.cells[0].loops[0].segments = std::vector<int>{4};
+    x.cells[0].loops[2].segments = std::vector<int>{4};
     CHECK(msg(x).find("segment") != std::string::npos);
   }
   {  // a loop in no patch
@@ -791,7 +791,7 @@ TEST_CASE("selection: inconsistent input, pins and constraints are rejected by n
   wrong.num_labels = 3;
   CHECK_THROWS_AS(sel.solve(wrong), loft::InvalidInput);
   Instance other = in;
-  other.cells[0].loops[0].segments = {1};
+  other.cells[0].loops[0].segments = std::vector<int>{1};
   CHECK_THROWS_AS(sel.set_candidates(other.cells[0]), loft::InvalidInput);
   CHECK_THROWS_AS(sel.topology({0, 0, 0}), loft::InvalidInput);
 }
@@ -840,6 +840,50 @@ TEST_CASE("selection: the cut torus of part 2 constrained to genus 1 and to genu
   }
   CHECK(g1.score == Approx(best1).epsilon(1e-12));
   CHECK(g0.score == Approx(best0).epsilon(1e-12));
+}
+
+TEST_CASE("selection: a pinch point (two wedge cycles) joins the surfaces that touch there",
+          "[sections][selection]") {
+  // two cells sharing four segments between labels 0 and 1: loops [s0 p->q, s1 q->p] and
+  // [s2 p->r, s3 r->p] on both sides; the two loops touch at p only (not a manifold there)
+  Instance in;
+  in.net.points.resize(3);  // p, q, r
+  const int ends[4][2] = {{0, 1}, {1, 0}, {0, 2}, {2, 0}};
+  for (const auto& e : ends) {
+    loft::FrontierSegment s;
+    s.labels = {{0, 1}};
+    s.start = e[0];
+    s.end = e[1];
+    in.net.segments.push_back(s);
+  }
+  for (int c = 0; c < 2; ++c) {
+    loft::CellCandidates cc;
+    cc.cell = c;
+    cc.labels = std::vector<int>{0, 1};
+    cc.loops = {{0, {0, 1}}, {0, {2, 3}}, {1, {0, 1}}, {1, {2, 3}}};
+    loft::CellCandidate disks, annulus;
+    disks.patches = {{{{0}, 1}, {{1}, 1}}, {{{2}, 1}, {{3}, 1}}};
+    annulus.patches = {{{{0, 1}, 0}}, {{{2, 3}, 0}}};
+    disks.score = 1;
+    disks.rank = 0;
+    annulus.score = 0;
+    annulus.rank = 1;
+    cc.candidates = {disks, annulus};
+    in.cells.push_back(cc);
+  }
+  loft::CandidateSelection sel(in.net, in.cells);
+  CHECK(!sel.label_manifold(1));
+  // one component each time (the pieces share p): chi = sum of patches - 4 segments + 3 points
+  CHECK(sel.topology({0, 0})[1].euler == std::vector<int>{3});  // two spheres wedged at p
+  CHECK(sel.topology({1, 0})[1].euler == std::vector<int>{1});
+  CHECK(sel.topology({1, 1})[1].euler == std::vector<int>{-1});
+  CHECK(brute_topology(in, {0, 0}, 2)[1].size() == 1);
+  // the dynamic program sees the same: one surface; with the euler 3 surface best
+  const auto r = sel.solve(constrain("1=-1"));
+  CHECK(r.constraints_met);
+  CHECK(r.picks == std::vector<int>{0, 0});
+  CHECK(r.labels[1].euler == std::vector<int>{3});
+  CHECK(!sel.solve(constrain("1=-1,-1")).constraints_met);  // never two surfaces
 }
 
 }  // namespace selection_test

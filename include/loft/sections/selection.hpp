@@ -776,7 +776,7 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
     const int c = dp_cells[std::size_t(i)];
     const CellCandidates& cc = m_cells[std::size_t(c)];
     if (pin[std::size_t(c)] >= 0) {
-      options_of[std::size_t(i)] = {pin[std::size_t(c)]};
+      options_of[std::size_t(i)] = std::vector<int>(1, pin[std::size_t(c)]);
       continue;
     }
     std::vector<std::pair<std::vector<int>, int>> keyed;
