@@ -4,6 +4,7 @@
 
 #include "loft/core/simplex_mesh.hpp"
 #include "loft/interface/grid_mesh.hpp"
+#include "loft/interface/pl_interface.hpp"
 #include "loft/topology/simplicial_complex.hpp"
 
 TEST_CASE("grid meshes: counts, orientation, volume and conformity", "[interface]") {
@@ -48,4 +49,30 @@ TEST_CASE("grid meshes: counts, orientation, volume and conformity", "[interface
                                                           Eigen::Vector3d(1, 1, 1)),
                     loft::InvalidInput);
   }
+}
+
+TEST_CASE("grid meshes model mesh_traits: the same complex and interface as through SimplexMesh",
+          "[interface]") {
+  auto g = loft::grid_tetrahedralization<double>(3, 2, 2, Eigen::Vector3d(-1, -1, -1),
+                                                 Eigen::Vector3d(1, 1, 1));
+  static_assert(loft::is_mesh_v<loft::GridMesh<double, 3>>);
+  static_assert(loft::is_mesh_v<loft::GridMesh<double, 2>>);
+  using T = loft::mesh_traits<loft::GridMesh<double, 3>>;
+  REQUIRE(T::num_vertices(g) == g.V.rows());
+  REQUIRE(T::num_simplices(g) == g.S.rows());
+  for (int s = 0; s < g.S.rows(); ++s)
+    for (int k = 0; k < 4; ++k) CHECK(T::simplex_vertex(g, s, k) == g.S(s, k));
+  for (int v = 0; v < g.V.rows(); ++v) CHECK(loft::vertex_position(g, v) == g.V.row(v).transpose());
+  const loft::SimplexMesh<double, 3, 3> m(g.V, g.S);
+  const loft::SimplicialComplex direct(g), wrapped(m);
+  CHECK(direct.num_edges() == wrapped.num_edges());
+  CHECK(direct.num_faces() == wrapped.num_faces());
+  // The same labelling gives the same interface set whichever way the mesh is passed.
+  Eigen::MatrixXd F(g.V.rows(), 2);
+  for (int v = 0; v < g.V.rows(); ++v) F.row(v) << 0.6 - g.V.row(v).norm(), 0.0;
+  const auto a = loft::pl_interface(g, F, Eigen::Vector2d::Zero());
+  const auto b = loft::pl_interface(m, F, Eigen::Vector2d::Zero());
+  REQUIRE(a.cells.rows() > 0);
+  CHECK(a.cells == b.cells);
+  CHECK(a.vertices == b.vertices);
 }

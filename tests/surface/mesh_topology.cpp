@@ -1,4 +1,5 @@
 #include "loft/surface/mesh_topology.hpp"
+#include "loft/surface/triangle_mesh.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -62,4 +63,22 @@ TEST_CASE("mesh topology: genus per component, not from a global Euler number", 
   CHECK(T.closed);
   CHECK(T.manifold);
   CHECK(T.oriented);
+}
+
+TEST_CASE("TriangleMesh models mesh_traits", "[surface]") {
+  static_assert(loft::is_mesh_v<loft::TriangleMesh<double>>);
+  static_assert(loft::is_mesh_v<loft::TriangleMesh<float>>);
+  loft::TriangleMesh<double> tet;
+  tet.vertices.resize(4, 3);
+  tet.vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  tet.faces.resize(4, 3);
+  tet.faces << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+  using T = loft::mesh_traits<loft::TriangleMesh<double>>;
+  CHECK(T::dimension == 3);
+  CHECK(T::simplex_dimension == 2);
+  CHECK(T::num_vertices(tet) == 4);
+  CHECK(T::num_simplices(tet) == 4);
+  CHECK(T::simplex_vertex(tet, 3, 1) == 2);
+  CHECK(T::coordinate(tet, 3, 2) == 1.0);
+  CHECK(loft::vertex_position(tet, 1) == Eigen::Vector3d(1, 0, 0));
 }

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
+#include "loft/core/mesh_traits.hpp"
 
 namespace loft {
 
@@ -21,6 +22,27 @@ template <class Scalar, int Dim>
 struct GridMesh {
   Eigen::Matrix<Scalar, Eigen::Dynamic, Dim> V;   ///< `#V × Dim` vertex positions
   Eigen::Matrix<int, Eigen::Dynamic, Dim + 1> S;  ///< `#S × (Dim+1)` positively oriented simplices
+};
+
+/// `mesh_traits` for `GridMesh`: a `GridMesh` can be passed to any algorithm that takes a mesh,
+/// without wrapping it in a `SimplexMesh`.
+template <class Scalar_, int Dim>
+struct mesh_traits<GridMesh<Scalar_, Dim>> {
+  using Mesh = GridMesh<Scalar_, Dim>;           ///< the modelled type
+  using Scalar = Scalar_;                        ///< coordinate type
+  using Index = int;                             ///< index type
+  static constexpr int dimension = Dim;          ///< ambient dimension
+  static constexpr int simplex_dimension = Dim;  ///< triangles in 2D, tetrahedra in 3D
+  /// `Dim`.
+  static int ambient_dimension(const Mesh&) noexcept { return Dim; }
+  /// `#V`.
+  static Index num_vertices(const Mesh& m) noexcept { return static_cast<Index>(m.V.rows()); }
+  /// `#S`.
+  static Index num_simplices(const Mesh& m) noexcept { return static_cast<Index>(m.S.rows()); }
+  /// Vertex `k` (0..Dim) of simplex `s`.
+  static Index simplex_vertex(const Mesh& m, Index s, int k) noexcept { return m.S(s, k); }
+  /// Coordinate `d` of vertex `v`.
+  static Scalar coordinate(const Mesh& m, Index v, int d) noexcept { return m.V(v, d); }
 };
 
 /// A triangulated `nx × ny` grid of the rectangle `[lo, hi]`: `(nx+1)(ny+1)` vertices, vertex
