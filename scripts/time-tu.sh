@@ -14,7 +14,8 @@ done
 tf=$(mktemp)
 /usr/bin/time -o "$tf" -f '%U %S %e %M' "$@"
 rc=$?
-read -r u s e m <"$tf"
+# (a failing command adds a "Command exited with non-zero status" line before the figures)
+read -r u s e m < <(tail -n 1 "$tf")
 rm -f "$tf"
 printf '%.1f %.1f %d %s\n' "$(echo "$u + $s" | bc)" "$e" "$((m / 1024))" "$out" \
   >>"${LOFT_TU_LOG:-build/tu-times.log}"
