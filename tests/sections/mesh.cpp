@@ -230,6 +230,12 @@ TEST_CASE("NativeMesher: shipped mug conforms", "[sections][mesh][data]") {
   auto m = loft::NativeMesher<double>(p)(a);
   check_mesh(a, m);
   loft::label_section_mesh(m, in);
+  // the same labels on several threads
+  auto m3 = m;
+  loft::label_section_mesh(m3, in, 3);
+  REQUIRE(m.num_vertices() > 3 * 1024);  // one chunk per thread (grain 1024)
+  CHECK(m3.vertex_label == m.vertex_label);
+  CHECK(m3.label_conflicts == m.label_conflicts);
   // each labelled plane vertex has the input label at its point
   for (int v = 0; v < m.num_vertices(); v += 7) {
     const auto& vp = m.vertex_planes[std::size_t(v)];

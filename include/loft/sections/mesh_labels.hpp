@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
+#include "loft/core/parallel.hpp"
 #include "loft/core/simplex_mesh.hpp"
 #include "loft/curves/curve_topology.hpp"
 #include "loft/sections/section_input.hpp"
@@ -35,40 +36,49 @@ namespace loft {
 ///
 /// \param m the mesh (its `vertex_label` and `label_conflicts` are set)
 /// \param in the validated input the mesh was built for (same planes)
+/// \param threads worker threads for the point location (`parallel_for`; `<= 0`: all cores);
+///        the result does not depend on it
 /// \throws loft::InvalidInput if a vertex refers to a plane the input does not have
 template <class Scalar>
-void label_section_mesh(SectionMesh<Scalar>& m, const SectionInput<Scalar>& in) {
+void label_section_mesh(SectionMesh<Scalar>& m, const SectionInput<Scalar>& in, int threads = 1) {
   const auto& planes = in.network.planes;
   m.vertex_label = Eigen::VectorXi::Constant(m.V.rows(), -1);
   m.label_conflicts = 0;
   std::vector<PlaneLocator<Scalar>> locators;
   for (const auto& p : planes) locators.emplace_back(p);
   const Eigen::Matrix<Scalar, 2, 1> dir(std::cos(Scalar(0.3)), std::sin(Scalar(0.3)));
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
-    const auto& vp = m.vertex_planes[std::size_t(v)];
-    if (vp.empty()) {
-      if (m.on_box[std::size_t(v)]) m.vertex_label(v) = 0;
-      continue;
-    }
-    const Eigen::Matrix<Scalar, 3, 1> x = m.V.row(v).transpose();
-    int label = -1;
-    for (int k : vp) {
-      if (k < 0 || std::size_t(k) >= planes.size())
-        throw InvalidInput(
-            "loft::label_section_mesh",
-            "a vertex lies on plane " + std::to_string(k) + " that the input does not have");
-      const auto& p = planes[std::size_t(k)];
-      const auto& loc = locators[std::size_t(k)];
-      const int l = p.edges.rows() == 0 ? 0 : loc.label(loc.frame().project(x), dir, 0);
-      if (label < 0)
-        label = l;
-      else if (l != label) {
-        ++m.label_conflicts;
-        break;
-      }
-    }
-    m.vertex_label(v) = label;
-  }
+  std::vector<char> conflict(std::size_t(m.V.rows()), 0);
+  parallel_for(
+      0, m.V.rows(),
+      [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+        for (Eigen::Index v = b; v < e; ++v) {
+          const auto& vp = m.vertex_planes[std::size_t(v)];
+          if (vp.empty()) {
+            if (m.on_box[std::size_t(v)]) m.vertex_label(v) = 0;
+            continue;
+          }
+          const Eigen::Matrix<Scalar, 3, 1> x = m.V.row(v).transpose();
+          int label = -1;
+          for (int k : vp) {
+            if (k < 0 || std::size_t(k) >= planes.size())
+              throw InvalidInput(
+                  "loft::label_section_mesh",
+                  "a vertex lies on plane " + std::to_string(k) + " that the input does not have");
+            const auto& p = planes[std::size_t(k)];
+            const auto& loc = locators[std::size_t(k)];
+            const int l = p.edges.rows() == 0 ? 0 : loc.label(loc.frame().project(x), dir, 0);
+            if (label < 0)
+              label = l;
+            else if (l != label) {
+              conflict[std::size_t(v)] = 1;
+              break;
+            }
+          }
+          m.vertex_label(v) = label;
+        }
+      },
+      threads, 1024);
+  for (char c : conflict) m.label_conflicts += c;
 }
 
 /// The result of the per-plane check for one plane.
@@ -194,19 +204,21 @@ struct SectionMeshing {
 /// \param in the input
 /// \param mesher the mesher
 /// \param max_rounds refinement rounds at most (>= 0)
+/// \param threads worker threads of the labelling (`label_section_mesh`); the meshers run on
+///        one thread
 /// \return the mesh and checks of the last round (`ok()` may be false: see `require_plane_check`)
 /// \throws loft::InvalidInput if `max_rounds < 0`; as the mesher
 template <class Scalar, class Mesher>
 SectionMeshing<Scalar> mesh_and_check(const PlaneArrangement<Scalar>& arr,
                                       const SectionInput<Scalar>& in, const Mesher& mesher,
-                                      int max_rounds = 2) {
+                                      int max_rounds = 2, int threads = 1) {
   if (max_rounds < 0) throw InvalidInput("loft::mesh_and_check", "max_rounds must be >= 0");
   SectionMeshing<Scalar> r;
   for (int round = 0;; ++round) {
     const auto t0 = std::chrono::steady_clock::now();
     r.mesh = mesher.mesh(arr, r.refined_planes, r.curve_resolution);
     const auto t1 = std::chrono::steady_clock::now();
-    label_section_mesh(r.mesh, in);
+    label_section_mesh(r.mesh, in, threads);
     r.checks = section_plane_check(r.mesh, in);
     const auto t2 = std::chrono::steady_clock::now();
     r.time_mesh += std::chrono::duration<double>(t1 - t0).count();
