@@ -3,3 +3,6 @@
 loft_add_benchmark(bench_sections sections.cpp)
 # Part 3: the selection (CandidateSelection::solve) on synthetic grids and on mug/liver.
 loft_add_benchmark(bench_selection selection.cpp)
+# Part 2: frontier, cell fields and the enumeration of candidates on mug/liver (all cells, and
+# per cell the richest).
+loft_add_benchmark(bench_candidates candidates.cpp)
