@@ -170,3 +170,5 @@ void real(benchmark::State& state, const char* name) {
 BENCHMARK_CAPTURE(real, mug, "mug")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(real, liver, "liver")->Unit(benchmark::kMillisecond);
 }  // namespace
+
+BENCHMARK_MAIN();
