@@ -29,15 +29,16 @@ std::string g_mesher = "native";  // --mesher
 // the mesh stage with the mesher of --mesher (tetgen: --resolution is the refinement base)
 loft::SectionMeshing<double> mesh_stage(const loft::PlaneArrangement<double>& arr,
                                         const loft::SectionInput<double>& input,
-                                        const loft::NativeMesherParams<double>& mp, int rounds) {
+                                        const loft::NativeMesherParams<double>& mp, int rounds,
+                                        int threads) {
 #ifdef LOFT_HAVE_TETGEN
   if (g_mesher == "tetgen") {
     loft::TetgenMesherParams<double> tp;
     tp.resolution = mp.resolution;
-    return loft::mesh_and_check(arr, input, loft::TetgenMesher<double>(tp), rounds);
+    return loft::mesh_and_check(arr, input, loft::TetgenMesher<double>(tp), rounds, threads);
   }
 #endif
-  return loft::mesh_and_check(arr, input, loft::NativeMesher<double>(mp), rounds);
+  return loft::mesh_and_check(arr, input, loft::NativeMesher<double>(mp), rounds, threads);
 }
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -119,7 +120,7 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
   arr.compute(input);
   const auto t2 = Clock::now();
   // mesh, label, check, and refine where the check fails
-  const auto meshing = mesh_stage(arr, input, mp, rounds);
+  const auto meshing = mesh_stage(arr, input, mp, rounds, threads);
   const auto& mesh = meshing.mesh;
   const auto& checks = meshing.checks;
   const auto t4 = Clock::now();
@@ -207,7 +208,6 @@ int main(int argc, char** argv) {
       "ch. 2.4); part 1, up to the tetrahedral mesh"};
   std::string in, outdir, until = "mesh", mesher = "native", stats;
   loft::NativeMesherParams<double> mp;
-  mp.resolution = 32;
   mp.curve_resolution = 0;  // refinement only where the per-plane check fails
   int threads = 0, rounds = 2;
   bool quiet = false;
@@ -220,12 +220,13 @@ int main(int argc, char** argv) {
   app.add_option("--refine-rounds", rounds,
                  "local refinement rounds where the per-plane check fails (default 2)");
   app.add_option("--stats", stats, "write counters and timings as JSON");
-  app.add_option("--threads", threads, "worker threads (0: all cores; part 1 runs on one)");
+  app.add_option("--threads", threads,
+                 "worker threads (0: all cores): labelling of the mesh, candidates");
   candidates_stage::Options co;
   candidates_stage::add_options(app, co);
   selection_stage::Options so;
   selection_stage::add_options(app, so);
-  app.add_flag("--quiet", quiet, "no progress on stderr (part 1 prints none)");
+  app.add_flag("--quiet", quiet, "no progress on stderr (the tool prints none yet: only errors)");
   app.set_version_flag("--version", std::string("loft-sections ") + loft::version_string());
   try {
     app.parse(argc, argv);
