@@ -19,6 +19,9 @@ if(LOFT_BUILD_TESTS)
   add_executable(loft-sections-tool-test tool_test.cpp)
   target_link_libraries(loft-sections-tool-test PRIVATE loft::loft loft_dev_flags
                                                         nlohmann_json::nlohmann_json)
+  if(TARGET loft::tetgen)  # the tool has --mesher tetgen
+    target_compile_definitions(loft-sections-tool-test PRIVATE LOFT_SECTIONS_WITH_TETGEN=1)
+  endif()
   add_test(NAME tools.loft_sections
            COMMAND loft-sections-tool-test $<TARGET_FILE:loft-sections>
                    ${CMAKE_CURRENT_BINARY_DIR}/tool_test)

@@ -203,7 +203,25 @@ int main(int argc, char** argv) {
   expect_error(tool, dir, g + "--until surface", 1, "--until surface", "not implemented");
   expect_error(tool, dir, g + "--until candidates --rays foo", 1, "--rays foo", "--rays");
   expect_error(tool, dir, g + "--until candidates --density -1", 1, "--density -1", "--density");
+#ifdef LOFT_SECTIONS_WITH_TETGEN
+  {  // built with the TetGen adapter: the two squares mesh and pass the check
+    const Run r = run(tool, dir,
+                      "\"" + dir + "/good.contour\" -o \"" + dir + "/tg\" --mesher tetgen " +
+                          "--stats \"" + dir + "/tg.json\"");
+    check(r.code == 0, "--mesher tetgen: exit code " + std::to_string(r.code) + " [" + r.err + "]");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(read_all(dir + "/tg.json"));
+    } catch (const std::exception& e) {
+      check(false, std::string("tg.json parses: ") + e.what());
+    }
+    check(j.value("cells", 0) == 4, "--mesher tetgen: 4 cells");
+    check(j.value("tets", 0) > 0, "--mesher tetgen: tets");
+    for (const auto& c : j["plane_check"]) check(c.value("ok", false), "--mesher tetgen: check ok");
+  }
+#else
   expect_error(tool, dir, g + "--mesher tetgen", 1, "--mesher tetgen", "TetGen");
+#endif
   expect_error(tool, dir, g + "--mesher foo", 1, "--mesher foo", "unknown mesher");
   expect_error(tool, dir, g + "--resolution 0", 1, "--resolution 0", "resolution");
   expect_error(tool, dir, g + "--resolution x", 2, "--resolution x");
