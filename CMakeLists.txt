@@ -113,6 +113,19 @@ if(LOFT_INSTALL)
     DESTINATION "${LOFT_CMAKE_DIR}")
 endif()
 
+# ---------------------------------------------------------------- API reference
+# `cmake --build <dir> --target loft_docs` writes the Doxygen HTML to <dir>/doxygen (docs/Doxyfile;
+# formulas by the local MathJax of Debian's libjs-mathjax, nothing downloaded).
+if(LOFT_IS_TOP_LEVEL)
+  find_program(LOFT_DOXYGEN doxygen)
+  if(LOFT_DOXYGEN)
+    add_custom_target(loft_docs
+      COMMAND ${CMAKE_COMMAND} -E env LOFT_DOXYGEN_OUTPUT=${CMAKE_BINARY_DIR}/doxygen
+              ${LOFT_DOXYGEN} docs/Doxyfile
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} VERBATIM)
+  endif()
+endif()
+
 # ---------------------------------------------------------------- own targets
 # Tools first, then tests: Make starts the targets in this order, and the tools hold some of the
 # most expensive translation units (docs/development.md, "the tail of the build").

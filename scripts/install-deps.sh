@@ -4,7 +4,8 @@
 set -euo pipefail
 PKGS=(build-essential cmake ccache clang-format libeigen3-dev catch2 libbenchmark-dev
       libspectra-dev liblbfgspp-dev libnlopt-cxx-dev libopenmesh-dev libcgal-dev
-      libnanoflann-dev nlohmann-json3-dev libcli11-dev libopenblas-dev liblapacke-dev libtet1.5-dev)
+      libnanoflann-dev nlohmann-json3-dev libcli11-dev libopenblas-dev liblapacke-dev libtet1.5-dev
+      doxygen libjs-mathjax)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
