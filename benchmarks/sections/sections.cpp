@@ -9,6 +9,9 @@
 
 #include "loft/io/contour.hpp"
 #include "loft/sections.hpp"
+#ifdef LOFT_HAVE_TETGEN
+#include "loft/adapters/tetgen_mesher.hpp"  // AGPL, only with loft::tetgen
+#endif
 
 namespace {
 std::string shipped(const char* name) {
@@ -71,6 +74,31 @@ void mesh(benchmark::State& state, const char* name) {
   state.counters["mesh_s"] = r.time_mesh;
   state.counters["labelling_s"] = r.time_labelling;
 }
+
+#ifdef LOFT_HAVE_TETGEN
+// the TetGen mesher (Multitopo's setup), state.range(0) refinement rounds as above
+void mesh_tetgen(benchmark::State& state, const char* name) {
+  const std::string file = shipped(name);
+  if (file.empty()) {
+    state.SkipWithError("shipped data absent");
+    return;
+  }
+  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
+  loft::PlaneArrangement<double> arr;
+  arr.compute(in);
+  const loft::TetgenMesher<double> mesher;
+  loft::SectionMeshing<double> r;
+  for (auto _ : state) {
+    r = loft::mesh_and_check(arr, in, mesher, int(state.range(0)));
+    benchmark::ClobberMemory();
+  }
+  state.counters["tets"] = r.mesh.num_tets();
+  state.counters["vertices"] = r.mesh.num_vertices();
+  state.counters["rounds"] = r.rounds;
+  state.counters["ok"] = r.ok();
+  state.counters["mesh_s"] = r.time_mesh;
+}
+#endif
 }  // namespace
 
 BENCHMARK_CAPTURE(read_and_check, mug, "mug")->Unit(benchmark::kMillisecond);
@@ -83,5 +111,13 @@ BENCHMARK_CAPTURE(mesh, liver, "liver")
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+#ifdef LOFT_HAVE_TETGEN
+BENCHMARK_CAPTURE(mesh_tetgen, mug, "mug")->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(mesh_tetgen, liver, "liver")
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+#endif
 
 BENCHMARK_MAIN();
