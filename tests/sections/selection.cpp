@@ -886,4 +886,51 @@ TEST_CASE("selection: a pinch point (two wedge cycles) joins the surfaces that t
   CHECK(!sel.solve(constrain("1=-1,-1")).constraints_met);  // never two surfaces
 }
 
+TEST_CASE("selection: a pinch point that stays on the front after its first cycle closes",
+          "[sections][selection]") {
+  // cells 0, 1 share [s0 p->q, s1 q->p]; cells 2, 3 share [s2 p->r, s3 r->p]: two spheres that
+  // touch at p only. Once cells 0 and 1 are in the known volume, p is a front anchor of its own
+  // (one wedge cycle complete, the other missing) that must join the second sphere.
+  Instance in;
+  in.net.points.resize(3);
+  const int ends[4][2] = {{0, 1}, {1, 0}, {0, 2}, {2, 0}};
+  for (const auto& e : ends) {
+    loft::FrontierSegment s;
+    s.labels = {{0, 1}};
+    s.start = e[0];
+    s.end = e[1];
+    in.net.segments.push_back(s);
+  }
+  for (int c = 0; c < 4; ++c) {
+    loft::CellCandidates cc;
+    cc.cell = c;
+    cc.labels = std::vector<int>{0, 1};
+    const int a = c < 2 ? 0 : 2;
+    cc.loops = {{0, {a, a + 1}}, {1, {a, a + 1}}};
+    loft::CellCandidate disk, handle;  // a disk, or a disk with a handle (genus 1)
+    disk.patches = {{{{0}, 1}}, {{{1}, 1}}};
+    handle.patches = {{{{0}, -1}}, {{{1}, -1}}};
+    disk.score = 1;
+    handle.score = c == 1 ? 2 : 0;
+    if (c == 1) {
+      handle.rank = 0, disk.rank = 1;
+      cc.candidates = {handle, disk};
+    } else {
+      disk.rank = 0, handle.rank = 1;
+      cc.candidates = {disk, handle};
+    }
+    in.cells.push_back(cc);
+  }
+  loft::CandidateSelection sel(in.net, in.cells);
+  CHECK(!sel.label_manifold(1));
+  const auto all = all_combos(in, 2);
+  for (const auto& cb : all) REQUIRE(cb.topo[1].size() == 1);  // always one surface (via p)
+  const auto one = sel.solve(constrain("1=-1"));
+  CHECK(one.constraints_met);
+  CHECK(one.score == 5);
+  CHECK(one.labels[1].euler == std::vector<int>{1});  // 1 - 1 + 1 + 1 - 4 segments + 3 points
+  CHECK(!sel.solve(constrain("1=-1,-1")).constraints_met);
+  CHECK(sel.solve(constrain("1=-1,-1")).distance == 1);
+}
+
 }  // namespace selection_test
