@@ -27,7 +27,26 @@ namespace detail {
 /// Whitespace tokenizer that remembers the line of each token (for error messages).
 class ContourTokens {
  public:
-  ContourTokens(std::istream& in, std::string name) : m_in(in), m_name(std::move(name)) {}
+  ContourTokens(std::istream& in, std::string name) : m_in(in), m_name(std::move(name)) {
+    // the size of a seekable stream bounds the counts a header may announce
+    const std::streampos cur = m_in.tellg();
+    if (cur >= 0 && m_in.seekg(0, std::ios::end)) {
+      const std::streampos end = m_in.tellg();
+      if (end >= cur) m_size = static_cast<long long>(end);
+    }
+    m_in.clear();
+    if (cur >= 0) m_in.seekg(cur);
+  }
+  /// Bytes left in the stream, or -1 when unknown (not seekable).
+  long long remaining() {
+    if (m_size < 0) return -1;
+    const std::streampos p = m_in.tellg();
+    if (p < 0) {
+      m_in.clear(m_in.rdstate() & ~std::ios::failbit);
+      return -1;
+    }
+    return m_size - static_cast<long long>(p);
+  }
   long line() const { return m_line; }
   const std::string& name() const { return m_name; }
   std::string next(const std::string& what) {
@@ -78,6 +97,7 @@ class ContourTokens {
  private:
   std::istream& m_in;
   std::string m_name;
+  long long m_size = -1;
   long m_line = 1;
   long m_tok_line = 1;
   bool m_pending_newline = false;
@@ -113,6 +133,12 @@ CurveNetwork<Scalar> read_contour(std::istream& in, const std::string& name = "<
   const long np = t.number<long>("the number of planes");
   if (np <= 0) throw IoError(name, t.token_line(), "the number of planes must be positive");
   if (np > 100000) throw IoError(name, t.token_line(), "implausible number of planes");
+  // a plane takes at least 6 numbers (normal, offset, two counts): 12 bytes, 11 for the last
+  const long long left = t.remaining();
+  if (left >= 0 && 12LL * np - 1 > left)
+    throw IoError(name, t.token_line(),
+                  "the file announces " + std::to_string(np) + " planes but has only " +
+                      std::to_string(left) + " bytes left (at least 12 per plane)");
   net.planes.resize(static_cast<std::size_t>(np));
   std::vector<Scalar> d_hint(static_cast<std::size_t>(np), Scalar(0));
   for (long k = 0; k < np; ++k) {
@@ -126,6 +152,14 @@ CurveNetwork<Scalar> read_contour(std::istream& in, const std::string& name = "<
     const long ne = t.number<long>(pk + "edge count");
     if (nv < 0 || ne < 0 || nv > 100000000 || ne > 100000000)
       throw IoError(name, t.token_line(), pk + "has an invalid vertex or edge count");
+    {  // a vertex takes at least 6 bytes ("0 0 0\n"), an edge 8: check before allocating
+      const long long rest = t.remaining();
+      if (rest >= 0 && 6LL * nv + 8LL * ne - 1 > rest)
+        throw IoError(name, t.token_line(),
+                      pk + "announces " + std::to_string(nv) + " vertices and " +
+                          std::to_string(ne) + " edges but the file has only " +
+                          std::to_string(rest) + " bytes left");
+    }
     p.vertices.resize(nv, 3);
     p.edges.resize(ne, 2);
     p.labels.resize(ne, 2);

@@ -255,6 +255,29 @@ inline PlyData read_ply(const std::string& file) {
   if (ix[0] < 0 || ix[1] < 0 || ix[2] < 0)
     throw IoError(file, lineno, "the vertex element lacks x, y or z");
   const bool has_normals = in_[0] >= 0 && in_[1] >= 0 && in_[2] >= 0;
+  {  // the body must be long enough for the announced elements: check before allocating
+    const std::streampos body = in.tellg();
+    in.seekg(0, std::ios::end);
+    const std::streampos end = in.tellg();
+    in.clear();
+    in.seekg(body);
+    if (body >= 0 && end >= body) {
+      const double left = static_cast<double>(end - body);
+      double need = 0;  // binary: the fixed sizes; ascii: one character and a separator a value
+      for (const auto& e : elements) {
+        double per = 0;
+        for (const auto& p : e.properties)
+          per +=
+              data.format == PlyFormat::Ascii ? 2 : ply_size(p.is_list() ? p.count_type : p.type);
+        need += per * static_cast<double>(e.count);
+      }
+      if (need - 1 > left)
+        throw IoError(file, lineno,
+                      "the header announces " + std::to_string(vertex->count) +
+                          " vertices (and the other elements) in at least " + format_double(need) +
+                          " bytes but only " + format_double(left) + " bytes follow");
+    }
+  }
   data.vertices.resize(vertex->count, 3);
   if (has_normals) data.normals.resize(vertex->count, 3);
   std::vector<int> tris;
@@ -266,6 +289,7 @@ inline PlyData read_ply(const std::string& file) {
   for (const auto& e : elements) {
     const bool is_vertex = &e == vertex;
     const bool is_face = e.name == "face";
+    if (e.properties.empty() && !ascii) continue;  // no bytes in the body
     for (long i = 0; i < e.count; ++i) {
       scalars.assign(e.properties.size(), 0.0);
       lists.assign(e.properties.size(), {});
@@ -334,7 +358,7 @@ inline PlyData read_ply(const std::string& file) {
           const std::string at = ascii ? file + ":" + std::to_string(lineno) : where;
           if (L.size() < 3) throw IoError(at, "face with fewer than 3 vertices");
           for (double v : L)
-            if (v < 0 || v >= static_cast<double>(vertex->count) ||
+            if (!(v >= 0) || v >= static_cast<double>(vertex->count) ||
                 v != static_cast<double>(static_cast<long>(v)))
               throw IoError(at, "face vertex index " + format_double(v) + " out of range [0, " +
                                     std::to_string(vertex->count) + ")");
