@@ -4,7 +4,8 @@
 /// report along plane–plane lines, the plane arrangement of a padded box, the native conforming
 /// tetrahedral mesh, its labelling and the per-plane check. Part 2: the frontier network, the
 /// harmonic vector function of each cell, its loops and its ranked candidates, scribbles and
-/// the candidate file.
+/// the candidate file. Part 3: the exact selection of one candidate per cell under per-label
+/// topology constraints and pins.
 #ifndef LOFT_SECTIONS_HPP
 #define LOFT_SECTIONS_HPP
 
@@ -18,5 +19,6 @@
 #include "loft/sections/mesh_labels.hpp"
 #include "loft/sections/section_input.hpp"
 #include "loft/sections/section_mesh.hpp"
+#include "loft/sections/selection.hpp"
 
 #endif  // LOFT_SECTIONS_HPP
