@@ -20,7 +20,8 @@ cmake --build "$BUILD" -j"$JOBS" >/dev/null
 
 declare -A DICT=([ply]=ply.dict [obj]=obj.dict [candidates]=candidates.dict [xyz]=numbers.dict
   [contour]=numbers.dict [protocol]=numbers.dict)
-TMPDIR_FUZZ=$(mktemp -d)
+# a RAM file system for the per-input temporary files (7x the executions of /tmp here)
+TMPDIR_FUZZ=$(mktemp -d -p /dev/shm 2>/dev/null || mktemp -d)
 trap 'rm -rf "$TMPDIR_FUZZ"' EXIT
 : >"$BUILD/fuzz-summary.txt"
 failed=0

@@ -24,6 +24,10 @@
 namespace loft {
 
 namespace detail {
+/// Counts that need more bytes than this are checked against the bytes left in the stream
+/// before anything is allocated for them.
+constexpr long long kContourCheckBytes = 1LL << 16;
+
 /// Whitespace tokenizer that remembers the line of each token (for error messages).
 class ContourTokens {
  public:
@@ -133,9 +137,11 @@ CurveNetwork<Scalar> read_contour(std::istream& in, const std::string& name = "<
   const long np = t.number<long>("the number of planes");
   if (np <= 0) throw IoError(name, t.token_line(), "the number of planes must be positive");
   if (np > 100000) throw IoError(name, t.token_line(), "implausible number of planes");
-  // a plane takes at least 6 numbers (normal, offset, two counts): 12 bytes, 11 for the last
+  // a plane takes at least 6 numbers (normal, offset, two counts): 12 bytes, 11 for the last.
+  // Checked when the allocation is not small (a short file with a few planes gets the precise
+  // end-of-file error of the record that is missing).
   const long long left = t.remaining();
-  if (left >= 0 && 12LL * np - 1 > left)
+  if (left >= 0 && 12LL * np - 1 > left && 12LL * np > detail::kContourCheckBytes)
     throw IoError(name, t.token_line(),
                   "the file announces " + std::to_string(np) + " planes but has only " +
                       std::to_string(left) + " bytes left (at least 12 per plane)");
@@ -154,7 +160,8 @@ CurveNetwork<Scalar> read_contour(std::istream& in, const std::string& name = "<
       throw IoError(name, t.token_line(), pk + "has an invalid vertex or edge count");
     {  // a vertex takes at least 6 bytes ("0 0 0\n"), an edge 8: check before allocating
       const long long rest = t.remaining();
-      if (rest >= 0 && 6LL * nv + 8LL * ne - 1 > rest)
+      if (rest >= 0 && 6LL * nv + 8LL * ne - 1 > rest &&
+          6LL * nv + 8LL * ne > detail::kContourCheckBytes)
         throw IoError(name, t.token_line(),
                       pk + "announces " + std::to_string(nv) + " vertices and " +
                           std::to_string(ne) + " edges but the file has only " +

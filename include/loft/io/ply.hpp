@@ -271,7 +271,8 @@ inline PlyData read_ply(const std::string& file) {
               data.format == PlyFormat::Ascii ? 2 : ply_size(p.is_list() ? p.count_type : p.type);
         need += per * static_cast<double>(e.count);
       }
-      if (need - 1 > left)
+      // small counts are left to the precise "file ends inside element i" errors below
+      if (need - 1 > left && need > 65536.0)
         throw IoError(file, lineno,
                       "the header announces " + std::to_string(vertex->count) +
                           " vertices (and the other elements) in at least " + format_double(need) +
