@@ -423,12 +423,14 @@ inline void record_sample(BestMap& best, std::vector<int>& key, const LabelTopol
 /// Each thread owns a copy of `local`; `on_sample(local, inc, topology, score, ray, interval)`
 /// receives every sampled interval (`inc.tracked` is the tracked state of that labelling for
 /// K = 3), and `merge(local)` is called once per thread under a lock. `rays` receives the rays
-/// without their events. \return the counters
+/// without their events. `given`: the start of the rays if already computed
+/// (`make_sweep_start` with `dirs[0]`). \return the counters
 template <class DerivedF, class Local, class OnSample, class Merge>
 EnumerationStats sweep_rays(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
                             const Eigen::VectorXd& w, const std::vector<Eigen::VectorXd>& dirs,
                             const EnumerationOptions& opts, std::vector<Ray>& rays,
-                            const Local& local, OnSample on_sample, Merge merge) {
+                            const Local& local, OnSample on_sample, Merge merge,
+                            const SweepStart* given = nullptr) {
   const int threads = opts.rays.threads > 0 ? opts.rays.threads : default_thread_count();
   const VertexNeighbours nb(cx);
   EnumerationStats total;
@@ -450,12 +452,13 @@ EnumerationStats sweep_rays(const SimplicialComplex& cx, const Eigen::MatrixBase
     steady[static_cast<std::size_t>(v)] = a - b >= width;
   }
   const LinkTable links(cx, &steady);
-  SweepStart start;
-  if (!dirs.empty()) {
+  SweepStart own;
+  if (!dirs.empty() && !given) {
     SingleLabelScratch sc;
     sc.init(cx);
-    start = make_sweep_start(cx, nb, F, dirs[0], sc);
+    own = make_sweep_start(cx, nb, F, dirs[0], sc);
   }
+  const SweepStart& start = given ? *given : own;
   const std::ptrdiff_t batch = std::max(1, 16 * threads);
   for (std::ptrdiff_t b0 = 0; b0 < static_cast<std::ptrdiff_t>(dirs.size()); b0 += batch) {
     report_progress(opts.rays.progress, "topology.enumerate", double(b0) / double(dirs.size()));

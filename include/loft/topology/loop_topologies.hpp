@@ -180,22 +180,32 @@ std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
   std::vector<std::vector<LoopPatch>> zero_patches;
   bool zero_ok = false;
   double zero_score = 0;
+  const auto dirs = detail::sweep_directions(n, opts.rays);
+  detail::SweepStart start;  // the rays' start; it is the zero-offset labelling unless ties
   {
     detail::IncrementalTopology inc(cx);
     detail::SingleLabelScratch sc;
     sc.init(cx);
-    inc.tracked.labels.assign(static_cast<std::size_t>(n), {});
-    std::vector<std::vector<int>> border(static_cast<std::size_t>(n));
     const detail::VertexNeighbours nb(cx);
-    for (int v = 0; v < cx.num_vertices(); ++v)
-      for (int k = nb.offsets[static_cast<std::size_t>(v)];
-           k < nb.offsets[static_cast<std::size_t>(v) + 1]; ++k)
-        if (L0(nb.list[static_cast<std::size_t>(k)]) != L0(v)) {
-          border[static_cast<std::size_t>(L0(v))].push_back(v);
-          break;
-        }
-    for (int i = 0; i < n; ++i)
-      inc.track_rebuild(L0.data(), i, border[static_cast<std::size_t>(i)], sc);
+    if (!dirs.empty()) start = detail::make_sweep_start(cx, nb, F, dirs[0], sc);
+    bool same = !dirs.empty();
+    for (int v = 0; same && v < cx.num_vertices(); ++v)
+      same = start.labels[static_cast<std::size_t>(v)] == L0(v);
+    if (same) {
+      inc.tracked = start.tracked;
+    } else {
+      inc.tracked.labels.assign(static_cast<std::size_t>(n), {});
+      std::vector<std::vector<int>> border(static_cast<std::size_t>(n));
+      for (int v = 0; v < cx.num_vertices(); ++v)
+        for (int k = nb.offsets[static_cast<std::size_t>(v)];
+             k < nb.offsets[static_cast<std::size_t>(v) + 1]; ++k)
+          if (L0(nb.list[static_cast<std::size_t>(k)]) != L0(v)) {
+            border[static_cast<std::size_t>(L0(v))].push_back(v);
+            break;
+          }
+      for (int i = 0; i < n; ++i)
+        inc.track_rebuild(L0.data(), i, border[static_cast<std::size_t>(i)], sc);
+    }
     std::vector<int> scratch, key;
     zero_ok = detail::loop_identity(inc, loops, loop_node, n, zero_patches, scratch);
     zero_score = labelling_score(F, L0, w, opts.min_value);
@@ -213,7 +223,6 @@ std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
     std::vector<int> scratch, key;
     long long samples = 0, dropped = 0;
   };
-  const auto dirs = detail::sweep_directions(n, opts.rays);
   std::vector<Ray> rays;
   const EnumerationStats st = detail::sweep_rays(
       cx, F, w, dirs, opts, rays, Local{},
@@ -244,7 +253,8 @@ std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
             it->second.best.absorb(b.score, b.ray, b.interval, b.samples);
           }
         }
-      });
+      },
+      dirs.empty() ? nullptr : &start);
   if (lopts.enumeration.stats) *lopts.enumeration.stats = st;
   if (lopts.samples) *lopts.samples = samples;
   if (lopts.dropped) *lopts.dropped = dropped;
