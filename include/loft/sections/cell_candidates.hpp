@@ -78,7 +78,8 @@ struct CellLoop {
 /// One connected surface of one label inside a cell: a component of the boundary, relative to
 /// the cell's interior, of that label's region.
 struct CandidatePatch {
-  std::vector<int> loops;  ///< the cell loops it is bounded by (ids into `CellCandidates::loops`), ascending, non-empty
+  std::vector<int> loops;  ///< the cell loops it is bounded by (ids into `CellCandidates::loops`),
+                           ///< ascending, non-empty
   /// Its Euler characteristic as a surface with boundary (`2 − 2·genus − loops.size()`): a disk
   /// 1, an annulus 0.
   int euler = 1;
