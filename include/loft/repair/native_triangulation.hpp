@@ -481,6 +481,16 @@ class CdtMesh {
           int snap = -1;
           for (int c : {v1, v2, a, b})
             if (snap < 0 && dist2p(c, x) <= tol2) snap = c;
+          if (snap < 0 && frozen_hull) {
+            // during refinement no point goes outside the hull: such a crossing (within
+            // rounding of the hull) is its nearest end point
+            int lt, le;
+            if (locate(x.data(), t, lt, le) == kOutside) {
+              snap = v1;
+              for (int c : {v2, a, b})
+                if (dist2p(c, x) < dist2p(snap, x)) snap = c;
+            }
+          }
           unconstrain(t, ei);
           const int xi = snap >= 0 ? snap : insert_point(x, vt[v1], true);
           vinput[xi] = 1;
@@ -495,6 +505,7 @@ class CdtMesh {
         const int u = tn[t][ei];
         const int j = back(t, ei);
         const int w = tv[u][j];
+        if (w < 0) throw NumericalError("loft::NativeTriangulator", "segment leaves the hull");
         if (w == b) {
           end = b;
           break;
@@ -887,6 +898,9 @@ struct NativeTriangulator {
           for (int k = 0; k < 3; ++k) all.push_back({e.first, k});
         m.make_delaunay(std::move(all));
       } else {
+        if (z < 0) return false;  // a hull edge is only split in place (the hull stays convex)
+        int lt, le;               // nor is any point inserted outside the hull during refinement
+        if (m.locate(x.data(), t, lt, le) == M::kOutside) return false;
         m.unconstrain(t, i);
         const int id = m.insert_point(x, m.vt[std::size_t(a)], false);
         if (id != a) m.insert_segment(a, id, f);
