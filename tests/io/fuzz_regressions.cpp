@@ -95,6 +95,19 @@ TEST_CASE("fuzz regressions: ply", "[io][fuzz]") {
   CHECK(binary.find("2000000000 vertices") != std::string::npos);
 }
 
+TEST_CASE("fuzz regressions: subnormal and underflowing coordinates are numbers", "[io][fuzz]") {
+  // strtod reports ERANGE for them; only overflow (infinite) is an error
+  for (const auto& f : fuzz_regression_files("xyz"))
+    if (f.find("subnormal") != std::string::npos) {
+      const auto ps = loft::read_xyz(f);
+      REQUIRE(ps.points.rows() == 3);
+      CHECK(ps.points(0, 0) > 0);
+      CHECK(ps.points(0, 0) < 1e-300);
+      CHECK(ps.points(1, 1) >= 0);
+    }
+  CHECK(fuzz_regression_files("xyz").size() >= 1);
+}
+
 TEST_CASE("fuzz regressions: xyz, obj, protocol, candidates", "[io][fuzz]") {
   for (const auto& f : fuzz_regression_files("xyz")) fuzz_replay([&] { loft::read_xyz(f); });
   for (const auto& f : fuzz_regression_files("obj")) fuzz_replay([&] { loft::read_obj(f); });

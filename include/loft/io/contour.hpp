@@ -44,6 +44,7 @@ class ContourTokens {
   /// Bytes left in the stream, or -1 when unknown (not seekable).
   long long remaining() {
     if (m_size < 0) return -1;
+    if (m_in.eof()) return 0;  // the last token ended the stream (tellg would fail)
     const std::streampos p = m_in.tellg();
     if (p < 0) {
       m_in.clear(m_in.rdstate() & ~std::ios::failbit);

@@ -65,8 +65,9 @@ inline double parse_double(const std::string& s, const std::string& file, long l
   errno = 0;
   const double v = std::strtod(b, &e);
   if (e == b || *e != '\0') throw IoError(file, line, what + " '" + s + "' is not a number");
-  if (!std::isfinite(v) || errno == ERANGE)
-    throw IoError(file, line, what + " '" + s + "' is not a finite number");
+  // overflow gives +-HUGE_VAL (infinite); underflow (ERANGE with a subnormal or zero result, e.g.
+  // 1e-310) is a valid tiny number
+  if (!std::isfinite(v)) throw IoError(file, line, what + " '" + s + "' is not a finite number");
   return v;
 }
 
