@@ -1,6 +1,6 @@
 // libFuzzer target: loft::read_contour (.contour networks) from a stream.
-#include "fuzz_common.hpp"
 #include "loft/io/contour.hpp"
+#include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   loft_fuzz::run([&] {

@@ -1,6 +1,6 @@
 // libFuzzer target: loft::read_obj (v, f and l records).
-#include "fuzz_common.hpp"
 #include "loft/io/obj.hpp"
+#include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string p = loft_fuzz::file(data, size, ".obj");

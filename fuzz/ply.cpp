@@ -1,7 +1,7 @@
 // libFuzzer target: loft::read_ply and loft::read_ply_points (ASCII, binary little- and
 // big-endian).
-#include "fuzz_common.hpp"
 #include "loft/io/ply.hpp"
+#include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string p = loft_fuzz::file(data, size, ".ply");

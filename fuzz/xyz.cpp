@@ -1,7 +1,7 @@
 // libFuzzer target: loft::read_xyz (point files), with the dimension from the columns and
 // with dimension 3.
-#include "fuzz_common.hpp"
 #include "loft/io/xyz.hpp"
+#include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string p = loft_fuzz::file(data, size, ".xyz");

@@ -15,6 +15,7 @@ CXX=${LOFT_FUZZ_CXX:-clang++-14}
 TARGETS=${LOFT_FUZZ_TARGETS:-"contour xyz ply obj protocol candidates"}
 JOBS=${LOFT_FUZZ_JOBS:-2}
 
+bash "$ROOT/scripts/install-deps.sh" clang-14 libfuzzer-14-dev
 cmake -S "$ROOT/fuzz" -B "$BUILD" -DCMAKE_CXX_COMPILER="$CXX" >/dev/null
 cmake --build "$BUILD" -j"$JOBS" >/dev/null
 
