@@ -1,0 +1,260 @@
+// loft::NativeTriangulator on its own: invariants checked independently of the code under test
+// (exact predicates only), bounds, degenerate inputs, brute force on small inputs, bad input.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "loft/repair/native_triangulation.hpp"
+#include "triangulation_check.hpp"
+
+TEST_CASE("native triangulation: random PSLGs with crossing segments", "[repair][triangulation]") {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const int n = 20 + 15 * int(seed), ns = 3 * int(seed);
+    const loft_test::TriPts P = loft_test::tri_random_points(n, seed);
+    std::mt19937 rng(seed + 100);
+    loft_test::TriSegs S(ns, 2);
+    for (int s = 0; s < ns; ++s) {
+      const int a = int(rng() % unsigned(n));
+      S.row(s) << a, (a + 1 + int(rng() % unsigned(n - 1))) % n;
+    }
+    for (double area : {0.0, 0.002}) {
+      for (double shape : {0.0, 0.125}) {
+        INFO("seed " << seed << " area " << area << " shape " << shape);
+        const loft_test::TriOut T = loft::NativeTriangulator{shape}(P, S, area);
+        loft_test::tri_require_valid(P, S, T);
+        if (area > 0) {
+          // the size criterion: longest edge at most that of the equilateral triangle of area A
+          CHECK(loft_test::tri_quality(T).second <= area);
+        }
+        if (shape == 0 && area == 0) {
+          // no refinement: the vertices are the input points and the crossings only
+          CHECK(T.vertices.rows() <= n + ns * ns);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("native triangulation: angle and area bounds without small input angles",
+          "[repair][triangulation]") {
+  // a square domain with its sides as segments, random interior points and a few interior
+  // segments meeting only at right angles
+  loft_test::TriPts P = loft_test::tri_random_points(200, 9);
+  P.conservativeResize(208, 2);
+  P.row(200) << -0.5, -0.5;
+  P.row(201) << 1.5, -0.5;
+  P.row(202) << 1.5, 1.5;
+  P.row(203) << -0.5, 1.5;
+  P.row(204) << 1.25, -0.25;
+  P.row(205) << 1.25, 1.25;
+  P.row(206) << -0.25, 1.25;
+  P.row(207) << -0.25, -0.25;
+  loft_test::TriSegs S(7, 2);
+  S << 200, 201, 201, 202, 202, 203, 203, 200, 204, 205, 205, 206, 206, 207;
+  const loft_test::TriOut T = loft::NativeTriangulator{}(P, S, 0.001);
+  loft_test::tri_require_valid(P, S, T);
+  const auto q = loft_test::tri_quality(T);
+  CHECK(q.first >= loft_test::kMinAngle - 1e-6);
+  CHECK(q.second <= 0.001);
+  // the size bound is an edge bound: about 4 A_hull / (sqrt(3) S^2) triangles at least
+  CHECK(T.triangles.rows() >= 4 / 0.001);
+}
+
+TEST_CASE("native triangulation: brute-force Delaunay on small inputs", "[repair][triangulation]") {
+  for (unsigned seed = 1; seed <= 30; ++seed) {
+    const int n = 4 + int(seed % 9);
+    const loft_test::TriPts P = loft_test::tri_random_points(n, seed * 7);
+    const loft_test::TriOut T = loft::NativeTriangulator{0.0}(P, loft_test::TriSegs(0, 2), 0.0);
+    loft_test::tri_require_valid(P, loft_test::TriSegs(0, 2), T);
+    // random points are in general position: the Delaunay triangles are exactly the triples
+    // whose circumcircle contains no other point
+    std::set<std::array<int, 3>> brute, got;
+    auto key = [](int a, int b, int c) {
+      std::array<int, 3> k{a, b, c};
+      std::sort(k.begin(), k.end());
+      return k;
+    };
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b)
+        for (int c = b + 1; c < n; ++c) {
+          std::array<double, 2> A{P(a, 0), P(a, 1)}, B{P(b, 0), P(b, 1)}, C{P(c, 0), P(c, 1)};
+          int o = loft::orient2d(A.data(), B.data(), C.data());
+          if (o == 0) continue;
+          if (o < 0) std::swap(B, C);
+          bool empty = true;
+          for (int d = 0; d < n && empty; ++d) {
+            if (d == a || d == b || d == c) continue;
+            const std::array<double, 2> D{P(d, 0), P(d, 1)};
+            empty = loft::incircle(A.data(), B.data(), C.data(), D.data()) <= 0;
+          }
+          if (empty) brute.insert(key(a, b, c));
+        }
+    std::vector<int> input_of(std::size_t(T.vertices.rows()), -1);
+    for (int i = 0; i < n; ++i) input_of[std::size_t(T.input_vertex[std::size_t(i)])] = i;
+    for (Eigen::Index t = 0; t < T.triangles.rows(); ++t)
+      got.insert(key(input_of[std::size_t(T.triangles(t, 0))],
+                     input_of[std::size_t(T.triangles(t, 1))],
+                     input_of[std::size_t(T.triangles(t, 2))]));
+    CHECK(got == brute);
+  }
+}
+
+TEST_CASE("native triangulation: collinear and cocircular grids", "[repair][triangulation]") {
+  // a 21 x 21 integer grid (every row and column collinear, every cell cocircular), its rows
+  // and columns as segments
+  const int g = 21;
+  loft_test::TriPts P(g * g, 2);
+  for (int j = 0; j < g; ++j)
+    for (int i = 0; i < g; ++i) P.row(j * g + i) << i, j;
+  loft_test::TriSegs S(2 * g, 2);
+  for (int k = 0; k < g; ++k) {
+    S.row(k) << k * g, k * g + g - 1;    // row k, through g collinear points
+    S.row(g + k) << k, (g - 1) * g + k;  // column k
+  }
+  for (double area : {0.0, 0.2}) {
+    const loft_test::TriOut T = loft::NativeTriangulator{}(P, S, area);
+    loft_test::tri_require_valid(P, S, T);
+    if (area == 0) CHECK(T.triangles.rows() == 2 * (g - 1) * (g - 1));
+    if (area > 0) CHECK(loft_test::tri_quality(T).second <= 0.2);
+    // halves of squares without refinement, the angle bound with it
+    CHECK(loft_test::tri_quality(T).first >= (area == 0 ? 45 - 1e-9 : loft_test::kMinAngle));
+  }
+  // points on one circle (3-4-5 coordinates) and its centre
+  loft_test::TriPts C(13, 2);
+  const int base[12][2] = {{5, 0},  {4, 3},   {3, 4},   {0, 5},  {-3, 4}, {-4, 3},
+                           {-5, 0}, {-4, -3}, {-3, -4}, {0, -5}, {3, -4}, {4, -3}};
+  for (int k = 0; k < 12; ++k) C.row(k) << 1e3 + base[k][0] * 0.125, -7 + base[k][1] * 0.125;
+  C.row(12) << 1e3, -7;
+  const loft_test::TriOut Tc = loft::NativeTriangulator{0.0}(C, loft_test::TriSegs(0, 2), 0.0);
+  loft_test::tri_require_valid(C, loft_test::TriSegs(0, 2), Tc);
+  CHECK(Tc.triangles.rows() == 12);
+  const loft_test::TriPts C12 = C.topRows(12);
+  const loft_test::TriOut Tc0 = loft::NativeTriangulator{0.0}(C12, loft_test::TriSegs(0, 2), 0.0);
+  loft_test::tri_require_valid(C12, loft_test::TriSegs(0, 2), Tc0);
+  CHECK(Tc0.triangles.rows() == 10);
+}
+
+TEST_CASE("native triangulation: segments crossing at one point", "[repair][triangulation]") {
+  // 12 segments through the origin (their ends on a circle), all crossing at one point
+  const int k = 12;
+  loft_test::TriPts P(2 * k, 2);
+  for (int i = 0; i < k; ++i) {
+    const double a = M_PI * i / k + 0.1;
+    P.row(i) << std::cos(a), std::sin(a);
+    P.row(k + i) << -std::cos(a), -std::sin(a);
+  }
+  loft_test::TriSegs S(k, 2);
+  for (int i = 0; i < k; ++i) S.row(i) << i, k + i;
+  const loft_test::TriOut T = loft::NativeTriangulator{0.0}(P, S, 0.0);
+  loft_test::tri_require_valid(P, S, T);
+  // the crossings are one vertex (or a few within rounding of each other) near the origin
+  int near = 0;
+  for (Eigen::Index v = 0; v < T.vertices.rows(); ++v) near += T.vertices.row(v).norm() < 1e-12;
+  CHECK(near >= 1);
+  CHECK(near <= k);
+  CHECK(T.vertices.rows() <= 2 * k + near);
+  const loft_test::TriOut R =
+      loft::NativeTriangulator{}(P, S, 0.01);  // refined: terminates, still valid
+  loft_test::tri_require_valid(P, S, R);
+  CHECK(loft_test::tri_quality(R).second <= 0.01);
+}
+
+TEST_CASE("native triangulation: a thousand random crossing segments", "[repair][triangulation]") {
+  const int ns = 1000;
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(0, 1), d(-0.05, 0.05);
+  loft_test::TriPts P(2 * ns, 2);
+  loft_test::TriSegs S(ns, 2);
+  for (int s = 0; s < ns; ++s) {
+    const double x = u(rng), y = u(rng);
+    P.row(2 * s) << x, y;
+    P.row(2 * s + 1) << x + d(rng), y + d(rng);
+    S.row(s) << 2 * s, 2 * s + 1;
+  }
+  const loft_test::TriOut T = loft::NativeTriangulator{0.0}(P, S, 0.0);
+  loft_test::tri_require_valid(P, S, T);
+  CHECK(T.vertices.rows() > 2 * ns + 100);  // there are crossings
+  const loft_test::TriOut R = loft::NativeTriangulator{}(P, S, 0.0005);
+  loft_test::tri_require_valid(P, S, R);
+  CHECK(loft_test::tri_quality(R).second <= 0.0005);
+}
+
+TEST_CASE("native triangulation: nearly coincident, duplicate and overlapping input",
+          "[repair][triangulation]") {
+  // pairs of points 1e-12 apart with segments between them and across them
+  loft_test::TriPts P(12, 2);
+  P << 0, 0, 1e-12, 0, 1, 0, 1, 1e-12, 1, 1, 1 - 1e-12, 1 - 1e-12, 0, 1, 0, 1 + 1e-12,  //
+      0.5, 0.5, 0.5 + 1e-12, 0.5, 0, 0, 1, 1;  // the last two duplicate points 0 and 4
+  loft_test::TriSegs S(6, 2);
+  S << 0, 1, 2, 3, 4, 5, 8, 9, 10, 11, 1, 3;  // 10-11 duplicates the diagonal 0-4 through 8/9
+  for (double area : {0.0, 0.01}) {
+    const loft_test::TriOut T = loft::NativeTriangulator{}(P, S, area);
+    loft_test::tri_require_valid(P, S, T);
+    CHECK(T.input_vertex[10] == T.input_vertex[0]);
+    CHECK(T.input_vertex[11] == T.input_vertex[4]);
+    CHECK(T.input_vertex[0] != T.input_vertex[1]);
+    if (area > 0) CHECK(loft_test::tri_quality(T).second <= area);
+  }
+  // collinear overlapping segments share their edges
+  loft_test::TriPts L(6, 2);
+  L << 0, 0, 1, 0, 2, 0, 3, 0, 1.5, 1, 1.5, -1;
+  loft_test::TriSegs O(4, 2);
+  O << 0, 2, 1, 3, 0, 3, 4, 5;
+  const loft_test::TriOut T = loft::NativeTriangulator{0.0}(L, O, 0.0);
+  loft_test::tri_require_valid(L, O, T);
+  // 0-1, 1-x, x-2, 2-3 on the line (x = (1.5, 0), where 4-5 crosses it) and 4-x, x-5
+  CHECK(T.constrained_edges.rows() == 6);
+}
+
+TEST_CASE("native triangulation: degenerate point sets", "[repair][triangulation]") {
+  loft_test::TriPts L(5, 2);
+  L << 0, 0, 2, 2, 1, 1, 4, 4, 3, 3;
+  loft_test::TriSegs S(2, 2);
+  S << 0, 3, 1, 4;
+  const loft_test::TriOut T = loft::NativeTriangulator{}(L, S, 0.1);
+  CHECK(T.triangles.rows() == 0);
+  CHECK(T.vertices.rows() == 5);
+  CHECK(T.constrained_edges.rows() == 4);  // the chain 0-1-2-3-4 along the line
+  const loft_test::TriOut E =
+      loft::NativeTriangulator{}(loft_test::TriPts(0, 2), loft_test::TriSegs(0, 2), 0.1);
+  CHECK(E.vertices.rows() == 0);
+  CHECK(E.triangles.rows() == 0);
+}
+
+TEST_CASE("native triangulation: bad input is named", "[repair][triangulation]") {
+  loft_test::TriPts P(3, 2);
+  P << 0, 0, 1, 0, 0, 1;
+  loft_test::TriSegs S(1, 2);
+  auto message = [&](const loft_test::TriPts& p, const loft_test::TriSegs& s, double area,
+                     double shape) {
+    try {
+      loft::NativeTriangulator{shape}(p, s, area);
+    } catch (const loft::InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  S << 0, 3;
+  CHECK(message(P, S, 0, 0.125).find("segment 0 has an index out of range") != std::string::npos);
+  S << 1, 1;
+  CHECK(message(P, S, 0, 0.125).find("segment 0 has zero length") != std::string::npos);
+  loft_test::TriPts Q = P;
+  Q.conservativeResize(4, 2);
+  Q.row(3) << 1, 0;  // the same position as point 1
+  S << 1, 3;
+  CHECK(message(Q, S, 0, 0.125).find("segment 0 has zero length") != std::string::npos);
+  S << 0, 1;
+  Q = P;
+  Q(2, 1) = std::nan("");
+  CHECK(message(Q, S, 0, 0.125).find("point 2 is not finite") != std::string::npos);
+  CHECK(message(P, S, std::nan(""), 0.125).find("max_area") != std::string::npos);
+  CHECK(message(P, S, 0, 0.3).find("shape_bound") != std::string::npos);
+  CHECK(message(P, S, 0, 0.125) == "no error");
+}
