@@ -37,7 +37,8 @@ configure() { # configure <dir> <log> <cmake args...>
 run_ctest() { # run_ctest <dir> <log> [env...]
   local dir=$1 log=$2
   shift 2
-  (cd "$dir" && env "$@" ctest --output-on-failure --no-tests=error -j"$JOBS") | tee "$log" | tail -n 40
+  # One BLAS thread per test process (tool tests too): ctest already runs -j"$JOBS" in parallel.
+  (cd "$dir" && env OPENBLAS_NUM_THREADS=1 "$@" ctest --output-on-failure --no-tests=error -j"$JOBS") | tee "$log" | tail -n 40
   return "${PIPESTATUS[0]}"
 }
 

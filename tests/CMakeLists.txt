@@ -18,7 +18,10 @@ function(loft_add_test name)
   if(LOFT_UNITY_TESTS)
     set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
-  catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES TIMEOUT 600)
+  # One BLAS thread per test: ctest runs tests in parallel, and OpenBLAS's own threads then
+  # oversubscribe the cores (the LAPACKE policy tests took 20 s instead of 3 under load).
+  catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endfunction()
 
 # Each module has <dir>/<module>/CMakeLists.txt; adding one needs no edit here.
