@@ -2,7 +2,9 @@
 
 # loft_dev_executable(<name> SOURCES <files...> [LIBS <targets...>] [DATA_DIRS])
 # An executable linked to loft::loft with loft's warning flags; DATA_DIRS defines
-# LOFT_TEST_DATA_DIR (the shipped data/) and LOFT_SHARED_DIR (../shared, may be absent).
+# LOFT_TEST_DATA_DIR (the shipped data/) and LOFT_SHARED_DIR (the cache variable below).
+set(LOFT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder of the shared reference data the data tests read when present (tests skip without it)")
 function(loft_dev_executable name)
   cmake_parse_arguments(ARG "DATA_DIRS" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -10,7 +12,7 @@ function(loft_dev_executable name)
   if(ARG_DATA_DIRS)
     target_compile_definitions(${name} PRIVATE
       LOFT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-      LOFT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+      LOFT_SHARED_DIR="${LOFT_SHARED_DIR}")
   endif()
 endfunction()
 
