@@ -62,6 +62,7 @@ class CdtMesh {
   std::vector<int> touched;                      // triangles changed since last cleared
   int last = 0;                                  // walk hint
   bool frozen_hull = false;                      // during refinement hull edges are never flipped
+  double snap2 = 0;  // squared distance below which a vertex counts as lying on a segment
   std::uint32_t rng = 2463534242u;
 
   static int nx(int i) { return i == 2 ? 0 : i + 1; }
@@ -74,6 +75,18 @@ class CdtMesh {
   }
   int orient_p(int a, int b, const double* p) const {
     return orient2d(P[a].data(), P[b].data(), p);
+  }
+  // w lies on segment a-b up to rounding: strictly between a and b along it and within
+  // sqrt(snap2) (a fraction of the domain diagonal) of its line. Rounded split points and
+  // crossings, and points projected into a plane frame, miss a segment by a few ulps; such a
+  // vertex is treated as on the segment (the segment is routed through it).
+  bool near_segment(int a, int b, int w) const {
+    const double ux = P[b][0] - P[a][0], uy = P[b][1] - P[a][1];
+    const double wx = P[w][0] - P[a][0], wy = P[w][1] - P[a][1];
+    const double L2 = ux * ux + uy * uy, d = ux * wx + uy * wy;
+    if (!(d > 0 && d < L2)) return false;
+    const double c = ux * wy - uy * wx;
+    return c * c <= snap2 * L2;
   }
   std::uint32_t rand() {
     rng ^= rng << 13;
@@ -224,6 +237,11 @@ class CdtMesh {
     if (frozen_hull && (b < 0 || c < 0)) return false;
     if (b < 0) return orient(c, a, d) > 0;
     if (c < 0) return orient(a, b, d) > 0;
+    // a split point of a segment lies on it only up to rounding: never make a triangle of its
+    // two halves (a sliver of area ~0 that exact arithmetic would not have)
+    if ((!vinput[b] && (tc[t][pv(i)] & kConstrained) && (tc[u][nx(j)] & kConstrained)) ||
+        (!vinput[c] && (tc[t][nx(i)] & kConstrained) && (tc[u][pv(j)] & kConstrained)))
+      return false;
     // (the flip must also give two valid triangles, which holds for every non-Delaunay edge
     // of a constrained Delaunay triangulation; checked as a guard)
     return incircle(P[a].data(), P[b].data(), P[c].data(), P[d].data()) > 0 &&
@@ -439,11 +457,11 @@ class CdtMesh {
                        (P[v][1] - P[a][1]) * (P[b][1] - P[a][1]) >
                    0;
           };
-          if (s1 == 0 && along(v1)) {
+          if ((s1 == 0 && along(v1)) || near_segment(a, b, v1)) {
             next_vertex = v1;
             break;
           }
-          if (s2 == 0 && along(v2)) {
+          if ((s2 == 0 && along(v2)) || near_segment(a, b, v2)) {
             next_vertex = v2;
             break;
           }
@@ -481,6 +499,10 @@ class CdtMesh {
           int snap = -1;
           for (int c : {v1, v2, a, b})
             if (snap < 0 && dist2p(c, x) <= tol2) snap = c;
+          // an end of one segment on the other up to rounding: the crossing is that end
+          if (snap < 0 && near_segment(v1, v2, b)) snap = b;
+          if (snap < 0 && near_segment(a, b, v1)) snap = v1;
+          if (snap < 0 && near_segment(a, b, v2)) snap = v2;
           if (snap < 0 && frozen_hull) {
             // during refinement no point goes outside the hull: such a crossing (within
             // rounding of the hull) is its nearest end point
@@ -511,7 +533,7 @@ class CdtMesh {
           break;
         }
         const int o = orient(a, b, w);
-        if (o == 0) {
+        if (o == 0 || near_segment(a, b, w)) {
           end = w;
           break;
         }
@@ -675,6 +697,7 @@ struct NativeTriangulator {
         hi[c] = std::max(hi[c], p[std::size_t(c)]);
       }
     const double diag = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+    m.snap2 = 1e-26 * diag * diag;  // 1e-13 of the diagonal: a few hundred ulps of coordinates
     // first triangle: two distinct points and the first point off their line
     int third = -1;
     if (nu >= 3) {
@@ -832,6 +855,29 @@ struct NativeTriangulator {
       const int s = m.tv[std::size_t(u)][std::size_t(m.back(t, i))];
       return s >= 0 && encroaches(m.P[std::size_t(s)].data(), a, b);
     };
+    // a subsegment encroached by a vertex that lies on it up to rounding (nearly collinear
+    // input, or split points of two nearly overlapping segments) is split at that vertex:
+    // midpoint splits would only approach the vertex, down to the rounding level
+    auto snap_split = [&](int t, int i) {
+      const int a = m.tv[std::size_t(t)][std::size_t(M::nx(i))];
+      const int b = m.tv[std::size_t(t)][std::size_t(M::pv(i))];
+      const int u = m.tn[std::size_t(t)][std::size_t(i)];
+      const int r = m.tv[std::size_t(t)][std::size_t(i)];
+      const int s = m.tv[std::size_t(u)][std::size_t(m.back(t, i))];
+      const int w = (r >= 0 && m.near_segment(a, b, r))   ? r
+                    : (s >= 0 && m.near_segment(a, b, s)) ? s
+                                                          : -1;
+      if (w < 0) return false;
+      const unsigned char f = m.tc[std::size_t(t)][std::size_t(i)];
+      m.set_flag(t, i, 0);
+      m.mark(a, w, f);
+      m.mark(w, b, f);
+      m.vinput[std::size_t(w)] = 1;  // now on two segments (or an input point on one)
+      int t2, i2;
+      if (m.find_edge(a, b, t2, i2)) m.make_delaunay({{t2, i2}});
+      for (int x : {a, w, b}) m.touch(m.vt[std::size_t(x)]);
+      return true;
+    };
     std::vector<std::pair<int, int>> segq;  // subsegments to check, as vertex pairs
     std::vector<int> triq;
     auto collect = [&]() {
@@ -920,7 +966,7 @@ struct NativeTriangulator {
         if (!m.find_edge(a, b, t, i)) continue;
         if (!(m.tc[std::size_t(t)][std::size_t(i)] & M::kConstrained)) continue;
         if (!seg_encroached(t, i)) continue;
-        if (split_segment(a, b)) collect();
+        if (snap_split(t, i) || split_segment(a, b)) collect();
       }
     };
     auto bad = [&](int t) {
