@@ -2,17 +2,23 @@
 // The published program took 1.7 s (Bermano) and 10 s (newliver) on this machine.
 // Arguments: threads, region moves (0: the dissertation's greedy, 1: RepairParams::region_moves),
 // keep topology (1: then keep_unforced_topology, the analysis and its re-repairs included).
+// The plane triangulator is loft::NativeTriangulator (MIT, the default); in a build with CGAL the
+// *Cgal benchmarks run the same repairs with the CGAL adapter (GPL-3) for comparison.
 #include <benchmark/benchmark.h>
 
 #include <fstream>
 #include <string>
 
+#ifdef LOFT_REPAIR_WITH_CGAL
 #include "loft/adapters/cgal_triangulation.hpp"
+#endif
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
+#include "loft/repair/native_triangulation.hpp"
 #include "loft/repair/topology_sites.hpp"
 
 namespace {
+template <class Triangulator>
 void run(benchmark::State& state, const char* rel, double step, double area, double shape) {
   const std::string file = std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/EG2018/data/" + rel;
   std::ifstream probe(file);
@@ -33,7 +39,7 @@ void run(benchmark::State& state, const char* rel, double step, double area, dou
   loft::RepairStats s;
   loft::KeepTopologyResult kept;
   for (auto _ : state) {
-    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair(loft::CgalTriangulator{shape});
+    loft::CurveNetworkRepair<double, Triangulator> repair(Triangulator{shape});
     repair.compute(net, p);
     if (keep) kept = loft::keep_unforced_topology(repair, net, p);
     s = repair.stats();
@@ -61,11 +67,19 @@ void run(benchmark::State& state, const char* rel, double step, double area, dou
 }
 // Bermano: fcm -s 0.5 -t pzQYYa1 (no quality bound); newliver: -s 0.03 -t pqzYYa0.001
 void BM_RepairBermano(benchmark::State& st) {
-  run(st, "Bermano/Bermano.contour", 0.5, 1.0, 0.0);
+  run<loft::NativeTriangulator>(st, "Bermano/Bermano.contour", 0.5, 1.0, 0.0);
 }
 void BM_RepairNewliver(benchmark::State& st) {
-  run(st, "newliver/newliver.contour", 0.03, 0.001, 0.125);
+  run<loft::NativeTriangulator>(st, "newliver/newliver.contour", 0.03, 0.001, 0.125);
 }
+#ifdef LOFT_REPAIR_WITH_CGAL
+void BM_RepairBermanoCgal(benchmark::State& st) {
+  run<loft::CgalTriangulator>(st, "Bermano/Bermano.contour", 0.5, 1.0, 0.0);
+}
+void BM_RepairNewliverCgal(benchmark::State& st) {
+  run<loft::CgalTriangulator>(st, "newliver/newliver.contour", 0.03, 0.001, 0.125);
+}
+#endif
 }  // namespace
 
 BENCHMARK(BM_RepairBermano)
@@ -84,4 +98,18 @@ BENCHMARK(BM_RepairNewliver)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
+#ifdef LOFT_REPAIR_WITH_CGAL
+BENCHMARK(BM_RepairBermanoCgal)
+    ->Args({1, 0, 0})
+    ->Args({2, 0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_RepairNewliverCgal)
+    ->Args({1, 0, 0})
+    ->Args({2, 0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+#endif
 BENCHMARK_MAIN();

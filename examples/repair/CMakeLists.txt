@@ -1,5 +1,3 @@
 # loft-repair-demo: synthetic inconsistent network, repaired, one plane drawn before and after
-# (writes docs/images/repair_plane_before_after.svg). Needs the CGAL adapter.
-if(TARGET loft::cgal)
-  loft_add_example(loft-repair-demo repair_demo.cpp LIBS loft::cgal)
-endif()
+# (writes docs/images/repair_plane_before_after.svg). loft::NativeTriangulator: no CGAL needed.
+loft_add_example(loft-repair-demo repair_demo.cpp)

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "loft/adapters/cgal_triangulation.hpp"
 #include "loft/repair.hpp"
+#include "loft/repair/native_triangulation.hpp"
 #include "loft/repair/repair_report.hpp"
 #include "loft/repair/synthetic_network.hpp"
 
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
     params.step = 0.1;
     params.max_area = 0.01;
     params.lambda = 0.005;
-    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+    loft::CurveNetworkRepair<double> repair;  // loft::NativeTriangulator (MIT)
     repair.compute(net, params);
     const auto& s = repair.stats();
     const auto report = loft::repair_report(net, repair.result(), s.labels);

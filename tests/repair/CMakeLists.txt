@@ -1,7 +1,15 @@
-set(_repair_srcs contour.cpp energy.cpp label_qp.cpp)
-set(_repair_libs "")
+# The repair's tests use loft::NativeTriangulator (MIT) and need no CGAL. With CGAL found,
+# test_repair_cgal cross-checks it against the CGAL adapter (GPL-3) on the same inputs.
+loft_add_test(
+  test_repair
+  SOURCES contour.cpp
+          energy.cpp
+          label_qp.cpp
+          predicates.cpp
+          triangulation.cpp
+          discretize.cpp
+          pipeline.cpp
+          report.cpp)
 if(TARGET loft::cgal)
-  list(APPEND _repair_srcs discretize.cpp pipeline.cpp report.cpp)
-  list(APPEND _repair_libs loft::cgal)
+  loft_add_test(test_repair_cgal SOURCES cgal_crosscheck.cpp LIBS loft::cgal)
 endif()
-loft_add_test(test_repair SOURCES ${_repair_srcs} LIBS ${_repair_libs})

@@ -4,11 +4,11 @@
 #include <set>
 #include <sstream>
 
-#include "loft/adapters/cgal_triangulation.hpp"
 #include "loft/core/simplex_mesh.hpp"
 #include "loft/curves/flood_labels.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair/discretize_planes.hpp"
+#include "loft/repair/native_triangulation.hpp"
 
 #include "grid_fixture.hpp"
 
@@ -43,7 +43,7 @@ TEST_CASE("discretize: two planes share their intersection line", "[repair][disc
   loft::DiscretizationParams<double> p;
   p.step = 0.05;
   p.max_area = 0.01;
-  const auto d = loft::discretize_planes(net, p, loft::CgalTriangulator{});
+  const auto d = loft::discretize_planes(net, p, loft::NativeTriangulator{});
   REQUIRE(d.planes.size() == 2);
   REQUIRE(d.lines.size() == 1);
   CHECK(d.unshared_line_points == 0);
@@ -112,7 +112,7 @@ TEST_CASE("discretize: shipped data", "[repair][discretize][data]") {
   loft::DiscretizationParams<double> p;
   p.step = rp.step;
   p.max_area = rp.max_area;
-  const auto d = loft::discretize_planes(net, p, loft::CgalTriangulator{0.0});
+  const auto d = loft::discretize_planes(net, p, loft::NativeTriangulator{0.0});
   std::size_t nv = 0;
   for (std::size_t a = 0; a < d.planes.size(); ++a) {
     const auto& m = d.planes[a];

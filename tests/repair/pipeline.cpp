@@ -8,12 +8,12 @@
 
 #include "grid_fixture.hpp"
 #include "line_agreement.hpp"
-#include "loft/adapters/cgal_triangulation.hpp"
 #include "loft/curves/curve_distance.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
 #include "loft/repair/branch_and_bound.hpp"
 #include "loft/repair/line_agreement.hpp"
+#include "loft/repair/native_triangulation.hpp"
 #include "loft/repair/repair_report.hpp"
 
 namespace {
@@ -108,7 +108,7 @@ OptimalityRow compare_with_optimum(unsigned seed, double scale) {
   params.eta = 0.05;
   params.step *= scale;
   params.max_area *= scale * scale;
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, params);
   const auto& lp = repair.label_problem();
   row.vertices = lp.num_vertices();
@@ -201,7 +201,7 @@ TEST_CASE("repair: coincident output points are merged and their edges dropped",
   p.labels.resize(5, 2);
   p.labels << 0, 1, 0, 1, 0, 1, 0, 1, 0, 1;
   const int dropped =
-      loft::CurveNetworkRepair<double, loft::CgalTriangulator>::collapse_coincident(p);
+      loft::CurveNetworkRepair<double, loft::NativeTriangulator>::collapse_coincident(p);
   CHECK(dropped == 1);
   REQUIRE(p.vertices.rows() == 4);
   REQUIRE(p.edges.rows() == 4);
@@ -218,14 +218,14 @@ TEST_CASE("repair: coincident output points are merged and their edges dropped",
   for (int d : degree) CHECK(d == 2);
   // nothing to merge: unchanged
   const auto before = p.edges;
-  CHECK(loft::CurveNetworkRepair<double, loft::CgalTriangulator>::collapse_coincident(p) == 0);
+  CHECK(loft::CurveNetworkRepair<double, loft::NativeTriangulator>::collapse_coincident(p) == 0);
   CHECK(p.edges == before);
 }
 
 TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeline]") {
   for (unsigned seed : {1u, 2u, 3u}) {
     const auto net = loft_test::nested_network(0.06, seed);
-    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+    loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
     repair.compute(net, small_params());
     const auto& s = repair.stats();
     INFO("seed " << seed << ": |I| = " << s.intersection_vertices << ", reduced " << s.reduced_set);
@@ -348,7 +348,7 @@ TEST_CASE("repair: the pipeline with region moves reaches the proven optimum",
     auto params = small_params();
     params.eta = 0.05;
     params.region_moves = true;
-    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+    loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
     repair.compute(net, params);
     INFO("seed " << seed);
     CHECK(repair.stats().inconsistent_after == 0);
@@ -375,7 +375,7 @@ TEST_CASE("repair: a closing run makes the result consistent when the re-runs ar
     auto params = small_params();
     params.eta = 0;  // the inconsistent vertices alone: their neighbours become inconsistent
     params.max_reruns = 0;
-    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+    loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
     repair.compute(net, params);
     const auto& s = repair.stats();
     INFO("seed " << seed << ": runs " << s.runs << ", reduced set " << s.reduced_set);
@@ -395,7 +395,7 @@ TEST_CASE("repair: a closing run makes the result consistent when the re-runs ar
 // labels them so, and bad entries are rejected with the entry named.
 TEST_CASE("repair: fixed labels off the lines are kept", "[repair][pipeline]") {
   const auto net = loft_test::nested_network(0.06, 1);
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, small_params());
   const auto& d = repair.discretization();
   // on every plane, the off-line vertex nearest to a curve vertex, fixed to the label the
@@ -436,7 +436,7 @@ TEST_CASE("repair: fixed labels off the lines are kept", "[repair][pipeline]") {
     CHECK(int(arg) == f.label);
   }
   auto bad = [&](loft::FixedLabel f) {
-    loft::CurveNetworkRepair<double, loft::CgalTriangulator> r;
+    loft::CurveNetworkRepair<double, loft::NativeTriangulator> r;
     CHECK_THROWS_AS(r.compute(net, small_params(), {f}), loft::InvalidInput);
   };
   bad({5, 0, 0});                                      // plane out of range
@@ -448,10 +448,10 @@ TEST_CASE("repair: fixed labels off the lines are kept", "[repair][pipeline]") {
 
 TEST_CASE("repair: a hand-written backend plugs in", "[repair][pipeline][mock]") {
   const auto net = loft_test::nested_network(0.06, 1);
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> ref;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> ref;
   ref.compute(net, small_params());
   MockBoxQp::calls = 0;
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator, MockBoxQp> mock;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator, MockBoxQp> mock;
   mock.compute(net, small_params());
   CHECK(MockBoxQp::calls > 0);
   CHECK(mock.stats().inconsistent_after == 0);
@@ -472,7 +472,7 @@ TEST_CASE("repair: a hand-written backend plugs in", "[repair][pipeline][mock]")
 
 TEST_CASE("repair: bad parameters and input", "[repair][pipeline]") {
   const auto net = loft_test::nested_network(0.0, 1);
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   auto p = small_params();
   p.lambda = 0;
   CHECK_THROWS_AS(repair.compute(net, p), loft::InvalidInput);
@@ -510,7 +510,7 @@ TEST_CASE("repair: three planes through one line agree on it", "[repair][pipelin
                                                     {Eigen::Vector3d(0, 0.2, 1), 0.1}};
   auto net = loft::synthetic_sphere_network(loft_test::nested_shape(), planes, 0.05, 3, 32);
   loft::normalize_curve_network(net, "synthetic");
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, small_params());
   const auto& s = repair.stats();
   CHECK(s.inconsistent_before > 0);
@@ -541,7 +541,7 @@ TEST_CASE("repair: three planes through one line agree on it", "[repair][pipelin
 // points off the line, so every curve point on a line is still a common crossing.
 TEST_CASE("repair: a curve touching a line is kept off it", "[repair][pipeline][agree]") {
   const auto net = loft_test::nested_network(0.06, 1);
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, small_params());
   REQUIRE(repair.stats().inconsistent_after == 0);
   const auto& d = repair.discretization();
@@ -635,7 +635,7 @@ TEST_CASE("repair: a label reaching the domain boundary still gives closed curve
   p.step = 0.05;
   p.max_area = 0.005;
   p.lambda = 0.001;  // the default; at 0.005 the label stays inside the domain
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, p);
   const auto& s = repair.stats();
   CHECK(s.inconsistent_before > 0);
@@ -681,7 +681,7 @@ TEST_CASE("repair: newliver at relative sizes agrees exactly on its lines",
   loft::RepairParams<double> p;
   p.step = 0.029731031391724373;    // 0.01 D
   p.max_area = 0.0008839342276157;  // 1e-4 D^2
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, p);
   const auto& s = repair.stats();
   CHECK(s.inconsistent_after == 0);
@@ -746,7 +746,8 @@ TEST_CASE("repair: shipped Bermano data at the default parameters", "[repair][pi
   const auto net = loft::read_contour<double>(file);
   const auto p = loft::with_relative_sizes(loft::RepairParams<double>{}, net);
   CHECK(p.step == Approx(0.01 * loft_test::network_diagonal(net)));
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair(loft::CgalTriangulator{0.125});
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair(
+      loft::NativeTriangulator{0.125});
   repair.compute(net, p);
   CHECK(repair.stats().inconsistent_before > 0);
   CHECK(repair.stats().inconsistent_after == 0);
@@ -762,7 +763,7 @@ TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
   }
   const auto net = loft::read_contour<double>(file);
   const auto p = loft_test::published_params("Bermano");
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair(loft::CgalTriangulator{0.0});
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair(loft::NativeTriangulator{0.0});
   repair.compute(net, p);
   const auto& s = repair.stats();
   CHECK(s.inconsistent_before > 0);

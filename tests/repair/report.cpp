@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "loft/adapters/cgal_triangulation.hpp"
 #include "loft/core/simplex_mesh.hpp"
 #include "loft/curves/curve_distance.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
+#include "loft/repair/native_triangulation.hpp"
 #include "loft/repair/repair_report.hpp"
 #include "loft/repair/synthetic_network.hpp"
 #include "loft/repair/topology_sites.hpp"
@@ -273,7 +273,7 @@ TEST_CASE("report: an already consistent input changes nothing", "[repair][repor
   // noise 0: the planes cut the same spheres, fine polygons so that they agree on the lines
   auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.0, 1, 96);
   loft::normalize_curve_network(net, "synthetic");
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, small_params());
   const auto& s = repair.stats();
   CHECK(s.inconsistent_after == 0);
@@ -298,7 +298,7 @@ TEST_CASE("report: perturbed networks against an independent raster count", "[re
   for (unsigned seed : {1u, 2u}) {
     auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.06, seed);
     loft::normalize_curve_network(net, "synthetic");
-    loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+    loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
     repair.compute(net, small_params());
     REQUIRE(repair.stats().inconsistent_before > 0);
     REQUIRE(repair.stats().inconsistent_after == 0);
@@ -410,7 +410,7 @@ TEST_CASE("topology sites: a gap that consistency forces closed", "[repair][repo
   net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitY(), {circle(0, 0, 1.15, 96)}, 1));
   loft::normalize_curve_network(net, "two planes");
   const auto params = two_plane_params();
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, params);
   REQUIRE(repair.stats().inconsistent_before > 0);
   REQUIRE(repair.stats().inconsistent_after == 0);
@@ -473,7 +473,7 @@ TEST_CASE("topology sites: an inconsistency fixed without a topology change",
   net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitY(), {circle(0, 0, 0.6, 64)}, 1));
   loft::normalize_curve_network(net, "two planes");
   const auto params = two_plane_params();
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, params);
   REQUIRE(repair.stats().inconsistent_before > 0);
   REQUIRE(repair.stats().inconsistent_after == 0);
@@ -536,7 +536,7 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
   }
   const auto net = loft::read_contour<double>(file);
   const auto p = loft_test::published_params("newliver");
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, p);
   REQUIRE(repair.stats().inconsistent_after == 0);
   const auto report = loft::repair_report(net, repair.result(), repair.stats().labels);
@@ -589,7 +589,7 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
       CHECK(k.inconsistent == 0);
       for (std::size_t q = 0; q < net.planes.size(); ++q) {
         const auto curves =
-            loft::CurveNetworkRepair<double, loft::CgalTriangulator>::extract_curves(
+            loft::CurveNetworkRepair<double, loft::NativeTriangulator>::extract_curves(
                 repair.discretization().planes[q], k.functions[q], p.fairing_iterations);
         CHECK(loft::curve_plane_topology(curves, repair.stats().labels) == report.planes[q].before);
       }

@@ -24,12 +24,12 @@ using TriPts = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 using TriSegs = Eigen::Matrix<int, Eigen::Dynamic, 2>;
 using TriOut = loft::PlanarTriangulation<double>;
 
-std::array<double, 2> tri_pt(const TriOut& t, int v) {
+inline std::array<double, 2> tri_pt(const TriOut& t, int v) {
   return {t.vertices(v, 0), t.vertices(v, 1)};
 }
 
 // area of the convex hull of the input points (monotone chain with the exact orientation test)
-double tri_hull_area(const TriPts& P) {
+inline double tri_hull_area(const TriPts& P) {
   std::vector<std::array<double, 2>> p;
   for (Eigen::Index i = 0; i < P.rows(); ++i) p.push_back({P(i, 0), P(i, 1)});
   std::sort(p.begin(), p.end());
@@ -60,7 +60,7 @@ struct TriCheck {
 };
 
 // All the invariants of the concept, computed from the output alone.
-TriCheck tri_check(const TriPts& P, const TriSegs& S, const TriOut& T) {
+inline TriCheck tri_check(const TriPts& P, const TriSegs& S, const TriOut& T) {
   TriCheck r;
   const int nv = int(T.vertices.rows());
   std::map<std::pair<int, int>, int> apex;  // directed edge -> opposite vertex
@@ -79,11 +79,28 @@ TriCheck tri_check(const TriPts& P, const TriSegs& S, const TriOut& T) {
     const int a = T.constrained_edges(c, 0), b = T.constrained_edges(c, 1);
     con.insert({std::min(a, b), std::max(a, b)});
   }
-  // constrained Delaunay: every interior edge off the segments passes the exact in-circle test
+  // constrained Delaunay: every interior edge off the segments passes the exact in-circle test,
+  // with the points that split a segment counted as lying on it (their rounded position misses
+  // it by an ulp): a flip that would make a triangle of the two halves at such a point (a
+  // Steiner vertex with exactly two constrained edges) is not required
+  std::vector<char> is_input(static_cast<std::size_t>(nv), 0);
+  for (int v : T.input_vertex)
+    if (v >= 0 && v < nv) is_input[std::size_t(v)] = 1;
+  std::vector<std::vector<int>> cadj(static_cast<std::size_t>(nv));
+  for (const auto& c : con) {
+    cadj[std::size_t(c.first)].push_back(c.second);
+    cadj[std::size_t(c.second)].push_back(c.first);
+  }
+  auto halves = [&](int q, int p1, int p2) {
+    const auto& a = cadj[std::size_t(q)];
+    return !is_input[std::size_t(q)] && a.size() == 2 &&
+           ((a[0] == p1 && a[1] == p2) || (a[0] == p2 && a[1] == p1));
+  };
   for (const auto& [e, w] : apex) {
     const auto it = apex.find({e.second, e.first});
     if (it == apex.end() || con.count({std::min(e.first, e.second), std::max(e.first, e.second)}))
       continue;
+    if (halves(e.first, w, it->second) || halves(e.second, w, it->second)) continue;
     const auto a = tri_pt(T, e.first), b = tri_pt(T, e.second), c = tri_pt(T, w),
                d = tri_pt(T, it->second);
     if (loft::incircle(a.data(), b.data(), c.data(), d.data()) > 0) ++r.not_delaunay;
@@ -136,7 +153,7 @@ TriCheck tri_check(const TriPts& P, const TriSegs& S, const TriOut& T) {
   return r;
 }
 
-void tri_require_valid(const TriPts& P, const TriSegs& S, const TriOut& T) {
+inline void tri_require_valid(const TriPts& P, const TriSegs& S, const TriOut& T) {
   const TriCheck r = tri_check(P, S, T);
   CHECK(r.not_ccw == 0);
   CHECK(r.repeated_edges == 0);
@@ -148,7 +165,8 @@ void tri_require_valid(const TriPts& P, const TriSegs& S, const TriOut& T) {
 }
 
 // smallest angle (degrees) and largest area of the triangles
-std::pair<double, double> tri_quality(const TriOut& T, std::vector<double>* angles = nullptr) {
+inline std::pair<double, double> tri_quality(const TriOut& T,
+                                             std::vector<double>* angles = nullptr) {
   double amin = 180, amax = 0;
   for (Eigen::Index t = 0; t < T.triangles.rows(); ++t) {
     Eigen::Vector2d p[3];
@@ -167,7 +185,7 @@ std::pair<double, double> tri_quality(const TriOut& T, std::vector<double>* angl
   return {amin, amax};
 }
 
-TriPts tri_random_points(int n, unsigned seed) {
+inline TriPts tri_random_points(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   TriPts P(n, 2);

@@ -1,14 +1,19 @@
 # loft-repair: repairs an inconsistent .contour curve network (dissertation ch. 3).
-# Needs the CGAL adapter (GPL-3) for the plane triangulations, CLI11 and nlohmann_json.
+# Needs CLI11 and nlohmann_json. The plane triangulations use loft::NativeTriangulator (MIT);
+# with CGAL (loft::cgal, GPL-3) `--triangulator cgal` selects the CGAL adapter as a cross-check.
 find_package(CLI11 QUIET CONFIG)
 find_package(nlohmann_json QUIET CONFIG)
-if(NOT TARGET loft::cgal OR NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
-  message(STATUS "loft-repair: skipped (needs loft::cgal, CLI11 and nlohmann_json)")
+if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
+  message(STATUS "loft-repair: skipped (needs CLI11 and nlohmann_json)")
   return()
 endif()
 add_executable(loft-repair main.cpp)
-target_link_libraries(loft-repair PRIVATE loft::loft loft::cgal loft_dev_flags CLI11::CLI11
+target_link_libraries(loft-repair PRIVATE loft::loft loft_dev_flags CLI11::CLI11
                                           nlohmann_json::nlohmann_json)
+if(TARGET loft::cgal)
+  target_link_libraries(loft-repair PRIVATE loft::cgal)
+  target_compile_definitions(loft-repair PRIVATE LOFT_REPAIR_WITH_CGAL)
+endif()
 
 if(LOFT_BUILD_TESTS)
   # Exit codes, one-line errors and STATS.json fields on a synthetic network (tool_test.cpp).

@@ -8,15 +8,34 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#ifdef LOFT_REPAIR_WITH_CGAL
 #include "loft/adapters/cgal_triangulation.hpp"
+#endif
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
+#include "loft/repair/native_triangulation.hpp"
 #include "loft/repair/qp/admm_qp.hpp"
 #include "loft/repair/repair_report.hpp"
 #include "loft/repair/topology_sites.hpp"
 
 namespace {
-bool line_open = false;  // a progress line without its newline is on stderr
+bool line_open = false;
+
+// The triangulator chosen by --triangulator, dispatched at run time so that the pipeline is
+// instantiated once per QP backend: loft's own (default, MIT) or, in a build with CGAL, the
+// CGAL adapter (GPL-3) as a cross-check.
+struct ToolTriangulator {
+  bool cgal = false;
+  double shape_bound = 0.125;
+  loft::PlanarTriangulation<double> operator()(const Eigen::Matrix<double, Eigen::Dynamic, 2>& p,
+                                               const Eigen::Matrix<int, Eigen::Dynamic, 2>& s,
+                                               double max_area) const {
+#ifdef LOFT_REPAIR_WITH_CGAL
+    if (cgal) return loft::CgalTriangulator{shape_bound}(p, s, max_area);
+#endif
+    return loft::NativeTriangulator{shape_bound}(p, s, max_area);
+  }
+};  // a progress line without its newline is on stderr
 
 // per label, the hole counts of its components (sorted)
 nlohmann::json topology_json(const loft::LabelTopology& t) {
@@ -105,9 +124,8 @@ nlohmann::json sites_json(const Repair& repair, const loft::RepairParams<double>
 template <class Backend>
 int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>& params,
         const std::string& out, const std::string& obj, const std::string& stats_file,
-        const std::string& backend_name, double shape_bound, bool keep_topology) {
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator, Backend> repair(
-      loft::CgalTriangulator{shape_bound});
+        const std::string& backend_name, const ToolTriangulator& triangulator, bool keep_topology) {
+  loft::CurveNetworkRepair<double, ToolTriangulator, Backend> repair(triangulator);
   repair.compute(net, params);
   loft::KeepTopologyResult kept;
   double time_keep = 0;
@@ -148,6 +166,7 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
     j["line_edges_skipped"] = s.line_edges_skipped;
     j["boundary_labels_kept"] = s.boundary_labels_kept;
     j["qp_backend"] = backend_name;
+    j["triangulator"] = triangulator.cgal ? "cgal" : "native";
     j["diagonal"] = loft::curve_network_diagonal(net);
     j["step"] = params.step;
     j["max_area"] = params.max_area;
@@ -204,7 +223,7 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
 int main(int argc, char** argv) {
   CLI::App app{
       "loft-repair: make curve networks on non-parallel planes consistent (Huang 2019, ch. 3)"};
-  std::string in, out, obj, stats, qp = "active-set";
+  std::string in, out, obj, stats, qp = "active-set", tri = "native";
   loft::RepairParams<double> params;
   bool quiet = false;
   double shape_bound = 0.125;
@@ -248,8 +267,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--obj", obj, "write the repaired curves as OBJ polylines");
   app.add_option("--stats", stats, "write counters and timings as JSON");
+#ifdef LOFT_REPAIR_WITH_CGAL
+  app.add_option("--triangulator", tri,
+                 "plane triangulator: native (loft's own, MIT) or cgal (the GPL-3 CGAL adapter, "
+                 "a cross-check)")
+      ->check(CLI::IsMember({"native", "cgal"}))
+      ->capture_default_str();
+#else
+  app.add_option("--triangulator", tri,
+                 "plane triangulator: native (loft's own, MIT; this build has no CGAL)")
+      ->check(CLI::IsMember({"native"}))
+      ->capture_default_str();
+#endif
   app.add_option("--shape-bound", shape_bound,
-                 "CGAL mesh shape bound (0.125 ~ 20.7 degrees; 0: no quality refinement)")
+                 "mesh shape bound sin^2 of the smallest angle (0.125 ~ 20.7 degrees; 0: no "
+                 "quality refinement; native: at most 0.25)")
       ->capture_default_str();
   bool keep_topology = false;
   app.add_flag("--region-moves", params.region_moves,
@@ -269,6 +301,8 @@ int main(int argc, char** argv) {
     rel.check();
     if (!(shape_bound >= 0) || !std::isfinite(shape_bound))
       throw loft::InvalidInput("--shape-bound", "must be >= 0 and finite");
+    if (tri == "native" && shape_bound > 0.25)
+      throw loft::InvalidInput("--shape-bound", "must be at most 0.25 with --triangulator native");
     if (params.threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
     if (!quiet)
       params.progress = [](const std::string& stage, double f) {
@@ -283,10 +317,11 @@ int main(int argc, char** argv) {
     if (*step_opt) params.step = step;
     if (*area_opt) params.max_area = max_area;
     params.check();
+    const ToolTriangulator triangulator{tri == "cgal", shape_bound};
     const int rc = qp == "admm" ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp,
-                                                            shape_bound, keep_topology)
+                                                            triangulator, keep_topology)
                                 : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp,
-                                                                 shape_bound, keep_topology);
+                                                                 triangulator, keep_topology);
     if (line_open) std::fprintf(stderr, "\n");
     if (rc != 0) std::fprintf(stderr, "loft-repair: some vertices are still inconsistent\n");
     return rc;

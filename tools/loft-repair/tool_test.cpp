@@ -116,6 +116,8 @@ int main(int argc, char** argv) {
             std::string("timings_s lacks ") + key);
   if (failures == 0) {
     check(j["planes"] == 3 && j["labels"] == 3, "planes = 3 and labels = 3");
+    check(j.value("triangulator", std::string()) == "native",
+          "the default triangulator is the native one (MIT)");
     check(j["inconsistent_before"].get<int>() > 0, "the synthetic input is inconsistent");
     check(j["inconsistent_after"] == 0, "the output is consistent");
     check(j["vertices"].get<long>() > j["intersection_vertices"].get<long>(),
@@ -304,9 +306,10 @@ int main(int argc, char** argv) {
     const std::string help = dir + "/help.txt";
     std::system(("\"" + tool + "\" --help > \"" + help + "\" 2>&1").c_str());
     const std::string ht = read_all(help);
-    for (const char* s : {"--step-fraction FLOAT=0.01", "--area-fraction FLOAT=0.0001",
-                          "--lambda FLOAT=0.001", "--eta FLOAT=0.1", "--max-iter INT=30",
-                          "--shape-bound FLOAT=0.125", "bounding-box diagonal"})
+    for (const char* s :
+         {"--step-fraction FLOAT=0.01", "--area-fraction FLOAT=0.0001", "--lambda FLOAT=0.001",
+          "--eta FLOAT=0.1", "--max-iter INT=30", "--shape-bound FLOAT=0.125", "--triangulator",
+          "=native", "bounding-box diagonal"})
       check(ht.find(s) != std::string::npos, std::string("--help names ") + s);
   }
 
@@ -337,6 +340,10 @@ int main(int argc, char** argv) {
   expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --shape-bound -1", -1,
                "--shape-bound -1");
   expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --qp simplex", 2, "--qp simplex");
+  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --triangulator triangle", 2,
+               "--triangulator triangle");
+  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --shape-bound 0.3", -1,
+               "--shape-bound 0.3 with the native triangulator");
   expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --bogus", 2, "unknown option");
   expect_error(tool, dir, "-o \"" + out + "\"", 2, "no input");
   expect_error(tool, dir,

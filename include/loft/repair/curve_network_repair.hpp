@@ -33,6 +33,7 @@
 #include "loft/repair/initial_labels.hpp"
 #include "loft/repair/label_problem.hpp"
 #include "loft/repair/line_agreement.hpp"
+#include "loft/repair/native_triangulation.hpp"
 #include "loft/repair/qp/active_set_qp.hpp"
 #include "loft/repair/schur_reduction.hpp"
 #include "loft/repair/signed_distances.hpp"
@@ -187,9 +188,11 @@ struct RepairStats {
 /// all planes through the line (`line_crossing_points`, `extract_agreeing_curves`).
 ///
 /// \tparam Scalar floating-point type
-/// \tparam Triangulator a model of the triangulator concept (planar_triangulation.hpp)
+/// \tparam Triangulator a model of the triangulator concept (planar_triangulation.hpp); default
+///         `loft::NativeTriangulator` (MIT), `loft::CgalTriangulator` (GPL-3) is optional
 /// \tparam QpBackend a model of the `QpBackend` concept (default constructible)
-template <class Scalar, class Triangulator, class QpBackend = ActiveSetQp<Scalar>>
+template <class Scalar, class Triangulator = NativeTriangulator,
+          class QpBackend = ActiveSetQp<Scalar>>
 class CurveNetworkRepair {
  public:
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;

@@ -10,7 +10,8 @@
 ///     Scalar max_area) const;
 /// ```
 /// that returns a conforming triangulation of the convex hull of `points` in which every
-/// segment is a union of triangle edges. Models: `loft::CgalTriangulator`
+/// segment is a union of triangle edges. Models: `loft::NativeTriangulator`
+/// (`loft/repair/native_triangulation.hpp`, MIT, the default), `loft::CgalTriangulator`
 /// (`loft/adapters/cgal_triangulation.hpp`, constrained Delaunay + Delaunay refinement).
 #ifndef LOFT_REPAIR_PLANAR_TRIANGULATION_HPP
 #define LOFT_REPAIR_PLANAR_TRIANGULATION_HPP
