@@ -258,3 +258,81 @@ TEST_CASE("native triangulation: bad input is named", "[repair][triangulation]")
   CHECK(message(P, S, 0, 0.3).find("shape_bound") != std::string::npos);
   CHECK(message(P, S, 0, 0.125) == "no error");
 }
+
+// Small input angles (2°, 5° and 12° between segments from one apex): refinement terminates,
+// the area bound holds everywhere and the angle bound everywhere outside the wedges of those
+// angles (the documented exception: no refinement can remove an input angle below the bound).
+TEST_CASE("native triangulation: small input angles terminate", "[repair][triangulation]") {
+  const double deg = M_PI / 180;
+  const double dirs[4] = {0.0, 2 * deg, 7 * deg, 19 * deg};  // gaps of 2°, 5° and 12°
+  loft_test::TriPts P(9, 2);
+  P << -1, -1, 2, -1, 2, 2, -1, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0;
+  for (int k = 0; k < 4; ++k) P.row(5 + k) << 1.5 * std::cos(dirs[k]), 1.5 * std::sin(dirs[k]);
+  loft_test::TriSegs S(8, 2);
+  S << 0, 1, 1, 2, 2, 3, 3, 0, 4, 5, 4, 6, 4, 7, 4, 8;
+  const loft_test::TriOut T = loft::NativeTriangulator{}(P, S, 0.002);
+  loft_test::tri_require_valid(P, S, T);
+  CHECK(T.vertices.rows() < 20000);  // no cascade
+  std::vector<double> angles;
+  const auto q = loft_test::tri_quality(T, &angles);
+  CHECK(q.second <= 0.002);
+  int bad_outside = 0, bad_inside = 0;
+  for (Eigen::Index t = 0; t < T.triangles.rows(); ++t) {
+    if (angles[std::size_t(t)] >= loft_test::kMinAngle - 1e-6) continue;
+    // the centroid's direction from the apex: inside the wedges (0°..19°) or not
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (int k = 0; k < 3; ++k) c += T.vertices.row(T.triangles(t, k)).transpose() / 3;
+    const double a = std::atan2(c.y(), c.x());
+    const bool in_wedge = a >= -1e-12 && a <= 19 * deg + 1e-12 && c.norm() < 1.5;
+    (in_wedge ? bad_inside : bad_outside) += 1;
+  }
+  CHECK(bad_outside == 0);
+  CHECK(bad_inside > 0);  // the 2° wedge keeps its skinny triangles
+}
+
+// Nearly collinear input as the repair's plane frames produce it: points of one straight line
+// rounded to doubles (collinear only up to an ulp), two such lines that overlap (the same line
+// sampled twice, like two planes' copies of one intersection line), and points within an ulp
+// of the boundary. The segments are routed through the points that lie on them up to rounding,
+// so refinement does not halve subsegments towards such a point down to the rounding level.
+TEST_CASE("native triangulation: nearly collinear and overlapping chains",
+          "[repair][triangulation]") {
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  std::vector<std::array<double, 2>> pts = {{-1, -1}, {2, -1}, {2, 2}, {-1, 2}};
+  std::vector<std::array<int, 2>> segs = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+  for (int chain = 0; chain < 2; ++chain) {
+    int prev = -1;
+    for (int k = 0; k <= 20; ++k) {
+      const double t = (k + 0.37 * chain) / 20.0 * 1.6;
+      pts.push_back({t * c, t * s});
+      const int id = int(pts.size()) - 1;
+      if (prev >= 0) segs.push_back({prev, id});
+      prev = id;
+    }
+  }
+  // boundary points that miss the edge x = 2 by an ulp on either side, joined to the line
+  for (int k = 1; k < 6; ++k) {
+    const double x = k % 2 ? std::nextafter(2.0, 3.0) : std::nextafter(2.0, 1.0);
+    pts.push_back({x, -1 + k / 2.0});
+    segs.push_back({int(pts.size()) - 1, 4 + 3 * k});
+  }
+  loft_test::TriPts P(Eigen::Index(pts.size()), 2);
+  for (std::size_t i = 0; i < pts.size(); ++i) P.row(Eigen::Index(i)) << pts[i][0], pts[i][1];
+  loft_test::TriSegs S(Eigen::Index(segs.size()), 2);
+  for (std::size_t i = 0; i < segs.size(); ++i) S.row(Eigen::Index(i)) << segs[i][0], segs[i][1];
+  for (double shape : {0.0, 0.125}) {
+    INFO("shape " << shape);
+    const loft_test::TriOut T = loft::NativeTriangulator{shape}(P, S, 0.002);
+    loft_test::tri_require_valid(P, S, T);
+    CHECK(loft_test::tri_quality(T).second <= 0.002);
+    // no edge shorter than 1e-6: refinement stayed at the scale of the input
+    double shortest = 1e300;
+    for (Eigen::Index t = 0; t < T.triangles.rows(); ++t)
+      for (int k = 0; k < 3; ++k)
+        shortest = std::min(shortest, (T.vertices.row(T.triangles(t, k)) -
+                                       T.vertices.row(T.triangles(t, (k + 1) % 3)))
+                                          .norm());
+    CHECK(shortest > 1e-6);
+    CHECK(T.vertices.rows() < 20000);
+  }
+}
