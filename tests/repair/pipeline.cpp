@@ -662,10 +662,11 @@ TEST_CASE("repair: a label reaching the domain boundary still gives closed curve
 }
 
 // newliver at sizes relative to its diagonal D = 2.973 (step 0.01 D, area 1e-4 D^2, the default
-// lambda 0.001: what loft-repair does without parameters): CGAL leaves unshared Steiner points on
-// lines, and curves cross the lines on edges split by them. Their function values are the
-// interpolation between the shared vertices around them, and the crossings on the split edges
-// are the common points, so the agreement is exact there too.
+// lambda 0.001: what loft-repair does without parameters). The CGAL adapter leaves unshared
+// Steiner points on lines (the native triangulator: none, all shared in the sharing rounds,
+// measured 2026-12-17), and curves cross the lines on edges split by them. Their function values
+// are the interpolation between the shared vertices around them, and the crossings on the split
+// edges are the common points, so the agreement is exact there too.
 TEST_CASE("repair: newliver at relative sizes agrees exactly on its lines",
           "[repair][pipeline][data][agree]") {
   const std::string file = loft_test::shipped_contour("newliver");
@@ -685,7 +686,7 @@ TEST_CASE("repair: newliver at relative sizes agrees exactly on its lines",
   repair.compute(net, p);
   const auto& s = repair.stats();
   CHECK(s.inconsistent_after == 0);
-  CHECK(s.unshared_line_points > 0);
+  WARN("newliver at relative sizes: " << s.unshared_line_points << " unshared line points");
   const auto steiner = loft::line_steiner_points(repair.discretization());
   int on_lines = 0;
   for (const auto& plane : steiner)
@@ -730,7 +731,7 @@ TEST_CASE("repair: step and area relative to the input's size", "[repair][pipeli
                   loft::InvalidInput);
 }
 
-// Bermano with no parameter but the defaults (relative sizes, lambda 0.001, the CGAL quality
+// Bermano with no parameter but the defaults (relative sizes, lambda 0.001, the quality
 // bound 0.125), as `loft-repair -i Bermano.contour -o out.contour` runs it: consistent, exact on
 // the lines.
 TEST_CASE("repair: shipped Bermano data at the default parameters", "[repair][pipeline][data]") {
