@@ -21,13 +21,21 @@
 TEST_CASE("cgal cross-check: the same PSLGs", "[repair][cgal]") {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const int n = 40 + 20 * int(seed), ns = 4 * int(seed);
-    const auto P = loft_test::tri_random_points(n, seed + 50);
+    // random points and segments inside a square whose sides are segments too: CGAL's mesher
+    // refines only inside a region bounded by constraints, the native one the whole hull
+    auto P = loft_test::tri_random_points(n, seed + 50);
+    P.conservativeResize(n + 4, 2);
+    P.row(n) << -0.1, -0.1;
+    P.row(n + 1) << 1.1, -0.1;
+    P.row(n + 2) << 1.1, 1.1;
+    P.row(n + 3) << -0.1, 1.1;
     std::mt19937 rng(seed);
-    loft_test::TriSegs S(ns, 2);
+    loft_test::TriSegs S(ns + 4, 2);
     for (int s = 0; s < ns; ++s) {
       const int a = int(rng() % unsigned(n));
       S.row(s) << a, (a + 1 + int(rng() % unsigned(n - 1))) % n;
     }
+    for (int k = 0; k < 4; ++k) S.row(ns + k) << n + k, n + (k + 1) % 4;
     for (double area : {0.0, 0.002, 0.0005}) {
       INFO("seed " << seed << " area " << area);
       const auto N = loft::NativeTriangulator{}(P, S, area);

@@ -579,8 +579,23 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
     int bad = -1;
     const auto topo = topology_of(repair.discretization(), cf.labels, repair.stats().labels, bad);
     CHECK(bad == 0);
-    if (s.verdict == loft::SiteVerdict::NotForced)
-      for (std::size_t k = 0; k < topo.size(); ++k) CHECK(topo[k] == a.topology_before(int(k)));
+    // not forced: the site itself keeps its input topology, and every (plane, label) whose
+    // recomputed topology differs from the input's is one the counterfactual lists as changed,
+    // none of them new (with the native mesh the repair's other change can stay: measured
+    // 2026-12-17; with the CGAL mesh it went away too)
+    if (s.verdict == loft::SiteVerdict::NotForced) {
+      CHECK(cf.new_changes.empty());
+      for (std::size_t k = 0; k < topo.size(); ++k) {
+        const auto sig = topo[k].signature(), before = a.topology_before(int(k)).signature();
+        for (std::size_t l = 0; l < sig.size() && l < before.size(); ++l) {
+          if (sig[l] == before[l]) continue;
+          const std::pair<int, int> pl{int(k), int(l)};
+          INFO("plane " << k << " label " << l << " changes in the counterfactual");
+          CHECK(std::find(cf.changed.begin(), cf.changed.end(), pl) != cf.changed.end());
+          CHECK_FALSE((int(k) == s.plane && int(l) == s.label));
+        }
+      }
+    }
     if (s.verdict == loft::SiteVerdict::Forced) CHECK_FALSE(cf.new_changes.empty());
     // keeping the site with a smooth g: when the analysis finds no topology change on any plane,
     // the curves of that repair (PL interface, faired, as the repair's output) say the same
