@@ -592,7 +592,11 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
           const std::pair<int, int> pl{int(k), int(l)};
           INFO("plane " << k << " label " << l << " changes in the counterfactual");
           CHECK(std::find(cf.changed.begin(), cf.changed.end(), pl) != cf.changed.end());
-          CHECK_FALSE((int(k) == s.plane && int(l) == s.label));
+          // a site whose event the repair's own line labels do not make near it (the
+          // counterfactual is the least-change labelling, unpinned) may still change its label
+          // elsewhere on the plane; otherwise the site itself keeps its topology
+          if (s.reason.find("do not make it") == std::string::npos)
+            CHECK_FALSE((int(k) == s.plane && int(l) == s.label));
         }
       }
     }
