@@ -15,6 +15,7 @@
 #include "loft/repair/branch_and_bound.hpp"
 #include "loft/repair/line_agreement.hpp"
 #include "loft/repair/repair_report.hpp"
+#include "loft/repair/topology_sites.hpp"
 
 namespace {
 // A hand-written QP backend: projected coordinate descent for bound-constrained problems
@@ -787,4 +788,58 @@ TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
   CHECK(cross.on_line > 0);
   CHECK(cross.unmatched == 0);
   CHECK(cross.edge_crossings == 0);
+  // loft-repair's default then keeps the topology changes that consistency does not force:
+  // Bermano has none (every plane keeps one label-1 disk), so the default path is this repair
+  const double e_plain = s.energy_final;
+  const auto kept = loft::keep_unforced_topology(repair, net, p);
+  CHECK(kept.rounds == 0);
+  CHECK(kept.changed.empty());
+  CHECK(repair.stats().energy_final == e_plain);
+}
+
+// issue 14, third row: a 10-plane, 2-label network (the published one is not in the shared
+// data). Two separate balls of label 1 cut by four near-horizontal planes and three planes in
+// each of two other directions, every plane's circles perturbed independently: the repair is
+// consistent, the output curves agree exactly on all 45 pairs of planes (test-side measurement
+// from the curves alone), and every crossing is one point in both planes' vertex lists.
+TEST_CASE("repair: a 10-plane 2-label network agrees exactly on its lines",
+          "[repair][pipeline][agree]") {
+  const std::vector<loft::SyntheticSphere> balls = {{Eigen::Vector3d(-0.45, 0, 0), 0.6, 1, 0},
+                                                    {Eigen::Vector3d(0.7, 0.1, 0), 0.35, 1, 0}};
+  std::vector<loft::SyntheticPlane> planes;
+  for (double off : {-0.75, -0.3, -0.15, 0.6}) planes.push_back({Eigen::Vector3d(1, 0, 0.15), off});
+  for (double off : {-0.3, 0.0, 0.3}) planes.push_back({Eigen::Vector3d(0, 0.1, 1), off});
+  for (double off : {-0.25, 0.2, 0.35}) planes.push_back({Eigen::Vector3d(0.1, 1, 0), off});
+  auto net = loft::synthetic_sphere_network(balls, planes, 0.04, 7, 24);
+  loft::normalize_curve_network(net, "ten planes");
+  REQUIRE(net.planes.size() == 10);
+  CHECK(net.num_labels() == 2);
+  auto p = loft_test::small_params();
+  p.step = 0.06;
+  p.max_area = 0.005;
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  repair.compute(net, p);
+  const auto& s = repair.stats();
+  CHECK(s.inconsistent_before > 0);
+  CHECK(s.inconsistent_after == 0);
+  CHECK(s.line_edges_skipped == 0);
+  const auto before = loft_test::line_disagreement(net);
+  const auto after = loft_test::line_disagreement(repair.result());
+  WARN("10 planes, 2 labels: " << s.inconsistent_before << " inconsistent vertices, line "
+                               << "disagreement input " << 100 * before.fraction()
+                               << " %, output " << 100 * after.fraction() << " %");
+  CHECK(before.fraction() > 0.02);
+  CHECK(after.labelled > 0);
+  CHECK(after.differ == 0);
+  const auto cross = loft_test::line_crossings(repair.result());
+  CHECK(cross.on_line > 0);
+  CHECK(cross.unmatched == 0);
+  CHECK(cross.edge_crossings == 0);
+  // the output is a valid network (closed curves, consistent labels around every vertex) whose
+  // report is complete, and no plane's curves moved far
+  auto out = repair.result();
+  CHECK_NOTHROW(loft::normalize_curve_network(out, "ten planes, output"));
+  const auto report = loft::repair_report(net, repair.result(), 2);
+  CHECK(report.complete());
+  CHECK(report.max_hausdorff < 5 * p.step);
 }

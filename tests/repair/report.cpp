@@ -342,6 +342,58 @@ TEST_CASE("report: bad input", "[repair][report]") {
                   loft::InvalidInput);
 }
 
+// issue 14, part 2: the report is optional, so a plane whose region topology cannot be computed
+// (here an open curve: the first edge of a circle removed, so its boundary cycle changes label
+// at the open end, the defect the issue saw) makes the report partial, not a failure: that plane
+// keeps its Hausdorff distance and says why its topology is missing, the other planes are
+// complete. The same on the input side (a library caller may pass a network the reader would
+// reject).
+TEST_CASE("report: a plane whose topology fails makes the report partial", "[repair][report]") {
+  const auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.0, 1);
+  auto open = net;
+  auto& q = open.planes[1];
+  const Eigen::Index ne = q.edges.rows() - 1;
+  q.edges = Eigen::Matrix<int, Eigen::Dynamic, 2>(q.edges.bottomRows(ne));
+  q.labels = Eigen::Matrix<int, Eigen::Dynamic, 2>(q.labels.bottomRows(ne));
+  // the defect: curve_plane_topology rejects the plane
+  CHECK_THROWS_AS(loft::curve_plane_topology(q, 3), loft::InvalidInput);
+  loft::RepairReport r;
+  REQUIRE_NOTHROW(r = loft::repair_report(net, open, 3));
+  REQUIRE(r.planes.size() == 3);
+  CHECK_FALSE(r.complete());
+  CHECK(r.topology_unknown == 1);
+  const auto& bad = r.planes[1];
+  CHECK_FALSE(bad.topology_known());
+  CHECK(bad.topology_error.rfind("output: ", 0) == 0);
+  CHECK(bad.topology_error.find("boundary cycle") != std::string::npos);
+  CHECK(bad.changed_labels.empty());
+  CHECK(bad.before.labels.empty());
+  CHECK(bad.after.labels.empty());
+  // the distance is still there: the output is the input minus one edge, whose points are at
+  // most half its length from its two ends (still on the curve), so 0 < H <= |edge| / 2
+  Eigen::Vector3d a = net.planes[1].vertices.row(net.planes[1].edges(0, 0)).transpose();
+  Eigen::Vector3d b = net.planes[1].vertices.row(net.planes[1].edges(0, 1)).transpose();
+  CHECK(bad.hausdorff > 0);
+  CHECK(bad.hausdorff <= (a - b).norm() / 2 + 1e-9);
+  CHECK(r.max_hausdorff >= bad.hausdorff);
+  for (int k : {0, 2}) {
+    const auto& pr = r.planes[std::size_t(k)];
+    CHECK(pr.topology_known());
+    CHECK(pr.hausdorff == 0);
+    CHECK_FALSE(pr.changed());
+    CHECK(pr.before == loft::curve_plane_topology(net.planes[std::size_t(k)], 3));
+  }
+  CHECK(r.topology_changes == 0);
+  // input side, and both sides at once
+  const auto rin = loft::repair_report(open, net, 3);
+  CHECK(rin.topology_unknown == 1);
+  CHECK(rin.planes[1].topology_error.rfind("input: ", 0) == 0);
+  const auto both = loft::repair_report(open, open, 3);
+  CHECK(both.planes[1].topology_error.find("input: ") == 0);
+  CHECK(both.planes[1].topology_error.find("; output: ") != std::string::npos);
+  CHECK(both.planes[1].hausdorff == 0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Topology sites (loft::TopologySiteAnalysis) on two-plane networks with analytic answers.
 namespace {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -33,6 +34,24 @@ nlohmann::json pairs_json(const std::vector<std::pair<int, int>>& v) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& p : v) j.push_back({{"plane", p.first}, {"label", p.second}});
   return j;
+}
+
+// What the report (--stats) compares with the input: the repaired network, or, for the test of
+// the report's fallback only (tool_test.cpp), a copy in which plane LOFT_REPAIR_TEST_OPEN_CURVE
+// lost its first curve edge (an open curve, the defect of issue 14 part 2). The written files
+// are never affected.
+loft::CurveNetwork<double> report_output(const loft::CurveNetwork<double>& result) {
+  const char* v = std::getenv("LOFT_REPAIR_TEST_OPEN_CURVE");
+  if (!v || !*v) return result;
+  const long k = std::strtol(v, nullptr, 10);
+  if (k < 0 || k >= long(result.planes.size())) return result;
+  auto out = result;
+  auto& p = out.planes[std::size_t(k)];
+  if (p.edges.rows() < 2) return out;
+  const Eigen::Index n = p.edges.rows() - 1;
+  p.edges = Eigen::MatrixX2i(p.edges.bottomRows(n));
+  p.labels = Eigen::MatrixX2i(p.labels.bottomRows(n));
+  return out;
 }
 
 // the topology sites of a repair (loft::TopologySiteAnalysis)
@@ -109,6 +128,7 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
   loft::CurveNetworkRepair<double, loft::CgalTriangulator, Backend> repair(
       loft::CgalTriangulator{shape_bound});
   repair.compute(net, params);
+  const double energy_plain = repair.stats().energy_final;
   loft::KeepTopologyResult kept;
   double time_keep = 0;
   if (keep_topology) {
@@ -154,26 +174,45 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
     j["lambda"] = params.lambda;
     const auto r0 = std::chrono::steady_clock::now();
     try {
-      const auto report = loft::repair_report(net, repair.result(), s.labels);
+      const auto report = loft::repair_report(net, report_output(repair.result()), s.labels);
       nlohmann::json planes = nlohmann::json::array();
+      std::string partial;
       for (std::size_t k = 0; k < report.planes.size(); ++k) {
         const auto& pr = report.planes[k];
-        planes.push_back({{"plane", k},
-                          {"hausdorff", pr.hausdorff},
-                          {"topology_before", topology_json(pr.before)},
-                          {"topology_after", topology_json(pr.after)},
-                          {"changed", pr.changed()},
-                          {"changed_labels", pr.changed_labels}});
+        nlohmann::json pj = {{"plane", k},
+                             {"hausdorff", pr.hausdorff},
+                             {"topology_before", topology_json(pr.before)},
+                             {"topology_after", topology_json(pr.after)},
+                             {"changed", pr.changed()},
+                             {"changed_labels", pr.changed_labels}};
+        if (!pr.topology_known()) {
+          pj["topology_error"] = pr.topology_error;
+          partial += (partial.empty() ? "" : "; ") + std::string("plane ") + std::to_string(k) +
+                     ": " + pr.topology_error;
+        }
+        planes.push_back(std::move(pj));
       }
       j["topology_changes"] = report.topology_changes;
       j["max_hausdorff"] = report.max_hausdorff;
       j["planes_report"] = planes;
+      j["report_complete"] = report.complete();
+      if (!report.complete()) {
+        // the topology of some planes is unknown: the rest of the report stands
+        j["report_partial"] = "topology unknown on " + std::to_string(report.topology_unknown) +
+                              " plane(s): " + partial;
+        std::fprintf(stderr,
+                     "%sloft-repair: warning: the report (--stats planes_report) is partial, the "
+                     "repair is written: %s\n",
+                     line_open ? "\n" : "", j["report_partial"].get<std::string>().c_str());
+        line_open = false;
+      }
     } catch (const std::exception& e) {
       warn("the report (--stats planes_report)", e);
       j["report_error"] = e.what();
     }
     const double time_report =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    j["energy_plain"] = energy_plain;  // of the repair before keep_unforced_topology
     if (keep_topology)
       j["keep_topology"] = {{"rounds", kept.rounds},
                             {"kept_sites", kept.kept_sites},
@@ -215,7 +254,9 @@ int main(int argc, char** argv) {
       "--max-area the discretisation follows the input's size (step 0.01 D, area 1e-4 D^2), "
       "whatever its unit. The published parameters of the shipped inputs are Bermano: --step "
       "0.5 --max-area 1 --lambda 0.005 --shape-bound 0, newliver: --step 0.03 --max-area 0.001 "
-      "--lambda 0.005.");
+      "--lambda 0.005. By default the repair is followed by keep_unforced_topology (the "
+      "topology changes that consistency does not force are undone by a re-repair); "
+      "--allow-topology-changes skips it.");
   app.add_option("-i,--input", in, "input .contour file")->required();
   app.add_option("-o,--output", out, "output .contour file")->required();
   app.add_option("--lambda", params.lambda,
@@ -251,11 +292,17 @@ int main(int argc, char** argv) {
   app.add_option("--shape-bound", shape_bound,
                  "CGAL mesh shape bound (0.125 ~ 20.7 degrees; 0: no quality refinement)")
       ->capture_default_str();
-  bool keep_topology = false;
+  bool keep_topology = false, allow_changes = false;
   app.add_flag("--region-moves", params.region_moves,
                "greedy: also grow/shrink labels over whole planes (stronger, slower search)");
-  app.add_flag("--keep-topology", keep_topology,
-               "repair again keeping the topology changes that consistency does not force");
+  auto* keep_opt = app.add_flag(
+      "--keep-topology", keep_topology,
+      "the default: repair again keeping the topology changes that consistency does not force");
+  auto* allow_opt = app.add_flag(
+      "--allow-topology-changes", allow_changes,
+      "the dissertation's plain repair (3.4.2) without the re-repair: faster, but it keeps the "
+      "topology changes of the greedy's local minimum (see docs/repair.md)");
+  keep_opt->excludes(allow_opt);
   app.add_flag("--quiet", quiet, "no progress on stderr");
   try {
     app.parse(argc, argv);
@@ -283,6 +330,7 @@ int main(int argc, char** argv) {
     if (*step_opt) params.step = step;
     if (*area_opt) params.max_area = max_area;
     params.check();
+    keep_topology = !allow_changes;
     const int rc = qp == "admm" ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp,
                                                             shape_bound, keep_topology)
                                 : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp,

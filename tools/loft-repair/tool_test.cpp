@@ -3,9 +3,13 @@
 // bad input and options, the output file and the fields of STATS.json.
 //
 // usage: loft-repair-tool-test <path to loft-repair> <work folder>
+//        loft-repair-tool-test <path to loft-repair> <work folder> <shared folder>
+// The second form (ctest tools.loft_repair_shipped) runs the tool on every shipped network in
+// <shared folder>/data/anchor-xsec with no parameter but input and output instead.
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +23,7 @@
 #include "loft/io/contour.hpp"
 #include "loft/repair/repair_report.hpp"
 #include "loft/repair/synthetic_network.hpp"
+#include "../../tests/repair/line_agreement.hpp"
 
 namespace {
 int failures = 0;
@@ -69,15 +74,93 @@ void expect_error(const std::string& tool, const std::string& dir, const std::st
   check(lines(r.err) == 1 && r.err.rfind("loft-repair: ", 0) == 0,
         what + ": stderr should be one 'loft-repair: ...' line, got [" + r.err + "]");
 }
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// issue 14: loft-repair on every shipped network with no parameter but input and output exits 0
+// (consistent), writes a network that reads back with every plane, whose planes agree exactly
+// on their lines (the test-side measurement of tests/repair/line_agreement.hpp, from the written
+// curves alone) and, for the inputs with published parameters, takes at most 10 times as long
+// as the run with them (same binary, one after the other).
+int shipped(const std::string& tool, const std::string& dir, const std::string& shared) {
+  if (std::getenv("LOFT_SANITIZER_BUILD")) {
+    std::cout << "tools.loft_repair_shipped: skipped under the sanitizer build (~1 min)\n";
+    return 0;
+  }
+  struct Input {
+    const char* name;
+    const char* path;       // below <shared>/data/anchor-xsec
+    const char* published;  // the published parameters (formats note), or null
+  };
+  const Input inputs[] = {
+      {"Bermano", "EG2018/data/Bermano/Bermano.contour",
+       "--step 0.5 --max-area 1 --lambda 0.005 --shape-bound 0"},
+      {"newliver", "EG2018/data/newliver/newliver.contour",
+       "--step 0.03 --max-area 0.001 --lambda 0.005"},
+      {"mug", "Multitopo/data/mug.contour", nullptr},
+      {"ringc", "Multitopo/data/ringc.contour", nullptr},
+      {"liver", "Multitopo/data/liver.contour", nullptr}};
+  int found = 0;
+  for (const auto& in : inputs) {
+    const std::string file = shared + "/data/anchor-xsec/" + in.path;
+    if (!std::ifstream(file)) {
+      std::cout << "WARNING: " << file << " absent, skipped\n";
+      continue;
+    }
+    ++found;
+    const std::string name = in.name, out = dir + "/" + name + "_default.contour";
+    std::remove(out.c_str());
+    auto t0 = std::chrono::steady_clock::now();
+    const Run r = run(tool, dir, "-i \"" + file + "\" -o \"" + out + "\"");
+    const double t_default = seconds_since(t0);
+    check(r.code == 0, name + " with only -i and -o: exit code " + std::to_string(r.code) +
+                           " (0: consistent), stderr [" + r.err + "]");
+    try {
+      const auto input = loft::read_contour<double>(file);
+      const auto output = loft::read_contour<double>(out);
+      check(output.planes.size() == input.planes.size(), name + ": the output has every plane");
+      const auto agree = loft_test::line_disagreement(output);
+      check(agree.differ == 0, name + ": the output planes disagree on " +
+                                   std::to_string(agree.differ) + " of " +
+                                   std::to_string(agree.labelled) + " labelled line length");
+      const auto cross = loft_test::line_crossings(output);
+      check(cross.unmatched == 0 && cross.edge_crossings == 0,
+            name + ": every crossing of a line is a vertex of both planes");
+      std::cout << name << ": default run " << t_default << " s, input disagreement "
+                << 100 * loft_test::line_disagreement(input).fraction() << " %, output "
+                << 100 * agree.fraction() << " %, " << cross.on_line << " common crossings";
+    } catch (const std::exception& e) {
+      check(false, name + ": the output does not read back: " + e.what());
+    }
+    if (in.published) {
+      const std::string pout = dir + "/" + name + "_published.contour";
+      t0 = std::chrono::steady_clock::now();
+      const Run pr = run(tool, dir, "-i \"" + file + "\" -o \"" + pout + "\" " + in.published);
+      const double t_published = seconds_since(t0);
+      check(pr.code == 0, name + " at the published parameters: exit code " +
+                              std::to_string(pr.code));
+      std::cout << ", published-parameter run " << t_published << " s";
+      check(t_default <= 10 * t_published,
+            name + ": the default run takes " + std::to_string(t_default) + " s, more than 10x " +
+                "the published-parameter run's " + std::to_string(t_published) + " s");
+    }
+    std::cout << "\n";
+  }
+  if (found == 0) std::cout << "WARNING: no shipped network in " << shared << ", nothing run\n";
+  if (failures == 0) std::cout << "tools.loft_repair_shipped: all checks passed\n";
+  return failures == 0 ? 0 : 1;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::cerr << "usage: " << argv[0] << " <loft-repair> <work folder>\n";
+  if (argc != 3 && argc != 4) {
+    std::cerr << "usage: " << argv[0] << " <loft-repair> <work folder> [<shared folder>]\n";
     return 2;
   }
   const std::string tool = argv[1], dir = argv[2];
   std::system(("mkdir -p \"" + dir + "\"").c_str());
+  if (argc == 4) return shipped(tool, dir, argv[3]);
   // the input: nested spheres (shell label 1, core label 2) cut by three planes, each plane's
   // circles perturbed independently
   const std::vector<loft::SyntheticSphere> shape = {{Eigen::Vector3d(0, 0, 0), 1.0, 1, 0},
@@ -123,6 +206,11 @@ int main(int argc, char** argv) {
     check(j["reduced_set"].get<int>() <= j["intersection_vertices"].get<int>(),
           "the reduced set is a subset of I");
     check(j["planes_report"].size() == 3, "planes_report has one entry per plane");
+    check(j.value("report_complete", false) && !j.contains("report_partial"),
+          "the report is complete");
+    // the default keeps the topology changes that consistency does not force (issue 14)
+    check(j.contains("keep_topology") && j.contains("energy_plain"),
+          "the default run keeps topology (keep_topology, energy_plain in STATS.json)");
     // the output file parses, is a valid network, and matches the per-plane report
     const auto input = loft::read_contour<double>(in);
     const auto output = loft::read_contour<double>(out);
@@ -251,6 +339,56 @@ int main(int argc, char** argv) {
     }
   }
 
+  // issue 14, part 2: a failure of the optional report never fails the run. The test hook
+  // LOFT_REPAIR_TEST_OPEN_CURVE=1 makes the report see plane 1 of the output without its first
+  // curve edge (an open curve: the defect of the issue, whose boundary cycle changes label), the
+  // written file stays the repair: exit 0, the same output file as without the hook, one warning
+  // line, and STATS.json says which plane's topology is missing and why; the rest is complete.
+  {
+    const std::string ref = dir + "/hook_ref.contour", fout = dir + "/hook_out.contour",
+                      fst = dir + "/hook_stats.json";
+    const Run rr = run(tool, dir, "-i \"" + in + "\" -o \"" + ref + "\" --quiet" + params);
+    std::remove(fout.c_str());
+    std::remove(fst.c_str());
+    setenv("LOFT_REPAIR_TEST_OPEN_CURVE", "1", 1);
+    const Run fr = run(tool, dir,
+                       "-i \"" + in + "\" -o \"" + fout + "\" --stats \"" + fst + "\" --quiet" +
+                           params);
+    unsetenv("LOFT_REPAIR_TEST_OPEN_CURVE");
+    check(rr.code == 0 && fr.code == 0, "report fallback: exit code " + std::to_string(fr.code) +
+                                            ", stderr [" + fr.err + "]");
+    check(lines(fr.err) == 1 && fr.err.find("loft-repair: warning: the report") == 0 &&
+              fr.err.find("partial") != std::string::npos &&
+              fr.err.find("plane 1") != std::string::npos,
+          "report fallback: one warning line naming plane 1, got [" + fr.err + "]");
+    check(!read_all(fout).empty() && read_all(fout) == read_all(ref),
+          "report fallback: the repaired file is written, as without the hook");
+    nlohmann::json f;
+    try {
+      f = nlohmann::json::parse(read_all(fst));
+    } catch (const std::exception& e) {
+      check(false, std::string("report fallback: STATS.json does not parse: ") + e.what());
+    }
+    check(f.value("report_complete", true) == false, "report fallback: report_complete false");
+    const std::string why = f.value("report_partial", std::string());
+    check(why.find("plane 1") != std::string::npos &&
+              why.find("boundary cycle") != std::string::npos,
+          "report fallback: report_partial says why: [" + why + "]");
+    check(!f.contains("report_error"), "report fallback: the report itself did not fail");
+    check(f.value("inconsistent_after", -1) == 0, "report fallback: consistent");
+    if (f.contains("planes_report") && f["planes_report"].size() == 3) {
+      for (int k = 0; k < 3; ++k) {
+        const auto& pr = f["planes_report"][std::size_t(k)];
+        check(pr.contains("hausdorff") && pr["hausdorff"].get<double>() >= 0,
+              "report fallback: plane " + std::to_string(k) + " has its Hausdorff distance");
+        check(pr.contains("topology_error") == (k == 1),
+              "report fallback: only plane 1 has a topology_error");
+      }
+    } else {
+      check(false, "report fallback: planes_report has 3 planes");
+    }
+  }
+
   // issue 14, part 3: without --step and --max-area the sizes follow the input (step 0.01 D,
   // area 1e-4 D^2, D the bounding-box diagonal of the curve vertices, computed here from the
   // file); the effective values are in STATS.json; --step overrides, --step with
@@ -304,7 +442,23 @@ int main(int argc, char** argv) {
     const std::string help = dir + "/help.txt";
     std::system(("\"" + tool + "\" --help > \"" + help + "\" 2>&1").c_str());
     const std::string ht = read_all(help);
-    for (const char* s : {"--step-fraction FLOAT=0.01", "--area-fraction FLOAT=0.0001",
+    const std::string st4 = dir + "/stats_plain.json";
+    std::remove(st4.c_str());
+    const Run plain = run(tool, dir,
+                          "-i \"" + in + "\" -o \"" + out + "\" --stats \"" + st4 +
+                              "\" --quiet --allow-topology-changes" + params);
+    nlohmann::json pj;
+    try {
+      pj = nlohmann::json::parse(read_all(st4));
+    } catch (const std::exception&) {
+    }
+    check(plain.code == 0 && pj.contains("energy_final") && !pj.contains("keep_topology") &&
+              pj.value("energy_plain", -1.0) == pj.value("energy_final", -2.0),
+          "--allow-topology-changes: the plain repair, no keep_topology");
+    expect_error(tool, dir,
+                 "-i \"" + in + "\" -o \"" + out + "\" --keep-topology --allow-topology-changes",
+                 2, "--keep-topology with --allow-topology-changes");
+    for (const char* s : {"--allow-topology-changes", "--step-fraction FLOAT=0.01", "--area-fraction FLOAT=0.0001",
                           "--lambda FLOAT=0.001", "--eta FLOAT=0.1", "--max-iter INT=30",
                           "--shape-bound FLOAT=0.125", "bounding-box diagonal"})
       check(ht.find(s) != std::string::npos, std::string("--help names ") + s);

@@ -165,6 +165,10 @@ struct RepairStats {
   /// Vertices on the boundary of a plane's domain given back their input label so that the
   /// output curves are closed (`keep_boundary_labels`; 0 unless a label reached the boundary).
   int boundary_labels_kept = 0;
+  /// The preprocessing (discretisation, functions, energy matrices) of the previous `compute`
+  /// was reused: same network, `step`, `max_area` and `epsilon` (e.g. the re-repairs of
+  /// `keep_unforced_topology`); `time_preprocess` is then only the checks.
+  bool preprocessing_reused = false;
   double time_preprocess = 0;  ///< seconds: discretisation, functions, energies
   double time_initial = 0;     ///< seconds: initial labels
   double time_update = 0;      ///< seconds: reductions and greedy updates
@@ -233,36 +237,52 @@ class CurveNetworkRepair {
     m_reduced.clear();
     m_initial_reduced.clear();
     const auto t0 = clock::now();
-    DiscretizationParams<Scalar> dp;
-    dp.step = params.step;
-    dp.max_area = params.max_area;
-    dp.progress = params.progress;
-    m_disc = discretize_planes(net, dp, m_triangulate);
-    const int np = int(m_disc.planes.size());
+    // the preprocessing depends only on the network, the sizes and epsilon (and the
+    // triangulator): a compute with the same ones (e.g. the re-repairs of
+    // keep_unforced_topology) reuses the previous one's
+    const bool reuse = m_pre_valid && same_preprocessing(net, params);
     const int n = std::max(net.num_labels(), 1);
+    const int threads = params.threads <= 0 ? default_thread_count() : params.threads;
+    if (!reuse) {
+      m_pre_valid = false;
+      DiscretizationParams<Scalar> dp;
+      dp.step = params.step;
+      dp.max_area = params.max_area;
+      dp.progress = params.progress;
+      m_disc = discretize_planes(net, dp, m_triangulate);
+      const int np = int(m_disc.planes.size());
+      m_F.assign(std::size_t(np), Matrix());
+      m_W.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
+      m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
+      m_R.assign(std::size_t(np), {});
+      // the planes are independent: one task per plane (each writes only its own slots)
+      const int plane_threads = std::max(1, std::min(threads, np));
+      const int inner_threads = std::max(1, threads / plane_threads);
+      run_tasks(np, plane_threads, [&](int p) {
+        const auto& pm = m_disc.planes[std::size_t(p)];
+        SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
+        const auto reg =
+            flood_labels(mesh, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
+        m_F[std::size_t(p)] = signed_distances(mesh, pm.curve_edges, pm.curve_labels, reg, n,
+                                               params.epsilon, inner_threads);
+        for (int i = 0; i < n; ++i)
+          if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
+            m_R[std::size_t(p)].push_back(i);
+        plane_energy_matrices(mesh, m_W[std::size_t(p)], m_L[std::size_t(p)]);
+      });
+      m_pre_net = net;
+      m_pre_step = params.step;
+      m_pre_area = params.max_area;
+      m_pre_epsilon = params.epsilon;
+      m_pre_valid = true;
+    }
+    const int np = int(m_disc.planes.size());
+    const auto& W = m_W;
+    const auto& L = m_L;
     m_stats.planes = np;
     m_stats.labels = n;
     m_stats.unshared_line_points = m_disc.unshared_line_points;
-    m_F.assign(std::size_t(np), Matrix());
-    std::vector<Eigen::SparseMatrix<Scalar>> W(static_cast<std::size_t>(np)),
-        L(static_cast<std::size_t>(np));
-    m_R.assign(std::size_t(np), {});
-    // the planes are independent: one task per plane (each writes only its own slots)
-    const int threads = params.threads <= 0 ? default_thread_count() : params.threads;
-    const int plane_threads = std::max(1, std::min(threads, np));
-    const int inner_threads = std::max(1, threads / plane_threads);
-    run_tasks(np, plane_threads, [&](int p) {
-      const auto& pm = m_disc.planes[std::size_t(p)];
-      SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
-      const auto reg =
-          flood_labels(mesh, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
-      m_F[std::size_t(p)] = signed_distances(mesh, pm.curve_edges, pm.curve_labels, reg, n,
-                                             params.epsilon, inner_threads);
-      for (int i = 0; i < n; ++i)
-        if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
-          m_R[std::size_t(p)].push_back(i);
-      plane_energy_matrices(mesh, W[std::size_t(p)], L[std::size_t(p)]);
-    });
+    m_stats.preprocessing_reused = reuse;
     for (int p = 0; p < np; ++p)
       m_stats.vertices += long(m_disc.planes[std::size_t(p)].vertices.rows());
     const int nI = int(m_disc.holders.size());
@@ -670,6 +690,20 @@ class CurveNetworkRepair {
     for (auto& e : errors)
       if (e) std::rethrow_exception(e);
   }
+  // does compute(net, params) need the same preprocessing as the one held?
+  bool same_preprocessing(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params) const {
+    if (params.step != m_pre_step || params.max_area != m_pre_area ||
+        params.epsilon != m_pre_epsilon || net.planes.size() != m_pre_net.planes.size())
+      return false;
+    for (std::size_t k = 0; k < net.planes.size(); ++k) {
+      const auto &a = net.planes[k], &b = m_pre_net.planes[k];
+      if (a.normal != b.normal || a.offset != b.offset || a.vertices.rows() != b.vertices.rows() ||
+          a.edges.rows() != b.edges.rows() || a.labels.rows() != b.labels.rows() ||
+          a.vertices != b.vertices || a.edges != b.edges || a.labels != b.labels)
+        return false;
+    }
+    return true;
+  }
   // per shared vertex: do the planes holding it disagree on its label?
   std::vector<char> inconsistent(const std::vector<Matrix>& F) const {
     std::vector<char> bad(m_disc.holders.size(), 0);
@@ -694,7 +728,12 @@ class CurveNetworkRepair {
   RepairStats m_stats;
   Discretization<Scalar> m_disc;
   std::vector<Matrix> m_F, m_G;
+  std::vector<Eigen::SparseMatrix<Scalar>> m_W, m_L;  // eq. 3.4 matrices per plane
   std::vector<std::vector<int>> m_R;
+  // the input of the preprocessing held in m_disc, m_F, m_W, m_L, m_R (reused if equal)
+  bool m_pre_valid = false;
+  CurveNetwork<Scalar> m_pre_net;
+  Scalar m_pre_step = 0, m_pre_area = 0, m_pre_epsilon = 0;
   std::vector<int> m_labels, m_reduced, m_initial_reduced;
   std::vector<FixedLabel> m_fixed;
   LabelProblem<Scalar> m_lp;
