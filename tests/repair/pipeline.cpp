@@ -826,8 +826,8 @@ TEST_CASE("repair: a 10-plane 2-label network agrees exactly on its lines",
   const auto before = loft_test::line_disagreement(net);
   const auto after = loft_test::line_disagreement(repair.result());
   WARN("10 planes, 2 labels: " << s.inconsistent_before << " inconsistent vertices, line "
-                               << "disagreement input " << 100 * before.fraction()
-                               << " %, output " << 100 * after.fraction() << " %");
+                               << "disagreement input " << 100 * before.fraction() << " %, output "
+                               << 100 * after.fraction() << " %");
   CHECK(before.fraction() > 0.02);
   CHECK(after.labelled > 0);
   CHECK(after.differ == 0);

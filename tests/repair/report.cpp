@@ -349,8 +349,22 @@ TEST_CASE("report: bad input", "[repair][report]") {
 // complete. The same on the input side (a library caller may pass a network the reader would
 // reject).
 TEST_CASE("report: a plane whose topology fails makes the report partial", "[repair][report]") {
-  const auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.0, 1);
-  auto open = net;
+  // input: the perturbed nested spheres; output: every plane's curves scaled by 1.02 about their
+  // centroid c (so 0 < H <= 0.02 max |v - c|; not the input itself: the certified distance
+  // between identical curves is slow), and plane 1 without its first edge
+  const auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.05, 1);
+  auto scaled = net;
+  std::vector<double> reach;
+  for (auto& p : scaled.planes) {
+    const Eigen::RowVector3d c = p.vertices.colwise().mean();
+    double r = 0;
+    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+      r = std::max(r, (p.vertices.row(i) - c).norm());
+      p.vertices.row(i) = c + 1.02 * (p.vertices.row(i) - c);
+    }
+    reach.push_back(0.02 * r);
+  }
+  auto open = scaled;
   auto& q = open.planes[1];
   const Eigen::Index ne = q.edges.rows() - 1;
   q.edges = Eigen::Matrix<int, Eigen::Dynamic, 2>(q.edges.bottomRows(ne));
@@ -367,31 +381,36 @@ TEST_CASE("report: a plane whose topology fails makes the report partial", "[rep
   CHECK(bad.topology_error.rfind("output: ", 0) == 0);
   CHECK(bad.topology_error.find("boundary cycle") != std::string::npos);
   CHECK(bad.changed_labels.empty());
-  CHECK(bad.before.labels.empty());
+  CHECK(bad.before == loft::curve_plane_topology(net.planes[1], 3));  // the side that worked
   CHECK(bad.after.labels.empty());
-  // the distance is still there: the output is the input minus one edge, whose points are at
-  // most half its length from its two ends (still on the curve), so 0 < H <= |edge| / 2
-  Eigen::Vector3d a = net.planes[1].vertices.row(net.planes[1].edges(0, 0)).transpose();
-  Eigen::Vector3d b = net.planes[1].vertices.row(net.planes[1].edges(0, 1)).transpose();
+  // the distance is still there: the removed edge's points are within half its length of its
+  // two ends, which are still on the curve
+  const Eigen::RowVector3d a = scaled.planes[1].vertices.row(scaled.planes[1].edges(0, 0));
+  const Eigen::RowVector3d b = scaled.planes[1].vertices.row(scaled.planes[1].edges(0, 1));
   CHECK(bad.hausdorff > 0);
-  CHECK(bad.hausdorff <= (a - b).norm() / 2 + 1e-9);
+  CHECK(bad.hausdorff <= reach[1] + (a - b).norm() / 2 + 1e-9);
   CHECK(r.max_hausdorff >= bad.hausdorff);
   for (int k : {0, 2}) {
     const auto& pr = r.planes[std::size_t(k)];
     CHECK(pr.topology_known());
-    CHECK(pr.hausdorff == 0);
-    CHECK_FALSE(pr.changed());
+    CHECK(pr.hausdorff > 0);
+    CHECK(pr.hausdorff <= reach[std::size_t(k)] + 1e-9);
+    CHECK_FALSE(pr.changed());  // scaling keeps the topology
     CHECK(pr.before == loft::curve_plane_topology(net.planes[std::size_t(k)], 3));
   }
   CHECK(r.topology_changes == 0);
-  // input side, and both sides at once
+  // the input side, and both sides at once
   const auto rin = loft::repair_report(open, net, 3);
   CHECK(rin.topology_unknown == 1);
   CHECK(rin.planes[1].topology_error.rfind("input: ", 0) == 0);
-  const auto both = loft::repair_report(open, open, 3);
+  CHECK(rin.planes[1].before.labels.empty());
+  auto open2 = net;
+  open2.planes[1] = open.planes[1];
+  open2.planes[1].vertices = net.planes[1].vertices;
+  const auto both = loft::repair_report(open2, open, 3);
+  CHECK(both.topology_unknown == 1);
   CHECK(both.planes[1].topology_error.find("input: ") == 0);
   CHECK(both.planes[1].topology_error.find("; output: ") != std::string::npos);
-  CHECK(both.planes[1].hausdorff == 0);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -19,11 +19,11 @@
 #include <sstream>
 #include <string>
 
+#include "../../tests/repair/line_agreement.hpp"
 #include "loft/curves/curve_distance.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair/repair_report.hpp"
 #include "loft/repair/synthetic_network.hpp"
-#include "../../tests/repair/line_agreement.hpp"
 
 namespace {
 int failures = 0;
@@ -93,14 +93,13 @@ int shipped(const std::string& tool, const std::string& dir, const std::string& 
     const char* path;       // below <shared>/data/anchor-xsec
     const char* published;  // the published parameters (formats note), or null
   };
-  const Input inputs[] = {
-      {"Bermano", "EG2018/data/Bermano/Bermano.contour",
-       "--step 0.5 --max-area 1 --lambda 0.005 --shape-bound 0"},
-      {"newliver", "EG2018/data/newliver/newliver.contour",
-       "--step 0.03 --max-area 0.001 --lambda 0.005"},
-      {"mug", "Multitopo/data/mug.contour", nullptr},
-      {"ringc", "Multitopo/data/ringc.contour", nullptr},
-      {"liver", "Multitopo/data/liver.contour", nullptr}};
+  const Input inputs[] = {{"Bermano", "EG2018/data/Bermano/Bermano.contour",
+                           "--step 0.5 --max-area 1 --lambda 0.005 --shape-bound 0"},
+                          {"newliver", "EG2018/data/newliver/newliver.contour",
+                           "--step 0.03 --max-area 0.001 --lambda 0.005"},
+                          {"mug", "Multitopo/data/mug.contour", nullptr},
+                          {"ringc", "Multitopo/data/ringc.contour", nullptr},
+                          {"liver", "Multitopo/data/liver.contour", nullptr}};
   int found = 0;
   for (const auto& in : inputs) {
     const std::string file = shared + "/data/anchor-xsec/" + in.path;
@@ -138,8 +137,8 @@ int shipped(const std::string& tool, const std::string& dir, const std::string& 
       t0 = std::chrono::steady_clock::now();
       const Run pr = run(tool, dir, "-i \"" + file + "\" -o \"" + pout + "\" " + in.published);
       const double t_published = seconds_since(t0);
-      check(pr.code == 0, name + " at the published parameters: exit code " +
-                              std::to_string(pr.code));
+      check(pr.code == 0,
+            name + " at the published parameters: exit code " + std::to_string(pr.code));
       std::cout << ", published-parameter run " << t_published << " s";
       check(t_default <= 10 * t_published,
             name + ": the default run takes " + std::to_string(t_default) + " s, more than 10x " +
@@ -299,7 +298,8 @@ int main(int argc, char** argv) {
 
   // issue 14, part 2: a network whose repair grows a label up to a plane's domain boundary (the
   // PL interface used to end there as an open curve, and --stats then failed after the output
-  // was written): the run with --stats succeeds, its report is complete, the output reads back
+  // was written): the run with --stats succeeds, its report is complete, the output reads back.
+  // The plain repair (--allow-topology-changes): the default undoes that growth (not forced).
   {
     const std::string bin = dir + "/boundary.contour", bout = dir + "/boundary_out.contour",
                       bst = dir + "/boundary_stats.json";
@@ -316,7 +316,8 @@ int main(int argc, char** argv) {
     std::remove(bst.c_str());
     const Run br = run(tool, dir,
                        "-i \"" + bin + "\" -o \"" + bout + "\" --stats \"" + bst +
-                           "\" --quiet --step 0.05 --max-area 0.005 --lambda 0.001 --threads 1");
+                           "\" --quiet --step 0.05 --max-area 0.005 --lambda 0.001 --threads 1 "
+                           "--allow-topology-changes");
     check(br.code == 0, "boundary network with --stats: exit code " + std::to_string(br.code) +
                             ", stderr [" + br.err + "]");
     check(br.err.empty(), "boundary network: no warning, got [" + br.err + "]");
@@ -351,12 +352,12 @@ int main(int argc, char** argv) {
     std::remove(fout.c_str());
     std::remove(fst.c_str());
     setenv("LOFT_REPAIR_TEST_OPEN_CURVE", "1", 1);
-    const Run fr = run(tool, dir,
-                       "-i \"" + in + "\" -o \"" + fout + "\" --stats \"" + fst + "\" --quiet" +
-                           params);
+    const Run fr =
+        run(tool, dir,
+            "-i \"" + in + "\" -o \"" + fout + "\" --stats \"" + fst + "\" --quiet" + params);
     unsetenv("LOFT_REPAIR_TEST_OPEN_CURVE");
-    check(rr.code == 0 && fr.code == 0, "report fallback: exit code " + std::to_string(fr.code) +
-                                            ", stderr [" + fr.err + "]");
+    check(rr.code == 0 && fr.code == 0,
+          "report fallback: exit code " + std::to_string(fr.code) + ", stderr [" + fr.err + "]");
     check(lines(fr.err) == 1 && fr.err.find("loft-repair: warning: the report") == 0 &&
               fr.err.find("partial") != std::string::npos &&
               fr.err.find("plane 1") != std::string::npos,
@@ -371,9 +372,9 @@ int main(int argc, char** argv) {
     }
     check(f.value("report_complete", true) == false, "report fallback: report_complete false");
     const std::string why = f.value("report_partial", std::string());
-    check(why.find("plane 1") != std::string::npos &&
-              why.find("boundary cycle") != std::string::npos,
-          "report fallback: report_partial says why: [" + why + "]");
+    check(
+        why.find("plane 1") != std::string::npos && why.find("boundary cycle") != std::string::npos,
+        "report fallback: report_partial says why: [" + why + "]");
     check(!f.contains("report_error"), "report fallback: the report itself did not fail");
     check(f.value("inconsistent_after", -1) == 0, "report fallback: consistent");
     if (f.contains("planes_report") && f["planes_report"].size() == 3) {
@@ -456,11 +457,12 @@ int main(int argc, char** argv) {
               pj.value("energy_plain", -1.0) == pj.value("energy_final", -2.0),
           "--allow-topology-changes: the plain repair, no keep_topology");
     expect_error(tool, dir,
-                 "-i \"" + in + "\" -o \"" + out + "\" --keep-topology --allow-topology-changes",
-                 2, "--keep-topology with --allow-topology-changes");
-    for (const char* s : {"--allow-topology-changes", "--step-fraction FLOAT=0.01", "--area-fraction FLOAT=0.0001",
-                          "--lambda FLOAT=0.001", "--eta FLOAT=0.1", "--max-iter INT=30",
-                          "--shape-bound FLOAT=0.125", "bounding-box diagonal"})
+                 "-i \"" + in + "\" -o \"" + out + "\" --keep-topology --allow-topology-changes", 2,
+                 "--keep-topology with --allow-topology-changes");
+    for (const char* s :
+         {"--allow-topology-changes", "--step-fraction FLOAT=0.01", "--area-fraction FLOAT=0.0001",
+          "--lambda FLOAT=0.001", "--eta FLOAT=0.1", "--max-iter INT=30",
+          "--shape-bound FLOAT=0.125", "bounding-box diagonal"})
       check(ht.find(s) != std::string::npos, std::string("--help names ") + s);
   }
 

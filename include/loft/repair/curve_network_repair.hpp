@@ -691,7 +691,8 @@ class CurveNetworkRepair {
       if (e) std::rethrow_exception(e);
   }
   // does compute(net, params) need the same preprocessing as the one held?
-  bool same_preprocessing(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params) const {
+  bool same_preprocessing(const CurveNetwork<Scalar>& net,
+                          const RepairParams<Scalar>& params) const {
     if (params.step != m_pre_step || params.max_area != m_pre_area ||
         params.epsilon != m_pre_epsilon || net.planes.size() != m_pre_net.planes.size())
       return false;

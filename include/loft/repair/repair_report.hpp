@@ -29,7 +29,7 @@ struct PlaneRepairReport {
   /// message, naming the side: "input: ..." or "output: ..."). Then `before`/`after` are empty
   /// (the side that failed, or both) and `changed_labels` is empty; `hausdorff` is still valid.
   std::string topology_error;
-  bool changed() const { return !changed_labels.empty(); }  ///< some label changed topology
+  bool changed() const { return !changed_labels.empty(); }        ///< some label changed topology
   bool topology_known() const { return topology_error.empty(); }  ///< both topologies computed
 };
 
