@@ -428,6 +428,35 @@ TEST_CASE("repair: fixed labels off the lines are kept", "[repair][pipeline]") {
   repair.compute(net, small_params(), fixed);
   CHECK(repair.stats().inconsistent_after == 0);
   CHECK(repair.fixed_labels().size() == fixed.size());
+  // the second compute reuses the first one's preprocessing (same network and sizes, as in
+  // keep_unforced_topology) and gives exactly what a fresh repair with the same fixed labels
+  // gives; another network or another step on the same object is preprocessed afresh
+  CHECK(repair.stats().preprocessing_reused);
+  {
+    loft::CurveNetworkRepair<double, loft::CgalTriangulator> fresh;
+    fresh.compute(net, small_params(), fixed);
+    CHECK_FALSE(fresh.stats().preprocessing_reused);
+    CHECK(fresh.stats().energy_final == repair.stats().energy_final);
+    CHECK(fresh.stats().vertices == repair.stats().vertices);
+    for (std::size_t k = 0; k < net.planes.size(); ++k) {
+      CHECK(fresh.result().planes[k].vertices == repair.result().planes[k].vertices);
+      CHECK(fresh.result().planes[k].edges == repair.result().planes[k].edges);
+    }
+    const auto other = loft_test::nested_network(0.06, 2);
+    fresh.compute(other, small_params());
+    CHECK_FALSE(fresh.stats().preprocessing_reused);
+    loft::CurveNetworkRepair<double, loft::CgalTriangulator> fresh2;
+    fresh2.compute(other, small_params());
+    CHECK(fresh.stats().energy_final == fresh2.stats().energy_final);
+    CHECK(fresh.stats().inconsistent_before == fresh2.stats().inconsistent_before);
+    auto coarser = small_params();
+    coarser.step = 0.12;
+    fresh.compute(other, coarser);
+    CHECK_FALSE(fresh.stats().preprocessing_reused);
+    fresh2.compute(other, coarser);
+    CHECK(fresh2.stats().preprocessing_reused == false);
+    CHECK(fresh.stats().energy_final == fresh2.stats().energy_final);
+  }
   CHECK(repair.label_problem().num_vertices() == int(repair.reduced_set().size() + fixed.size()));
   for (const auto& f : fixed) {
     const Eigen::RowVectorXd F =

@@ -692,4 +692,10 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
   CHECK(after.max_hausdorff <= 0.022 * loft_test::network_diagonal(net));
   CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
   CHECK(loft_test::line_crossings(repair.result()).unmatched == 0);
+  // this is loft-repair's default: its output also passes the raw consistency check of the
+  // reconstruction from cross-sections, and its re-repairs reused the first preprocessing
+  CHECK(repair.stats().preprocessing_reused);
+  const auto raw_kept = loft::section_consistency(loft::validate_sections_input(repair.result()));
+  CHECK(raw_kept.consistent());
+  CHECK(raw_kept.max_length() < 1e-9 * loft_test::network_diagonal(net));
 }
