@@ -1192,7 +1192,9 @@ struct KeepTopologyResult {
 /// (`keep_labels`: its changed vertices off the lines back to their input labels) and repairs
 /// again with all fixed labels so far (`CurveNetworkRepair::compute(net, params, fixed)`), until
 /// no not-forced site is left or `max_rounds` re-repairs ran. Forced and inconclusive changes
-/// stay. The repair's result, stats and functions are those of the final repair.
+/// stay. The repair's result, stats and functions are those of the final repair. The re-repairs
+/// reuse the first repair's preprocessing (`RepairStats::preprocessing_reused`). `loft-repair`
+/// runs this after the repair by default (`--allow-topology-changes` skips it).
 /// \param repair a repair after `compute(net, params)` (re-computed in place)
 /// \param net the network it repaired
 /// \param params the parameters it ran with
