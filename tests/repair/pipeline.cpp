@@ -833,6 +833,10 @@ TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
 // from the curves alone), and every crossing is one point in both planes' vertex lists.
 TEST_CASE("repair: a 10-plane 2-label network agrees exactly on its lines",
           "[repair][pipeline][agree]") {
+  if (std::getenv("LOFT_SANITIZER_BUILD")) {
+    WARN("the 10-plane network skipped under the sanitizer build (~90 s)");
+    return;
+  }
   const std::vector<loft::SyntheticSphere> balls = {{Eigen::Vector3d(-0.45, 0, 0), 0.6, 1, 0},
                                                     {Eigen::Vector3d(0.7, 0.1, 0), 0.35, 1, 0}};
   std::vector<loft::SyntheticPlane> planes;

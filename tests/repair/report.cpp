@@ -351,7 +351,9 @@ TEST_CASE("report: bad input", "[repair][report]") {
 TEST_CASE("report: a plane whose topology fails makes the report partial", "[repair][report]") {
   // input: the perturbed nested spheres; output: every plane's curves scaled by 1.02 about their
   // centroid c (so 0 < H <= 0.02 max |v - c|; not the input itself: the certified distance
-  // between identical curves is slow), and plane 1 without its first edge
+  // between identical curves is slow), and plane 1 without its first edge. Distances certified
+  // to 1e-4 of the diagonal (a lower bound of the true one, enough for the bounds below; 1e-6
+  // took 100 s under the sanitizers)
   const auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.05, 1);
   auto scaled = net;
   std::vector<double> reach;
@@ -372,7 +374,7 @@ TEST_CASE("report: a plane whose topology fails makes the report partial", "[rep
   // the defect: curve_plane_topology rejects the plane
   CHECK_THROWS_AS(loft::curve_plane_topology(q, 3), loft::InvalidInput);
   loft::RepairReport r;
-  REQUIRE_NOTHROW(r = loft::repair_report(net, open, 3));
+  REQUIRE_NOTHROW(r = loft::repair_report(net, open, 3, 1e-4));
   REQUIRE(r.planes.size() == 3);
   CHECK_FALSE(r.complete());
   CHECK(r.topology_unknown == 1);
@@ -400,14 +402,14 @@ TEST_CASE("report: a plane whose topology fails makes the report partial", "[rep
   }
   CHECK(r.topology_changes == 0);
   // the input side, and both sides at once
-  const auto rin = loft::repair_report(open, net, 3);
+  const auto rin = loft::repair_report(open, net, 3, 1e-4);
   CHECK(rin.topology_unknown == 1);
   CHECK(rin.planes[1].topology_error.rfind("input: ", 0) == 0);
   CHECK(rin.planes[1].before.labels.empty());
   auto open2 = net;
   open2.planes[1] = open.planes[1];
   open2.planes[1].vertices = net.planes[1].vertices;
-  const auto both = loft::repair_report(open2, open, 3);
+  const auto both = loft::repair_report(open2, open, 3, 1e-4);
   CHECK(both.topology_unknown == 1);
   CHECK(both.planes[1].topology_error.find("input: ") == 0);
   CHECK(both.planes[1].topology_error.find("; output: ") != std::string::npos);
