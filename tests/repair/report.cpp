@@ -342,6 +342,79 @@ TEST_CASE("report: bad input", "[repair][report]") {
                   loft::InvalidInput);
 }
 
+// issue 14, part 2: the report is optional, so a plane whose region topology cannot be computed
+// (here an open curve: the first edge of a circle removed, so its boundary cycle changes label
+// at the open end, the defect the issue saw) makes the report partial, not a failure: that plane
+// keeps its Hausdorff distance and says why its topology is missing, the other planes are
+// complete. The same on the input side (a library caller may pass a network the reader would
+// reject).
+TEST_CASE("report: a plane whose topology fails makes the report partial", "[repair][report]") {
+  // input: the perturbed nested spheres; output: every plane's curves scaled by 1.02 about their
+  // centroid c (so 0 < H <= 0.02 max |v - c|; not the input itself: the certified distance
+  // between identical curves is slow), and plane 1 without its first edge. Distances certified
+  // to 1e-4 of the diagonal (a lower bound of the true one, enough for the bounds below; 1e-6
+  // took 100 s under the sanitizers)
+  const auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.05, 1);
+  auto scaled = net;
+  std::vector<double> reach;
+  for (auto& p : scaled.planes) {
+    const Eigen::RowVector3d c = p.vertices.colwise().mean();
+    double r = 0;
+    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+      r = std::max(r, (p.vertices.row(i) - c).norm());
+      p.vertices.row(i) = c + 1.02 * (p.vertices.row(i) - c);
+    }
+    reach.push_back(0.02 * r);
+  }
+  auto open = scaled;
+  auto& q = open.planes[1];
+  const Eigen::Index ne = q.edges.rows() - 1;
+  q.edges = Eigen::Matrix<int, Eigen::Dynamic, 2>(q.edges.bottomRows(ne));
+  q.labels = Eigen::Matrix<int, Eigen::Dynamic, 2>(q.labels.bottomRows(ne));
+  // the defect: curve_plane_topology rejects the plane
+  CHECK_THROWS_AS(loft::curve_plane_topology(q, 3), loft::InvalidInput);
+  loft::RepairReport r;
+  REQUIRE_NOTHROW(r = loft::repair_report(net, open, 3, 1e-4));
+  REQUIRE(r.planes.size() == 3);
+  CHECK_FALSE(r.complete());
+  CHECK(r.topology_unknown == 1);
+  const auto& bad = r.planes[1];
+  CHECK_FALSE(bad.topology_known());
+  CHECK(bad.topology_error.rfind("output: ", 0) == 0);
+  CHECK(bad.topology_error.find("boundary cycle") != std::string::npos);
+  CHECK(bad.changed_labels.empty());
+  CHECK(bad.before == loft::curve_plane_topology(net.planes[1], 3));  // the side that worked
+  CHECK(bad.after.labels.empty());
+  // the distance is still there: the removed edge's points are within half its length of its
+  // two ends, which are still on the curve
+  const Eigen::RowVector3d a = scaled.planes[1].vertices.row(scaled.planes[1].edges(0, 0));
+  const Eigen::RowVector3d b = scaled.planes[1].vertices.row(scaled.planes[1].edges(0, 1));
+  CHECK(bad.hausdorff > 0);
+  CHECK(bad.hausdorff <= reach[1] + (a - b).norm() / 2 + 1e-9);
+  CHECK(r.max_hausdorff >= bad.hausdorff);
+  for (int k : {0, 2}) {
+    const auto& pr = r.planes[std::size_t(k)];
+    CHECK(pr.topology_known());
+    CHECK(pr.hausdorff > 0);
+    CHECK(pr.hausdorff <= reach[std::size_t(k)] + 1e-9);
+    CHECK_FALSE(pr.changed());  // scaling keeps the topology
+    CHECK(pr.before == loft::curve_plane_topology(net.planes[std::size_t(k)], 3));
+  }
+  CHECK(r.topology_changes == 0);
+  // the input side, and both sides at once
+  const auto rin = loft::repair_report(open, net, 3, 1e-4);
+  CHECK(rin.topology_unknown == 1);
+  CHECK(rin.planes[1].topology_error.rfind("input: ", 0) == 0);
+  CHECK(rin.planes[1].before.labels.empty());
+  auto open2 = net;
+  open2.planes[1] = open.planes[1];
+  open2.planes[1].vertices = net.planes[1].vertices;
+  const auto both = loft::repair_report(open2, open, 3, 1e-4);
+  CHECK(both.topology_unknown == 1);
+  CHECK(both.planes[1].topology_error.find("input: ") == 0);
+  CHECK(both.planes[1].topology_error.find("; output: ") != std::string::npos);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Topology sites (loft::TopologySiteAnalysis) on two-plane networks with analytic answers.
 namespace {
@@ -640,4 +713,10 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
   CHECK(after.max_hausdorff <= 0.022 * loft_test::network_diagonal(net));
   CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
   CHECK(loft_test::line_crossings(repair.result()).unmatched == 0);
+  // this is loft-repair's default: its output also passes the raw consistency check of the
+  // reconstruction from cross-sections, and its re-repairs reused the first preprocessing
+  CHECK(repair.stats().preprocessing_reused);
+  const auto raw_kept = loft::section_consistency(loft::validate_sections_input(repair.result()));
+  CHECK(raw_kept.consistent());
+  CHECK(raw_kept.max_length() < 1e-9 * loft_test::network_diagonal(net));
 }
