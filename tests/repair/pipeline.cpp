@@ -433,7 +433,7 @@ TEST_CASE("repair: fixed labels off the lines are kept", "[repair][pipeline]") {
   // gives; another network or another step on the same object is preprocessed afresh
   CHECK(repair.stats().preprocessing_reused);
   {
-    loft::CurveNetworkRepair<double, loft::CgalTriangulator> fresh;
+    loft::CurveNetworkRepair<double, loft::NativeTriangulator> fresh;
     fresh.compute(net, small_params(), fixed);
     CHECK_FALSE(fresh.stats().preprocessing_reused);
     CHECK(fresh.stats().energy_final == repair.stats().energy_final);
@@ -445,7 +445,7 @@ TEST_CASE("repair: fixed labels off the lines are kept", "[repair][pipeline]") {
     const auto other = loft_test::nested_network(0.06, 2);
     fresh.compute(other, small_params());
     CHECK_FALSE(fresh.stats().preprocessing_reused);
-    loft::CurveNetworkRepair<double, loft::CgalTriangulator> fresh2;
+    loft::CurveNetworkRepair<double, loft::NativeTriangulator> fresh2;
     fresh2.compute(other, small_params());
     CHECK(fresh.stats().energy_final == fresh2.stats().energy_final);
     CHECK(fresh.stats().inconsistent_before == fresh2.stats().inconsistent_before);
@@ -852,7 +852,7 @@ TEST_CASE("repair: a 10-plane 2-label network agrees exactly on its lines",
   auto p = loft_test::small_params();
   p.step = 0.06;
   p.max_area = 0.005;
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, p);
   const auto& s = repair.stats();
   CHECK(s.inconsistent_before > 0);
