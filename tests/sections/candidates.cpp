@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -12,6 +13,7 @@
 
 #include "candidates_fixture.hpp"
 #include "loft/io/contour.hpp"
+#include "loft/io/topology_protocol.hpp"
 #include "loft/sections/cell_field.hpp"
 #include "loft/sections/mesh_labels.hpp"
 #include "sections_fixture.hpp"
@@ -521,6 +523,7 @@ TEST_CASE("candidates: relabelling a cell and the thread count do not change the
 #include <sstream>
 
 #include "loft/sections/candidates_io.hpp"
+#include "loft/sections/selection.hpp"
 
 TEST_CASE("scribbles: only their cell changes, loops stay, the constraint holds",
           "[sections][candidates][scribbles]") {
@@ -571,6 +574,18 @@ TEST_CASE("scribbles: only their cell changes, loops stay, the constraint holds"
   check_field(c.fields[1]);
   REQUIRE(cells[1].candidates.size() == 1);
   CHECK(cells[1].candidates[0].fallback);
+  // the island is a closed component of label 2 (local 2), a sphere around one vertex; the
+  // selection counts it: label 2 is one sphere, whatever the other cells pick
+  REQUIRE(cells[1].candidates[0].closed_genera.size() == 3);
+  CHECK(cells[1].candidates[0].closed_genera[2] == std::vector<int>{0});
+  CHECK(cells[1].candidates[0].patches[2].empty());
+  {
+    loft::CandidateSelection sel(c.net, cells);
+    REQUIRE(sel.num_labels() == 3);
+    const auto r = sel.solve({});
+    CHECK(r.labels[2].genera == std::vector<int>{0});
+    CHECK(r.fallback_cells == std::vector<int>{1});
+  }
   // on the boundary (plane z = 0.3) or outside the box: rejected
   const std::vector<loft::Scribble> bad{{Eigen::Vector3d(0.5, 0.5, 0.3), 1}};
   CHECK_THROWS_AS(loft::apply_scribbles(c.arr, c.meshing.mesh, c.net, bad, p, c.fields, cells),
@@ -680,11 +695,70 @@ std::vector<int> published_liver_counts() {
 }
 }  // namespace
 
-TEST_CASE("candidates: mug (resolution 16), invariants and the published counts",
-          "[sections][candidates][data]") {
+// The whole mesh labelled by one candidate per cell (`picks` per cell, -1 for single-label
+// cells): every cell's labelling written into the SectionMesh's vertices (boundary vertices are
+// fixed, so cells agree on them), then per label the closed surfaces of the assembled labelling
+// counted by label_topology_3 on the whole box — independent of the selection's gluing model
+// (frontier segments, loops, patches).
+// `whole`: the SimplicialComplex of the whole mesh (built once per test).
+std::vector<std::vector<int>> assembled_genera(const CellCase& c,
+                                               const std::vector<loft::CellCandidates>& cc,
+                                               const std::vector<int>& picks, int num_labels,
+                                               const loft::SimplicialComplex& whole) {
+  const auto& m = c.meshing.mesh;
+  Eigen::VectorXi L = Eigen::VectorXi::Constant(m.num_vertices(), -1);
+  for (int v = 0; v < m.num_vertices(); ++v) L(v) = m.vertex_label(v);
+  for (std::size_t k = 0; k < cc.size(); ++k) {
+    const auto& f = c.fields[k];
+    Eigen::VectorXi lk;
+    if (picks[k] < 0)
+      lk = loft::candidate_labels(f, loft::CellCandidate{});
+    else
+      lk = loft::candidate_labels(f, cc[k].candidates[std::size_t(picks[k])]);
+    for (std::size_t v = 0; v < f.vertices.size(); ++v) {
+      int& g = L(f.vertices[v]);
+      if (g < 0) g = lk(Eigen::Index(v));
+      REQUIRE(g == lk(Eigen::Index(v)));  // fixed vertices keep their label
+    }
+  }
+  REQUIRE(L.minCoeff() >= 0);
+  const auto t = loft::label_topology(whole, L, num_labels);
+  std::vector<std::vector<int>> out(static_cast<std::size_t>(num_labels));
+  for (int l = 0; l < num_labels; ++l) {
+    for (const auto& comp : t.labels[std::size_t(l)]) {
+      CHECK(comp.boundary_loops == 0);  // the box is label 0: every surface is closed
+      out[std::size_t(l)].push_back(comp.genus);
+    }
+    std::sort(out[std::size_t(l)].begin(), out[std::size_t(l)].end());
+  }
+  return out;
+}
+
+// The selection's achieved genera of every label.
+std::vector<std::vector<int>> achieved(const loft::SelectionResult& r) {
+  std::vector<std::vector<int>> out;
+  for (const auto& l : r.labels) out.push_back(l.genera);
+  return out;
+}
+
+// A protocol file of Multitopo (../shared/data/anchor-xsec/Multitopo/protocal/NAME.txt), or "".
+std::string multitopo_protocol(const std::string& name) {
+  const std::string file =
+      std::string(LOFT_SHARED_DIR) + "/data/anchor-xsec/Multitopo/protocal/" + name + ".txt";
+  std::ifstream probe(file);
+  return probe ? file : std::string();
+}
+
+bool sanitizer_build() {
+  return std::getenv("LOFT_SANITIZER_BUILD") != nullptr;
+}
+
+TEST_CASE("candidates and selection: mug (resolution 16), the published counts and picks",
+          "[sections][candidates][selection][data]") {
   const std::string file = sections_test::multitopo_contour("mug");
-  if (file.empty()) {
-    WARN("skipped: mug.contour not found under ../shared");
+  const std::string protocol = multitopo_protocol("mug");
+  if (file.empty() || protocol.empty()) {
+    WARN("skipped: mug.contour or protocal/mug.txt not found under ../shared");
     return;
   }
   const auto c = cell_case(loft::read_contour<double>(file), 16);
@@ -698,14 +772,44 @@ TEST_CASE("candidates: mug (resolution 16), invariants and the published counts"
   std::sort(counts.begin(), counts.end());
   // Multitopo on mug: 8 cells with 1 candidate, 8 with 2 (docs/sections.md)
   CHECK(counts == std::vector<int>{1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2});
+  // part 3: mug.txt asks label 1 to be one surface of genus 1. Multitopo picks rank 1 in the 8
+  // two-candidate cells and rank 0 elsewhere (its picks 0x8, 1x8, label 1 = 1 x g1); the
+  // unconstrained best differs in exactly those cells
+  const loft::CandidateSelection sel(c.net, cc);
+  const int nl = sel.num_labels();
+  REQUIRE(nl == 2);
+  const auto tc = loft::read_topology_protocol(protocol, nl);
+  const auto con = sel.solve(tc);
+  CHECK(con.constraints_met);
+  CHECK(con.labels[1].genera == std::vector<int>{1});
+  const auto unc = sel.solve({});
+  CHECK(unc.labels[1].genera != std::vector<int>{1});
+  int differ = 0;
+  for (std::size_t k = 0; k < cc.size(); ++k) {
+    INFO("cell " << cc[k].cell);
+    CHECK(unc.picks[k] == 0);
+    CHECK(con.picks[k] == (cc[k].candidates.size() == 2 ? 1 : 0));
+    differ += unc.picks[k] != con.picks[k];
+  }
+  CHECK(differ == 8);
+  CHECK(con.fallback_cells.empty());
+  // the assembled labellings have the reported topology
+  if (!sanitizer_build()) {
+    const loft::SimplicialComplex whole(c.meshing.mesh.view());
+    CHECK(assembled_genera(c, cc, con.picks, nl, whole) == achieved(con));
+    CHECK(assembled_genera(c, cc, unc.picks, nl, whole) == achieved(unc));
+  }
 }
 
-TEST_CASE("candidates: liver (native mesher) against the published per-cell counts",
-          "[sections][candidates][data]") {
+TEST_CASE("candidates and selection: liver (native mesher), the published counts and topology",
+          "[sections][candidates][selection][data]") {
   const std::string file = sections_test::multitopo_contour("liver");
   const auto published = published_liver_counts();
-  if (file.empty() || published.empty()) {
-    WARN("skipped: liver.contour or Cell2NTopo_vec.txt not found under ../shared");
+  const std::string protocol = multitopo_protocol("liver");
+  if (file.empty() || published.empty() || protocol.empty()) {
+    WARN(
+        "skipped: liver.contour, Cell2NTopo_vec.txt or protocal/liver.txt not found under "
+        "../shared");
     return;
   }
   // resolution 16 keeps the case cheap; docs/sections.md has the counts at the defaults
@@ -735,4 +839,67 @@ TEST_CASE("candidates: liver (native mesher) against the published per-cell coun
   int l1 = 0;
   for (std::size_t k = 0; k < ours.size(); ++k) l1 += std::abs(ours[k] - theirs[k]);
   CHECK(l1 <= 10);
+  // part 3: liver.txt (first block) is met, and the result has the topology of the published
+  // liver.suf: labels 0, 1, 2, 4, 5 one sphere each, label 3 two spheres
+  const loft::CandidateSelection sel(c.net, cc);
+  const int nl = sel.num_labels();
+  REQUIRE(nl == 6);
+  const auto tc = loft::read_topology_protocol(protocol, nl);
+  const auto con = sel.solve(tc);
+  CHECK(con.constraints_met);
+  CHECK(con.distance == 0);
+  for (const auto& lc : tc.labels) {
+    INFO("label " << lc.label);
+    CHECK(loft::CandidateSelection::distance(con.labels[std::size_t(lc.label)].genera, lc) == 0);
+  }
+  const std::vector<std::vector<int>> suf{{0}, {0}, {0}, {0, 0}, {0}, {0}};
+  CHECK(achieved(con) == suf);
+  const auto unc = sel.solve({});
+  CHECK(achieved(unc) != suf);  // unconstrained, the best candidates add tunnels/components
+  if (!sanitizer_build()) {
+    const loft::SimplicialComplex whole(c.meshing.mesh.view());
+    CHECK(assembled_genera(c, cc, con.picks, nl, whole) == achieved(con));
+    CHECK(assembled_genera(c, cc, unc.picks, nl, whole) == achieved(unc));
+  }
+}
+
+TEST_CASE("candidates and selection: ringc unconstrained and with the published genera",
+          "[sections][candidates][selection][data]") {
+  const std::string file = sections_test::multitopo_contour("ringc");
+  if (file.empty()) {
+    WARN("skipped: ringc.contour not found under ../shared");
+    return;
+  }
+  if (sanitizer_build()) {
+    WARN("ringc skipped under the sanitizer build (a few seconds in Release)");
+    return;
+  }
+  const auto c = cell_case(loft::read_contour<double>(file), 16);
+  const auto cc = all_candidates(c);
+  for (std::size_t k = 0; k < cc.size(); ++k) check_candidates(c.fields[k], cc[k]);
+  const loft::CandidateSelection sel(c.net, cc);
+  const int nl = sel.num_labels();
+  REQUIRE(nl == 3);
+  // every reported topology is that of the assembled labelling
+  const loft::SimplicialComplex whole(c.meshing.mesh.view());
+  const auto unc = sel.solve({});
+  CHECK(unc.constraints_met);
+  CHECK(assembled_genera(c, cc, unc.picks, nl, whole) == achieved(unc));
+  // the published ringc.suf: 0 = one torus, 1 = one sphere, 2 = one torus
+  loft::TopologyConstraints pub;
+  pub.set({0, {1}});
+  pub.set({1, {0}});
+  pub.set({2, {1}});
+  const auto p = sel.solve(pub);
+  CHECK(p.constraints_met);
+  CHECK(achieved(p) == (std::vector<std::vector<int>>{{1}, {0}, {1}}));
+  CHECK(assembled_genera(c, cc, p.picks, nl, whole) == achieved(p));
+  // changing a label's genus: label 2 a sphere
+  loft::TopologyConstraints g0;
+  g0.set({2, {0}});
+  const auto q = sel.solve(g0);
+  CHECK(q.constraints_met);
+  CHECK(q.labels[2].genera == std::vector<int>{0});
+  CHECK(q.picks != p.picks);
+  CHECK(assembled_genera(c, cc, q.picks, nl, whole) == achieved(q));
 }

@@ -10,11 +10,13 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "candidates_fixture.hpp"
 #include "loft/sections/candidates.hpp"
+#include "loft/sections/candidates_io.hpp"
 #include "loft/sections/cell_field.hpp"
 #include "loft/sections/frontier.hpp"
 #include "loft/sections/mesh_labels.hpp"
@@ -695,7 +697,7 @@ TEST_CASE("selection: a ring of cells is a torus or, constrained to genus 0, bre
   CHECK(g2.picks == g2.closest[0].picks);
   // no topology within the distance limit: not met, nothing closest, the best picks
   {
-    loft::SelectionOptions near;
+    loft::SelectionParams near;
     near.max_distance = 1;
     const auto far = sel.solve(constrain("1=5"), {}, near);
     CHECK(!far.constraints_met);
@@ -712,7 +714,7 @@ TEST_CASE("selection: a ring of cells is a torus or, constrained to genus 0, bre
     CHECK(s2.solve(constrain("1=1")).fallback_cells.empty());
   }
   // the memory guard: one state per step is not exact, and says so
-  loft::SelectionOptions few;
+  loft::SelectionParams few;
   few.max_states = 1;
   CHECK(sel.solve(constrain("1=0"), {}, few).truncated);
   CHECK(!g0.truncated);
@@ -931,6 +933,111 @@ TEST_CASE("selection: a pinch point that stays on the front after its first cycl
   CHECK(one.labels[1].euler == std::vector<int>{1});  // 1 - 1 + 1 + 1 - 4 segments + 3 points
   CHECK(!sel.solve(constrain("1=-1,-1")).constraints_met);
   CHECK(sel.solve(constrain("1=-1,-1")).distance == 1);
+}
+
+// A fallback candidate may contain closed components (an island or cavity inside its cell,
+// `CellCandidate::closed_genera`): each is a closed surface of its label of its own. The ring of
+// six cells (tube 10, caps 5 5 4 7 5 6), with a third candidate in cell 2, "tube + a sphere of
+// label 1 inside" (score 11), and in cell 4, "caps + a torus of label 1 inside" (score 9); the
+// sphere / torus bound label 0 too (a cavity). The answers, counted by hand: all tubes = one
+// torus; breaking the ring once = one sphere; each closed component adds its surface.
+TEST_CASE("selection: closed components of a fallback are surfaces of their own",
+          "[sections][selection]") {
+  const std::vector<double> tube{10, 10, 10, 10, 10, 10}, caps{5, 5, 4, 7, 5, 6};
+  Instance in = ring(6, tube, caps);
+  const int t2 = tube_rank(in, 2), t4 = tube_rank(in, 4);
+  {
+    loft::CellCandidate fb = in.cells[2].candidates[std::size_t(t2)];
+    fb.closed_genera = {{0}, {0}};
+    fb.score = 11;
+    fb.fallback = true;
+    fb.rank = 2;
+    in.cells[2].candidates.push_back(fb);
+    loft::CellCandidate fc = in.cells[4].candidates[std::size_t(1 - t4)];
+    fc.closed_genera = {{1}, {1}};
+    fc.score = 9;
+    fc.fallback = true;
+    fc.rank = 2;
+    in.cells[4].candidates.push_back(fc);
+  }
+  loft::CandidateSelection sel(in.net, in.cells);
+  // topology() of hand-picked choices
+  std::vector<int> picks(6);
+  for (int i = 0; i < 6; ++i) picks[std::size_t(i)] = tube_rank(in, i);
+  CHECK(sel.topology(picks)[1].genera == std::vector<int>{1});
+  picks[2] = 2;
+  CHECK(sel.topology(picks)[1].genera == (std::vector<int>{0, 1}));
+  CHECK(sel.topology(picks)[0].genera == (std::vector<int>{0, 1}));
+  picks[4] = 2;
+  CHECK(sel.topology(picks)[1].genera == (std::vector<int>{0, 0, 1}));
+  // unconstrained: the best per cell, the fallback of cell 2 (61): torus + sphere
+  const auto u = sel.solve({});
+  CHECK(u.score == 61);
+  CHECK(u.picks[2] == 2);
+  CHECK(u.labels[1].genera == (std::vector<int>{0, 1}));
+  CHECK(u.fallback_cells == std::vector<int>{2});
+  // one torus: cell 2 must not take its fallback (60)
+  const auto g1 = sel.solve(constrain("1=1"));
+  CHECK(g1.constraints_met);
+  CHECK(g1.score == 60);
+  CHECK(g1.picks[2] == t2);
+  CHECK(g1.fallback_cells.empty());
+  // one sphere: break in cell 3 (57), no fallback
+  const auto g0 = sel.solve(constrain("1=0"));
+  CHECK(g0.constraints_met);
+  CHECK(g0.score == 57);
+  CHECK(g0.picks[2] == t2);
+  // two spheres: one break (cell 3) + the sphere of cell 2 (10*4 + 7 + 11 = 58) beats two breaks
+  // (53)
+  const auto s2 = sel.solve(constrain("1=0,0"));
+  CHECK(s2.constraints_met);
+  CHECK(s2.score == 58);
+  CHECK(s2.picks[2] == 2);
+  CHECK(s2.picks[3] == 1 - tube_rank(in, 3));
+  CHECK(s2.labels[1].genera == (std::vector<int>{0, 0}));
+  // the torus of cell 4 needs its caps, so the ring breaks there: sphere + sphere + torus (60)
+  const auto st = sel.solve(constrain("1=0,0,1"));
+  CHECK(st.constraints_met);
+  CHECK(st.score == 60);
+  CHECK(st.picks[2] == 2);
+  CHECK(st.picks[4] == 2);
+  CHECK(st.fallback_cells == (std::vector<int>{2, 4}));
+  // two tori cannot be reached (the inner torus breaks the ring)
+  const auto tt = sel.solve(constrain("1=1,1"));
+  CHECK(!tt.constraints_met);
+  CHECK(tt.distance == 1);  // e.g. sphere + torus: one genus off
+  // label 0 sees the same closed surfaces (constrained together)
+  CHECK(sel.solve(constrain("1=0,1", "0=0,1")).score == 61);
+  // invalid closed genera are refused; the candidate file keeps them
+  {
+    Instance bad = in;
+    bad.cells[2].candidates[2].closed_genera = {{0}};
+    CHECK_THROWS_AS(loft::CandidateSelection(bad.net, bad.cells), loft::InvalidInput);
+    bad.cells[2].candidates[2].closed_genera = {{-1}, {0}};
+    CHECK_THROWS_AS(loft::CandidateSelection(bad.net, bad.cells), loft::InvalidInput);
+  }
+  for (auto& cc : in.cells)  // the file needs offsets
+    for (auto& cand : cc.candidates) cand.offset = Eigen::VectorXd::Zero(2);
+  std::stringstream io;
+  loft::write_cell_candidates(io, in.cells);
+  const std::string text = io.str();
+  CHECK(text.find("label 1 1 closed 1 0\n") != std::string::npos);  // cell 2: tube + sphere
+  CHECK(text.find("label 1 2 closed 1 1\n") != std::string::npos);  // cell 4: caps + torus
+  std::istringstream back(text);
+  const auto again = loft::read_cell_candidates(back, "ring");
+  REQUIRE(again.size() == 6);
+  CHECK(again[2].candidates[2].closed_genera == in.cells[2].candidates[2].closed_genera);
+  CHECK(again[4].candidates[2].closed_genera == in.cells[4].candidates[2].closed_genera);
+  CHECK(again[0].candidates[0].closed_genera.empty());
+  CHECK(loft::CandidateSelection(in.net, again).solve(constrain("1=0,0,1")).score == 60);
+  for (const std::string& wrong : {std::string("closed 2 1 0"), std::string("closed 0"),
+                                   std::string("closed 1 -1"), std::string("shut 1 0")}) {
+    std::string b = text;
+    const std::string key = "label 1 1 closed 1 0";
+    b.replace(b.find(key), key.size(), "label 1 1 " + wrong);
+    std::istringstream bs(b);
+    CHECK_THROWS_AS(loft::read_cell_candidates(bs, "ring"), loft::IoError);
+  }
 }
 
 }  // namespace selection_test

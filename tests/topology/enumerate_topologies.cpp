@@ -83,7 +83,7 @@ TEST_CASE("enumerate_topologies n=3 on tetrahedra, Dynamic labels", "[topology]"
     F(v, 1) = 0.2 + 0.6 * std::exp(-(p + Eigen::Vector3d(0.5, 0, 0)).squaredNorm() / 0.3);
     F(v, 2) = 1 - 0.5 * (F(v, 0) + F(v, 1));
   }
-  loft::EnumerationOptions o;
+  loft::EnumerationParams o;
   o.skip_zero_interval = true;
   const auto cands = loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o);
   REQUIRE(cands.size() >= 2);

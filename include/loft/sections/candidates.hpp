@@ -55,12 +55,14 @@ struct CandidateParams {
 
 /// What the enumeration of one cell did.
 struct CellEnumerationStats {
-  int cell = -1;          ///< the cell
-  int rays = 0;           ///< rays shot (0 for a one-label cell)
-  long long samples = 0;  ///< sampled labellings (the intervals, plus the zero offset)
-  long long dropped = 0;  ///< samples dropped by the first pruning
-  bool fallback = false;  ///< all dropped: the zero-offset sample was kept
-  double seconds = 0;     ///< wall time
+  int cell = -1;             ///< the cell
+  int rays = 0;              ///< rays shot (0 for a one-label cell)
+  long long samples = 0;     ///< sampled labellings (the intervals, plus the zero offset)
+  long long dropped = 0;     ///< samples dropped by the first pruning
+  long long reanalyses = 0;  ///< labels re-analysed from scratch during the sweeps (an update
+                             ///< given up; see `EnumerationStats::reanalyses`)
+  bool fallback = false;     ///< all dropped: the zero-offset sample was kept
+  double seconds = 0;        ///< wall time
 };
 
 /// The ray directions of `params` for K labels.
@@ -136,14 +138,16 @@ inline CellCandidates enumerate_cell(const CellField& field, const FrontierNetwo
                                                      " crosses no edge of the cell");
       loops.push_back({field.loops[l].label, e});
     }
-    LoopEnumerationOptions lo;
+    LoopEnumerationParams lo;
     lo.enumeration.rays.directions = candidate_directions(K, params);
     lo.enumeration.rays.threads = params.threads;
     lo.enumeration.min_value = params.min_value;
-    lo.samples = &st.samples;
-    lo.dropped = &st.dropped;
     st.rays = int(lo.enumeration.rays.directions.size());
-    const auto cands = enumerate_loop_topologies(cx, field.F, field.weights, loops, lo);
+    LoopEnumerationStats ls;
+    const auto cands = enumerate_loop_topologies(cx, field.F, field.weights, loops, lo, &ls);
+    st.samples = ls.samples;
+    st.dropped = ls.dropped;
+    st.reanalyses = ls.rays.reanalyses;
     for (std::size_t r = 0; r < cands.size(); ++r) {
       CellCandidate c;
       c.score = cands[r].score;
@@ -155,6 +159,11 @@ inline CellCandidates enumerate_cell(const CellField& field, const FrontierNetwo
       for (int i = 0; i < K && std::size_t(i) < cands[r].patches.size(); ++i)
         for (const auto& p : cands[r].patches[std::size_t(i)])
           c.patches[std::size_t(i)].push_back({p.loops, p.euler});
+      if (c.fallback) {
+        c.closed_genera.resize(std::size_t(K));
+        for (int i = 0; i < K && std::size_t(i) < cands[r].closed_genera.size(); ++i)
+          c.closed_genera[std::size_t(i)] = cands[r].closed_genera[std::size_t(i)];
+      }
       out.candidates.push_back(std::move(c));
     }
   }

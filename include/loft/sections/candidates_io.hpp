@@ -27,11 +27,13 @@ namespace loft {
 /// cell ID labels K l_0 .. l_{K-1} loops M candidates C
 /// loop LABEL S s_0 .. s_{S-1}                       (M lines; LABEL cell-local, s global ids)
 /// candidate RANK SCORE FALLBACK offset c_0 .. c_{K-1}   (C blocks, RANK = 0, 1, ...)
-/// label I P                                          (K lines per candidate, I = 0..K-1)
+/// label I P [closed C g_0 .. g_{C-1}]                 (K lines per candidate, I = 0..K-1)
 /// patch EULER N loop_0 .. loop_{N-1}                 (P lines after each label line)
 /// end
 /// ```
-/// Scores and offsets are written with 17 significant digits, so they read back exactly.
+/// `closed` (only written when the label has closed components, i.e. for some fallbacks) lists
+/// `CellCandidate::closed_genera`, ascending. Scores and offsets are written with 17 significant
+/// digits, so they read back exactly.
 inline void write_cell_candidates(std::ostream& out, const std::vector<CellCandidates>& cells) {
   char buf[64];
   auto num = [&](double x) {
@@ -54,7 +56,13 @@ inline void write_cell_candidates(std::ostream& out, const std::vector<CellCandi
       for (Eigen::Index i = 0; i < k.offset.size(); ++i) out << ' ' << num(k.offset(i));
       out << "\n";
       for (std::size_t i = 0; i < k.patches.size(); ++i) {
-        out << "label " << i << ' ' << k.patches[i].size() << "\n";
+        out << "label " << i << ' ' << k.patches[i].size();
+        const auto& cl = k.closed_of(int(i));
+        if (!cl.empty()) {
+          out << " closed " << cl.size();
+          for (int g : cl) out << ' ' << g;
+        }
+        out << "\n";
         for (const auto& p : k.patches[i]) {
           out << "patch " << p.euler << ' ' << p.loops.size();
           for (int l : p.loops) out << ' ' << l;
@@ -78,7 +86,8 @@ inline void write_cell_candidates(const std::string& file,
 
 /// Reads candidates written by `write_cell_candidates`, checking every count and range: labels
 /// ascending, loop labels in [0, K), ranks in order, K offsets and K label blocks per
-/// candidate, patch loops ascending, in range and of the patch's label.
+/// candidate, patch loops ascending, in range and of the patch's label, closed genera >= 0 and
+/// ascending.
 /// \param name the file name used in errors
 /// \throws loft::IoError naming `name:line` and what is wrong
 inline std::vector<CellCandidates> read_cell_candidates(std::istream& in, const std::string& name) {
@@ -174,6 +183,18 @@ inline std::vector<CellCandidates> read_cell_candidates(std::istream& in, const 
         next("label");
         integer("label index", i, i);
         const int np = integer("patch count", 0, big);
+        std::string more;
+        if (ls >> more) {
+          if (more != "closed")
+            fail("expected 'closed' or the end of the line, found '" + more + "'");
+          const int ncl = integer("closed count", 1, 1 << 16);
+          cand.closed_genera.resize(std::size_t(K));
+          auto& cl = cand.closed_genera[std::size_t(i)];
+          for (int q = 0; q < ncl; ++q) {
+            cl.push_back(integer("closed genus", 0, big));
+            if (q > 0 && cl.back() < cl[cl.size() - 2]) fail("closed genera are not ascending");
+          }
+        }
         done();
         for (int p = 0; p < np; ++p) {
           next("patch");

@@ -94,10 +94,23 @@ struct CellCandidate {
   /// candidate is this grouping (with each patch's `euler`): two candidates of one cell with
   /// equal `patches` are the same candidate.
   std::vector<std::vector<CandidatePatch>> patches;
+  /// Per cell-local label, the genera of its **closed components** inside the cell (surfaces
+  /// that touch no loop: an island or a cavity of the label), ascending. Empty (or all lists
+  /// empty) for an admissible candidate; only a `fallback` has entries. The selection counts each
+  /// as a closed surface of its label. Part of the identity, like `patches`.
+  std::vector<std::vector<int>> closed_genera;
   /// The zero-offset sample kept although it is not admissible (every sample of the cell was
-  /// dropped by the first pruning of 2.4.2): it may contain a patch of genus > 0 or a closed
-  /// component inside the cell, i.e. a topology the selection cannot see in full.
+  /// dropped by the first pruning of 2.4.2): it may contain a patch of genus > 0 (in `patches`)
+  /// or closed components (in `closed_genera`); the selection sees both.
   bool fallback = false;
+
+  /// The closed genera of local label `k` (empty when `closed_genera` has no entry for it).
+  const std::vector<int>& closed_of(int k) const {
+    static const std::vector<int> none;
+    return k >= 0 && static_cast<std::size_t>(k) < closed_genera.size()
+               ? closed_genera[static_cast<std::size_t>(k)]
+               : none;
+  }
 };
 
 /// Everything the selection needs of one arrangement cell.

@@ -31,8 +31,8 @@ struct CellPin {
   int rank = 0;   ///< the rank of the candidate it must take
 };
 
-/// Options of `CandidateSelection::solve`.
-struct SelectionOptions {
+/// Parameters of `CandidateSelection::solve`.
+struct SelectionParams {
   /// Memory guard: when a step has more states, only the best-scoring `max_states` are kept and
   /// the result says `truncated` (it is then no longer exact). 0 = keep all (the default).
   std::size_t max_states = 0;
@@ -41,6 +41,8 @@ struct SelectionOptions {
   /// The search for the closest topologies stops at this distance (then `closest` is empty).
   int max_distance = 256;
 };
+/// Old name of `SelectionParams` (docs/concepts.md §2).
+using SelectionOptions [[deprecated("use loft::SelectionParams")]] = SelectionParams;
 
 /// The bounding surfaces of one label: one entry per connected closed surface.
 struct LabelSurfaces {
@@ -169,7 +171,7 @@ class CandidateSelection {
   ///        `constraints.num_labels >= 0` it must equal `num_labels()`; at most 16 surfaces per
   ///        label)
   /// \param pins hard choices (cell id, rank)
-  /// \param options see `SelectionOptions`
+  /// \param options see `SelectionParams`
   /// \return the picks with the largest total score among those meeting the constraints, or,
   ///         when none does, `constraints_met = false`, the closest reachable topologies and the
   ///         best-scoring of them as picks
@@ -177,7 +179,7 @@ class CandidateSelection {
   ///         candidates, two different pins on one cell
   SelectionResult solve(const TopologyConstraints& constraints,
                         const std::vector<CellPin>& pins = {},
-                        const SelectionOptions& options = {}) const;
+                        const SelectionParams& options = {}) const;
 
  private:
   // ---- incidence, per label -------------------------------------------------------------
@@ -294,6 +296,12 @@ class CandidateSelection {
                                       "Euler characteristic " + std::to_string(p.euler) +
                                       " (2 - 2 genus - loops)");
         }
+      if (!cand.closed_genera.empty() && static_cast<int>(cand.closed_genera.size()) != K)
+        throw InvalidInput(w, "closed genera for " + std::to_string(cand.closed_genera.size()) +
+                                  " labels, the cell has " + std::to_string(K));
+      for (const auto& cl : cand.closed_genera)
+        for (int g : cl)
+          if (g < 0) throw InvalidInput(w, "a closed component of genus " + std::to_string(g));
       for (std::size_t l = 0; l < seen.size(); ++l)
         if (seen[l] != 1)
           throw InvalidInput(w, "loop " + std::to_string(l) + " is in " + std::to_string(seen[l]) +
@@ -372,6 +380,13 @@ class CandidateSelection {
     std::vector<std::pair<int, int>> comps;  // (genus, chi)
     for (std::size_t i = 0; i < chi.size(); ++i)
       if (d.find(int(i)) == int(i)) comps.emplace_back(genus_of(sum[i]), sum[i]);
+    for (std::size_t c = 0; c < m_cells.size(); ++c) {  // closed components inside one cell
+      const CellCandidates& cc = m_cells[c];
+      const int k = cc.local_label(l);
+      if (k < 0 || picks[c] < 0) continue;
+      for (int g : cc.candidates[std::size_t(picks[c])].closed_of(k))
+        comps.emplace_back(g, 2 - 2 * g);
+    }
     std::sort(comps.begin(), comps.end());
     LabelSurfaces ls;
     ls.label = l;
@@ -696,7 +711,7 @@ struct SelectionKeyHash {
 
 inline SelectionResult CandidateSelection::solve(const TopologyConstraints& constraints,
                                                  const std::vector<CellPin>& pins,
-                                                 const SelectionOptions& options) const {
+                                                 const SelectionParams& options) const {
   const std::string where = "CandidateSelection::solve";
   if (constraints.num_labels >= 0 && constraints.num_labels != m_num_labels)
     throw InvalidInput(where, "the constraints are for " + std::to_string(constraints.num_labels) +
@@ -797,6 +812,9 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
           key.insert(key.end(), e.begin(), e.end());
           key.push_back(-2000000);
         }
+        const auto& cl = cc.candidates[std::size_t(r)].closed_of(k);
+        key.push_back(-3000000);
+        key.insert(key.end(), cl.begin(), cl.end());
       }
       keyed.emplace_back(std::move(key), r);
     }
@@ -907,6 +925,7 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
     std::vector<int> chi;                 // per group
     std::vector<std::vector<int>> touch;  // per group: old anchors
     std::vector<int> src;                 // per new anchor: old anchor (>= 0) or -1 - group
+    std::vector<int> closed;              // χ of the candidate's closed components (2 − 2g)
   };
   std::vector<std::vector<std::vector<LabelStep>>> table(static_cast<std::size_t>(n));
   {
@@ -973,6 +992,8 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
         for (std::size_t j = 0; j < opts.size(); ++j) {
           LabelStep& ls = table[std::size_t(k)][j][std::size_t(si)];
           patch_of_loops(c, opts[j], l, lp, eu);
+          for (int g : cc.candidates[std::size_t(opts[j])].closed_of(cc.local_label(l)))
+            ls.closed.push_back(2 - 2 * g);
           const int np = static_cast<int>(eu.size());
           Dsu d(np);
           for (int p : newpts) {
@@ -1152,6 +1173,7 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
               np.comp[a] = newid[std::size_t(r)];
             }
             np.closed = p.closed;
+            np.closed.insert(np.closed.end(), ls.closed.begin(), ls.closed.end());
             for (int i = 0; i < nn; ++i)
               if (d.find(i) == i && newid[std::size_t(i)] < 0)
                 np.closed.push_back(sum[std::size_t(i)]);

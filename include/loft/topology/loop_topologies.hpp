@@ -43,6 +43,10 @@ struct LoopPatch {
 struct LoopTopologyCandidate {
   /// Per label, its components that meet the boundary, ordered by their smallest loop.
   std::vector<std::vector<LoopPatch>> patches;
+  /// Per label, the genera of its closed components (those that touch no boundary loop: an
+  /// island or a cavity), ascending. Empty lists for an admissible candidate; only a fallback
+  /// (`admissible == false`) can have entries.
+  std::vector<std::vector<int>> closed_genera;
   /// No component of positive genus and none without a boundary loop (2.4.2, first pruning).
   bool admissible = true;
   Eigen::VectorXd offset;  ///< the offset it was sampled at (zero for the zero-offset sample)
@@ -52,19 +56,27 @@ struct LoopTopologyCandidate {
   int samples = 0;         ///< how many samples had this identity
 };
 
-/// Options of `enumerate_loop_topologies`.
-struct LoopEnumerationOptions {
+/// Parameters of `enumerate_loop_topologies`.
+struct LoopEnumerationParams {
   /// Rays, box (must satisfy `box_max − box_min ≤ 1`, so that one-hot rows never change
   /// label), threads, progress, min_value. `skip_zero_interval` is forced on: the first
   /// interval of every ray is replaced by one sample at the zero offset (ties to the lowest
   /// label), as 2.4.1 says and the published program does.
-  EnumerationOptions enumeration;
+  EnumerationParams enumeration;
   /// Keep the zero-offset sample, marked not admissible, when no sample is admissible (so a
   /// cell never ends without a candidate).
   bool keep_fallback = true;
-  /// If not null, receives the number of sampled intervals and of those dropped by the pruning.
-  long long* samples = nullptr;
-  long long* dropped = nullptr;  ///< see `samples`
+};
+/// Old name of `LoopEnumerationParams` (docs/concepts.md §2); its `samples`/`dropped` pointers
+/// are now `LoopEnumerationStats`, the last argument of `enumerate_loop_topologies`.
+using LoopEnumerationOptions [[deprecated("use loft::LoopEnumerationParams")]] =
+    LoopEnumerationParams;
+
+/// What `enumerate_loop_topologies` did.
+struct LoopEnumerationStats {
+  EnumerationStats rays;  ///< the counters of the ray sweeps
+  long long samples = 0;  ///< sampled labellings (the intervals, plus the zero offset)
+  long long dropped = 0;  ///< of those, dropped by the first pruning (not admissible)
 };
 
 namespace detail {
@@ -102,6 +114,38 @@ inline bool loop_identity(IncrementalTopology& inc, const std::vector<BoundaryLo
         ok = false;
   }
   return ok;  // loops are visited in ascending order: patches are ordered by their first loop
+}
+
+/// The full identity of the current labelling for a fallback (any K): per label every live
+/// component, those with a boundary loop as patches (χ as tracked, so a patch of genus > 0 keeps
+/// it) and the others as closed genera. A loop whose node has no live component is left out.
+inline void fallback_identity(IncrementalTopology& inc, const std::vector<BoundaryLoop>& loops,
+                              const std::vector<int>& loop_node, int n,
+                              std::vector<std::vector<LoopPatch>>& patches,
+                              std::vector<std::vector<int>>& closed, std::vector<int>& scratch) {
+  patches.assign(static_cast<std::size_t>(n), {});
+  closed.assign(static_cast<std::size_t>(n), {});
+  for (int i = 0; i < n; ++i) {
+    auto& T = inc.tracked.labels[static_cast<std::size_t>(i)];
+    scratch.assign(T.slots.size(), -1);
+    auto& P = patches[static_cast<std::size_t>(i)];
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+      if (loops[l].label != i) continue;
+      const int id = T.canon(inc.tracked.node_comp[static_cast<std::size_t>(loop_node[l])]);
+      if (id < 0) continue;
+      int& p = scratch[static_cast<std::size_t>(id)];
+      if (p < 0) {
+        p = static_cast<int>(P.size());
+        P.push_back({{}, T.slots[static_cast<std::size_t>(id)].euler});
+      }
+      P[static_cast<std::size_t>(p)].loops.push_back(static_cast<int>(l));
+    }
+    auto& C = closed[static_cast<std::size_t>(i)];
+    for (std::size_t k = 0; k < T.slots.size(); ++k)
+      if (T.alive[k] && scratch[k] < 0 && T.slots[k].boundary_loops == 0)
+        C.push_back(std::max(0, (2 - T.slots[k].euler) / 2));
+    std::sort(C.begin(), C.end());
+  }
 }
 
 /// Flattened identity (per label: #patches, then per patch euler, #loops, loops).
@@ -143,14 +187,17 @@ using BestLoopMap = std::unordered_map<std::vector<int>, BestLoopSample, Signatu
 /// \param F `#V × n`, n ≥ 2; the rows of boundary vertices one-hot
 /// \param w `#V` weights of eq. 2.4
 /// \param loops the boundary loops (each label's loops; a loop's index is its id)
+/// \param lopts the parameters
+/// \param stats optional: the counters of the run
 /// \throws loft::InvalidInput on bad sizes, K ≠ 3, a box wider than 1, a loop edge that is not
 ///         on the boundary or does not separate its label
 template <class DerivedF>
 std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
     const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w,
-    const std::vector<BoundaryLoop>& loops, const LoopEnumerationOptions& lopts = {}) {
+    const std::vector<BoundaryLoop>& loops, const LoopEnumerationParams& lopts = {},
+    LoopEnumerationStats* stats = nullptr) {
   const char* where = "loft::enumerate_loop_topologies";
-  EnumerationOptions opts = lopts.enumeration;
+  EnumerationParams opts = lopts.enumeration;
   opts.skip_zero_interval = true;
   opts.labelled = 0;
   opts.check();
@@ -178,6 +225,7 @@ std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
   detail::BestLoopMap best;
   long long samples = 1, dropped = 0;
   std::vector<std::vector<LoopPatch>> zero_patches;
+  std::vector<std::vector<int>> zero_closed;
   bool zero_ok = false;
   double zero_score = 0;
   const auto dirs = detail::sweep_directions(n, opts.rays);
@@ -208,6 +256,8 @@ std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
     }
     std::vector<int> scratch, key;
     zero_ok = detail::loop_identity(inc, loops, loop_node, n, zero_patches, scratch);
+    if (!zero_ok)
+      detail::fallback_identity(inc, loops, loop_node, n, zero_patches, zero_closed, scratch);
     zero_score = labelling_score(F, L0, w, opts.min_value);
     if (zero_ok) {
       detail::flat_identity(zero_patches, key);
@@ -255,13 +305,16 @@ std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
         }
       },
       dirs.empty() ? nullptr : &start);
-  if (lopts.enumeration.stats) *lopts.enumeration.stats = st;
-  if (lopts.samples) *lopts.samples = samples;
-  if (lopts.dropped) *lopts.dropped = dropped;
+  if (stats) {
+    stats->rays = st;
+    stats->samples = samples;
+    stats->dropped = dropped;
+  }
   std::vector<LoopTopologyCandidate> out;
   for (auto& kv : best) {
     LoopTopologyCandidate c;
     c.patches = std::move(kv.second.patches);
+    c.closed_genera.assign(static_cast<std::size_t>(n), {});
     c.score = kv.second.best.score;
     c.ray = kv.second.best.ray;
     c.interval = kv.second.best.interval;
@@ -280,6 +333,7 @@ std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
   if (out.empty() && lopts.keep_fallback) {
     LoopTopologyCandidate c;
     c.patches = std::move(zero_patches);
+    c.closed_genera = std::move(zero_closed);
     c.admissible = false;
     c.offset = zero;
     c.score = zero_score;
