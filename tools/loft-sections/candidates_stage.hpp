@@ -155,6 +155,7 @@ inline void add_stats(nlohmann::json& j, const Result& r, const Options& o) {
       e["rays"] = r.stats[c].rays;
       e["samples"] = r.stats[c].samples;
       e["dropped"] = r.stats[c].dropped;
+      e["reanalyses"] = r.stats[c].reanalyses;
       e["seconds"] = r.stats[c].seconds;
     } else {
       e["rays"] = nullptr;

@@ -136,7 +136,7 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
   if (!stats_file.empty()) {
     nlohmann::json j;
     j["planes"] = input.num_planes();
-    j["labels"] = input.num_labels;
+    j["num_labels"] = input.num_labels;  // `labels` is the achieved topology (selection runs)
     j["cells"] = arr.cells().size();
     j["tets"] = mesh.num_tets();
     j["vertices"] = mesh.num_vertices();

@@ -93,17 +93,15 @@ inline nlohmann::json labels_json(const std::vector<loft::LabelSurfaces>& ls) {
   return j;
 }
 
-/// Adds `picked_per_cell`, `labels` (achieved genera per label), `constraints_met`, `closest`
-/// (when not met), `dp_states_max`, `dp_front_max`, `selection` (details) and
-/// `timings_s.selection`. The part-1 key `labels` (the label count) is kept as
-/// `selection.num_labels`.
+/// Adds `picked_per_cell`, `labels` (achieved genera per label; the label count is
+/// `num_labels`, written by every run), `constraints_met`, `closest` (when not met),
+/// `dp_states_max`, `dp_front_max`, `selection` (details) and `timings_s.selection`.
 inline void add_stats(nlohmann::json& j, const Result& r) {
   const auto& s = r.sel;
   nlohmann::json constraints = nlohmann::json::object();
   for (const auto& c : r.constraints.labels) constraints[std::to_string(c.label)] = c.genera;
   nlohmann::json pins = nlohmann::json::array();
   for (const auto& p : r.pins) pins.push_back({p.cell, p.rank});
-  const auto num_labels = j.contains("labels") ? j["labels"] : nlohmann::json(nullptr);
   j["picked_per_cell"] = s.picks;
   j["labels"] = labels_json(s.labels);
   j["constraints_met"] = s.constraints_met;
@@ -118,8 +116,7 @@ inline void add_stats(nlohmann::json& j, const Result& r) {
   }
   j["dp_states_max"] = s.dp_states_max;
   j["dp_front_max"] = s.dp_front_max;
-  j["selection"] = {{"num_labels", num_labels},
-                    {"constraints", constraints},
+  j["selection"] = {{"constraints", constraints},
                     {"pins", pins},
                     {"score", s.score},
                     {"distance", s.distance},

@@ -120,12 +120,13 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       check(false, std::string("stats.json parses: ") + e.what());
     }
-    for (const char* key : {"planes", "labels", "cells", "tets", "vertices", "refinement",
+    for (const char* key : {"planes", "num_labels", "cells", "tets", "vertices", "refinement",
                             "cells_per_label_set", "plane_check", "consistency", "timings_s"})
       check(j.contains(key), std::string("stats has ") + key);
     if (j.contains("cells")) {
       check(j["planes"] == 2, "2 planes");
-      check(j["labels"] == 2, "2 labels");
+      check(j["num_labels"] == 2, "2 labels");
+      check(!j.contains("labels"), "no achieved topology without --until selection");
       check(j["cells"] == 4, "4 cells (two orthogonal planes)");
       check(j["tets"].get<int>() > 6 * 8 * 8, "tets counted");
       check(j["consistency"]["consistent"] == true, "consistent");
