@@ -95,12 +95,13 @@ void one_cell(benchmark::State& state, const char* name) {
   loft::CandidateParams cp;
   cp.threads = 1;
   double t_field = 0, t_enum = 0;
+  loft::CellEnumerationStats es;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     auto f = loft::make_cell_field(p->arr, p->meshing.mesh, c, &p->net);
     loft::solve_cell_field(f);
     const auto t1 = std::chrono::steady_clock::now();
-    const auto cc = loft::enumerate_cell(f, p->net, cp);
+    const auto cc = loft::enumerate_cell(f, p->net, cp, &es);
     const auto t2 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(cc.candidates.data());
     t_field += std::chrono::duration<double>(t1 - t0).count();
@@ -112,6 +113,8 @@ void one_cell(benchmark::State& state, const char* name) {
   state.counters["labels"] = double(f.num_labels());
   state.counters["field_s"] = benchmark::Counter(t_field, benchmark::Counter::kAvgIterations);
   state.counters["enumeration_s"] = benchmark::Counter(t_enum, benchmark::Counter::kAvgIterations);
+  state.counters["rays"] = double(es.rays);
+  state.counters["reanalyses"] = double(es.reanalyses);  // labels rebuilt from scratch
 }
 }  // namespace
 

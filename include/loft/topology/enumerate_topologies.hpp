@@ -281,10 +281,14 @@ void sweep_ray_to(const SimplicialComplex& cx, const VertexNeighbours& nb,
         if (!(side == 0 ? e.critical_from : e.critical_to)) continue;
         ++stats.critical_sides;
         if (dirty[static_cast<std::size_t>(i)]) continue;
-        const int budget = std::max(
-            64,
-            static_cast<int>((k3 ? border : members).lists[static_cast<std::size_t>(i)].size()) /
-                2);
+        // Flood budget (surface nodes). K = 3: 8 per border vertex of the label, about the size
+        // of its whole surface, so a flood never costs much more than the rebuild it saves (with
+        // half a node per border vertex, liver's six-label cells rebuilt a label ~3 times per
+        // ray; docs/sections.md, part 2, "Measured").
+        const std::size_t nb_i = (k3 ? border : members).lists[static_cast<std::size_t>(i)].size();
+        const int budget = static_cast<int>(
+            std::min<std::size_t>(std::numeric_limits<int>::max() / 2,
+                                  std::max<std::size_t>(64, k3 ? 8 * nb_i : nb_i / 2)));
         const bool ok =
             k3 ? inc.track_update(L.data(), v, a, b, i, budget)
                : inc.update(L.data(), v, a, b, i, topo.labels[static_cast<std::size_t>(i)], budget);

@@ -131,29 +131,40 @@ class SimplicialComplex {
  private:
   void build() {
     const int ne = edges_per_simplex();
-    // Edges.
+    // Edges: (a < b) keys bucketed by a (counting sort), each bucket sorted by (b, slot); the
+    // order is the lexicographic one of a global sort, in O(n + Σ bucket log bucket).
     {
-      std::vector<std::pair<std::uint64_t, int>> keys;
-      keys.reserve(static_cast<std::size_t>(m_ns) * ne);
+      const std::size_t n = static_cast<std::size_t>(m_ns) * static_cast<std::size_t>(ne);
+      std::vector<int> first(static_cast<std::size_t>(m_nv) + 1, 0);
+      for (int s = 0; s < m_ns; ++s)
+        for (int l = 0; l < ne; ++l) {
+          const auto le = local_edge(m_K, l);
+          ++first[static_cast<std::size_t>(std::min(vertex(s, le[0]), vertex(s, le[1]))) + 1];
+        }
+      for (int v = 0; v < m_nv; ++v) first[v + 1] += first[v];
+      std::vector<std::pair<int, int>> keys(n);  // (b, slot) per bucket a
+      std::vector<int> fill(first.begin(), first.end() - 1);
       for (int s = 0; s < m_ns; ++s)
         for (int l = 0; l < ne; ++l) {
           const auto le = local_edge(m_K, l);
           int a = vertex(s, le[0]), b = vertex(s, le[1]);
           if (a > b) std::swap(a, b);
-          keys.emplace_back((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b),
-                            s * ne + l);
+          keys[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = {b, s * ne + l};
         }
-      std::sort(keys.begin(), keys.end());
-      m_simplex_edges.assign(keys.size(), -1);
-      for (std::size_t i = 0; i < keys.size(); ++i) {
-        if (i == 0 || keys[i].first != keys[i - 1].first) {
-          m_edges.push_back({static_cast<int>(keys[i].first >> 32),
-                             static_cast<int>(keys[i].first & 0xffffffffu)});
-          m_edge_count.push_back(0);
+      m_simplex_edges.assign(n, -1);
+      for (int a = 0; a < m_nv; ++a) {
+        const auto lo = keys.begin() + first[static_cast<std::size_t>(a)];
+        const auto hi = keys.begin() + first[static_cast<std::size_t>(a) + 1];
+        std::sort(lo, hi);
+        for (auto it = lo; it != hi; ++it) {
+          if (it == lo || it->first != (it - 1)->first) {
+            m_edges.push_back({a, it->first});
+            m_edge_count.push_back(0);
+          }
+          m_simplex_edges[static_cast<std::size_t>(it->second)] =
+              static_cast<int>(m_edges.size()) - 1;
+          ++m_edge_count.back();
         }
-        m_simplex_edges[static_cast<std::size_t>(keys[i].second)] =
-            static_cast<int>(m_edges.size()) - 1;
-        ++m_edge_count.back();
       }
     }
     m_boundary_vertex.assign(static_cast<std::size_t>(m_nv), 0);
@@ -166,8 +177,11 @@ class SimplicialComplex {
           m_boundary_vertex[static_cast<std::size_t>(m_edges[e][1])] = 1;
         }
     } else {
-      std::vector<std::pair<std::array<int, 3>, int>> keys;
-      keys.reserve(static_cast<std::size_t>(m_ns) * 4);
+      // Faces: sorted vertex triples bucketed by their smallest vertex, each bucket sorted by
+      // (second, third, slot): the order of a global lexicographic sort.
+      const std::size_t n = static_cast<std::size_t>(m_ns) * 4;
+      std::vector<std::array<int, 3>> tri(n);
+      std::vector<int> first(static_cast<std::size_t>(m_nv) + 1, 0);
       for (int s = 0; s < m_ns; ++s)
         for (int k = 0; k < 4; ++k) {
           std::array<int, 3> f;
@@ -175,18 +189,29 @@ class SimplicialComplex {
           for (int j = 0; j < 4; ++j)
             if (j != k) f[c++] = vertex(s, j);
           std::sort(f.begin(), f.end());
-          keys.emplace_back(f, s * 4 + k);
+          tri[static_cast<std::size_t>(s) * 4 + static_cast<std::size_t>(k)] = f;
+          ++first[static_cast<std::size_t>(f[0]) + 1];
         }
-      std::sort(keys.begin(), keys.end());
-      m_simplex_faces.assign(keys.size(), -1);
-      for (std::size_t i = 0; i < keys.size(); ++i) {
-        if (i == 0 || keys[i].first != keys[i - 1].first) {
-          m_faces.push_back(keys[i].first);
-          m_face_count.push_back(0);
+      for (int v = 0; v < m_nv; ++v) first[v + 1] += first[v];
+      std::vector<std::pair<std::array<int, 2>, int>> keys(n);  // ((second, third), slot)
+      std::vector<int> fill(first.begin(), first.end() - 1);
+      for (std::size_t q = 0; q < n; ++q)
+        keys[static_cast<std::size_t>(fill[static_cast<std::size_t>(tri[q][0])]++)] = {
+            {{tri[q][1], tri[q][2]}}, static_cast<int>(q)};
+      m_simplex_faces.assign(n, -1);
+      for (int a = 0; a < m_nv; ++a) {
+        const auto lo = keys.begin() + first[static_cast<std::size_t>(a)];
+        const auto hi = keys.begin() + first[static_cast<std::size_t>(a) + 1];
+        std::sort(lo, hi);
+        for (auto it = lo; it != hi; ++it) {
+          if (it == lo || it->first != (it - 1)->first) {
+            m_faces.push_back({{a, it->first[0], it->first[1]}});
+            m_face_count.push_back(0);
+          }
+          m_simplex_faces[static_cast<std::size_t>(it->second)] =
+              static_cast<int>(m_faces.size()) - 1;
+          ++m_face_count.back();
         }
-        m_simplex_faces[static_cast<std::size_t>(keys[i].second)] =
-            static_cast<int>(m_faces.size()) - 1;
-        ++m_face_count.back();
       }
       for (int s = 0; s < m_ns; ++s)
         for (int k = 0; k < 4; ++k) {
