@@ -351,6 +351,14 @@ inline std::vector<std::vector<int>> brute_topology(const Instance& in,
         for (int h = 0; h < 2 * g; ++h) edges.push_back({{v, v}});
         patch_vertex.push_back(v);
       }
+      // closed components inside the cell: one vertex, 2g handle loops, one face each
+      for (int g : cc.candidates[std::size_t(picks[c])].closed_of(k)) {
+        const int v = next_vertex++;
+        verts.insert(v);
+        ++faces;
+        for (int h = 0; h < 2 * g; ++h) edges.push_back({{v, v}});
+        patch_vertex.push_back(v);
+      }
     }
     std::map<int, int> parent;
     for (int v : verts) parent[v] = v;
@@ -435,7 +443,8 @@ inline int combo_distance(const Combo& cb, const loft::TopologyConstraints& tc) 
 
 TEST_CASE("selection: exhaustive search on random column instances", "[sections][selection]") {
   std::mt19937 rng(12345);
-  int instances = 0, feasible_runs = 0, infeasible_runs = 0, pinned_runs = 0, with_points = 0;
+  int instances = 0, feasible_runs = 0, infeasible_runs = 0, pinned_runs = 0, with_points = 0,
+      closed_checked = 0;
   for (int trial = 0; trial < 120 && instances < 40; ++trial) {
     const int NX = 2 + int(rng() % 2), NY = 2 + int(rng() % 2);
     std::vector<Ball> balls;
@@ -566,8 +575,57 @@ TEST_CASE("selection: exhaustive search on random column instances", "[sections]
         CHECK(at_min == std::min<std::size_t>(tops.size(), 8));
       }
     }
+    // the same instance with closed components (fallbacks with islands or cavities) in about a
+    // quarter of the candidates: topology() and the optimum against the explicit complex
+    {
+      std::mt19937 rng2(unsigned(trial) + 777u);
+      Instance cl = in;
+      for (auto& cc : cl.cells)
+        for (auto& cand : cc.candidates) {
+          if (rng2() % 4 != 0) continue;
+          cand.fallback = true;
+          cand.closed_genera.assign(std::size_t(cc.num_labels()), {});
+          const int n = 1 + int(rng2() % 2);
+          for (int q = 0; q < n; ++q)
+            cand.closed_genera[rng2() % unsigned(cc.num_labels())].push_back(int(rng2() % 2));
+          for (auto& g : cand.closed_genera) std::sort(g.begin(), g.end());
+        }
+      loft::CandidateSelection s2(cl.net, cl.cells);
+      const auto combos2 = all_combos(cl, nl);
+      for (const auto& cb : combos2) {
+        const auto t = s2.topology(cb.picks);
+        for (int l = 0; l < nl; ++l) REQUIRE(t[std::size_t(l)].genera == cb.topo[std::size_t(l)]);
+      }
+      for (int set = 0; set < 3; ++set) {
+        loft::TopologyConstraints tc;
+        const int L = int(rng2() % unsigned(nl));
+        loft::LabelConstraint lc;
+        lc.label = L;
+        lc.genera = combos2[rng2() % combos2.size()].topo[std::size_t(L)];
+        if (lc.genera.empty()) lc.genera.push_back(0);
+        tc.set(lc);
+        int dmin = 1 << 30;
+        double best = -1e300;
+        for (const auto& cb : combos2) {
+          const int d = combo_distance(cb, tc);
+          if (d < dmin || (d == dmin && cb.score > best)) {
+            dmin = d;
+            best = cb.score;
+          }
+        }
+        const auto res = s2.solve(tc);
+        INFO("closed variant, trial " << trial << " set " << set);
+        CHECK(res.constraints_met == (dmin == 0));
+        CHECK(res.distance == dmin);
+        CHECK(res.score == best);
+        Combo mine{res.picks, 0, brute_topology(cl, res.picks, nl)};
+        CHECK(combo_distance(mine, tc) == dmin);
+      }
+      ++closed_checked;
+    }
   }
   CHECK(instances >= 35);
+  CHECK(closed_checked >= 30);
   CHECK(with_points >= 25);
   CHECK(feasible_runs >= 60);
   CHECK(infeasible_runs >= 40);
