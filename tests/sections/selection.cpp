@@ -10,11 +10,13 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "candidates_fixture.hpp"
 #include "loft/sections/candidates.hpp"
+#include "loft/sections/candidates_io.hpp"
 #include "loft/sections/cell_field.hpp"
 #include "loft/sections/frontier.hpp"
 #include "loft/sections/mesh_labels.hpp"
@@ -349,6 +351,14 @@ inline std::vector<std::vector<int>> brute_topology(const Instance& in,
         for (int h = 0; h < 2 * g; ++h) edges.push_back({{v, v}});
         patch_vertex.push_back(v);
       }
+      // closed components inside the cell: one vertex, 2g handle loops, one face each
+      for (int g : cc.candidates[std::size_t(picks[c])].closed_of(k)) {
+        const int v = next_vertex++;
+        verts.insert(v);
+        ++faces;
+        for (int h = 0; h < 2 * g; ++h) edges.push_back({{v, v}});
+        patch_vertex.push_back(v);
+      }
     }
     std::map<int, int> parent;
     for (int v : verts) parent[v] = v;
@@ -433,7 +443,8 @@ inline int combo_distance(const Combo& cb, const loft::TopologyConstraints& tc) 
 
 TEST_CASE("selection: exhaustive search on random column instances", "[sections][selection]") {
   std::mt19937 rng(12345);
-  int instances = 0, feasible_runs = 0, infeasible_runs = 0, pinned_runs = 0, with_points = 0;
+  int instances = 0, feasible_runs = 0, infeasible_runs = 0, pinned_runs = 0, with_points = 0,
+      closed_checked = 0;
   for (int trial = 0; trial < 120 && instances < 40; ++trial) {
     const int NX = 2 + int(rng() % 2), NY = 2 + int(rng() % 2);
     std::vector<Ball> balls;
@@ -564,8 +575,57 @@ TEST_CASE("selection: exhaustive search on random column instances", "[sections]
         CHECK(at_min == std::min<std::size_t>(tops.size(), 8));
       }
     }
+    // the same instance with closed components (fallbacks with islands or cavities) in about a
+    // quarter of the candidates: topology() and the optimum against the explicit complex
+    {
+      std::mt19937 rng2(unsigned(trial) + 777u);
+      Instance cl = in;
+      for (auto& cc : cl.cells)
+        for (auto& cand : cc.candidates) {
+          if (rng2() % 4 != 0) continue;
+          cand.fallback = true;
+          cand.closed_genera.assign(std::size_t(cc.num_labels()), {});
+          const int n = 1 + int(rng2() % 2);
+          for (int q = 0; q < n; ++q)
+            cand.closed_genera[rng2() % unsigned(cc.num_labels())].push_back(int(rng2() % 2));
+          for (auto& g : cand.closed_genera) std::sort(g.begin(), g.end());
+        }
+      loft::CandidateSelection s2(cl.net, cl.cells);
+      const auto combos2 = all_combos(cl, nl);
+      for (const auto& cb : combos2) {
+        const auto t = s2.topology(cb.picks);
+        for (int l = 0; l < nl; ++l) REQUIRE(t[std::size_t(l)].genera == cb.topo[std::size_t(l)]);
+      }
+      for (int set = 0; set < 3; ++set) {
+        loft::TopologyConstraints tc;
+        const int L = int(rng2() % unsigned(nl));
+        loft::LabelConstraint lc;
+        lc.label = L;
+        lc.genera = combos2[rng2() % combos2.size()].topo[std::size_t(L)];
+        if (lc.genera.empty()) lc.genera.push_back(0);
+        tc.set(lc);
+        int dmin = 1 << 30;
+        double best = -1e300;
+        for (const auto& cb : combos2) {
+          const int d = combo_distance(cb, tc);
+          if (d < dmin || (d == dmin && cb.score > best)) {
+            dmin = d;
+            best = cb.score;
+          }
+        }
+        const auto res = s2.solve(tc);
+        INFO("closed variant, trial " << trial << " set " << set);
+        CHECK(res.constraints_met == (dmin == 0));
+        CHECK(res.distance == dmin);
+        CHECK(res.score == best);
+        Combo mine{res.picks, 0, brute_topology(cl, res.picks, nl)};
+        CHECK(combo_distance(mine, tc) == dmin);
+      }
+      ++closed_checked;
+    }
   }
   CHECK(instances >= 35);
+  CHECK(closed_checked >= 30);
   CHECK(with_points >= 25);
   CHECK(feasible_runs >= 60);
   CHECK(infeasible_runs >= 40);
@@ -695,7 +755,7 @@ TEST_CASE("selection: a ring of cells is a torus or, constrained to genus 0, bre
   CHECK(g2.picks == g2.closest[0].picks);
   // no topology within the distance limit: not met, nothing closest, the best picks
   {
-    loft::SelectionOptions near;
+    loft::SelectionParams near;
     near.max_distance = 1;
     const auto far = sel.solve(constrain("1=5"), {}, near);
     CHECK(!far.constraints_met);
@@ -712,7 +772,7 @@ TEST_CASE("selection: a ring of cells is a torus or, constrained to genus 0, bre
     CHECK(s2.solve(constrain("1=1")).fallback_cells.empty());
   }
   // the memory guard: one state per step is not exact, and says so
-  loft::SelectionOptions few;
+  loft::SelectionParams few;
   few.max_states = 1;
   CHECK(sel.solve(constrain("1=0"), {}, few).truncated);
   CHECK(!g0.truncated);
@@ -931,6 +991,111 @@ TEST_CASE("selection: a pinch point that stays on the front after its first cycl
   CHECK(one.labels[1].euler == std::vector<int>{1});  // 1 - 1 + 1 + 1 - 4 segments + 3 points
   CHECK(!sel.solve(constrain("1=-1,-1")).constraints_met);
   CHECK(sel.solve(constrain("1=-1,-1")).distance == 1);
+}
+
+// A fallback candidate may contain closed components (an island or cavity inside its cell,
+// `CellCandidate::closed_genera`): each is a closed surface of its label of its own. The ring of
+// six cells (tube 10, caps 5 5 4 7 5 6), with a third candidate in cell 2, "tube + a sphere of
+// label 1 inside" (score 11), and in cell 4, "caps + a torus of label 1 inside" (score 9); the
+// sphere / torus bound label 0 too (a cavity). The answers, counted by hand: all tubes = one
+// torus; breaking the ring once = one sphere; each closed component adds its surface.
+TEST_CASE("selection: closed components of a fallback are surfaces of their own",
+          "[sections][selection]") {
+  const std::vector<double> tube{10, 10, 10, 10, 10, 10}, caps{5, 5, 4, 7, 5, 6};
+  Instance in = ring(6, tube, caps);
+  const int t2 = tube_rank(in, 2), t4 = tube_rank(in, 4);
+  {
+    loft::CellCandidate fb = in.cells[2].candidates[std::size_t(t2)];
+    fb.closed_genera = {{0}, {0}};
+    fb.score = 11;
+    fb.fallback = true;
+    fb.rank = 2;
+    in.cells[2].candidates.push_back(fb);
+    loft::CellCandidate fc = in.cells[4].candidates[std::size_t(1 - t4)];
+    fc.closed_genera = {{1}, {1}};
+    fc.score = 9;
+    fc.fallback = true;
+    fc.rank = 2;
+    in.cells[4].candidates.push_back(fc);
+  }
+  loft::CandidateSelection sel(in.net, in.cells);
+  // topology() of hand-picked choices
+  std::vector<int> picks(6);
+  for (int i = 0; i < 6; ++i) picks[std::size_t(i)] = tube_rank(in, i);
+  CHECK(sel.topology(picks)[1].genera == std::vector<int>{1});
+  picks[2] = 2;
+  CHECK(sel.topology(picks)[1].genera == (std::vector<int>{0, 1}));
+  CHECK(sel.topology(picks)[0].genera == (std::vector<int>{0, 1}));
+  picks[4] = 2;
+  CHECK(sel.topology(picks)[1].genera == (std::vector<int>{0, 0, 1}));
+  // unconstrained: the best per cell, the fallback of cell 2 (61): torus + sphere
+  const auto u = sel.solve({});
+  CHECK(u.score == 61);
+  CHECK(u.picks[2] == 2);
+  CHECK(u.labels[1].genera == (std::vector<int>{0, 1}));
+  CHECK(u.fallback_cells == std::vector<int>{2});
+  // one torus: cell 2 must not take its fallback (60)
+  const auto g1 = sel.solve(constrain("1=1"));
+  CHECK(g1.constraints_met);
+  CHECK(g1.score == 60);
+  CHECK(g1.picks[2] == t2);
+  CHECK(g1.fallback_cells.empty());
+  // one sphere: break in cell 3 (57), no fallback
+  const auto g0 = sel.solve(constrain("1=0"));
+  CHECK(g0.constraints_met);
+  CHECK(g0.score == 57);
+  CHECK(g0.picks[2] == t2);
+  // two spheres: one break (cell 3) + the sphere of cell 2 (10*4 + 7 + 11 = 58) beats two breaks
+  // (53)
+  const auto s2 = sel.solve(constrain("1=0,0"));
+  CHECK(s2.constraints_met);
+  CHECK(s2.score == 58);
+  CHECK(s2.picks[2] == 2);
+  CHECK(s2.picks[3] == 1 - tube_rank(in, 3));
+  CHECK(s2.labels[1].genera == (std::vector<int>{0, 0}));
+  // the torus of cell 4 needs its caps, so the ring breaks there: sphere + sphere + torus (60)
+  const auto st = sel.solve(constrain("1=0,0,1"));
+  CHECK(st.constraints_met);
+  CHECK(st.score == 60);
+  CHECK(st.picks[2] == 2);
+  CHECK(st.picks[4] == 2);
+  CHECK(st.fallback_cells == (std::vector<int>{2, 4}));
+  // two tori cannot be reached (the inner torus breaks the ring)
+  const auto tt = sel.solve(constrain("1=1,1"));
+  CHECK(!tt.constraints_met);
+  CHECK(tt.distance == 1);  // e.g. sphere + torus: one genus off
+  // label 0 sees the same closed surfaces (constrained together)
+  CHECK(sel.solve(constrain("1=0,1", "0=0,1")).score == 61);
+  // invalid closed genera are refused; the candidate file keeps them
+  {
+    Instance bad = in;
+    bad.cells[2].candidates[2].closed_genera = {{0}};
+    CHECK_THROWS_AS(loft::CandidateSelection(bad.net, bad.cells), loft::InvalidInput);
+    bad.cells[2].candidates[2].closed_genera = {{-1}, {0}};
+    CHECK_THROWS_AS(loft::CandidateSelection(bad.net, bad.cells), loft::InvalidInput);
+  }
+  for (auto& cc : in.cells)  // the file needs offsets
+    for (auto& cand : cc.candidates) cand.offset = Eigen::VectorXd::Zero(2);
+  std::stringstream io;
+  loft::write_cell_candidates(io, in.cells);
+  const std::string text = io.str();
+  CHECK(text.find("label 1 1 closed 1 0\n") != std::string::npos);  // cell 2: tube + sphere
+  CHECK(text.find("label 1 2 closed 1 1\n") != std::string::npos);  // cell 4: caps + torus
+  std::istringstream back(text);
+  const auto again = loft::read_cell_candidates(back, "ring");
+  REQUIRE(again.size() == 6);
+  CHECK(again[2].candidates[2].closed_genera == in.cells[2].candidates[2].closed_genera);
+  CHECK(again[4].candidates[2].closed_genera == in.cells[4].candidates[2].closed_genera);
+  CHECK(again[0].candidates[0].closed_genera.empty());
+  CHECK(loft::CandidateSelection(in.net, again).solve(constrain("1=0,0,1")).score == 60);
+  for (const std::string& wrong : {std::string("closed 2 1 0"), std::string("closed 0"),
+                                   std::string("closed 1 -1"), std::string("shut 1 0")}) {
+    std::string b = text;
+    const std::string key = "label 1 1 closed 1 0";
+    b.replace(b.find(key), key.size(), "label 1 1 " + wrong);
+    std::istringstream bs(b);
+    CHECK_THROWS_AS(loft::read_cell_candidates(bs, "ring"), loft::IoError);
+  }
 }
 
 }  // namespace selection_test
