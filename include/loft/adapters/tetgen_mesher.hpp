@@ -24,10 +24,21 @@
 #endif
 #include <tetgen.h>
 
+#include <poll.h>
+#include <signal.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <string>
@@ -42,6 +53,133 @@
 #include "loft/sections/section_mesh.hpp"
 
 namespace loft {
+
+namespace detail {
+
+/// Runs `work(bytes)` in a forked child process and returns the bytes it produced, so that a
+/// crash of `work` (e.g. a failed `assert` of TetGen 1.5.0, which aborts) cannot kill the
+/// caller. The child restores the default handlers of `SIGABRT`, `SIGSEGV`, `SIGBUS`, `SIGFPE`
+/// and `SIGILL`, runs `work`, writes its bytes (or the message of an exception it threw) into a
+/// pipe and leaves with `_exit`; the caller reads the pipe until the child closes it or the
+/// time is up. POSIX only (`fork`, `pipe`, `poll`, `waitpid`).
+/// \param work a callable `void(std::vector<char>&)`; it runs in the child only
+/// \param timeout_s seconds the child may take (<= 0: no limit); then it is killed (`SIGKILL`)
+/// \param where the `where()` of the errors
+/// \throws loft::NumericalError if the child dies by a signal (naming it), does not finish in
+///         time, exits otherwise than through `run_in_child`, or `work` threw (with its
+///         message); or if the pipe or the child cannot be created
+template <class Work>
+std::vector<char> run_in_child(const Work& work, double timeout_s, const std::string& where) {
+  int fd[2];
+  if (::pipe(fd) != 0) throw NumericalError(where, "cannot create a pipe for the child process");
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fd[0]);
+    ::close(fd[1]);
+    throw NumericalError(where, "cannot start a child process (fork failed)");
+  }
+  if (pid == 0) {  // the child: never returns
+    ::close(fd[0]);
+    for (int s : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(s, SIG_DFL);
+    std::vector<char> bytes;
+    char status = 0;
+    try {
+      work(bytes);
+    } catch (const std::exception& e) {
+      status = 1;
+      const std::string msg = e.what();
+      bytes.assign(msg.begin(), msg.end());
+    } catch (...) {
+      status = 1;
+      const std::string msg = "an unknown exception";
+      bytes.assign(msg.begin(), msg.end());
+    }
+    std::vector<char> frame(1 + bytes.size());
+    frame[0] = status;
+    std::copy(bytes.begin(), bytes.end(), frame.begin() + 1);
+    std::size_t done = 0;
+    while (done < frame.size()) {
+      const ssize_t w = ::write(fd[1], frame.data() + done, frame.size() - done);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) ::_exit(3);
+      done += std::size_t(w);
+    }
+    ::close(fd[1]);
+    ::_exit(0);
+  }
+  ::close(fd[1]);
+  std::vector<char> data;
+  const auto start = std::chrono::steady_clock::now();
+  bool timed_out = false;
+  std::vector<char> chunk(1 << 16);
+  for (;;) {
+    int wait_ms = -1;
+    if (timeout_s > 0) {
+      const double left =
+          timeout_s -
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (left <= 0) {
+        timed_out = true;
+        break;
+      }
+      wait_ms = int(std::min(left * 1000 + 1, 1e9));
+    }
+    pollfd p{fd[0], POLLIN, 0};
+    const int r = ::poll(&p, 1, wait_ms);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) break;
+    if (r == 0) continue;  // the deadline is checked above
+    const ssize_t n = ::read(fd[0], chunk.data(), chunk.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // end of file: the child is done (or died)
+    data.insert(data.end(), chunk.begin(), chunk.begin() + n);
+  }
+  ::close(fd[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "the child process did not finish within %g s and was killed",
+                  timeout_s);
+    throw NumericalError(where, buf);
+  }
+  if (WIFSIGNALED(st)) {
+    const int sig = WTERMSIG(st);
+    const char* name = sig == SIGABRT   ? "SIGABRT, e.g. a failed assert"
+                       : sig == SIGSEGV ? "SIGSEGV"
+                       : sig == SIGKILL ? "SIGKILL, e.g. out of memory"
+                                        : "a signal";
+    throw NumericalError(
+        where, "the child process died by signal " + std::to_string(sig) + " (" + name + ")");
+  }
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0 || data.empty())
+    throw NumericalError(where, "the child process failed (exit status " +
+                                    std::to_string(WIFEXITED(st) ? WEXITSTATUS(st) : -1) + ")");
+  if (data[0] != 0)
+    throw NumericalError(where,
+                         "in the child process: " + std::string(data.begin() + 1, data.end()));
+  return std::vector<char>(data.begin() + 1, data.end());
+}
+
+// appends / reads plain values and arrays (the child's TetGen output)
+template <class T>
+void put_bytes(std::vector<char>& b, const T* x, std::size_t n) {
+  const char* c = reinterpret_cast<const char*>(x);
+  b.insert(b.end(), c, c + n * sizeof(T));
+}
+template <class T>
+void get_bytes(const std::vector<char>& b, std::size_t& at, T* x, std::size_t n,
+               const std::string& where) {
+  if (at + n * sizeof(T) > b.size())
+    throw NumericalError(where, "the child process returned truncated TetGen output");
+  std::memcpy(static_cast<void*>(x), b.data() + at, n * sizeof(T));
+  at += n * sizeof(T);
+}
+
+}  // namespace detail
 
 /// Parameters of `TetgenMesher`.
 template <class Scalar = double>
@@ -63,6 +201,14 @@ struct TetgenMesherParams {
   /// are left out of the PLC (with their segments), and so are the points where curves meet
   /// the arrangement edges (see `TetgenMesher`). In (0, 0.1].
   Scalar boundary_margin = Scalar(1e-3);
+  /// Run TetGen in a forked child process (`detail::run_in_child`; POSIX), so that TetGen
+  /// 1.5.0's failed `assert`s (it aborts on some near-degenerate PLCs) and endless loops become
+  /// a `loft::NumericalError` instead of killing or hanging the caller. Default true; false
+  /// runs it in the calling process (faster by the copy of the output, a few ms).
+  bool isolate = true;
+  /// Seconds TetGen may take in the child process (`isolate`) before it is killed and
+  /// `loft::NumericalError` is thrown; 0: no limit. Default 300. In [0, 1e6].
+  Scalar timeout = Scalar(300);
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
@@ -75,6 +221,8 @@ struct TetgenMesherParams {
       throw InvalidInput(w, "resolution must be in [1, 4096]");
     if (!(boundary_margin > 0) || !(boundary_margin <= Scalar(0.1)))
       throw InvalidInput(w, "boundary_margin must be in (0, 0.1]");
+    if (!(timeout >= 0) || !(timeout <= Scalar(1e6)))
+      throw InvalidInput(w, "timeout must be in [0, 1e6] seconds");
   }
 };
 
@@ -254,16 +402,92 @@ class TetgenMesher {
                     double(params.max_volume * ext.prod()));
     else
       std::snprintf(sw, sizeof sw, "pzQAq%.6g", double(params.radius_edge));
-    try {
-      tetrahedralize(sw, &in, &out);
-    } catch (int code) {
+    int code = 0;
+    if (params.isolate) {
+      const std::vector<char> bytes = detail::run_in_child(
+          [&](std::vector<char>& b) {
+            tetgenio o;
+            int c = 0;
+            try {
+              tetrahedralize(sw, &in, &o);
+            } catch (int e) {
+              c = e;
+            }
+            put_output(o, c, b);
+          },
+          double(params.timeout), where + " (TetGen on switches '" + sw + "')");
+      code = get_output(bytes, out, where);
+    } else {
+      try {
+        tetrahedralize(sw, &in, &out);
+      } catch (int c) {
+        code = c;
+      }
+    }
+    if (code != 0)
       throw NumericalError(where, "TetGen failed with code " + std::to_string(code) + " (" +
                                       tetgen_error(code) + ") on switches '" + sw + "'");
+    // the embedded curve segments of each plane, for `separate_curves`
+    std::vector<std::vector<std::array<Vec3, 2>>> plane_segs(arr.num_planes());
+    for (std::size_t f = 0; f < nf; ++f) {
+      const int wall = arr.faces()[f].wall;
+      if (wall < 0) continue;
+      for (const auto& sg : segs[f])
+        plane_segs[std::size_t(wall)].push_back({pts[std::size_t(sg[0])], pts[std::size_t(sg[1])]});
     }
-    return convert(arr, out, where);
+    return convert(arr, out, plane_segs, where);
   }
 
  private:
+  // the parts of TetGen's output that `convert` reads, with TetGen's error code first
+  static void put_output(const tetgenio& o, int code, std::vector<char>& b) {
+    const bool ok = code == 0 && o.pointlist && o.tetrahedronlist && o.trifacelist;
+    const int h[7] = {code,
+                      ok ? o.numberofpoints : 0,
+                      ok ? o.numberofcorners : 0,
+                      ok ? o.numberoftetrahedra : 0,
+                      ok && o.tetrahedronattributelist ? o.numberoftetrahedronattributes : 0,
+                      ok ? o.numberoftrifaces : 0,
+                      ok && o.trifacemarkerlist ? 1 : 0};
+    detail::put_bytes(b, h, 7);
+    if (!ok) return;
+    detail::put_bytes(b, o.pointlist, 3 * std::size_t(h[1]));
+    detail::put_bytes(b, o.tetrahedronlist, std::size_t(h[2]) * std::size_t(h[3]));
+    if (h[4] > 0)
+      detail::put_bytes(b, o.tetrahedronattributelist, std::size_t(h[4]) * std::size_t(h[3]));
+    detail::put_bytes(b, o.trifacelist, 3 * std::size_t(h[5]));
+    if (h[6]) detail::put_bytes(b, o.trifacemarkerlist, std::size_t(h[5]));
+  }
+  static int get_output(const std::vector<char>& b, tetgenio& o, const std::string& where) {
+    std::size_t at = 0;
+    int h[7];
+    detail::get_bytes(b, at, h, 7, where);
+    for (int i = 1; i < 6; ++i)
+      if (h[i] < 0) throw NumericalError(where, "the child process returned bad TetGen output");
+    if (h[0] != 0) return h[0];
+    o.numberofpoints = h[1];
+    o.numberofcorners = h[2];
+    o.numberoftetrahedra = h[3];
+    o.numberoftetrahedronattributes = h[4];
+    o.numberoftrifaces = h[5];
+    o.pointlist = new REAL[3 * std::size_t(h[1])];
+    detail::get_bytes(b, at, o.pointlist, 3 * std::size_t(h[1]), where);
+    o.tetrahedronlist = new int[std::size_t(h[2]) * std::size_t(h[3])];
+    detail::get_bytes(b, at, o.tetrahedronlist, std::size_t(h[2]) * std::size_t(h[3]), where);
+    if (h[4] > 0) {
+      o.tetrahedronattributelist = new REAL[std::size_t(h[4]) * std::size_t(h[3])];
+      detail::get_bytes(b, at, o.tetrahedronattributelist, std::size_t(h[4]) * std::size_t(h[3]),
+                        where);
+    }
+    o.trifacelist = new int[3 * std::size_t(h[5])];
+    detail::get_bytes(b, at, o.trifacelist, 3 * std::size_t(h[5]), where);
+    if (h[6]) {
+      o.trifacemarkerlist = new int[std::size_t(h[5])];
+      detail::get_bytes(b, at, o.trifacemarkerlist, std::size_t(h[5]), where);
+    }
+    return 0;
+  }
+
   static const char* tetgen_error(int code) {
     switch (code) {
       case 1:
@@ -284,6 +508,7 @@ class TetgenMesher {
   }
 
   static SectionMesh<Scalar> convert(const PlaneArrangement<Scalar>& arr, const tetgenio& out,
+                                     const std::vector<std::vector<std::array<Vec3, 2>>>& psegs,
                                      const std::string& where) {
     const int nt = out.numberoftetrahedra, np = out.numberofpoints;
     if (nt <= 0 || out.numberofcorners != 4 || out.numberoftetrahedronattributes < 1)
@@ -296,39 +521,34 @@ class TetgenMesher {
       if (v < 0 || v >= np) throw NumericalError(where, "TetGen returned a bad vertex index");
       if (remap[std::size_t(v)] < 0) remap[std::size_t(v)] = nv++;
     }
-    SectionMesh<Scalar> m;
-    m.V.resize(nv, 3);
+    Pieces g;
+    g.pos.resize(std::size_t(nv));
     for (int v = 0; v < np; ++v)
       if (remap[std::size_t(v)] >= 0)
         for (int d = 0; d < 3; ++d)
-          m.V(remap[std::size_t(v)], d) = Scalar(out.pointlist[3 * v + d]);
-    m.T.resize(nt, 4);
-    m.tet_cell.resize(nt);
+          g.pos[std::size_t(remap[std::size_t(v)])](d) = Scalar(out.pointlist[3 * v + d]);
     const int ncells = int(arr.cells().size());
     const int na = out.numberoftetrahedronattributes;
+    int zero_volume = 0;
     for (int t = 0; t < nt; ++t) {
       std::array<int, 4> q;
       for (int i = 0; i < 4; ++i)
         q[std::size_t(i)] = remap[std::size_t(out.tetrahedronlist[4 * t + i])];
-      const Vec3 a = m.V.row(q[0]).transpose();
-      const Scalar o = (m.V.row(q[1]).transpose() - a)
-                           .cross(m.V.row(q[2]).transpose() - a)
-                           .dot(m.V.row(q[3]).transpose() - a);
+      const Scalar o = g.orient(q);
       if (o < 0) std::swap(q[2], q[3]);
-      if (o == 0) ++m.zero_volume_tets;
-      for (int i = 0; i < 4; ++i) m.T(t, i) = q[std::size_t(i)];
+      if (o == 0) ++zero_volume;
       const int cell = int(std::lround(out.tetrahedronattributelist[na * t])) - 1;
       if (cell < 0 || cell >= ncells)
         throw NumericalError(where, "tetrahedron " + std::to_string(t) + " lies in no region");
-      m.tet_cell(t) = cell;
+      g.tets.push_back(q);
+      g.cells.push_back(cell);
     }
     // walls of each vertex from the facets of its boundary triangles; plane triangles
-    m.vertex_planes.assign(std::size_t(nv), {});
-    m.on_box.assign(std::size_t(nv), false);
+    g.planes.assign(std::size_t(nv), {});
+    std::vector<char> on_box(std::size_t(nv), 0);
     if (!out.trifacelist || !out.trifacemarkerlist)
       throw NumericalError(where, "TetGen returned no boundary triangles");
     const int nfaces = int(arr.faces().size());
-    std::vector<std::array<int, 4>> tris;  // a, b, c, plane
     for (int i = 0; i < out.numberoftrifaces; ++i) {
       const int marker = out.trifacemarkerlist[i];
       if (marker < 1 || marker > nfaces) continue;  // not on a facet
@@ -342,22 +562,49 @@ class TetgenMesher {
       }
       for (int x : v) {
         if (wall < 0)
-          m.on_box[std::size_t(x)] = true;
+          on_box[std::size_t(x)] = 1;
         else
-          m.vertex_planes[std::size_t(x)].push_back(wall);
+          g.planes[std::size_t(x)].push_back(wall);
       }
       if (wall < 0) continue;
-      const Vec3 x0 = m.V.row(v[0]).transpose();
-      const Scalar o = (m.V.row(v[1]).transpose() - x0)
-                           .cross(m.V.row(v[2]).transpose() - x0)
+      const Scalar o = (g.pos[std::size_t(v[1])] - g.pos[std::size_t(v[0])])
+                           .cross(g.pos[std::size_t(v[2])] - g.pos[std::size_t(v[0])])
                            .dot(arr.wall_normal(wall));
-      tris.push_back(o >= 0 ? std::array<int, 4>{v[0], v[1], v[2], wall}
-                            : std::array<int, 4>{v[0], v[2], v[1], wall});
+      g.tris.push_back(o >= 0 ? std::array<int, 3>{v[0], v[1], v[2]}
+                              : std::array<int, 3>{v[0], v[2], v[1]});
+      g.tri_plane.push_back(wall);
     }
-    for (auto& p : m.vertex_planes) {
+    for (auto& p : g.planes) {
       std::sort(p.begin(), p.end());
       p.erase(std::unique(p.begin(), p.end()), p.end());
     }
+    separate_curves(arr, psegs, g);
+
+    SectionMesh<Scalar> m;
+    nv = int(g.pos.size());
+    m.V.resize(nv, 3);
+    for (int v = 0; v < nv; ++v) m.V.row(v) = g.pos[std::size_t(v)].transpose();
+    m.T.resize(Eigen::Index(g.tets.size()), 4);
+    m.tet_cell.resize(Eigen::Index(g.tets.size()));
+    for (std::size_t t = 0; t < g.tets.size(); ++t) {
+      for (int i = 0; i < 4; ++i) m.T(Eigen::Index(t), i) = g.tets[t][std::size_t(i)];
+      m.tet_cell(Eigen::Index(t)) = g.cells[t];
+    }
+    m.zero_volume_tets = zero_volume;
+    m.vertex_planes = g.planes;
+    // on the box: TetGen's box facets, and the new points of separate_curves on a box wall
+    const Scalar eps = Scalar(1e-12) * (arr.box_hi() - arr.box_lo()).norm();
+    m.on_box.assign(std::size_t(nv), false);
+    for (int v = 0; v < nv; ++v) {
+      bool b = std::size_t(v) < on_box.size() && on_box[std::size_t(v)];
+      for (int d = 0; d < 3 && !b && std::size_t(v) >= on_box.size(); ++d)
+        b = std::abs(g.pos[std::size_t(v)](d) - arr.box_lo()(d)) <= eps ||
+            std::abs(g.pos[std::size_t(v)](d) - arr.box_hi()(d)) <= eps;
+      m.on_box[std::size_t(v)] = b;
+    }
+    std::vector<std::array<int, 4>> tris;  // a, b, c, plane
+    for (std::size_t i = 0; i < g.tris.size(); ++i)
+      tris.push_back({g.tris[i][0], g.tris[i][1], g.tris[i][2], g.tri_plane[i]});
     std::sort(tris.begin(), tris.end(),
               [](const std::array<int, 4>& x, const std::array<int, 4>& y) {
                 return std::make_pair(x[3], x) < std::make_pair(y[3], y);
@@ -369,6 +616,194 @@ class TetgenMesher {
       m.triangle_plane(Eigen::Index(i)) = tris[i][3];
     }
     return m;
+  }
+
+  // The mesh while `separate_curves` edits it: positions, tetrahedra with their cells, plane
+  // triangles with their planes, the planes of each vertex, and which simplices use a vertex.
+  struct Pieces {
+    std::vector<Vec3> pos;
+    std::vector<std::array<int, 4>> tets;
+    std::vector<int> cells;
+    std::vector<std::array<int, 3>> tris;
+    std::vector<int> tri_plane;
+    std::vector<std::vector<int>> planes;
+    std::vector<std::vector<int>> tets_of, tris_of;  // per vertex
+
+    Scalar orient(const std::array<int, 4>& t) const {
+      const Vec3& a = pos[std::size_t(t[0])];
+      return (pos[std::size_t(t[1])] - a)
+          .cross(pos[std::size_t(t[2])] - a)
+          .dot(pos[std::size_t(t[3])] - a);
+    }
+    void index() {
+      tets_of.assign(pos.size(), {});
+      tris_of.assign(pos.size(), {});
+      for (std::size_t t = 0; t < tets.size(); ++t)
+        for (int v : tets[t]) tets_of[std::size_t(v)].push_back(int(t));
+      for (std::size_t t = 0; t < tris.size(); ++t)
+        for (int v : tris[t]) tris_of[std::size_t(v)].push_back(int(t));
+    }
+    // a new vertex at x on the planes common to all of `from`
+    int add_vertex(const Vec3& x, const std::vector<int>& from) {
+      std::vector<int> common = planes[std::size_t(from[0])];
+      for (std::size_t i = 1; i < from.size(); ++i) {
+        const auto& o = planes[std::size_t(from[i])];
+        std::vector<int> keep;
+        std::set_intersection(common.begin(), common.end(), o.begin(), o.end(),
+                              std::back_inserter(keep));
+        common.swap(keep);
+      }
+      pos.push_back(x);
+      planes.push_back(common);
+      tets_of.emplace_back();
+      tris_of.emplace_back();
+      return int(pos.size()) - 1;
+    }
+    template <std::size_t N>
+    static bool has(const std::array<int, N>& s, int v) {
+      return std::find(s.begin(), s.end(), v) != s.end();
+    }
+    static void drop(std::vector<int>& list, int x) {
+      list.erase(std::find(list.begin(), list.end(), x));
+    }
+    // every simplex (of `simp`, incidence `of`) that contains all of `face` is replaced by the
+    // copies with one vertex of `face` replaced by `z` each (orientation is kept: `z` is a
+    // convex combination of `face`)
+    template <std::size_t N>
+    static void split(std::vector<std::array<int, N>>& simp, std::vector<std::vector<int>>& of,
+                      const std::vector<int>& face, int z, std::vector<int>* tag) {
+      std::vector<int> hit;
+      for (int s : of[std::size_t(face[0])]) {
+        bool all = true;
+        for (int v : face) all &= has(simp[std::size_t(s)], v);
+        if (all) hit.push_back(s);
+      }
+      for (int s : hit) {
+        const std::array<int, N> orig = simp[std::size_t(s)];
+        for (std::size_t i = 0; i < face.size(); ++i) {
+          std::array<int, N> c = orig;
+          *std::find(c.begin(), c.end(), face[i]) = z;
+          int id = s;
+          if (i == 0) {
+            simp[std::size_t(s)] = c;
+          } else {
+            id = int(simp.size());
+            simp.push_back(c);
+            if (tag) {
+              const int value = (*tag)[std::size_t(s)];
+              tag->push_back(value);
+            }
+          }
+          for (int v : c)
+            if (v != face[i] || i != 0) {
+              auto& l = of[std::size_t(v)];
+              if (std::find(l.begin(), l.end(), id) == l.end()) l.push_back(id);
+            }
+        }
+        // orig's face vertex face[0] left simplex s (replaced by z)
+        drop(of[std::size_t(face[0])], s);
+      }
+    }
+  };
+
+  // Makes the embedded curves a full subcomplex of every plane's triangulation, so that each
+  // region of a plane's curve network deformation-retracts onto the triangles spanned by its
+  // vertices off the curves (and a vertex on a curve, whichever side's label it takes, is a
+  // cone over an arc of its link): a plane edge that joins two points on the plane's curves
+  // without being a curve edge (a chord, e.g. across a thin wall) is bisected, and a plane
+  // triangle whose three edges are curve edges (a triangular region) is split at its centroid;
+  // each split divides every tetrahedron around the edge or face, so the mesh stays
+  // conforming. The new points lie off the curves and get their label by point location.
+  static void separate_curves(const PlaneArrangement<Scalar>& arr,
+                              const std::vector<std::vector<std::array<Vec3, 2>>>& psegs,
+                              Pieces& g) {
+    const Vec3 lo = arr.box_lo(), ext = arr.box_hi() - lo;
+    const Scalar tol = Scalar(1e-9) * ext.norm();
+    // the segments in buckets (per plane) of side `cs`
+    const int nb = 64;
+    const Scalar cs = ext.maxCoeff() / Scalar(nb);
+    auto bucket_of = [&](const Vec3& x, int d) {
+      return std::clamp(int(std::floor((x(d) - lo(d)) / cs)), 0, nb - 1);
+    };
+    std::map<std::array<int, 4>, std::vector<int>> buckets;  // (plane, i, j, k) -> segments
+    for (std::size_t k = 0; k < psegs.size(); ++k)
+      for (std::size_t s = 0; s < psegs[k].size(); ++s) {
+        const Vec3 a = psegs[k][s][0].cwiseMin(psegs[k][s][1]) - Vec3::Constant(tol);
+        const Vec3 b = psegs[k][s][0].cwiseMax(psegs[k][s][1]) + Vec3::Constant(tol);
+        for (int i = bucket_of(a, 0); i <= bucket_of(b, 0); ++i)
+          for (int j = bucket_of(a, 1); j <= bucket_of(b, 1); ++j)
+            for (int l = bucket_of(a, 2); l <= bucket_of(b, 2); ++l)
+              buckets[{int(k), i, j, l}].push_back(int(s));
+      }
+    auto on_curve = [&](const Vec3& x, int k) {
+      const auto it = buckets.find({k, bucket_of(x, 0), bucket_of(x, 1), bucket_of(x, 2)});
+      if (it == buckets.end()) return false;
+      for (int s : it->second) {
+        const Vec3& a = psegs[std::size_t(k)][std::size_t(s)][0];
+        const Vec3 ab = psegs[std::size_t(k)][std::size_t(s)][1] - a;
+        const Scalar t = std::clamp((x - a).dot(ab) / ab.squaredNorm(), Scalar(0), Scalar(1));
+        if ((a + t * ab - x).norm() <= tol) return true;
+      }
+      return false;
+    };
+    // per plane triangle, which of its vertices lie on its plane's curves
+    std::map<std::pair<int, int>, bool> vertex_on;  // (vertex, plane)
+    auto v_on = [&](int v, int k) {
+      const auto key = std::make_pair(v, k);
+      auto it = vertex_on.find(key);
+      if (it != vertex_on.end()) return it->second;
+      const bool r = on_curve(g.pos[std::size_t(v)], k);
+      vertex_on.emplace(key, r);
+      return r;
+    };
+    std::vector<std::array<int, 2>> chords;
+    std::vector<std::array<int, 3>> closed;
+    {
+      std::map<std::array<int, 2>, char> seen;
+      for (std::size_t t = 0; t < g.tris.size(); ++t) {
+        const int k = g.tri_plane[t];
+        const auto& tr = g.tris[t];
+        if (!v_on(tr[0], k) || !v_on(tr[1], k) || !v_on(tr[2], k)) {
+          for (int e = 0; e < 3; ++e) {
+            const int a = std::min(tr[std::size_t(e)], tr[std::size_t((e + 1) % 3)]);
+            const int b = std::max(tr[std::size_t(e)], tr[std::size_t((e + 1) % 3)]);
+            if (!v_on(a, k) || !v_on(b, k) || seen.count({a, b})) continue;
+            seen[{a, b}] = 1;
+            if (!on_curve((g.pos[std::size_t(a)] + g.pos[std::size_t(b)]) / 2, k))
+              chords.push_back({a, b});
+          }
+          continue;
+        }
+        int curve_edges = 0;
+        for (int e = 0; e < 3; ++e) {
+          const int a = std::min(tr[std::size_t(e)], tr[std::size_t((e + 1) % 3)]);
+          const int b = std::max(tr[std::size_t(e)], tr[std::size_t((e + 1) % 3)]);
+          if (on_curve((g.pos[std::size_t(a)] + g.pos[std::size_t(b)]) / 2, k)) {
+            ++curve_edges;
+          } else if (!seen.count({a, b})) {
+            seen[{a, b}] = 1;
+            chords.push_back({a, b});
+          }
+        }
+        if (curve_edges == 3) closed.push_back(tr);
+      }
+    }
+    if (chords.empty() && closed.empty()) return;
+    std::sort(chords.begin(), chords.end());
+    g.index();
+    for (const auto& c : closed) {
+      const int z = g.add_vertex(
+          (g.pos[std::size_t(c[0])] + g.pos[std::size_t(c[1])] + g.pos[std::size_t(c[2])]) / 3,
+          {c[0], c[1], c[2]});
+      Pieces::split(g.tets, g.tets_of, {c[0], c[1], c[2]}, z, &g.cells);
+      Pieces::split(g.tris, g.tris_of, {c[0], c[1], c[2]}, z, &g.tri_plane);
+    }
+    for (const auto& c : chords) {
+      const int z =
+          g.add_vertex((g.pos[std::size_t(c[0])] + g.pos[std::size_t(c[1])]) / 2, {c[0], c[1]});
+      Pieces::split(g.tets, g.tets_of, {c[0], c[1]}, z, &g.cells);
+      Pieces::split(g.tris, g.tris_of, {c[0], c[1]}, z, &g.tri_plane);
+    }
   }
 };
 
