@@ -1,11 +1,16 @@
 // TetgenMesher (adapters/tetgen_mesher.hpp, AGPL TetGen): the same invariants as the native
 // mesher (mesh_checks.hpp: volumes, shared faces, no tet across a plane, planes covered by
 // their triangles, tets in their cells), labels at plane vertices equal the input labels, and
-// the curves embedded as mesh vertices.
+// the curves embedded as mesh vertices and a full subcomplex of each plane's triangulation (no
+// plane edge joins two curve points without being a curve edge), the per-plane check on the
+// shipped inputs, and TetGen in a child process (an abort or a hang is a loft:: error).
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "loft/adapters/tetgen_mesher.hpp"
@@ -66,6 +71,41 @@ int missing_curve_vertices(const TArr& a, const loft::SectionInput<double>& in,
     }
   (void)in;
   return missing;
+}
+
+// distance of x to the input curves of plane k
+double curve_distance(const loft::SectionInput<double>& in, int k, const TV3& x) {
+  const auto& p = in.network.planes[std::size_t(k)];
+  const TV3 n = p.normal.normalized();
+  const TV3 y = x - (n.dot(x) - p.offset) * n;  // the curve points are on the plane up to 1e-4
+  double d = 1e300;
+  for (Eigen::Index e = 0; e < p.edges.rows(); ++e) {
+    TV3 a = p.vertices.row(p.edges(e, 0)).transpose(),
+        b = p.vertices.row(p.edges(e, 1)).transpose();
+    a -= (n.dot(a) - p.offset) * n;
+    b -= (n.dot(b) - p.offset) * n;
+    const double t = std::clamp((y - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    d = std::min(d, (a + t * (b - a) - y).norm());
+  }
+  return d;
+}
+
+// the plane edges whose two end points lie on their plane's input curves but whose midpoint
+// does not (chords: the curves would not be a full subcomplex of the plane's triangulation)
+int plane_chords(const loft::SectionMesh<double>& m, const loft::SectionInput<double>& in,
+                 double tol) {
+  int chords = 0;
+  for (Eigen::Index t = 0; t < m.plane_triangles.rows(); ++t) {
+    const int k = m.triangle_plane(t);
+    for (int e = 0; e < 3; ++e) {
+      const TV3 a = m.V.row(m.plane_triangles(t, e)).transpose();
+      const TV3 b = m.V.row(m.plane_triangles(t, (e + 1) % 3)).transpose();
+      if (curve_distance(in, k, a) <= tol && curve_distance(in, k, b) <= tol &&
+          curve_distance(in, k, (a + b) / 2) > tol)
+        ++chords;
+    }
+  }
+  return chords;
 }
 }  // namespace
 
@@ -172,7 +212,9 @@ TEST_CASE("TetgenMesher: bad parameters and an uncomputed arrangement", "[sectio
 }
 
 namespace {
-void tetgen_shipped(const char* name) {
+// the shipped input at the defaults: mesh_and_check passes, the mesh conforms, the labels are
+// the input labels and no plane edge is a chord between curve points
+void tetgen_shipped(const char* name, loft::SectionMeshing<double>* out = nullptr) {
   const std::string file = sections_test::multitopo_contour(name);
   if (file.empty()) {
     WARN("shared data absent (LOFT_SHARED_DIR): skipping " << name);
@@ -181,21 +223,131 @@ void tetgen_shipped(const char* name) {
   const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
   TArr a;
   a.compute(in);
-  auto m = loft::TetgenMesher<double>()(a);
-  sections_test::check_mesh(a, m);
-  loft::label_section_mesh(m, in);
-  CHECK(check_plane_labels(m, in) <= 3);
+  auto r = loft::mesh_and_check(a, in, loft::TetgenMesher<double>());
+  sections_test::check_mesh(a, r.mesh);
+  CHECK(check_plane_labels(r.mesh, in) <= 3);
+  CHECK(r.ok());
+  for (const auto& c : r.checks) {
+    INFO("plane " << c.plane << ": input " << c.input.to_string(2) << ", mesh "
+                  << c.mesh.to_string(2));
+    CHECK(c.mesh == c.input);
+  }
+  CHECK(plane_chords(r.mesh, in, 1e-9 * (a.box_hi() - a.box_lo()).norm()) == 0);
+  if (out) *out = std::move(r);
 }
 }  // namespace
 
-// Not ringc: with this build's coordinates (-march=native contracts to FMA) TetGen 1.5.0 aborts
-// the process on it (an assert in fillregion; see docs/sections.md).
-TEST_CASE("TetgenMesher: shipped mug conforms and carries the input labels",
-          "[sections][tetgen][data]") {
-  tetgen_shipped("mug");
+TEST_CASE("TetgenMesher: shipped mug passes the per-plane check", "[sections][tetgen][data]") {
+  loft::SectionMeshing<double> r;
+  tetgen_shipped("mug", &r);
+  if (r.mesh.num_tets() > 0) CHECK(r.rounds == 0);  // no refinement needed
 }
 
-TEST_CASE("TetgenMesher: shipped liver conforms and carries the input labels",
+TEST_CASE("TetgenMesher: shipped liver passes the per-plane check", "[sections][tetgen][data]") {
+  loft::SectionMeshing<double> r;
+  tetgen_shipped("liver", &r);
+  // the dissertation's TetGen mesh of liver (table 2.1) has 69 819 tets; ours differs by the
+  // curve pieces near the plane-plane lines and the chords split by separate_curves
+  if (r.mesh.num_tets() > 0) CHECK(std::abs(r.mesh.num_tets() - 69819) < 69819 / 5);
+}
+
+// TetGen 1.5.0 aborts (a failed assert in fillregion) on ringc's PLC in this build
+// (-march=native); in the child process that is a loft::NumericalError and the test goes on.
+TEST_CASE("TetgenMesher: shipped ringc passes or fails with a loft error, never aborts",
           "[sections][tetgen][data]") {
-  tetgen_shipped("liver");
+  const std::string file = sections_test::multitopo_contour("ringc");
+  if (file.empty()) {
+    WARN("shared data absent (LOFT_SHARED_DIR): skipping ringc");
+    return;
+  }
+  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
+  TArr a;
+  a.compute(in);
+  try {
+    const auto r = loft::mesh_and_check(a, in, loft::TetgenMesher<double>());
+    sections_test::check_mesh(a, r.mesh);
+    CHECK(r.ok());
+  } catch (const loft::NumericalError& e) {
+    WARN("ringc: " << e.what());
+    CHECK(std::string(e.what()).find("child process") != std::string::npos);
+  }
+}
+
+TEST_CASE("TetgenMesher: a thin strip passes at round 0 (chords across it are split)",
+          "[sections][tetgen]") {
+  // a 1 x 0.01 strip: TetGen's triangles inside it join the two long curves directly
+  loft::CurveNetwork<double> net;
+  net.planes.push_back(sections_test::square_z(0, 1, 0.5, 0.51, 0.3));
+  net.planes.push_back(sections_test::square_z(0, 1, 0, 1, 0.6));
+  const auto in = loft::validate_sections_input(net);
+  TArr a;
+  a.compute(in);
+  const auto r = loft::mesh_and_check(a, in, loft::TetgenMesher<double>(), 0);
+  sections_test::check_mesh(a, r.mesh);
+  CHECK(r.ok());
+  CHECK(r.checks[0].mesh.num_components(1) == 1);
+  CHECK(plane_chords(r.mesh, in, 1e-9 * (a.box_hi() - a.box_lo()).norm()) == 0);
+  CHECK(check_plane_labels(r.mesh, in) == 0);
+  // plane 0 vertices strictly inside the strip are label 1 (analytic), and there are some
+  int inside = 0;
+  for (int v = 0; v < r.mesh.num_vertices(); ++v) {
+    if (r.mesh.vertex_planes[std::size_t(v)] != std::vector<int>{0}) continue;
+    const TV3 x = r.mesh.V.row(v).transpose();
+    const double d = std::min({x(0), 1 - x(0), x(1) - 0.5, 0.51 - x(1)});
+    if (d > 1e-9) {
+      CHECK(r.mesh.vertex_label(v) == 1);
+      ++inside;
+    }
+  }
+  CHECK(inside > 0);
+  // in the calling process: the same mesh
+  loft::TetgenMesherParams<double> p;
+  p.isolate = false;
+  const auto same = loft::TetgenMesher<double>(p)(a);
+  CHECK(same.T == r.mesh.T);
+  CHECK(same.V == r.mesh.V);
+}
+
+TEST_CASE("run_in_child: bytes back, or a loft error on abort, timeout and exceptions",
+          "[sections][tetgen]") {
+  const auto bytes = loft::detail::run_in_child(
+      [](std::vector<char>& b) {
+        b.assign({'o', 'k', '\0', 'x'});
+      },
+      10, "t");
+  CHECK(bytes == std::vector<char>{'o', 'k', '\0', 'x'});
+  // a large payload (more than the pipe buffer)
+  const auto big = loft::detail::run_in_child(
+      [](std::vector<char>& b) { b.assign(std::size_t(5) << 20, 'z'); }, 30, "t");
+  CHECK(big.size() == std::size_t(5) << 20);
+  try {
+    loft::detail::run_in_child([](std::vector<char>&) { std::abort(); }, 10, "abort");
+    FAIL("no error");
+  } catch (const loft::NumericalError& e) {
+    CHECK(e.where() == "abort");
+    CHECK(std::string(e.what()).find("signal " + std::to_string(SIGABRT)) != std::string::npos);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    loft::detail::run_in_child(
+        [](std::vector<char>&) { std::this_thread::sleep_for(std::chrono::seconds(20)); }, 0.2,
+        "hang");
+    FAIL("no error");
+  } catch (const loft::NumericalError& e) {
+    CHECK(std::string(e.what()).find("did not finish within 0.2 s") != std::string::npos);
+  }
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 10);
+  try {
+    loft::detail::run_in_child(
+        [](std::vector<char>&) { throw loft::InvalidInput("x", "thrown in the child"); }, 10,
+        "throws");
+    FAIL("no error");
+  } catch (const loft::NumericalError& e) {
+    CHECK(std::string(e.what()).find("thrown in the child") != std::string::npos);
+  }
+  loft::TetgenMesherParams<double> p;
+  p.timeout = -1;
+  TArr a;
+  a.compute({}, TV3::Zero(), TV3::Ones());
+  CHECK_THROWS_AS(loft::TetgenMesher<double>(p)(a), loft::InvalidInput);
 }

@@ -201,6 +201,10 @@ struct TetgenMesherParams {
   /// are left out of the PLC (with their segments), and so are the points where curves meet
   /// the arrangement edges (see `TetgenMesher`). In (0, 0.1].
   Scalar boundary_margin = Scalar(1e-3);
+  /// Curve points of one face closer than `merge_distance ·` box diagonal to each other are one
+  /// PLC point (TetGen 1.5.0 aborts on ringc's pairs of curve vertices 2e-6 of the diagonal
+  /// apart). In [0, 1e-2].
+  Scalar merge_distance = Scalar(1e-5);
   /// Run TetGen in a forked child process (`detail::run_in_child`; POSIX), so that TetGen
   /// 1.5.0's failed `assert`s (it aborts on some near-degenerate PLCs) and endless loops become
   /// a `loft::NumericalError` instead of killing or hanging the caller. Default true; false
@@ -221,6 +225,8 @@ struct TetgenMesherParams {
       throw InvalidInput(w, "resolution must be in [1, 4096]");
     if (!(boundary_margin > 0) || !(boundary_margin <= Scalar(0.1)))
       throw InvalidInput(w, "boundary_margin must be in (0, 0.1]");
+    if (!(merge_distance >= 0) || !(merge_distance <= Scalar(1e-2)))
+      throw InvalidInput(w, "merge_distance must be in [0, 1e-2]");
     if (!(timeout >= 0) || !(timeout <= Scalar(1e6)))
       throw InvalidInput(w, "timeout must be in [0, 1e6] seconds");
   }
@@ -305,6 +311,8 @@ class TetgenMesher {
     };
     std::map<std::pair<int, int>, int> junction;  // (plane, curve vertex) -> point
     std::vector<std::vector<std::array<int, 2>>> segs(arr.faces().size());
+    std::vector<std::vector<int>> face_points(arr.faces().size());
+    const Scalar merge = params.merge_distance * diag;
     for (const auto& arc : arr.arcs()) {
       const Eigen::Index n = arc.points.rows();
       if (n < 2) continue;
@@ -325,7 +333,22 @@ class TetgenMesher {
           }
           junction.emplace(key, int(pts.size()));
         }
+        // a point within `merge_distance` of one already in this face's PLC is that point
+        auto& placed = face_points[std::size_t(arc.face)];
+        int near = -1;
+        for (int q : placed)
+          if ((pts[std::size_t(q)] - x).norm() <= merge) {
+            near = q;
+            break;
+          }
+        if (near >= 0) {
+          ids[std::size_t(r)] = near;
+          if (end && end->curve_vertex >= 0)
+            junction[std::make_pair(arc.plane, end->curve_vertex)] = near;
+          continue;
+        }
         ids[std::size_t(r)] = int(pts.size());
+        placed.push_back(int(pts.size()));
         pts.push_back(x);
       }
       auto& fs = segs[std::size_t(arc.face)];
