@@ -8,6 +8,8 @@ if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
   return()
 endif()
 add_executable(loft-sections main.cpp)
+# tools/common/tool_support.hpp: progress drawn only on a terminal (--quiet: none)
+target_include_directories(loft-sections PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(loft-sections PRIVATE loft::loft loft_dev_flags CLI11::CLI11
                                             nlohmann_json::nlohmann_json)
 if(TARGET loft::tetgen)  # --mesher tetgen; the binary is then bound by TetGen's AGPL

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "candidates_stage.hpp"
+#include "common/tool_support.hpp"
 #include "loft/core/version.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/sections.hpp"
@@ -25,6 +26,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::string g_mesher = "native";  // --mesher
+// progress on stderr: one bar per stage, only when stderr is a terminal and not --quiet
+loft_tool::Progress g_progress(false);
+void progress(const char* stage, double fraction) {
+  if (g_progress.enabled()) g_progress.callback()(stage, fraction);
+}
 
 // the mesh stage with the mesher of --mesher (tetgen: --resolution is the refinement base)
 loft::SectionMeshing<double> mesh_stage(const loft::PlaneArrangement<double>& arr,
@@ -112,21 +118,30 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
         const loft::NativeMesherParams<double>& mp, int rounds, const std::string& until,
         const candidates_stage::Options& co, const selection_stage::Options& so, int threads) {
   const auto t0 = Clock::now();
+  progress("read", 0);
   const auto input = loft::validate_sections_input(loft::read_contour<double>(in), {}, in);
   const auto consistency = loft::section_consistency(input);
   loft::require_consistent(consistency, in);
   const auto t1 = Clock::now();
+  progress("read", 1);
+  progress("arrangement", 0);
   loft::PlaneArrangement<double> arr;
   arr.compute(input);
   const auto t2 = Clock::now();
+  progress("arrangement", 1);
   // mesh, label, check, and refine where the check fails
+  progress(g_mesher == "tetgen" ? "mesh (tetgen)" : "mesh", 0);
   const auto meshing = mesh_stage(arr, input, mp, rounds, threads);
+  progress(g_mesher == "tetgen" ? "mesh (tetgen)" : "mesh", 1);
+  progress("write", 0);
   const auto& mesh = meshing.mesh;
   const auto& checks = meshing.checks;
   const auto t4 = Clock::now();
   write_planes_ply(outdir + "/planes.ply", mesh);
   write_tets_vtk(outdir + "/tets.vtk", mesh);
   const auto t5 = Clock::now();
+  progress("write", 1);
+  g_progress.break_line();
   candidates_stage::Result cand;  // part 2: only on a mesh that passed the per-plane check
   const bool candidates = (until == "candidates" || until == "selection") && meshing.ok();
   if (candidates) cand = candidates_stage::run(arr, mesh, co, threads);
@@ -226,7 +241,8 @@ int main(int argc, char** argv) {
   candidates_stage::add_options(app, co);
   selection_stage::Options so;
   selection_stage::add_options(app, so);
-  app.add_flag("--quiet", quiet, "no progress on stderr (the tool prints none yet: only errors)");
+  app.add_flag("--quiet", quiet,
+               "no progress on stderr (drawn only when stderr is a terminal; errors are printed)");
   app.set_version_flag("--version", std::string("loft-sections ") + loft::version_string());
   try {
     app.parse(argc, argv);
@@ -250,6 +266,7 @@ int main(int argc, char** argv) {
     if (mesher != "native" && mesher != "tetgen")
       throw loft::InvalidInput("--mesher", "unknown mesher '" + mesher + "' (native, tetgen)");
     g_mesher = mesher;
+    g_progress = loft_tool::Progress(!quiet && loft_tool::stderr_is_terminal());
     if (threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
     if (rounds < 0) throw loft::InvalidInput("--refine-rounds", "must be >= 0");
     mp.check();
@@ -259,6 +276,7 @@ int main(int argc, char** argv) {
       throw loft::IoError(outdir, 0, "cannot create the output folder");
     return run(in, outdir, stats, mp, rounds, until, co, so, threads);
   } catch (const std::exception& e) {
+    g_progress.break_line();
     std::fprintf(stderr, "loft-sections: %s\n", e.what());
     return 1;
   }

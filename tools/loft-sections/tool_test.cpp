@@ -3,8 +3,10 @@
 // and the fields of STATS.json.
 //
 // usage: loft-sections-tool-test <path to loft-sections> <work folder>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -47,6 +49,46 @@ Run run(const std::string& tool, const std::string& dir, const std::string& args
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   r.err = read_all(err);
   return r;
+}
+
+// runs the tool with its stderr on a pseudo-terminal (progress is drawn only on a terminal) and
+// stdout on /dev/null; returns what it wrote to the terminal, or sets `ok` false if no
+// pseudo-terminal is available
+std::string run_on_tty(const std::string& tool, const std::vector<std::string>& args, bool& ok) {
+  ok = false;
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) return "";
+  const char* slave_name = ::ptsname(master);
+  if (!slave_name) return "";
+  const std::string slave(slave_name);
+  const pid_t pid = ::fork();
+  if (pid < 0) return "";
+  if (pid == 0) {
+    ::setsid();
+    const int s = ::open(slave.c_str(), O_RDWR);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (s < 0 || null < 0) ::_exit(126);
+    ::dup2(s, STDERR_FILENO);
+    ::dup2(null, STDOUT_FILENO);
+    ::close(master);
+    std::vector<char*> argv{const_cast<char*>(tool.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(tool.c_str(), argv.data());
+    ::_exit(127);
+  }
+  std::string out;
+  char buf[4096];
+  for (;;) {  // until the child closes the terminal (read fails with EIO)
+    const ssize_t n = ::read(master, buf, sizeof buf);
+    if (n <= 0) break;
+    out.append(buf, std::size_t(n));
+  }
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  ::close(master);
+  ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+  return out;
 }
 
 int lines(const std::string& s) {
@@ -197,6 +239,23 @@ int main(int argc, char** argv) {
     loft::write_contour(dir + "/thin.contour", thin);
     expect_error(tool, dir, "\"" + dir + "/thin.contour\" -o \"" + dir + "/o\" --resolution 8", 3,
                  "per-plane check fails", "plane 0");
+  }
+  {  // progress: drawn on a terminal without --quiet, nothing with it; none into a file above
+    bool ok = false;
+    const std::string shown =
+        run_on_tty(tool, {dir + "/good.contour", "-o", dir + "/tty", "--resolution", "8"}, ok);
+    if (!ok && shown.empty()) {
+      std::cerr << "SKIPPED: progress on a terminal (no pseudo-terminal)\n";
+    } else {
+      check(ok, "progress run: exit code 0 [" + shown + "]");
+      for (const char* stage : {"read", "arrangement", "mesh", "write", "100%"})
+        check(shown.find(stage) != std::string::npos,
+              std::string("progress shows '") + stage + "', got [" + shown + "]");
+      const std::string quiet = run_on_tty(
+          tool, {dir + "/good.contour", "-o", dir + "/tty", "--resolution", "8", "--quiet"}, ok);
+      check(ok, "--quiet run: exit code 0");
+      check(quiet.empty(), "--quiet: nothing on the terminal, got [" + quiet + "]");
+    }
   }
   // options
   const std::string g = "\"" + dir + "/good.contour\" -o \"" + dir + "/o\" ";

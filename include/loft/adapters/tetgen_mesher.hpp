@@ -181,9 +181,12 @@ void get_bytes(const std::vector<char>& b, std::size_t& at, T* x, std::size_t n,
 
 }  // namespace detail
 
-/// Parameters of `TetgenMesher`.
+/// Parameters of `TetgenMesher`. `resolution` (from `MesherResolutionParams`, default 16) is the
+/// base of the local refinement of `mesh_and_check`: its refinement round 1 asks for
+/// `curve_resolution = 2 · resolution`, i.e. curve segments and facet triangles of the failing
+/// planes at most `longest box side / (2 · resolution)` long. Round 0 does not use it.
 template <class Scalar = double>
-struct TetgenMesherParams {
+struct TetgenMesherParams : MesherResolutionParams<Scalar> {
   /// Radius–edge ratio bound of TetGen's quality refinement (switch `q`). Default 1.714, the
   /// published program's value. In [1, 100].
   Scalar radius_edge = Scalar(1.714);
@@ -192,11 +195,6 @@ struct TetgenMesherParams {
   /// variant used `a50` in a box of about 3.5·10⁵, i.e. a fraction of about 1.4·10⁻⁴). In
   /// [0, 1].
   Scalar max_volume = Scalar(0);
-  /// Base of the local refinement of `mesh_and_check` (as `NativeMesherParams::resolution`):
-  /// its refinement round 1 asks for `curve_resolution = 2 · resolution`, i.e. curve segments
-  /// and facet triangles of the failing planes at most `longest box side / (2 · resolution)`
-  /// long. Round 0 does not use it. In [1, 4096].
-  int resolution = 32;
   /// Curve points closer than `boundary_margin ·` box diagonal to the boundary of their face
   /// are left out of the PLC (with their segments), and so are the points where curves meet
   /// the arrangement edges (see `TetgenMesher`). In (0, 0.1].
@@ -221,8 +219,7 @@ struct TetgenMesherParams {
       throw InvalidInput(w, "radius_edge must be in [1, 100]");
     if (!(max_volume >= 0) || !(max_volume <= 1))
       throw InvalidInput(w, "max_volume must be in [0, 1]");
-    if (resolution < 1 || resolution > 4096)
-      throw InvalidInput(w, "resolution must be in [1, 4096]");
+    this->check_resolution(w);
     if (!(boundary_margin > 0) || !(boundary_margin <= Scalar(0.1)))
       throw InvalidInput(w, "boundary_margin must be in (0, 0.1]");
     if (!(merge_distance >= 0) || !(merge_distance <= Scalar(1e-2)))

@@ -51,14 +51,30 @@ struct SectionMesh {
   SimplexMesh<Scalar, 3, 3, int> view() const { return SimplexMesh<Scalar, 3, 3, int>(V, T); }
 };
 
-/// Parameters of `NativeMesher`.
+/// The parameter that every mesher policy of `mesh_and_check` has (`NativeMesherParams` and
+/// `TetgenMesherParams` derive from it): the size scale `longest box side / resolution`. The
+/// native mesher's lattice has `resolution` cubes along the longest side; for both meshers the
+/// local refinement of `mesh_and_check` starts at `curve_resolution = 2 · resolution`.
 template <class Scalar = double>
-struct NativeMesherParams {
-  /// Lattice cubes along the longest side of the box (the other sides get as many cubes as
-  /// keep them closest to cubic), >= 1. The default 16 with the local refinement of
-  /// `mesh_and_check` passes the per-plane check on every shipped input with fewer tetrahedra
-  /// than a finer lattice (docs/sections.md).
+struct MesherResolutionParams {
+  /// In [1, 4096]. The default 16 with the local refinement of `mesh_and_check` passes the
+  /// per-plane check on every shipped input with fewer tetrahedra than a finer lattice
+  /// (docs/sections.md).
   int resolution = 16;
+
+  /// \param where the parameter struct, for the message
+  /// \throws loft::InvalidInput if `resolution` is out of range
+  void check_resolution(const std::string& where) const {
+    if (resolution < 1 || resolution > 4096)
+      throw InvalidInput(where, "resolution must be in [1, 4096]");
+  }
+};
+
+/// Parameters of `NativeMesher`: `resolution` (from `MesherResolutionParams`) is the number of
+/// lattice cubes along the longest side of the box (the other sides get as many cubes as keep
+/// them closest to cubic).
+template <class Scalar = double>
+struct NativeMesherParams : MesherResolutionParams<Scalar> {
   /// Near the curves the mesh is refined until its edges are at most `longest box side /
   /// curve_resolution` long; 0: no refinement (a uniform lattice). 0 or >= `resolution`.
   int curve_resolution = 0;
@@ -73,9 +89,8 @@ struct NativeMesherParams {
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     const std::string w = "loft::NativeMesherParams";
-    if (resolution < 1 || resolution > 4096)
-      throw InvalidInput(w, "resolution must be in [1, 4096]");
-    if (curve_resolution != 0 && (curve_resolution < resolution || curve_resolution > 65536))
+    this->check_resolution(w);
+    if (curve_resolution != 0 && (curve_resolution < this->resolution || curve_resolution > 65536))
       throw InvalidInput(w, "curve_resolution must be 0 or in [resolution, 65536]");
     if (!(grading > 0) || !(grading <= 16)) throw InvalidInput(w, "grading must be in (0, 16]");
     if (!(snap > 0) || !(snap <= Scalar(1e-3))) throw InvalidInput(w, "snap must be in (0, 1e-3]");
@@ -92,7 +107,8 @@ struct NativeMesherParams {
 /// stays conforming. Each tetrahedron's cell is found from the sides of its vertices.
 ///
 /// Mesher policy: a type with `SectionMesh<Scalar> operator()(const PlaneArrangement<Scalar>&)
-/// const` (TetGen would be another model, in `adapters/`; not written yet).
+/// const`, `mesh(arrangement, planes, curve_resolution)` and `params` derived from
+/// `MesherResolutionParams` (the other model: `TetgenMesher` in `adapters/tetgen_mesher.hpp`).
 template <class Scalar = double>
 class NativeMesher {
  public:
