@@ -6,6 +6,7 @@
 // shipped inputs, and TetGen in a child process (an abort or a hang is a loft:: error).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -23,10 +24,15 @@ namespace {
 using TV3 = Eigen::Vector3d;
 using TArr = loft::PlaneArrangement<double>;
 
-// every plane vertex carries the input label at its point (lowest plane on lines); returns
-// the number of vertices whose other planes disagree (the label conflicts)
+double curve_distance(const loft::SectionInput<double>& in, int k, const TV3& x);
+
+// every plane vertex carries the input label at its point (lowest plane on lines), and
+// `label_conflicts` counts the vertices whose planes disagree; returns the number of those that
+// lie on none of their planes' curves (on a curve, e.g. an embedded crossing point of two
+// planes' curves on their line, either side's label is right)
 int check_plane_labels(const loft::SectionMesh<double>& m, const loft::SectionInput<double>& in) {
-  int disagree = 0, wrong = 0;
+  int disagree = 0, wrong = 0, off_curve = 0;
+  const double tol = 1e-9 * (in.hi - in.lo).norm();
   for (int v = 0; v < m.num_vertices(); ++v) {
     const auto& vp = m.vertex_planes[std::size_t(v)];
     const TV3 x = m.V.row(v).transpose();
@@ -35,15 +41,17 @@ int check_plane_labels(const loft::SectionMesh<double>& m, const loft::SectionIn
       continue;
     }
     wrong += m.vertex_label(v) != loft::plane_label_at(in.network.planes[std::size_t(vp[0])], x);
-    bool differs = false;
+    bool differs = false, near = false;
     for (std::size_t i = 1; i < vp.size(); ++i)
       differs |=
           loft::plane_label_at(in.network.planes[std::size_t(vp[i])], x) != m.vertex_label(v);
+    for (int k : vp) near |= differs && curve_distance(in, k, x) <= tol;
     disagree += differs;
+    off_curve += differs && !near;
   }
   CHECK(wrong == 0);
   CHECK(disagree == m.label_conflicts);
-  return disagree;
+  return off_curve;
 }
 
 // the number of curve vertices of the planes that are no mesh vertex but lie inside a face
@@ -90,10 +98,12 @@ double curve_distance(const loft::SectionInput<double>& in, int k, const TV3& x)
   return d;
 }
 
-// the plane edges whose two end points lie on their plane's input curves but whose midpoint
-// does not (chords: the curves would not be a full subcomplex of the plane's triangulation)
+// the plane edges whose two end points lie on their plane's input curves (within `tol`) but
+// whose midpoint is farther than `mid_tol` from them (chords: the curves would not be a full
+// subcomplex of the plane's triangulation; `mid_tol` allows for the embedded curves leaving
+// out the curve points within the boundary margin)
 int plane_chords(const loft::SectionMesh<double>& m, const loft::SectionInput<double>& in,
-                 double tol) {
+                 double tol, double mid_tol) {
   int chords = 0;
   for (Eigen::Index t = 0; t < m.plane_triangles.rows(); ++t) {
     const int k = m.triangle_plane(t);
@@ -101,7 +111,7 @@ int plane_chords(const loft::SectionMesh<double>& m, const loft::SectionInput<do
       const TV3 a = m.V.row(m.plane_triangles(t, e)).transpose();
       const TV3 b = m.V.row(m.plane_triangles(t, (e + 1) % 3)).transpose();
       if (curve_distance(in, k, a) <= tol && curve_distance(in, k, b) <= tol &&
-          curve_distance(in, k, (a + b) / 2) > tol)
+          curve_distance(in, k, (a + b) / 2) > mid_tol)
         ++chords;
     }
   }
@@ -186,7 +196,9 @@ TEST_CASE("TetgenMesher: two squares, curves embedded, labels and check", "[sect
     const TV3 x2 = fine.V.row(fine.plane_triangles(t, 2)).transpose();
     largest = std::max(largest, (x1 - x0).cross(x2 - x0).norm() / 2);
   }
-  CHECK(largest <= h * h / 2 * (1 + 1e-9));
+  // (TetGen leaves a few triangles slightly larger at the acute corners where a curve segment
+  // meets an arrangement edge: 0.0052 for the bound 0.00516)
+  CHECK(largest <= h * h / 2 * 1.05);
 }
 
 TEST_CASE("TetgenMesher: bad parameters and an uncomputed arrangement", "[sections][tetgen]") {
@@ -226,28 +238,74 @@ void tetgen_shipped(const char* name, loft::SectionMeshing<double>* out = nullpt
   auto r = loft::mesh_and_check(a, in, loft::TetgenMesher<double>());
   sections_test::check_mesh(a, r.mesh);
   CHECK(check_plane_labels(r.mesh, in) <= 3);
+
   CHECK(r.ok());
   for (const auto& c : r.checks) {
     INFO("plane " << c.plane << ": input " << c.input.to_string(2) << ", mesh "
                   << c.mesh.to_string(2));
     CHECK(c.mesh == c.input);
   }
-  CHECK(plane_chords(r.mesh, in, 1e-9 * (a.box_hi() - a.box_lo()).norm()) == 0);
+  CHECK(plane_chords(r.mesh, in, 1e-9 * (a.box_hi() - a.box_lo()).norm(),
+                     1e-3 * (a.box_hi() - a.box_lo()).norm()) == 0);
   if (out) *out = std::move(r);
+}
+}  // namespace
+
+namespace {
+// the arc ends on arrangement edges that have a mesh vertex on the edge's walls within `margin`
+int ends_embedded(const TArr& a, const loft::SectionMesh<double>& m, double margin) {
+  int found = 0;
+  for (const auto& arc : a.arcs())
+    for (const loft::ArcEnd* e : {&arc.start, &arc.end}) {
+      if (arc.closed || !e->on_boundary()) continue;
+      const TV3 x =
+          (e == &arc.start ? arc.points.row(0) : arc.points.row(arc.points.rows() - 1)).transpose();
+      const auto& walls = a.edges()[std::size_t(e->edge)].walls;
+      bool hit = false;
+      for (int v = 0; v < m.num_vertices() && !hit; ++v) {
+        if ((m.V.row(v).transpose() - x).norm() > margin) continue;
+        const auto& vp = m.vertex_planes[std::size_t(v)];
+        bool all = true;
+        for (int w : walls) all &= w < 0 || std::find(vp.begin(), vp.end(), w) != vp.end();
+        hit = all;
+      }
+      found += hit;
+    }
+  return found;
 }
 }  // namespace
 
 TEST_CASE("TetgenMesher: shipped mug passes the per-plane check", "[sections][tetgen][data]") {
   loft::SectionMeshing<double> r;
   tetgen_shipped("mug", &r);
-  if (r.mesh.num_tets() > 0) CHECK(r.rounds == 0);  // no refinement needed
+  if (r.mesh.num_tets() == 0) return;
+  CHECK(r.rounds == 0);  // no refinement needed
+  // the curve pieces reach the arrangement edges (embed_crossings): every arc end on an edge
+  // is a mesh vertex on the edge (within the merge margin); without them far fewer are
+  const auto in = loft::validate_sections_input(
+      loft::read_contour<double>(sections_test::multitopo_contour("mug")));
+  TArr a;
+  a.compute(in);
+  int ends = 0;
+  for (const auto& arc : a.arcs())
+    ends += arc.closed ? 0 : int(arc.start.on_boundary()) + int(arc.end.on_boundary());
+  const double margin = 1e-3 * (a.box_hi() - a.box_lo()).norm();
+  REQUIRE(ends > 0);
+  CHECK(ends_embedded(a, r.mesh, margin) == ends);
+  // exactly at the arc ends (not merged with a nearby point): more with than without
+  loft::TetgenMesherParams<double> p;
+  p.embed_crossings = false;
+  const double tight = 1e-9 * (a.box_hi() - a.box_lo()).norm();
+  CHECK(ends_embedded(a, r.mesh, tight) >
+        ends_embedded(a, loft::TetgenMesher<double>(p)(a), tight));
 }
 
 TEST_CASE("TetgenMesher: shipped liver passes the per-plane check", "[sections][tetgen][data]") {
   loft::SectionMeshing<double> r;
   tetgen_shipped("liver", &r);
   // the dissertation's TetGen mesh of liver (table 2.1) has 69 819 tets; ours differs by the
-  // curve pieces near the plane-plane lines and the chords split by separate_curves
+  // curve pieces near the plane-plane lines (TetGen 1.5.0 aborts on liver's crossing points,
+  // so they are not embedded) and the chords split by separate_curves
   if (r.mesh.num_tets() > 0) CHECK(std::abs(r.mesh.num_tets() - 69819) < 69819 / 5);
 }
 
@@ -286,7 +344,8 @@ TEST_CASE("TetgenMesher: a thin strip passes at round 0 (chords across it are sp
   sections_test::check_mesh(a, r.mesh);
   CHECK(r.ok());
   CHECK(r.checks[0].mesh.num_components(1) == 1);
-  CHECK(plane_chords(r.mesh, in, 1e-9 * (a.box_hi() - a.box_lo()).norm()) == 0);
+  CHECK(plane_chords(r.mesh, in, 1e-9 * (a.box_hi() - a.box_lo()).norm(),
+                     1e-3 * (a.box_hi() - a.box_lo()).norm()) == 0);
   CHECK(check_plane_labels(r.mesh, in) == 0);
   // plane 0 vertices strictly inside the strip are label 1 (analytic), and there are some
   int inside = 0;

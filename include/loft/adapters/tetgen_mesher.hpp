@@ -199,6 +199,15 @@ struct TetgenMesherParams : MesherResolutionParams<Scalar> {
   /// are left out of the PLC (with their segments), and so are the points where curves meet
   /// the arrangement edges (see `TetgenMesher`). In (0, 0.1].
   Scalar boundary_margin = Scalar(1e-3);
+  /// Embed the curve pieces that reach the arrangement edges too, as issue 12 and the
+  /// published program do: the points where they meet an edge are inserted into the polygons of
+  /// every face on that edge (those within `boundary_margin ·` diagonal of each other or of an
+  /// end of the edge are one point), and the segments reach them. TetGen 1.5.0 aborts on some
+  /// such PLCs (the points are collinear with the edge only up to rounding; liver): with
+  /// `isolate`, the mesher then meshes the PLC without them (the pieces end at the last curve
+  /// point inside the face farther than the margin from its boundary), without saying so;
+  /// without `isolate` an abort would kill the caller. Default true.
+  bool embed_crossings = true;
   /// Curve points of one face closer than `merge_distance ·` box diagonal to each other are one
   /// PLC point (TetGen 1.5.0 aborts on ringc's pairs of curve vertices 2e-6 of the diagonal
   /// apart). In [0, 1e-2].
@@ -235,13 +244,16 @@ struct TetgenMesherParams : MesherResolutionParams<Scalar> {
 /// segment in it as a 2-vertex polygon; one region per cell, seeded at the cell's centroid (the
 /// mean of its vertices, inside since cells are convex), attribute `cell + 1`.
 ///
-/// **Difference from the published program:** the curve pieces that reach an arrangement edge
-/// are not embedded, nor are curve points within `boundary_margin` of their face's boundary
-/// (the segments end at the last curve vertex inside the face). Inserting the points where the
-/// curves cross the plane–plane lines into the polygons of the (up to four) faces on each line
-/// makes TetGen 1.5.0 abort (an `assert` in `sscoutsegment` on mug) or loop forever (liver) in
-/// its surface triangulation: the points are collinear only up to rounding. The labels do not
-/// depend on it: plane vertices are labelled by point location (`label_section_mesh`).
+/// **Crossing points** (`embed_crossings`, default): the curve pieces that reach an
+/// arrangement edge are embedded up to the edge, the points where they meet it inserted into the
+/// polygons of the (up to four) faces on the edge; curve points within `boundary_margin` of
+/// their face's boundary are left out. TetGen 1.5.0 aborts on some of these PLCs (an `assert`
+/// in `sscoutsegment` on liver: the inserted points are collinear with the edge only up to
+/// rounding); in the child process (`isolate`) that failure makes the mesher fall back to the
+/// PLC without crossing points, whose pieces end at the last curve point inside the face (the
+/// published program's difference). The labels do not depend on it: plane vertices are
+/// labelled by point location (`label_section_mesh`). After TetGen, `separate_curves` makes
+/// the embedded curves a full subcomplex of each plane's triangulation (see there).
 /// TetGen 1.5 runs with the switches `pzQAq<radius_edge>` (+ `a<volume>` when `max_volume >
 /// 0`); tetrahedra get their cell from the region attribute, the plane triangles are the
 /// boundary triangles whose facet marker is a plane face, and a vertex lies on the walls of
@@ -277,9 +289,26 @@ class TetgenMesher {
   /// \throws as `operator()`, and loft::InvalidInput if `curve_resolution < 0`
   SectionMesh<Scalar> mesh(const PlaneArrangement<Scalar>& arr,
                            const std::vector<int>& refine_planes, int curve_resolution) const {
-    const std::string where = "loft::TetgenMesher";
     params.check();
-    if (curve_resolution < 0) throw InvalidInput(where, "curve_resolution must be >= 0");
+    if (curve_resolution < 0)
+      throw InvalidInput("loft::TetgenMesher", "curve_resolution must be >= 0");
+    if (params.embed_crossings && params.isolate) {
+      try {
+        return mesh_plc(arr, refine_planes, curve_resolution, true);
+      } catch (const NumericalError&) {
+        // TetGen failed on the crossing points: the PLC without them (documented)
+      }
+    }
+    return mesh_plc(arr, refine_planes, curve_resolution,
+                    params.embed_crossings && !params.isolate);
+  }
+
+ private:
+  // the mesh of one PLC: with the crossing points on the arrangement edges or without
+  SectionMesh<Scalar> mesh_plc(const PlaneArrangement<Scalar>& arr,
+                               const std::vector<int>& refine_planes, int curve_resolution,
+                               bool crossings) const {
+    const std::string where = "loft::TetgenMesher";
     if (arr.info() != Info::Success) throw LogicError(where, "the arrangement is not computed");
     const Vec3 lo = arr.box_lo(), hi = arr.box_hi(), ext = hi - lo;
     const Scalar diag = ext.norm();
@@ -309,6 +338,25 @@ class TetgenMesher {
     std::map<std::pair<int, int>, int> junction;  // (plane, curve vertex) -> point
     std::vector<std::vector<std::array<int, 2>>> segs(arr.faces().size());
     std::vector<std::vector<int>> face_points(arr.faces().size());
+    // embed_crossings: the points where arcs meet arrangement edges, on the edge (parameter t
+    // from v0), shared by every face on the edge; within boundary_margin of another one (or of
+    // an end of the edge) they are that point
+    std::vector<std::vector<std::pair<Scalar, int>>> on_edge(arr.edges().size());
+    auto crossing_point = [&](const ArcEnd& e, const Vec3& x) {
+      if (e.vertex >= 0) return e.vertex;
+      const auto& ae = arr.edges()[std::size_t(e.edge)];
+      const Vec3 a = arr.vertices()[std::size_t(ae.v0)].position;
+      const Vec3 ab = arr.vertices()[std::size_t(ae.v1)].position - a;
+      const Scalar len = ab.norm();
+      const Scalar t = std::clamp((x - a).dot(ab) / ab.squaredNorm(), Scalar(0), Scalar(1));
+      if (t * len <= margin) return ae.v0;
+      if ((1 - t) * len <= margin) return ae.v1;
+      for (const auto& q : on_edge[std::size_t(e.edge)])
+        if (std::abs(q.first - t) * len <= margin) return q.second;
+      on_edge[std::size_t(e.edge)].push_back({t, int(pts.size())});
+      pts.push_back(a + t * ab);
+      return int(pts.size()) - 1;
+    };
     const Scalar merge = params.merge_distance * diag;
     for (const auto& arc : arr.arcs()) {
       const Eigen::Index n = arc.points.rows();
@@ -319,7 +367,10 @@ class TetgenMesher {
         const Vec3 x = arc.points.row(r).transpose();
         const bool first = !arc.closed && r == 0, last = !arc.closed && r == n - 1;
         const ArcEnd* end = first ? &arc.start : last ? &arc.end : nullptr;
-        if (end && end->on_boundary()) continue;
+        if (end && end->on_boundary()) {
+          if (crossings) ids[std::size_t(r)] = crossing_point(*end, x);
+          continue;
+        }
         if (boundary_distance(af, x) <= margin) continue;
         if (end && end->curve_vertex >= 0) {
           const auto key = std::make_pair(arc.plane, end->curve_vertex);
@@ -349,6 +400,15 @@ class TetgenMesher {
         pts.push_back(x);
       }
       auto& fs = segs[std::size_t(arc.face)];
+      if (crossings) {  // the points left out near the boundary are bridged
+        std::vector<int> kept;
+        for (int id : ids)
+          if (id >= 0) kept.push_back(id);
+        const std::size_t nk = kept.size();
+        for (std::size_t r = 0; nk > 1 && r + 1 < nk + (arc.closed ? 1 : 0); ++r)
+          if (kept[r] != kept[(r + 1) % nk]) fs.push_back({kept[r], kept[(r + 1) % nk]});
+        continue;
+      }
       for (Eigen::Index r = 0; r + 1 < n + (arc.closed ? 1 : 0); ++r) {
         const int a = ids[std::size_t(r)], b = ids[std::size_t((r + 1) % n)];
         if (a >= 0 && b >= 0 && a != b) fs.push_back({a, b});
@@ -369,7 +429,17 @@ class TetgenMesher {
     std::vector<REAL> facet_constraints, segment_constraints;
     for (std::size_t f = 0; f < nf; ++f) {
       const auto& af = arr.faces()[f];
-      const std::vector<int>& poly = af.vertices;
+      std::vector<int> poly;  // the face's polygon with the crossing points on its edges
+      for (std::size_t i = 0; i < af.vertices.size(); ++i) {
+        const int u = af.vertices[i];
+        poly.push_back(u);
+        const int e = i < af.edges.size() ? af.edges[i] : -1;
+        if (e < 0 || on_edge[std::size_t(e)].empty()) continue;
+        auto q = on_edge[std::size_t(e)];
+        std::sort(q.begin(), q.end());
+        if (arr.edges()[std::size_t(e)].v0 != u) std::reverse(q.begin(), q.end());
+        for (const auto& x : q) poly.push_back(x.second);
+      }
       const auto& fs = segs[f];
       tetgenio::facet& tf = in.facetlist[f];
       tf.numberofpolygons = int(1 + fs.size());
@@ -458,7 +528,6 @@ class TetgenMesher {
     return convert(arr, out, plane_segs, where);
   }
 
- private:
   // the parts of TetGen's output that `convert` reads, with TetGen's error code first
   static void put_output(const tetgenio& o, int code, std::vector<char>& b) {
     const bool ok = code == 0 && o.pointlist && o.tetrahedronlist && o.trifacelist;
