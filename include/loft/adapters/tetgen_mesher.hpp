@@ -196,8 +196,9 @@ struct TetgenMesherParams : MesherResolutionParams<Scalar> {
   /// [0, 1].
   Scalar max_volume = Scalar(0);
   /// Curve points closer than `boundary_margin ·` box diagonal to the boundary of their face
-  /// are left out of the PLC (with their segments), and so are the points where curves meet
-  /// the arrangement edges (see `TetgenMesher`). In (0, 0.1].
+  /// are left out of the PLC (with `embed_crossings` the segments bridge them; without, their
+  /// segments are left out too), and crossing points on an edge closer than it to each other or
+  /// to an end of the edge are one point. In (0, 0.1].
   Scalar boundary_margin = Scalar(1e-3);
   /// Embed the curve pieces that reach the arrangement edges too, as issue 12 and the
   /// published program do: the points where they meet an edge are inserted into the polygons of
