@@ -279,3 +279,30 @@ TEST_CASE("mesh_and_check: the shipped liver passes at the defaults", "[sections
   CHECK(disagree == r.mesh.label_conflicts);
   CHECK(disagree <= 2);
 }
+
+namespace {
+// mesh_and_check at the defaults on a shipped input: every plane passes after `rounds` rounds
+// (conformity on mug: "shipped mug conforms" above)
+void native_defaults_pass(const char* name, int rounds) {
+  const std::string file = sections_test::multitopo_contour(name);
+  if (file.empty()) {
+    WARN("shared data absent (LOFT_SHARED_DIR): skipping " << name);
+    return;
+  }
+  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
+  Arr a;
+  a.compute(in);
+  const auto r = loft::mesh_and_check(a, in, loft::NativeMesher<double>());
+  CHECK(r.ok());
+  CHECK(r.rounds == rounds);
+  for (const auto& c : r.checks) CHECK(c.mesh == c.input);
+}
+}  // namespace
+
+TEST_CASE("mesh_and_check: the shipped mug passes at the defaults", "[sections][mesh][data]") {
+  native_defaults_pass("mug", 1);
+}
+
+TEST_CASE("mesh_and_check: the shipped ringc passes at the defaults", "[sections][mesh][data]") {
+  native_defaults_pass("ringc", 2);
+}

@@ -309,26 +309,14 @@ TEST_CASE("TetgenMesher: shipped liver passes the per-plane check", "[sections][
   if (r.mesh.num_tets() > 0) CHECK(std::abs(r.mesh.num_tets() - 69819) < 69819 / 5);
 }
 
-// TetGen 1.5.0 aborts (a failed assert in fillregion) on ringc's PLC in this build
-// (-march=native); in the child process that is a loft::NumericalError and the test goes on.
-TEST_CASE("TetgenMesher: shipped ringc passes or fails with a loft error, never aborts",
-          "[sections][tetgen][data]") {
-  const std::string file = sections_test::multitopo_contour("ringc");
-  if (file.empty()) {
-    WARN("shared data absent (LOFT_SHARED_DIR): skipping ringc");
-    return;
-  }
-  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
-  TArr a;
-  a.compute(in);
-  try {
-    const auto r = loft::mesh_and_check(a, in, loft::TetgenMesher<double>());
-    sections_test::check_mesh(a, r.mesh);
-    CHECK(r.ok());
-  } catch (const loft::NumericalError& e) {
-    WARN("ringc: " << e.what());
-    CHECK(std::string(e.what()).find("child process") != std::string::npos);
-  }
+// TetGen 1.5.0 aborted (a failed assert in fillregion) on ringc's PLC without the crossing
+// points (pieces ending short of the arrangement edges); with them it meshes. An abort in
+// another build would be a loft::NumericalError from the child process (tested below with
+// run_in_child), which fails this test without killing the executable.
+TEST_CASE("TetgenMesher: shipped ringc passes the per-plane check", "[sections][tetgen][data]") {
+  loft::SectionMeshing<double> r;
+  tetgen_shipped("ringc", &r);
+  if (r.mesh.num_tets() > 0) CHECK(r.rounds == 0);
 }
 
 TEST_CASE("TetgenMesher: a thin strip passes at round 0 (chords across it are split)",

@@ -210,8 +210,8 @@ struct TetgenMesherParams : MesherResolutionParams<Scalar> {
   /// without `isolate` an abort would kill the caller. Default true.
   bool embed_crossings = true;
   /// Curve points of one face closer than `merge_distance ·` box diagonal to each other are one
-  /// PLC point (TetGen 1.5.0 aborts on ringc's pairs of curve vertices 2e-6 of the diagonal
-  /// apart). In [0, 1e-2].
+  /// PLC point (ringc has curve vertices 7e-7 of the diagonal apart, a feature far below any
+  /// mesh size). In [0, 1e-2].
   Scalar merge_distance = Scalar(1e-5);
   /// Run TetGen in a forked child process (`detail::run_in_child`; POSIX), so that TetGen
   /// 1.5.0's failed `assert`s (it aborts on some near-degenerate PLCs) and endless loops become
