@@ -35,3 +35,35 @@ foreach(t IN LISTS LOFT_FUZZ_TARGETS)
   target_compile_options(fuzz_${t} PRIVATE ${LOFT_FUZZ_FLAGS})
   target_link_options(fuzz_${t} PRIVATE -fsanitize=${LOFT_FUZZ_SANITIZERS})
 endforeach()
+
+# The tool targets: each tool's main.cpp compiled in under another name (fuzz/tool_harness.hpp),
+# run on the fuzzed file with a command line chosen by the first input byte. They need what the
+# tools need (CLI11, nlohmann_json; loft-repair also CGAL).
+find_package(CLI11 QUIET CONFIG)
+find_package(nlohmann_json QUIET CONFIG)
+find_package(CGAL QUIET CONFIG)
+set(LOFT_FUZZ_TOOL_TARGETS)
+if(CLI11_FOUND AND nlohmann_json_FOUND)
+  list(APPEND LOFT_FUZZ_TOOL_TARGETS tool_vipss tool_sections)
+  if(CGAL_FOUND)
+    list(APPEND LOFT_FUZZ_TOOL_TARGETS tool_repair)
+  else()
+    message(STATUS "fuzz_tool_repair: skipped (needs CGAL)")
+  endif()
+else()
+  message(STATUS "tool fuzz targets: skipped (need CLI11 and nlohmann_json)")
+endif()
+foreach(t IN LISTS LOFT_FUZZ_TOOL_TARGETS)
+  add_executable(fuzz_${t} ${t}.cpp)
+  target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../include
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/../tools
+                                               ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fuzz_${t} PRIVATE Eigen3::Eigen Threads::Threads CLI11::CLI11
+                                          nlohmann_json::nlohmann_json)
+  target_compile_options(fuzz_${t} PRIVATE ${LOFT_FUZZ_FLAGS})
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=${LOFT_FUZZ_SANITIZERS})
+endforeach()
+if(TARGET fuzz_tool_repair)
+  target_link_libraries(fuzz_tool_repair PRIVATE CGAL::CGAL)
+  target_compile_definitions(fuzz_tool_repair PRIVATE LOFT_HAVE_CGAL=1)
+endif()

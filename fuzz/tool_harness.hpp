@@ -1,0 +1,140 @@
+// Shared by the tool fuzz targets (tool_vipss.cpp, tool_repair.cpp, tool_sections.cpp): runs a
+// tool's `main` (compiled into the target under another name) on the fuzzed input file with a
+// command line picked from the first byte, and checks the tool's contract (docs/concepts.md,
+// "Tools"): a documented exit code, and on failure one clear line `<tool>: <message>` on stderr
+// that is not the text of a standard-library exception escaping the library.
+#ifndef LOFT_FUZZ_TOOL_HARNESS_HPP
+#define LOFT_FUZZ_TOOL_HARNESS_HPP
+
+#include <fcntl.h>
+#include <sanitizer/common_interface_defs.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace loft_fuzz {
+
+/// The tool's stderr and exit code.
+struct ToolRun {
+  int rc = 0;
+  std::string err;
+};
+
+/// The per-process work folder (under $LOFT_FUZZ_TMP, default /tmp); the tools run with it as
+/// the current directory, so every file they write is relative to it.
+inline const std::string& tool_workdir() {
+  static const std::string dir = [] {
+    const char* base = std::getenv("LOFT_FUZZ_TMP");
+    std::string d = std::string(base ? base : "/tmp") + "/loft-fuzz-tool-" +
+                    std::to_string(static_cast<long>(::getpid()));
+    std::filesystem::create_directories(d);
+    // sanitizer reports keep going to the real stderr while the tool's stderr is captured
+    static const int real_stderr = ::dup(2);
+    __sanitizer_set_report_fd(reinterpret_cast<void*>(static_cast<std::intptr_t>(real_stderr)));
+    return d;
+  }();
+  return dir;
+}
+
+/// Writes `size` bytes to `name` in the work folder.
+inline void tool_write_input(const std::string& name, const std::uint8_t* data, std::size_t size) {
+  std::ofstream out(tool_workdir() + "/" + name, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  out.close();
+  if (!out) std::abort();  // the harness, not the tool, failed
+}
+
+/// Runs `tool_main(args)` in the work folder with stdout discarded and stderr captured, then
+/// removes everything the tool wrote.
+template <class Main>
+ToolRun run_tool(Main tool_main, std::vector<std::string> args) {
+  const std::string dir = tool_workdir();
+  const std::string errfile = dir + "/.stderr";
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const int saved_out = ::dup(1), saved_err = ::dup(2);
+  const int devnull = ::open("/dev/null", O_WRONLY);
+  const int errfd = ::open(errfile.c_str(), O_RDWR | O_CREAT | O_TRUNC, 0600);
+  if (saved_out < 0 || saved_err < 0 || devnull < 0 || errfd < 0) std::abort();
+  ::dup2(devnull, 1);
+  ::dup2(errfd, 2);
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  ToolRun r;
+  r.rc = tool_main(static_cast<int>(args.size()), argv.data());
+  std::filesystem::current_path(cwd);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  ::dup2(saved_out, 1);
+  ::dup2(saved_err, 2);
+  ::close(saved_out);
+  ::close(saved_err);
+  ::close(devnull);
+  ::close(errfd);
+  std::ifstream in(errfile, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  for (const auto& e : std::filesystem::directory_iterator(dir)) std::filesystem::remove_all(e);
+  return r;
+}
+
+/// Aborts (a finding) unless the run kept the contract: `rc` in `codes`; when `rc != 0`, stderr
+/// is non-empty, every line of it starts with `"<tool>: "`, and none is the `what()` of a
+/// standard-library exception (`std::bad_alloc`, `vector::_M_range_check`, `stoi`, a JSON
+/// library error), which would mean a bad input escaped the library's checks.
+inline void check_tool_run(const ToolRun& r, const std::string& tool, std::vector<int> codes,
+                           const std::vector<std::string>& args) {
+  auto fail = [&](const char* why) {
+    std::string cmd;
+    for (const auto& a : args) cmd += a + " ";
+    std::fprintf(stderr, "tool contract broken (%s): rc=%d\n  command: %s\n  stderr: %s\n", why,
+                 r.rc, cmd.c_str(), r.err.c_str());
+    std::abort();
+  };
+  bool known = false;
+  for (int c : codes) known = known || c == r.rc;
+  if (!known) fail("undocumented exit code");
+  if (r.rc == 0) return;
+  if (r.err.empty()) fail("non-zero exit without a message");
+  std::istringstream lines(r.err);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    if (line.rfind(tool + ": ", 0) != 0) fail("a line not prefixed with the tool's name");
+    for (const char* bad : {"std::", "bad_alloc", "_M_", "json.exception", "basic_string", "stoi",
+                            "stod", "stol", "unknown exception"})
+      if (line.find(bad) != std::string::npos) fail("a standard-library exception escaped");
+  }
+}
+
+/// The first byte of a fuzz input picks the command line; the rest is the input file.
+struct ToolInput {
+  std::uint8_t choice = 0;
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+};
+
+inline ToolInput split_tool_input(const std::uint8_t* data, std::size_t size) {
+  ToolInput t;
+  if (size == 0) return t;
+  t.choice = data[0];
+  t.data = data + 1;
+  t.size = size - 1;
+  return t;
+}
+
+}  // namespace loft_fuzz
+
+#endif
