@@ -7,7 +7,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string p = loft_fuzz::file(data, size, ".xyz");
   for (int dim : {0, 3})
     loft_fuzz::run([&] {
-      loft::XyzReadOptions o;
+      loft::XyzReadParams o;
       o.dimension = dim;
       const auto ps = loft::read_xyz(p, o);
       if (ps.points.rows() == 0) std::abort();  // documented: "no points found" is an error

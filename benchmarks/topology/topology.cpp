@@ -188,13 +188,12 @@ void BM_OneRay(benchmark::State& state) {
 void BM_Enumeration(benchmark::State& state) {
   const auto& p = problem(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
                           static_cast<int>(state.range(2)));
-  loft::EnumerationOptions o;
+  loft::EnumerationParams o;
   o.rays.threads = 2;
   loft::EnumerationStats st;
-  o.stats = &st;
   std::size_t found = 0;
   for (auto _ : state) {
-    auto c = loft::enumerate_topologies(*p.cx, p.F, p.w, o);
+    auto c = loft::enumerate_topologies(*p.cx, p.F, p.w, o, &st);
     found = c.size();
     benchmark::DoNotOptimize(c);
   }

@@ -73,8 +73,13 @@ TEST_CASE("svg: closed and open polylines, y flipped", "[io]") {
   // Width 512, margin 16: vertex (0,1) is at the top, x = 16, y = 16; (0,0) at y = 496.
   CHECK(s.find("16,16") != std::string::npos);
   CHECK(s.find("16,496") != std::string::npos);
-  loft::SvgOptions bad;
+  loft::SvgParams bad;
   bad.width = -1;
   CHECK_THROWS_AS(loft::write_svg(p, V, {{0, 1}}, bad), loft::InvalidInput);
+  try {
+    loft::write_svg(p, V, {{0, 1}}, bad);
+  } catch (const loft::InvalidInput& e) {
+    CHECK(e.where() == "loft::SvgParams::width");
+  }
   CHECK_THROWS_AS(loft::write_svg(p, V, {{0, 7}}), loft::InvalidInput);
 }

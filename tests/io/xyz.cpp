@@ -25,11 +25,18 @@ TEST_CASE("xyz: dimension from the column count, normals ignored with a note", "
   CHECK(ps.normals(1, 0) == 1.0);
   REQUIRE(ps.notes.size() == 1);
   CHECK(ps.notes[0].find("normals") != std::string::npos);
-  loft::XyzReadOptions o;
+  loft::XyzReadParams o;
   o.dimension = 6;
   CHECK(loft::read_xyz(p6, o).dimension() == 6);
   o.dimension = 4;
   CHECK_THROWS_AS(loft::read_xyz(p6, o), loft::IoError);
+  o.dimension = -1;  // the field is named in where() (docs/concepts.md, section 2)
+  try {
+    loft::read_xyz(p6, o);
+    FAIL("no exception");
+  } catch (const loft::InvalidInput& e) {
+    CHECK(e.where() == "loft::XyzReadParams::dimension");
+  }
 }
 
 TEST_CASE("xyz: round trip keeps every bit", "[io]") {

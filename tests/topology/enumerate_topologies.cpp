@@ -83,7 +83,7 @@ TEST_CASE("enumerate_topologies n=3 on tetrahedra, Dynamic labels", "[topology]"
     F(v, 1) = 0.2 + 0.6 * std::exp(-(p + Eigen::Vector3d(0.5, 0, 0)).squaredNorm() / 0.3);
     F(v, 2) = 1 - 0.5 * (F(v, 0) + F(v, 1));
   }
-  loft::EnumerationOptions o;
+  loft::EnumerationParams o;
   o.skip_zero_interval = true;
   const auto cands = loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o);
   REQUIRE(cands.size() >= 2);
@@ -94,7 +94,13 @@ TEST_CASE("enumerate_topologies n=3 on tetrahedra, Dynamic labels", "[topology]"
   // The same candidates, in the same order, on one thread and on three; `labelled` fills only
   // the best-ranked labellings.
   o.rays.threads = 1;
-  const auto one = loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o);
+  loft::EnumerationStats st;
+  st.rays = -7;  // overwritten, not accumulated
+  const auto one = loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o, &st);
+  // the statistics argument: every lattice ray swept, each event has two sides
+  CHECK(st.rays == static_cast<long long>(loft::unique_directions(loft::ray_directions(3, 1), 3).size()));
+  CHECK(st.events > 0);
+  CHECK(st.critical_sides <= 2 * st.events);
   o.rays.threads = 3;
   o.labelled = 1;
   const auto three = loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o);

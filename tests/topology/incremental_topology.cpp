@@ -269,7 +269,7 @@ void check_sweeps(const Mesh& mesh, const Eigen::MatrixXd& F, loft::EnumerationS
   loft::detail::SingleLabelScratch sc;
   sc.init(cx);
   loft::detail::IncrementalTopology inc(cx);
-  loft::EnumerationOptions opts;
+  loft::EnumerationParams opts;
   int intervals = 0;
   for (const auto& d : loft::ray_directions(n, 1)) {
     const loft::Ray ray = loft::sample_ray(cx, F, d);

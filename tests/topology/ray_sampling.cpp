@@ -139,7 +139,7 @@ TEST_CASE("sample_rays K=3 with fixed n = 3: brute force along every ray", "[top
   loft::SimplicialComplex cx(mesh);
   const Eigen::MatrixXd Fd = smooth_random_field(g.V, 3, rng);
   const Eigen::Matrix<double, Eigen::Dynamic, 3> F = Fd;
-  loft::RaySamplingOptions o;
+  loft::RaySamplingParams o;
   o.threads = 2;
   const auto rays = loft::sample_rays(cx, F, o);
   int changes = 0, critical = 0;

@@ -15,8 +15,8 @@
 
 namespace loft {
 
-/// Options of `write_svg`.
-struct SvgOptions {
+/// Parameters of `write_svg`.
+struct SvgParams {
   double width = 512;              ///< width of the drawing in SVG user units (px); height follows
   double margin = 16;              ///< blank border in px
   double stroke_width = 1.5;       ///< line width in px
@@ -24,11 +24,14 @@ struct SvgOptions {
   std::string fill = "none";       ///< fill of closed polylines (`"none"` for none)
   /// Throws `loft::InvalidInput` naming the bad field.
   void check() const {
-    if (!(width > 0)) throw InvalidInput("loft::SvgOptions::width", "must be > 0");
-    if (!(margin >= 0)) throw InvalidInput("loft::SvgOptions::margin", "must be >= 0");
-    if (!(stroke_width > 0)) throw InvalidInput("loft::SvgOptions::stroke_width", "must be > 0");
+    if (!(width > 0)) throw InvalidInput("loft::SvgParams::width", "must be > 0");
+    if (!(margin >= 0)) throw InvalidInput("loft::SvgParams::margin", "must be >= 0");
+    if (!(stroke_width > 0)) throw InvalidInput("loft::SvgParams::stroke_width", "must be > 0");
   }
 };
+
+/// The old name of `SvgParams` (docs/concepts.md, section 2), kept for one release.
+using SvgOptions [[deprecated("renamed loft::SvgParams")]] = SvgParams;
 
 /// Writes 2D polylines as SVG `<polyline>` (open) and `<polygon>` (closed: first index repeated
 /// at the end) elements, scaled to fit `opts.width`, with the y axis flipped so that the drawing
@@ -41,7 +44,7 @@ struct SvgOptions {
 /// \throws loft::IoError if the file cannot be written
 template <class DerivedV>
 void write_svg(const std::string& file, const Eigen::MatrixBase<DerivedV>& V,
-               const std::vector<std::vector<int>>& lines, const SvgOptions& opts = {}) {
+               const std::vector<std::vector<int>>& lines, const SvgParams& opts = {}) {
   opts.check();
   if (V.cols() != 2) throw InvalidInput("loft::write_svg", "vertices must have 2 columns");
   for (std::size_t l = 0; l < lines.size(); ++l) {

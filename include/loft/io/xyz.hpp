@@ -32,14 +32,21 @@ struct PointSet {
   int dimension() const { return static_cast<int>(points.cols()); }  ///< `Dim`
 };
 
-/// Options of `read_xyz`.
-struct XyzReadOptions {
+/// Parameters of `read_xyz`.
+struct XyzReadParams {
   /// The point dimension. `0` (default): from the column count, 2 or 3 columns are coordinates,
   /// 4 columns are `x y nx ny`, 6 columns are `x y z nx ny nz`, any other count `c >= 1` is a
   /// `c`-dimensional point. `d > 0`: lines must hold `d` (coordinates) or `2d` (coordinates and
   /// normals) numbers.
   int dimension = 0;
+  /// \throws loft::InvalidInput (`where()` = `loft::XyzReadParams::dimension`) if `dimension < 0`
+  void check() const {
+    if (dimension < 0) throw InvalidInput("loft::XyzReadParams::dimension", "must be >= 0");
+  }
 };
+
+/// The old name of `XyzReadParams` (docs/concepts.md, section 2), kept for one release.
+using XyzReadOptions [[deprecated("renamed loft::XyzReadParams")]] = XyzReadParams;
 
 namespace detail {
 
@@ -118,9 +125,8 @@ inline std::string format_double(double v) {
 /// \throws loft::IoError naming `file:line` for a file that cannot be opened, a field that is not
 ///   a finite number (NaN and Inf are rejected), a line whose column count differs from the first
 ///   data line, a column count that does not fit `opts.dimension`, or a file without points
-inline PointSet read_xyz(const std::string& file, const XyzReadOptions& opts = {}) {
-  if (opts.dimension < 0)
-    throw InvalidInput("loft::read_xyz", "XyzReadOptions::dimension must be >= 0");
+inline PointSet read_xyz(const std::string& file, const XyzReadParams& opts = {}) {
+  opts.check();
   std::ifstream in = detail::open_input(file, false);
   std::vector<double> data;
   std::vector<std::string> fields;

@@ -136,14 +136,15 @@ inline CellCandidates enumerate_cell(const CellField& field, const FrontierNetwo
                                                      " crosses no edge of the cell");
       loops.push_back({field.loops[l].label, e});
     }
-    LoopEnumerationOptions lo;
+    LoopEnumerationParams lo;
     lo.enumeration.rays.directions = candidate_directions(K, params);
     lo.enumeration.rays.threads = params.threads;
     lo.enumeration.min_value = params.min_value;
-    lo.samples = &st.samples;
-    lo.dropped = &st.dropped;
     st.rays = int(lo.enumeration.rays.directions.size());
-    const auto cands = enumerate_loop_topologies(cx, field.F, field.weights, loops, lo);
+    LoopEnumerationStats ls;
+    const auto cands = enumerate_loop_topologies(cx, field.F, field.weights, loops, lo, &ls);
+    st.samples = ls.samples;
+    st.dropped = ls.dropped;
     for (std::size_t r = 0; r < cands.size(); ++r) {
       CellCandidate c;
       c.score = cands[r].score;

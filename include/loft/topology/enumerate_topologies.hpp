@@ -84,7 +84,7 @@ double labelling_score(const Eigen::MatrixBase<DerivedF>& F, const Eigen::Vector
   return h;
 }
 
-/// What `loft::enumerate_topologies` did (filled when `EnumerationOptions::stats` is set).
+/// What `loft::enumerate_topologies` did (its last argument `stats`, when not null).
 struct EnumerationStats {
   long long rays = 0;            ///< rays swept
   long long events = 0;          ///< label changes swept (all rays)
@@ -109,15 +109,13 @@ struct EnumerationStats {
   }
 };
 
-/// Options of `loft::enumerate_topologies`.
-struct EnumerationOptions {
-  RaySamplingOptions rays;   ///< rays (b, box, threads, progress)
+/// Parameters of `loft::enumerate_topologies`.
+struct EnumerationParams {
+  RaySamplingParams rays;    ///< rays (b, box, threads, progress)
   double min_value = 1e-12;  ///< clamp of F in the log of eq. 2.4, > 0
   /// Drop the first interval of each ray (the one whose closure holds the zero offset), as
   /// 2.4.1 does; the default keeps it so that the zero-offset topology is a candidate too.
   bool skip_zero_interval = false;
-  /// If not null, receives the counters of the run (overwritten, not accumulated).
-  EnumerationStats* stats = nullptr;
   /// How many of the best-ranked candidates get their `labels` filled (−1: all). The others
   /// keep an empty `labels`; `loft::labels(F, c.offset)` gives them on demand. Large fields can
   /// have 10^5 distinct topologies, whose labellings would take #V ints each.
@@ -125,16 +123,20 @@ struct EnumerationOptions {
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     rays.check();
-    if (!(min_value > 0)) throw InvalidInput("loft::EnumerationOptions::min_value", "must be > 0");
-    if (labelled < -1) throw InvalidInput("loft::EnumerationOptions::labelled", "must be >= -1");
+    if (!(min_value > 0)) throw InvalidInput("loft::EnumerationParams::min_value", "must be > 0");
+    if (labelled < -1) throw InvalidInput("loft::EnumerationParams::labelled", "must be >= -1");
   }
 };
+
+/// The old name of `EnumerationParams` (docs/concepts.md, section 2), kept for one release. Its
+/// `stats` pointer is now the last argument of `enumerate_topologies`.
+using EnumerationOptions [[deprecated("renamed loft::EnumerationParams")]] = EnumerationParams;
 
 /// One enumerated interface set: the best-scored sample of a distinct per-label topology.
 struct TopologyCandidate {
   LabelTopology topology;  ///< per-label components and genus
   Eigen::VectorXd offset;  ///< the offset c (interval midpoint, in the box)
-  /// `#V` labels at `offset` (empty for candidates ranked beyond `EnumerationOptions::labelled`)
+  /// `#V` labels at `offset` (empty for candidates ranked beyond `EnumerationParams::labelled`)
   Eigen::VectorXi labels;
   double score = 0;   ///< h(c), eq. 2.4
   int ray = -1;       ///< index of the ray (in `ray_directions` order) it came from
@@ -216,7 +218,7 @@ SweepStart make_sweep_start(const SimplicialComplex& cx, const VertexNeighbours&
 template <class DerivedF, class Sink>
 void sweep_ray_to(const SimplicialComplex& cx, const VertexNeighbours& nb,
                   const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w, const Ray& ray,
-                  const EnumerationOptions& opts, SingleLabelScratch& sc, IncrementalTopology& inc,
+                  const EnumerationParams& opts, SingleLabelScratch& sc, IncrementalTopology& inc,
                   EnumerationStats& stats, Sink&& sink, const SweepStart* start) {
   const int nv = cx.num_vertices();
   const int n = static_cast<int>(F.cols());
@@ -353,7 +355,7 @@ void sweep_ray_to(const SimplicialComplex& cx, const VertexNeighbours& nb,
 template <class DerivedF>
 void sweep_ray(const SimplicialComplex& cx, const VertexNeighbours& nb,
                const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w, const Ray& ray,
-               int ray_index, const EnumerationOptions& opts, SingleLabelScratch& sc,
+               int ray_index, const EnumerationParams& opts, SingleLabelScratch& sc,
                IncrementalTopology& inc, EnumerationStats& stats, std::vector<IntervalSample>& out,
                const SweepStart* start = nullptr) {
   sweep_ray_to(
@@ -428,7 +430,7 @@ inline void record_sample(BestMap& best, std::vector<int>& key, const LabelTopol
 template <class DerivedF, class Local, class OnSample, class Merge>
 EnumerationStats sweep_rays(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
                             const Eigen::VectorXd& w, const std::vector<Eigen::VectorXd>& dirs,
-                            const EnumerationOptions& opts, std::vector<Ray>& rays,
+                            const EnumerationParams& opts, std::vector<Ray>& rays,
                             const Local& local, OnSample on_sample, Merge merge,
                             const SweepStart* given = nullptr) {
   const int threads = opts.rays.threads > 0 ? opts.rays.threads : default_thread_count();
@@ -517,12 +519,15 @@ EnumerationStats sweep_rays(const SimplicialComplex& cx, const Eigen::MatrixBase
 /// \param cx the complex (K = 2 or 3)
 /// \param F `#V × n` vector function, n ≥ 2 (F read as probabilities in the score)
 /// \param w `#V` vertex weights (for example `loft::vertex_weights(mesh)`)
+/// \param opts rays, box, threads, progress, score clamp
+/// \param stats if not null, receives the counters of the run (overwritten, not accumulated)
 /// \throws loft::InvalidInput on bad sizes/options; loft::Cancelled if the callback asks
 template <class DerivedF>
 std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
                                                     const Eigen::MatrixBase<DerivedF>& F,
                                                     const Eigen::VectorXd& w,
-                                                    const EnumerationOptions& opts = {}) {
+                                                    const EnumerationParams& opts = {},
+                                                    EnumerationStats* stats = nullptr) {
   opts.check();
   if (w.size() != cx.num_vertices())
     throw InvalidInput("loft::enumerate_topologies", "weights have " + std::to_string(w.size()) +
@@ -550,7 +555,7 @@ std::vector<TopologyCandidate> enumerate_topologies(const SimplicialComplex& cx,
             it->second.absorb(b.score, b.ray, b.interval, b.samples);
         }
       });
-  if (opts.stats) *opts.stats = total;
+  if (stats) *stats = total;
   const int threads = opts.rays.threads > 0 ? opts.rays.threads : default_thread_count();
   std::vector<TopologyCandidate> out;
   out.reserve(best.size());

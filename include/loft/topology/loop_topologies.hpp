@@ -52,19 +52,29 @@ struct LoopTopologyCandidate {
   int samples = 0;         ///< how many samples had this identity
 };
 
-/// Options of `enumerate_loop_topologies`.
-struct LoopEnumerationOptions {
+/// Parameters of `enumerate_loop_topologies`.
+struct LoopEnumerationParams {
   /// Rays, box (must satisfy `box_max − box_min ≤ 1`, so that one-hot rows never change
   /// label), threads, progress, min_value. `skip_zero_interval` is forced on: the first
   /// interval of every ray is replaced by one sample at the zero offset (ties to the lowest
   /// label), as 2.4.1 says and the published program does.
-  EnumerationOptions enumeration;
+  EnumerationParams enumeration;
   /// Keep the zero-offset sample, marked not admissible, when no sample is admissible (so a
   /// cell never ends without a candidate).
   bool keep_fallback = true;
-  /// If not null, receives the number of sampled intervals and of those dropped by the pruning.
-  long long* samples = nullptr;
-  long long* dropped = nullptr;  ///< see `samples`
+};
+
+/// The old name of `LoopEnumerationParams` (docs/concepts.md, section 2), kept for one release.
+/// Its `samples` and `dropped` pointers are now `LoopEnumerationStats`, the last argument of
+/// `enumerate_loop_topologies`.
+using LoopEnumerationOptions [[deprecated("renamed loft::LoopEnumerationParams")]] =
+    LoopEnumerationParams;
+
+/// What `enumerate_loop_topologies` did (its last argument `stats`, when not null).
+struct LoopEnumerationStats {
+  EnumerationStats rays;  ///< the counters of the ray sweep
+  long long samples = 0;  ///< sampled intervals (and the zero-offset samples)
+  long long dropped = 0;  ///< of those, dropped by the pruning (not admissible)
 };
 
 namespace detail {
@@ -143,14 +153,17 @@ using BestLoopMap = std::unordered_map<std::vector<int>, BestLoopSample, Signatu
 /// \param F `#V × n`, n ≥ 2; the rows of boundary vertices one-hot
 /// \param w `#V` weights of eq. 2.4
 /// \param loops the boundary loops (each label's loops; a loop's index is its id)
+/// \param lopts rays, box, threads, progress, fallback
+/// \param stats if not null, receives the counters of the run (overwritten)
 /// \throws loft::InvalidInput on bad sizes, K ≠ 3, a box wider than 1, a loop edge that is not
 ///         on the boundary or does not separate its label
 template <class DerivedF>
 std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
     const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F, const Eigen::VectorXd& w,
-    const std::vector<BoundaryLoop>& loops, const LoopEnumerationOptions& lopts = {}) {
+    const std::vector<BoundaryLoop>& loops, const LoopEnumerationParams& lopts = {},
+    LoopEnumerationStats* stats = nullptr) {
   const char* where = "loft::enumerate_loop_topologies";
-  EnumerationOptions opts = lopts.enumeration;
+  EnumerationParams opts = lopts.enumeration;
   opts.skip_zero_interval = true;
   opts.labelled = 0;
   opts.check();
@@ -255,9 +268,11 @@ std::vector<LoopTopologyCandidate> enumerate_loop_topologies(
         }
       },
       dirs.empty() ? nullptr : &start);
-  if (lopts.enumeration.stats) *lopts.enumeration.stats = st;
-  if (lopts.samples) *lopts.samples = samples;
-  if (lopts.dropped) *lopts.dropped = dropped;
+  if (stats) {
+    stats->rays = st;
+    stats->samples = samples;
+    stats->dropped = dropped;
+  }
   std::vector<LoopTopologyCandidate> out;
   for (auto& kv : best) {
     LoopTopologyCandidate c;

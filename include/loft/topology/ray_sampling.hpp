@@ -22,7 +22,7 @@
 namespace loft {
 
 /// Parameters of the ray sampling of the offset space.
-struct RaySamplingOptions {
+struct RaySamplingParams {
   /// Lattice half-width b: rays through the \f$(2b+1)^{n-1}\f$ lattice points of the hyperplane
   /// orthogonal to \f$(1,\dots,1)\f$ (the centre, which gives no ray, excluded). >= 1.
   int b = 1;
@@ -40,11 +40,14 @@ struct RaySamplingOptions {
   std::vector<Eigen::VectorXd> directions;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    if (b < 1) throw InvalidInput("loft::RaySamplingOptions::b", "must be >= 1");
+    if (b < 1) throw InvalidInput("loft::RaySamplingParams::b", "must be >= 1");
     if (!(box_max > box_min) || !std::isfinite(box_min) || !std::isfinite(box_max))
-      throw InvalidInput("loft::RaySamplingOptions::box_max", "need finite box_min < box_max");
+      throw InvalidInput("loft::RaySamplingParams::box_max", "need finite box_min < box_max");
   }
 };
+
+/// The old name of `RaySamplingParams` (docs/concepts.md, section 2), kept for one release.
+using RaySamplingOptions [[deprecated("renamed loft::RaySamplingParams")]] = RaySamplingParams;
 
 /// A vertex label change along a ray: an active offset (eq. 2.3) at parameter `t`.
 struct RayEvent {
@@ -232,7 +235,7 @@ inline std::vector<Eigen::VectorXd> unique_directions(const std::vector<Eigen::V
 
 namespace detail {
 /// The directions of `opts` for n labels: `unique_directions(opts.directions)` or the lattice.
-inline std::vector<Eigen::VectorXd> sweep_directions(int n, const RaySamplingOptions& opts) {
+inline std::vector<Eigen::VectorXd> sweep_directions(int n, const RaySamplingParams& opts) {
   return opts.directions.empty() ? ray_directions(n, opts.b)
                                  : unique_directions(opts.directions, n);
 }
@@ -308,7 +311,7 @@ inline Eigen::VectorXd offset_in_box(const Eigen::VectorXd& d, double t, double 
 
 template <class DerivedF>
 Ray sample_ray_impl(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
-                    const Eigen::VectorXd& d, const RaySamplingOptions& opts, LinkScratch& sc,
+                    const Eigen::VectorXd& d, const RaySamplingParams& opts, LinkScratch& sc,
                     std::vector<int>& L, const LinkTable* links = nullptr) {
   Ray r;
   r.direction = d;
@@ -375,7 +378,7 @@ void check_ray_input(const SimplicialComplex& cx, const Eigen::MatrixBase<Derive
 /// \throws loft::InvalidInput on bad sizes, non-finite values, a zero direction or bad options
 template <class DerivedF>
 Ray sample_ray(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
-               const Eigen::VectorXd& direction, const RaySamplingOptions& opts = {}) {
+               const Eigen::VectorXd& direction, const RaySamplingParams& opts = {}) {
   const char* where = "loft::sample_ray";
   opts.check();
   detail::check_ray_input(cx, F, where);
@@ -402,7 +405,7 @@ Ray sample_ray(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F
 /// \throws loft::InvalidInput as `sample_ray`; loft::Cancelled if the progress callback asks
 template <class DerivedF>
 std::vector<Ray> sample_rays(const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
-                             const RaySamplingOptions& opts = {}) {
+                             const RaySamplingParams& opts = {}) {
   opts.check();
   detail::check_ray_input(cx, F, "loft::sample_rays");
   const auto dirs = detail::sweep_directions(static_cast<int>(F.cols()), opts);
