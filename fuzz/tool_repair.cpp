@@ -19,18 +19,31 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto in = loft_fuzz::split_tool_input(data, size);
   loft_fuzz::tool_write_input("in.contour", in.data, in.size);
-  std::vector<std::string> args = {"loft-repair",     "-i",  "in.contour",      "-o",
-                                   "out.contour",     "--quiet", "--threads",   "1",
-                                   "--step-fraction", "0.1", "--area-fraction", "0.01",
+  std::vector<std::string> args = {"loft-repair",     "-i",      "in.contour",      "-o",
+                                   "out.contour",     "--quiet", "--threads",       "1",
+                                   "--step-fraction", "0.1",     "--area-fraction", "0.01",
                                    "--max-iter",      "20"};
   switch (in.choice & 7) {
-    case 1: args.insert(args.end(), {"--qp", "admm"}); break;
-    case 2: args.insert(args.end(), {"--obj", "out.obj", "--shape-bound", "0"}); break;
-    case 3: args.insert(args.end(), {"--lambda", "0.5", "--eta", "0.5"}); break;
-    case 4: args.insert(args.end(), {"--lambda", "-1"}); break;  // bad values
-    case 5: args.insert(args.end(), {"--eta", "nan"}); break;
-    case 6: args.insert(args.end(), {"--qp", "simplex"}); break;
-    default: break;
+    case 1:
+      args.insert(args.end(), {"--qp", "admm"});
+      break;
+    case 2:
+      args.insert(args.end(), {"--obj", "out.obj", "--shape-bound", "0"});
+      break;
+    case 3:
+      args.insert(args.end(), {"--lambda", "0.5", "--eta", "0.5"});
+      break;
+    case 4:
+      args.insert(args.end(), {"--lambda", "-1"});
+      break;  // bad values
+    case 5:
+      args.insert(args.end(), {"--eta", "nan"});
+      break;
+    case 6:
+      args.insert(args.end(), {"--qp", "simplex"});
+      break;
+    default:
+      break;
   }
   if ((in.choice >> 3) & 1) args.insert(args.end(), {"--stats", "s.json"});
   const auto r = loft_fuzz::run_tool(loft_repair_main, args);

@@ -21,26 +21,53 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::string> args = {"loft-vipss", file, "-q", "--threads", "1"};
   if (in.choice & 2) args = {"loft-vipss", "-i", file, "--quiet", "--threads", "1"};
   switch ((in.choice >> 2) & 7) {  // outputs and surfacing
-    case 0: args.insert(args.end(), {"-o", "out.ply", "--grid", "6"}); break;
+    case 0:
+      args.insert(args.end(), {"-o", "out.ply", "--grid", "6"});
+      break;
     case 1:
       args.insert(args.end(),
                   {"-o", "out.obj", "--grid", "6", "--stats", "s.json", "--normals", "n.ply"});
       break;
-    case 2: args.insert(args.end(), {"-o", "out.svg", "--grid", "6"}); break;
-    case 3: args.insert(args.end(), {"--no-surface", "--stats", "s.json"}); break;
-    case 4: args.insert(args.end(), {"-o", "out.ply", "--grid", "4", "--full-grid", "--ascii"}); break;
-    case 5: args.insert(args.end(), {"-o", "out.ply", "--grid", "1"}); break;  // usage error
-    case 6: args.insert(args.end(), {"-o", "out.txt"}); break;                 // usage error
-    default: args.insert(args.end(), {"--grid", "6", "--bogus"}); break;       // usage error
+    case 2:
+      args.insert(args.end(), {"-o", "out.svg", "--grid", "6"});
+      break;
+    case 3:
+      args.insert(args.end(), {"--no-surface", "--stats", "s.json"});
+      break;
+    case 4:
+      args.insert(args.end(), {"-o", "out.ply", "--grid", "4", "--full-grid", "--ascii"});
+      break;
+    case 5:
+      args.insert(args.end(), {"-o", "out.ply", "--grid", "1"});
+      break;  // usage error
+    case 6:
+      args.insert(args.end(), {"-o", "out.txt"});
+      break;  // usage error
+    default:
+      args.insert(args.end(), {"--grid", "6", "--bogus"});
+      break;  // usage error
   }
   switch ((in.choice >> 5) & 7) {  // --lambda, --threads
-    case 1: args.insert(args.end(), {"--lambda", "0.01"}); break;
-    case 2: args.insert(args.end(), {"--lambda", "1e300"}); break;
-    case 3: args.insert(args.end(), {"--lambda", "-1"}); break;  // exit 2 naming --lambda
-    case 4: args.insert(args.end(), {"--lambda", "nan"}); break;
-    case 5: args.insert(args.end(), {"--threads", "-3"}); break;
-    case 6: args.insert(args.end(), {"--lambda"}); break;  // missing value
-    default: break;
+    case 1:
+      args.insert(args.end(), {"--lambda", "0.01"});
+      break;
+    case 2:
+      args.insert(args.end(), {"--lambda", "1e300"});
+      break;
+    case 3:
+      args.insert(args.end(), {"--lambda", "-1"});
+      break;  // exit 2 naming --lambda
+    case 4:
+      args.insert(args.end(), {"--lambda", "nan"});
+      break;
+    case 5:
+      args.insert(args.end(), {"--threads", "-3"});
+      break;
+    case 6:
+      args.insert(args.end(), {"--lambda"});
+      break;  // missing value
+    default:
+      break;
   }
   const auto r = loft_fuzz::run_tool(loft_vipss_main, args);
   loft_fuzz::check_tool_run(r, "loft-vipss", {0, 1, 2}, args);

@@ -12,7 +12,7 @@ SECONDS_PER_TARGET=${1:-60}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${LOFT_FUZZ_BUILD:-$ROOT/build/fuzz}
 CXX=${LOFT_FUZZ_CXX:-clang++-14}
-TARGETS=${LOFT_FUZZ_TARGETS:-"contour xyz ply obj protocol candidates"}
+TARGETS=${LOFT_FUZZ_TARGETS:-"contour xyz ply obj protocol candidates tool_vipss tool_sections tool_repair"}
 JOBS=${LOFT_FUZZ_JOBS:-2}
 
 bash "$ROOT/scripts/install-deps.sh" clang-14 libfuzzer-14-dev
@@ -20,7 +20,10 @@ cmake -S "$ROOT/fuzz" -B "$BUILD" -DCMAKE_CXX_COMPILER="$CXX" >/dev/null
 cmake --build "$BUILD" -j"$JOBS" >/dev/null
 
 declare -A DICT=([ply]=ply.dict [obj]=obj.dict [candidates]=candidates.dict [xyz]=numbers.dict
-  [contour]=numbers.dict [protocol]=numbers.dict)
+  [contour]=numbers.dict [protocol]=numbers.dict [tool_vipss]=numbers.dict
+  [tool_sections]=numbers.dict [tool_repair]=numbers.dict)
+# the tool targets run a whole tool per input: small inputs keep each run far below the 5 s limit
+declare -A MAXLEN=([tool_vipss]=600 [tool_sections]=600 [tool_repair]=600)
 # a RAM file system for the per-input temporary files (7x the executions of /tmp here)
 TMPDIR_FUZZ=$(mktemp -d -p /dev/shm 2>/dev/null || mktemp -d)
 trap 'rm -rf "$TMPDIR_FUZZ"' EXIT
@@ -34,6 +37,11 @@ for t in $TARGETS; do
   args=(-max_total_time="$SECONDS_PER_TARGET" -timeout=5 -rss_limit_mb=2048 -malloc_limit_mb=2048
     -detect_leaks=1 -print_final_stats=1 -artifact_prefix="$art/")
   [[ -n ${DICT[$t]:-} ]] && args+=(-dict="$ROOT/fuzz/dict/${DICT[$t]}")
+  [[ -n ${MAXLEN[$t]:-} ]] && args+=(-max_len="${MAXLEN[$t]}")
+  if [[ ! -x $BUILD/fuzz_$t ]]; then  # a tool target whose dependencies are missing
+    echo "fuzz_$t: not built (see fuzz/CMakeLists.txt), skipped" | tee -a "$BUILD/fuzz-summary.txt"
+    continue
+  fi
   log=$BUILD/fuzz_$t.log
   echo "fuzz_$t: ${SECONDS_PER_TARGET}s ..."
   if LOFT_FUZZ_TMP=$TMPDIR_FUZZ "$BUILD/fuzz_$t" "${args[@]}" "$corpus" >"$log" 2>&1; then
@@ -48,7 +56,8 @@ for t in $TARGETS; do
   line="fuzz_$t $status execs=$execs cov=$cov ft=$ft corpus=$(ls "$corpus" | wc -l)"
   echo "$line" | tee -a "$BUILD/fuzz-summary.txt"
   if [[ $status != ok ]]; then
-    grep -E 'SUMMARY|ERROR|Test unit written|uncaught|terminate' "$log" | head -5 || true
+    grep -E 'SUMMARY|ERROR|Test unit written|uncaught|terminate|contract broken' "$log" | head -5 || true
+    ls "$art" | head -5
   fi
 done
 exit $failed

@@ -98,7 +98,8 @@ TEST_CASE("enumerate_topologies n=3 on tetrahedra, Dynamic labels", "[topology]"
   st.rays = -7;  // overwritten, not accumulated
   const auto one = loft::enumerate_topologies(cx, F, loft::vertex_weights(mesh), o, &st);
   // the statistics argument: every lattice ray swept, each event has two sides
-  CHECK(st.rays == static_cast<long long>(loft::unique_directions(loft::ray_directions(3, 1), 3).size()));
+  CHECK(st.rays ==
+        static_cast<long long>(loft::unique_directions(loft::ray_directions(3, 1), 3).size()));
   CHECK(st.events > 0);
   CHECK(st.critical_sides <= 2 * st.events);
   o.rays.threads = 3;

@@ -14,8 +14,8 @@
 
 #include "loft/core/error.hpp"
 #include "loft/core/mesh_traits.hpp"
+#include "loft/core/simplicial_complex.hpp"
 #include "loft/interface/pl_interface.hpp"
-#include "loft/topology/simplicial_complex.hpp"
 
 namespace loft {
 

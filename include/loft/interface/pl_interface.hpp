@@ -14,9 +14,9 @@
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
+#include "loft/core/labels.hpp"
 #include "loft/core/mesh_traits.hpp"
-#include "loft/interface/labels.hpp"
-#include "loft/topology/simplicial_complex.hpp"
+#include "loft/core/simplicial_complex.hpp"
 
 namespace loft {
 

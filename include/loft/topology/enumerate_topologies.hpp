@@ -18,14 +18,14 @@
 #include <Eigen/LU>
 
 #include "loft/core/error.hpp"
+#include "loft/core/labels.hpp"
 #include "loft/core/mesh_traits.hpp"
 #include "loft/core/progress.hpp"
-#include "loft/interface/labels.hpp"
+#include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/detail/incremental_topology.hpp"
 #include "loft/topology/detail/single_label_topology.hpp"
 #include "loft/topology/label_topology.hpp"
 #include "loft/topology/ray_sampling.hpp"
-#include "loft/topology/simplicial_complex.hpp"
 
 namespace loft {
 

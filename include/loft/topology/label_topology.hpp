@@ -15,7 +15,7 @@
 
 #include "loft/core/detail/union_find.hpp"
 #include "loft/core/error.hpp"
-#include "loft/topology/simplicial_complex.hpp"
+#include "loft/core/simplicial_complex.hpp"
 
 namespace loft {
 

@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
-#include "loft/topology/simplicial_complex.hpp"
+#include "loft/core/simplicial_complex.hpp"
 
 namespace loft {
 

@@ -15,10 +15,10 @@
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
-#include "loft/interface/labels.hpp"
+#include "loft/core/labels.hpp"
+#include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/detail/incremental_topology.hpp"
 #include "loft/topology/enumerate_topologies.hpp"
-#include "loft/topology/simplicial_complex.hpp"
 
 namespace loft {
 

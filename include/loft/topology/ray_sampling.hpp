@@ -13,11 +13,11 @@
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
+#include "loft/core/labels.hpp"
 #include "loft/core/parallel.hpp"
 #include "loft/core/progress.hpp"
-#include "loft/interface/labels.hpp"
+#include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/link.hpp"
-#include "loft/topology/simplicial_complex.hpp"
 
 namespace loft {
 

@@ -10,9 +10,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/detail/single_label_topology.hpp"
 #include "loft/topology/label_topology.hpp"
-#include "loft/topology/simplicial_complex.hpp"
 
 namespace loft {
 namespace detail {

@@ -10,8 +10,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/label_topology.hpp"
-#include "loft/topology/simplicial_complex.hpp"
 
 namespace loft {
 namespace detail {
