@@ -187,3 +187,30 @@ TEST_CASE("ActiveSetQp: iteration limit gives NoConvergence", "[qp]") {
   Vec x = Vec::Zero(20);
   CHECK(s.solve(qp, x) == loft::Info::NoConvergence);
 }
+
+// docs/concepts.md, section 1: result accessors throw LogicError until a solve returned, and
+// again after a solve that threw; section 2: where() names the offending field.
+TEST_CASE("ActiveSetQp: accessors need a solve; bad params name their field", "[qp]") {
+  loft::ActiveSetQp<double> s;
+  CHECK(s.info() == loft::Info::NotComputed);
+  CHECK_THROWS_AS(s.iterations(), loft::LogicError);
+  CHECK_THROWS_AS(s.active_set(), loft::LogicError);
+  CHECK_THROWS_AS(s.multipliers(), loft::LogicError);
+  CHECK_THROWS_AS(s.objective(), loft::LogicError);
+  auto qp = qptest::random_qp(4, 4, 9);
+  Vec x = Vec::Zero(4);
+  REQUIRE(s.solve(qp, x) == loft::Info::Success);
+  CHECK(s.multipliers().size() == 4);
+  Vec x3 = Vec::Zero(3);
+  CHECK_THROWS_AS(s.solve(qp, x3), loft::InvalidInput);
+  CHECK(s.info() == loft::Info::NotComputed);
+  CHECK_THROWS_AS(s.objective(), loft::LogicError);
+  loft::ActiveSetQp<double>::Params p;
+  p.hint_tolerance = 2;
+  try {
+    p.check();
+    FAIL("no exception");
+  } catch (const loft::InvalidInput& e) {
+    CHECK(e.where() == "loft::ActiveSetQpParams::hint_tolerance");
+  }
+}

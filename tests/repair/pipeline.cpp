@@ -478,7 +478,13 @@ TEST_CASE("repair: bad parameters and input", "[repair][pipeline]") {
   CHECK_THROWS_AS(repair.compute(net, p), loft::InvalidInput);
   p = small_params();
   p.eta = 2;
-  CHECK_THROWS_AS(repair.compute(net, p), loft::InvalidInput);
+  try {  // where() names the field (docs/concepts.md, section 2)
+    repair.compute(net, p);
+    FAIL("no error");
+  } catch (const loft::InvalidInput& e) {
+    CHECK(e.where() == "loft::RepairParams::eta");
+  }
+  CHECK(repair.info() == loft::Info::NotComputed);
   CHECK_THROWS_AS(repair.stats(), loft::LogicError);
   {  // a plane without curves (read_contour accepts it for the sections) is refused, named
     auto with_empty = net;
@@ -497,6 +503,32 @@ TEST_CASE("repair: bad parameters and input", "[repair][pipeline]") {
   // an unperturbed (consistent up to discretisation) input needs few changes
   repair.compute(net, small_params());
   CHECK(repair.stats().inconsistent_after == 0);
+}
+
+// docs/concepts.md, section 1: info() is NoConvergence when a cap was hit (a greedy run stopped
+// at max_iterations), and the results stay available; Success only when the result is
+// consistent and no run was capped.
+TEST_CASE("repair: info() reports a greedy run stopped at max_iterations", "[repair][pipeline]") {
+  const auto net = loft_test::nested_network(0.06, 1);
+  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  CHECK(repair.info() == loft::Info::NotComputed);
+  auto p = small_params();
+  repair.compute(net, p);
+  const auto free_run = repair.stats();
+  REQUIRE(free_run.inconsistent_before > 0);
+  REQUIRE(free_run.iterations > 0);  // the input needs flips
+  CHECK(repair.info() == (free_run.inconsistent_after == 0 && free_run.capped_runs == 0
+                              ? loft::Info::Success
+                              : loft::Info::NoConvergence));
+  p.max_iterations = 0;  // every greedy run is stopped before its first flip
+  repair.compute(net, p);
+  const auto& s = repair.stats();
+  CHECK(s.iterations == 0);
+  CHECK(s.runs >= 1);
+  CHECK(s.capped_runs == s.runs);
+  CHECK(repair.info() == loft::Info::NoConvergence);
+  CHECK_NOTHROW(repair.result());  // best effort, still available
+  CHECK(repair.result().planes.size() == net.planes.size());
 }
 
 // Three planes through the z axis (and one across it): their three pairs share one line, which

@@ -66,15 +66,14 @@ struct TetgenMesherParams {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const std::string w = "loft::TetgenMesherParams";
     if (!(radius_edge >= 1) || !(radius_edge <= 100))
-      throw InvalidInput(w, "radius_edge must be in [1, 100]");
+      throw InvalidInput("loft::TetgenMesherParams::radius_edge", "must be in [1, 100]");
     if (!(max_volume >= 0) || !(max_volume <= 1))
-      throw InvalidInput(w, "max_volume must be in [0, 1]");
+      throw InvalidInput("loft::TetgenMesherParams::max_volume", "must be in [0, 1]");
     if (resolution < 1 || resolution > 4096)
-      throw InvalidInput(w, "resolution must be in [1, 4096]");
+      throw InvalidInput("loft::TetgenMesherParams::resolution", "must be in [1, 4096]");
     if (!(boundary_margin > 0) || !(boundary_margin <= Scalar(0.1)))
-      throw InvalidInput(w, "boundary_margin must be in (0, 0.1]");
+      throw InvalidInput("loft::TetgenMesherParams::boundary_margin", "must be in (0, 0.1]");
   }
 };
 

@@ -44,10 +44,12 @@ struct BranchAndBoundParams {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const char* w = "loft::BranchAndBoundParams";
-    if (!(absolute_gap >= 0)) throw InvalidInput(w, "absolute_gap must be >= 0");
-    if (!(relative_gap >= 0)) throw InvalidInput(w, "relative_gap must be >= 0");
-    if (max_qp_solves < 1) throw InvalidInput(w, "max_qp_solves must be >= 1");
+    if (!(absolute_gap >= 0))
+      throw InvalidInput("loft::BranchAndBoundParams::absolute_gap", "must be >= 0");
+    if (!(relative_gap >= 0))
+      throw InvalidInput("loft::BranchAndBoundParams::relative_gap", "must be >= 0");
+    if (max_qp_solves < 1)
+      throw InvalidInput("loft::BranchAndBoundParams::max_qp_solves", "must be >= 1");
   }
 };
 

@@ -66,16 +66,19 @@ struct RepairParams {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const std::string w = "loft::RepairParams";
     if (!(lambda > 0) || !std::isfinite(double(lambda)))
-      throw InvalidInput(w, "lambda must be > 0");
-    if (!(step > 0) || !std::isfinite(double(step))) throw InvalidInput(w, "step must be > 0");
-    if (!std::isfinite(double(max_area))) throw InvalidInput(w, "max_area must be finite");
-    if (!(eta >= 0 && eta <= 1)) throw InvalidInput(w, "eta must be in [0, 1]");
-    if (max_iterations < 0) throw InvalidInput(w, "max_iterations must be >= 0");
-    if (!(epsilon > 0)) throw InvalidInput(w, "epsilon must be > 0");
-    if (max_reruns < 0) throw InvalidInput(w, "max_reruns must be >= 0");
-    if (fairing_iterations < 0) throw InvalidInput(w, "fairing_iterations must be >= 0");
+      throw InvalidInput("loft::RepairParams::lambda", "must be > 0");
+    if (!(step > 0) || !std::isfinite(double(step)))
+      throw InvalidInput("loft::RepairParams::step", "must be > 0");
+    if (!std::isfinite(double(max_area)))
+      throw InvalidInput("loft::RepairParams::max_area", "must be finite");
+    if (!(eta >= 0 && eta <= 1)) throw InvalidInput("loft::RepairParams::eta", "must be in [0, 1]");
+    if (max_iterations < 0)
+      throw InvalidInput("loft::RepairParams::max_iterations", "must be >= 0");
+    if (!(epsilon > 0)) throw InvalidInput("loft::RepairParams::epsilon", "must be > 0");
+    if (max_reruns < 0) throw InvalidInput("loft::RepairParams::max_reruns", "must be >= 0");
+    if (fairing_iterations < 0)
+      throw InvalidInput("loft::RepairParams::fairing_iterations", "must be >= 0");
   }
 };
 
@@ -106,9 +109,10 @@ struct RelativeSizes {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const std::string w = "loft::RelativeSizes";
-    if (!(step > 0) || !std::isfinite(double(step))) throw InvalidInput(w, "step must be > 0");
-    if (!std::isfinite(double(max_area))) throw InvalidInput(w, "max_area must be finite");
+    if (!(step > 0) || !std::isfinite(double(step)))
+      throw InvalidInput("loft::RelativeSizes::step", "must be > 0");
+    if (!std::isfinite(double(max_area)))
+      throw InvalidInput("loft::RelativeSizes::max_area", "must be finite");
   }
 };
 
@@ -150,6 +154,9 @@ struct RepairStats {
   int iterations = 0;             ///< accepted label flips over all runs
   int qp_solves = 0;              ///< QPs solved by the greedy search
   int runs = 0;                   ///< greedy runs (1 + re-runs)
+  /// Greedy runs that stopped at `RepairParams::max_iterations` flips (each makes `info()`
+  /// `NoConvergence`).
+  int capped_runs = 0;
   /// Whether the re-runs were exhausted with inconsistent vertices left, so that a closing run
   /// took every shared line vertex into `I` (`RepairParams::max_reruns`).
   bool closing_run = false;
@@ -411,6 +418,7 @@ class CurveNetworkRepair {
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       gp.region_moves = params.region_moves && !closing;
       greedy.compute(lp, init, gp);
+      if (greedy.info() == Info::NoConvergence) ++m_stats.capped_runs;
       m_stats.time_greedy += secs(tr1, clock::now());
       m_initial_reduced.assign(init.begin(), init.begin() + std::ptrdiff_t(S.size()));
       m_reduced = S;
@@ -496,12 +504,18 @@ class CurveNetworkRepair {
     const auto t4 = clock::now();
     m_stats.time_output = secs(t3, t4);
     m_stats.time_total = secs(t0, t4);
-    m_info = Info::Success;
+    // docs/concepts.md, section 1: a promised property that does not hold (consistency) or a
+    // cap that was hit (a greedy run stopped at max_iterations) -> NoConvergence
+    m_info = m_stats.inconsistent_after > 0 || m_stats.capped_runs > 0 ? Info::NoConvergence
+                                                                       : Info::Success;
     return *this;
   }
 
-  /// `Info::Success` after `compute`.
-  Info info() const { return m_info; }
+  /// `Info::Success` when the result is consistent (`stats().inconsistent_after == 0`) and no
+  /// greedy run stopped at `RepairParams::max_iterations`; `Info::NoConvergence` otherwise (the
+  /// results are then the best the repair found); `Info::NotComputed` before `compute` or after
+  /// it threw.
+  Info info() const noexcept { return m_info; }
   /// The repaired network (same planes, in order).
   const CurveNetwork<Scalar>& result() const {
     check();
@@ -638,7 +652,7 @@ class CurveNetworkRepair {
 
  private:
   void check() const {
-    if (m_info != Info::Success)
+    if (m_info == Info::NotComputed)
       throw LogicError("loft::CurveNetworkRepair", "compute() has not run");
   }
   // Runs task(0..count-1) on up to `threads` threads, each taking the next task (so uneven

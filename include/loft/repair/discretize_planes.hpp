@@ -44,13 +44,16 @@ struct DiscretizationParams {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const std::string w = "loft::DiscretizationParams";
-    if (!(step > 0) || !std::isfinite(double(step))) throw InvalidInput(w, "step must be > 0");
-    if (!std::isfinite(double(max_area))) throw InvalidInput(w, "max_area must be finite");
+    if (!(step > 0) || !std::isfinite(double(step)))
+      throw InvalidInput("loft::DiscretizationParams::step", "must be > 0");
+    if (!std::isfinite(double(max_area)))
+      throw InvalidInput("loft::DiscretizationParams::max_area", "must be finite");
     if (!(margin > 0) || !std::isfinite(double(margin)))
-      throw InvalidInput(w, "margin must be > 0");
-    if (!(snap >= 0) || !(snap < Scalar(0.5))) throw InvalidInput(w, "snap must be in [0, 0.5)");
-    if (share_rounds < 0) throw InvalidInput(w, "share_rounds must be >= 0");
+      throw InvalidInput("loft::DiscretizationParams::margin", "must be > 0");
+    if (!(snap >= 0) || !(snap < Scalar(0.5)))
+      throw InvalidInput("loft::DiscretizationParams::snap", "must be in [0, 0.5)");
+    if (share_rounds < 0)
+      throw InvalidInput("loft::DiscretizationParams::share_rounds", "must be >= 0");
   }
 };
 

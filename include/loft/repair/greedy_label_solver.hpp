@@ -68,11 +68,13 @@ struct GreedyParams {
   int region_kicks = 4;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    if (max_iterations < 0) throw InvalidInput("loft::GreedyParams", "max_iterations must be >= 0");
+    if (max_iterations < 0)
+      throw InvalidInput("loft::GreedyParams::max_iterations", "must be >= 0");
     if (!(tight_tolerance > 0))
-      throw InvalidInput("loft::GreedyParams", "tight_tolerance must be > 0");
-    if (!(min_decrease >= 0)) throw InvalidInput("loft::GreedyParams", "min_decrease must be >= 0");
-    if (region_kicks < 0) throw InvalidInput("loft::GreedyParams", "region_kicks must be >= 0");
+      throw InvalidInput("loft::GreedyParams::tight_tolerance", "must be > 0");
+    if (!(min_decrease >= 0))
+      throw InvalidInput("loft::GreedyParams::min_decrease", "must be >= 0");
+    if (region_kicks < 0) throw InvalidInput("loft::GreedyParams::region_kicks", "must be >= 0");
   }
 };
 
@@ -142,6 +144,7 @@ class GreedyLabelSolver {
     m_initial_energy = m_energy;
     m_history.push_back(m_energy);
     const int threads = params.threads <= 0 ? default_thread_count() : params.threads;
+    bool converged = false;  // stopped because no move lowers the energy, not at the cap
     while (m_iterations < params.max_iterations) {
       report_progress(params.progress, "repair.update",
                       double(m_iterations) / std::max(1, params.max_iterations));
@@ -159,7 +162,10 @@ class GreedyLabelSolver {
           for (int i : problem.candidates[std::size_t(v)])
             if (i != m_labels[std::size_t(v)]) cand.insert({v, i});
       }
-      if (cand.empty()) break;
+      if (cand.empty()) {
+        converged = true;
+        break;
+      }
       const std::vector<std::pair<int, int>> cl(cand.begin(), cand.end());
       std::vector<std::vector<std::pair<int, int>>> moves;
       for (const auto& c : cl) moves.push_back({c});
@@ -174,9 +180,12 @@ class GreedyLabelSolver {
       if (!accepted && params.region_moves) {
         accepted = region_step(problem, cur, params, threads);
       }
-      if (!accepted) break;
+      if (!accepted) {
+        converged = true;
+        break;
+      }
     }
-    m_info = Info::Success;
+    m_info = converged ? Info::Success : Info::NoConvergence;
     return *this;
   }
 
@@ -202,26 +211,39 @@ class GreedyLabelSolver {
     m_qp.prepare(problem);
   }
 
-  /// `Info::Success` after `compute`.
-  Info info() const { return m_info; }
-  /// The final labels (`|I|`).
-  const std::vector<int>& labels() const { return m_labels; }
+  /// `Info::Success` when the search stopped because no move lowers the energy,
+  /// `Info::NoConvergence` when it stopped at `GreedyParams::max_iterations` flips (the results
+  /// are then the labels after the last flip), `Info::NotComputed` before `compute` or after it
+  /// threw.
+  Info info() const noexcept { return m_info; }
+  /// The final labels (`|I|`). \throws loft::LogicError before `compute`
+  const std::vector<int>& labels() const { return computed(m_labels); }
   /// The changes `x` at the solution (the QP minimiser of the final labels).
-  const Vector& solution() const { return m_x; }
-  /// The final energy `E(L)`.
-  Scalar energy() const { return m_energy; }
-  /// The energy of the initial labels.
-  Scalar initial_energy() const { return m_initial_energy; }
+  /// \throws loft::LogicError before `compute`
+  const Vector& solution() const { return computed(m_x); }
+  /// The final energy `E(L)`. \throws loft::LogicError before `compute`
+  Scalar energy() const { return computed(m_energy); }
+  /// The energy of the initial labels. \throws loft::LogicError before `compute`
+  Scalar initial_energy() const { return computed(m_initial_energy); }
   /// The energy after each accepted flip (first entry: the initial labels).
-  const std::vector<Scalar>& history() const { return m_history; }
-  /// Number of accepted flips.
-  int iterations() const { return m_iterations; }
-  /// Number of QPs solved.
-  int qp_solves() const { return m_qp_solves; }
+  /// \throws loft::LogicError before `compute`
+  const std::vector<Scalar>& history() const { return computed(m_history); }
+  /// Number of accepted flips. \throws loft::LogicError before `compute`
+  int iterations() const { return computed(m_iterations); }
+  /// Number of QPs solved. \throws loft::LogicError before `compute`
+  int qp_solves() const { return computed(m_qp_solves); }
 
  private:
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   using Solution = typename LabelQpSolver<Scalar, QpBackend>::Result;
+
+  // `value` once `compute` ran (docs/concepts.md, section 1)
+  template <class T>
+  const T& computed(const T& value) const {
+    if (m_info == Info::NotComputed)
+      throw LogicError("loft::GreedyLabelSolver", "compute() has not run");
+    return value;
+  }
 
   template <class Fn>
   static void for_each_row(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,

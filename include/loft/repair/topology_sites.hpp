@@ -95,10 +95,10 @@ struct TopologySiteParams {
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     if (!std::isfinite(double(radius)))
-      throw InvalidInput("loft::TopologySiteParams", "radius must be finite");
+      throw InvalidInput("loft::TopologySiteParams::radius", "must be finite");
     if (max_iterations < 0)
-      throw InvalidInput("loft::TopologySiteParams", "max_iterations must be >= 0");
-    if (threads < 0) throw InvalidInput("loft::TopologySiteParams", "threads must be >= 0");
+      throw InvalidInput("loft::TopologySiteParams::max_iterations", "must be >= 0");
+    if (threads < 0) throw InvalidInput("loft::TopologySiteParams::threads", "must be >= 0");
   }
 };
 
@@ -133,7 +133,8 @@ struct PinCounterfactual {
   bool feasible = true;         ///< every pin label is allowed at its vertex (else not solved)
   double energy_repair = 0;     ///< `E(L)` of the repair's final labels on the same problem
   double energy = std::numeric_limits<double>::infinity();  ///< the best energy with the pins
-  int flips = 0;  ///< flips of the greedy run that found it
+  int flips = 0;        ///< flips of the greedy run that found it
+  bool capped = false;  ///< that greedy run stopped at `TopologySiteParams::max_iterations`
   /// Per plane, the least-change labelling of the counterfactual (see
   /// `TopologySiteAnalysis::counterfactual`).
   std::vector<std::vector<int>> labels;
@@ -161,6 +162,7 @@ struct KeepCost {
   double energy_repair = 0;  ///< `E(L)` of the repair's labels
   double energy = std::numeric_limits<double>::infinity();  ///< energy of the kept repair
   int flips = 0;                                            ///< greedy flips (all runs)
+  bool capped = false;   ///< a greedy run stopped at `TopologySiteParams::max_iterations`
   int runs = 0;          ///< greedy runs (1 + re-runs with newly inconsistent shared vertices)
   bool keeps = false;    ///< `argmax(f + g)` of the kept repair has no event at the site
   int inconsistent = 0;  ///< shared vertices whose planes disagree in `argmax(f + g)`
@@ -263,6 +265,13 @@ class TopologySiteAnalysis {
     params.check();
     site_params.check();
     m_computed = false;
+    m_info = Info::NotComputed;
+    struct Reset {  // a compute that throws leaves the object not computed
+      bool* computed;
+      ~Reset() {
+        if (computed) *computed = false;
+      }
+    } reset{&m_computed};
     m_sp = site_params;
     m_radius = site_params.radius > 0 ? site_params.radius : 5 * params.step;
     m_disc = repair.discretization();
@@ -383,8 +392,18 @@ class TopologySiteAnalysis {
       }
     }
     for (auto& s : m_sites) analyse(s);
+    m_info = Info::Success;  // docs/concepts.md, section 1: a cap hit -> NoConvergence
+    for (const auto& s : m_sites)
+      if (s.counterfactual.capped || s.keep.capped) m_info = Info::NoConvergence;
+    reset.computed = nullptr;
     return *this;
   }
+
+  /// `Info::Success` after `compute` when no greedy run of a site's counterfactual or keep cost
+  /// stopped at `TopologySiteParams::max_iterations`, `Info::NoConvergence` when one did (its
+  /// `capped` flag is set; the results are then the best found), `Info::NotComputed` before
+  /// `compute` or after it threw.
+  Info info() const noexcept { return m_info; }
 
   /// The sites, plane by plane, label by label (Region events before Complement events).
   const std::vector<Site>& sites() const {
@@ -490,6 +509,7 @@ class TopologySiteAnalysis {
       gp.region_moves = m_region_moves;
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       greedy.compute(lp, lab, gp);
+      cf.capped = greedy.info() == Info::NoConvergence;
       cf.energy = double(greedy.energy());
       cf.flips = greedy.iterations();
       lab = greedy.labels();
@@ -664,6 +684,7 @@ class TopologySiteAnalysis {
       }
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       greedy.compute(lp, init, gp);
+      kc.capped = kc.capped || greedy.info() == Info::NoConvergence;
       kc.energy = double(greedy.energy());
       kc.flips += greedy.iterations();
       ++kc.runs;
@@ -1150,7 +1171,8 @@ class TopologySiteAnalysis {
     return false;
   }
 
-  bool m_computed = false;
+  bool m_computed = false;  // set part-way through compute, whose last steps use the accessors
+  Info m_info = Info::NotComputed;
   TopologySiteParams<Scalar> m_sp;
   Scalar m_radius = 0;
   int m_n = 0;

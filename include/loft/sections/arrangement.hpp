@@ -49,15 +49,14 @@ struct ArrangementParams {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const std::string w = "loft::ArrangementParams";
     if (!padding.allFinite() || !(padding.minCoeff() >= 0))
-      throw InvalidInput(w, "padding must be >= 0 and finite");
+      throw InvalidInput("loft::ArrangementParams::padding", "must be >= 0 and finite");
     if (!(scale >= 1) || !std::isfinite(double(scale)))
-      throw InvalidInput(w, "scale must be >= 1 and finite");
+      throw InvalidInput("loft::ArrangementParams::scale", "must be >= 1 and finite");
     if (!(min_margin >= 0) || !std::isfinite(double(min_margin)))
-      throw InvalidInput(w, "min_margin must be >= 0 and finite");
+      throw InvalidInput("loft::ArrangementParams::min_margin", "must be >= 0 and finite");
     if (!(tolerance > 0) || !(tolerance <= Scalar(1e-2)))
-      throw InvalidInput(w, "tolerance must be in (0, 1e-2]");
+      throw InvalidInput("loft::ArrangementParams::tolerance", "must be in (0, 1e-2]");
   }
 };
 

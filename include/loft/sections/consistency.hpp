@@ -31,7 +31,7 @@ struct ConsistencyParams {
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     if (!(tolerance >= 0) || !std::isfinite(double(tolerance)))
-      throw InvalidInput("loft::ConsistencyParams", "tolerance must be >= 0 and finite");
+      throw InvalidInput("loft::ConsistencyParams::tolerance", "must be >= 0 and finite");
   }
 };
 

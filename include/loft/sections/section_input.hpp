@@ -146,7 +146,7 @@ struct SectionInputParams {
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     if (!(plane_tolerance > 0) || !std::isfinite(double(plane_tolerance)))
-      throw InvalidInput("loft::SectionInputParams", "plane_tolerance must be > 0 and finite");
+      throw InvalidInput("loft::SectionInputParams::plane_tolerance", "must be > 0 and finite");
   }
 };
 

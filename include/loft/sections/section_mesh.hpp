@@ -72,13 +72,15 @@ struct NativeMesherParams {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const std::string w = "loft::NativeMesherParams";
     if (resolution < 1 || resolution > 4096)
-      throw InvalidInput(w, "resolution must be in [1, 4096]");
+      throw InvalidInput("loft::NativeMesherParams::resolution", "must be in [1, 4096]");
     if (curve_resolution != 0 && (curve_resolution < resolution || curve_resolution > 65536))
-      throw InvalidInput(w, "curve_resolution must be 0 or in [resolution, 65536]");
-    if (!(grading > 0) || !(grading <= 16)) throw InvalidInput(w, "grading must be in (0, 16]");
-    if (!(snap > 0) || !(snap <= Scalar(1e-3))) throw InvalidInput(w, "snap must be in (0, 1e-3]");
+      throw InvalidInput("loft::NativeMesherParams::curve_resolution",
+                         "must be 0 or in [resolution, 65536]");
+    if (!(grading > 0) || !(grading <= 16))
+      throw InvalidInput("loft::NativeMesherParams::grading", "must be in (0, 16]");
+    if (!(snap > 0) || !(snap <= Scalar(1e-3)))
+      throw InvalidInput("loft::NativeMesherParams::snap", "must be in (0, 1e-3]");
   }
 };
 

@@ -43,12 +43,12 @@ struct ActiveSetQpParams {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const char* where = "loft::ActiveSetQpParams";
     if (!(feasibility_tolerance > 0 && feasibility_tolerance < 1))
-      throw InvalidInput(where, "feasibility_tolerance must be in (0, 1)");
+      throw InvalidInput("loft::ActiveSetQpParams::feasibility_tolerance", "must be in (0, 1)");
     if (!(hint_tolerance > 0 && hint_tolerance < 1))
-      throw InvalidInput(where, "hint_tolerance must be in (0, 1)");
-    if (max_iterations < 0) throw InvalidInput(where, "max_iterations must be >= 0");
+      throw InvalidInput("loft::ActiveSetQpParams::hint_tolerance", "must be in (0, 1)");
+    if (max_iterations < 0)
+      throw InvalidInput("loft::ActiveSetQpParams::max_iterations", "must be >= 0");
   }
 };
 
@@ -103,6 +103,7 @@ class ActiveSetQp {
   ///         `Info::NoConvergence` when `max_iterations` was reached
   /// \throws loft::InvalidInput when `qp.check()` fails or `x` has the wrong size
   Info solve(const QpProblem<Scalar>& qp, Eigen::Ref<Vector> x) {
+    m_info = Info::NotComputed;  // until this solve returns
     check_inputs(qp, x);
     std::vector<int> warm;
     if (m_params.warm_start == WarmStart::FromHint && x.allFinite()) {
@@ -126,6 +127,7 @@ class ActiveSetQp {
   /// \throws loft::InvalidInput when `qp.check()` fails, `x` has the wrong size or an index is
   ///         outside `[0, m)`
   Info solve(const QpProblem<Scalar>& qp, Eigen::Ref<Vector> x, const std::vector<int>& active) {
+    m_info = Info::NotComputed;  // until this solve returns
     check_inputs(qp, x);
     for (int i : active)
       if (i < 0 || i >= qp.b.size())
@@ -135,23 +137,32 @@ class ActiveSetQp {
     return run(qp, x, active);
   }
 
-  /// Status of the last solve (`Info::NotComputed` before the first).
+  /// Status of the last solve (`Info::NotComputed` before the first, or when it threw).
   Info info() const noexcept { return m_info; }
   /// Add and drop steps of the dual iteration in the last solve (not counting the loading of
-  /// the warm-start rows, see `warm_start_rows()`).
-  int iterations() const noexcept { return m_iterations; }
+  /// the warm-start rows, see `warm_start_rows()`). \throws loft::LogicError before a solve
+  int iterations() const { return solved(m_iterations); }
   /// Rows loaded from the warm start in the last solve (after dropping dependent rows and rows
-  /// with negative multipliers).
-  int warm_start_rows() const noexcept { return m_warm_rows; }
+  /// with negative multipliers). \throws loft::LogicError before a solve
+  int warm_start_rows() const { return solved(m_warm_rows); }
   /// Rows of `A` active at the solution of the last solve, in the order they were added.
-  const std::vector<int>& active_set() const noexcept { return m_active; }
+  /// \throws loft::LogicError before a solve
+  const std::vector<int>& active_set() const { return solved(m_active); }
   /// `m` Lagrange multipliers of the last solve: \f$\lambda \ge 0\f$, zero off the active set,
-  /// \f$H x + g = A^T \lambda\f$.
-  const Vector& multipliers() const noexcept { return m_multipliers; }
+  /// \f$H x + g = A^T \lambda\f$. \throws loft::LogicError before a solve
+  const Vector& multipliers() const { return solved(m_multipliers); }
   /// The objective \f$\tfrac12 x^T H x + g^T x\f$ at the returned `x`.
-  Scalar objective() const noexcept { return m_objective; }
+  /// \throws loft::LogicError before a solve
+  Scalar objective() const { return solved(m_objective); }
 
  private:
+  // `value` once a solve returned (docs/concepts.md, section 1)
+  template <class T>
+  const T& solved(const T& value) const {
+    if (m_info == Info::NotComputed) throw LogicError("loft::ActiveSetQp", "no solve has run");
+    return value;
+  }
+
   static Scalar scale(const QpProblem<Scalar>& qp, Eigen::Index i, Scalar xn) {
     const Scalar an = qp.A.cols() > 0 ? qp.A.row(i).cwiseAbs().maxCoeff() : Scalar(0);
     return Scalar(1) + std::abs(qp.b(i)) + an * xn;

@@ -54,22 +54,26 @@ struct AdmmQpParams {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const char* w = "loft::AdmmQpParams";
     if (!(rho > 0) || !std::isfinite(static_cast<double>(rho)))
-      throw InvalidInput(w, "rho must be > 0");
-    if (!(sigma > 0)) throw InvalidInput(w, "sigma must be > 0");
-    if (!(alpha > 0 && alpha < 2)) throw InvalidInput(w, "alpha must be in (0, 2)");
-    if (!(eps_abs > 0)) throw InvalidInput(w, "eps_abs must be > 0");
-    if (!(eps_rel >= 0)) throw InvalidInput(w, "eps_rel must be >= 0");
-    if (!(eps_infeasible > 0)) throw InvalidInput(w, "eps_infeasible must be > 0");
-    if (max_iterations < 1) throw InvalidInput(w, "max_iterations must be >= 1");
-    if (check_interval < 1) throw InvalidInput(w, "check_interval must be >= 1");
-    if (adaptive_rho_interval < 1) throw InvalidInput(w, "adaptive_rho_interval must be >= 1");
+      throw InvalidInput("loft::AdmmQpParams::rho", "must be > 0");
+    if (!(sigma > 0)) throw InvalidInput("loft::AdmmQpParams::sigma", "must be > 0");
+    if (!(alpha > 0 && alpha < 2))
+      throw InvalidInput("loft::AdmmQpParams::alpha", "must be in (0, 2)");
+    if (!(eps_abs > 0)) throw InvalidInput("loft::AdmmQpParams::eps_abs", "must be > 0");
+    if (!(eps_rel >= 0)) throw InvalidInput("loft::AdmmQpParams::eps_rel", "must be >= 0");
+    if (!(eps_infeasible > 0))
+      throw InvalidInput("loft::AdmmQpParams::eps_infeasible", "must be > 0");
+    if (max_iterations < 1)
+      throw InvalidInput("loft::AdmmQpParams::max_iterations", "must be >= 1");
+    if (check_interval < 1)
+      throw InvalidInput("loft::AdmmQpParams::check_interval", "must be >= 1");
+    if (adaptive_rho_interval < 1)
+      throw InvalidInput("loft::AdmmQpParams::adaptive_rho_interval", "must be >= 1");
     if (!(polish_trigger > 0 && polish_trigger <= 1))
-      throw InvalidInput(w, "polish_trigger must be in (0, 1]");
-    if (!(polish_delta > 0)) throw InvalidInput(w, "polish_delta must be > 0");
+      throw InvalidInput("loft::AdmmQpParams::polish_trigger", "must be in (0, 1]");
+    if (!(polish_delta > 0)) throw InvalidInput("loft::AdmmQpParams::polish_delta", "must be > 0");
     if (polish_refine_iterations < 0)
-      throw InvalidInput(w, "polish_refine_iterations must be >= 0");
+      throw InvalidInput("loft::AdmmQpParams::polish_refine_iterations", "must be >= 0");
   }
 };
 
