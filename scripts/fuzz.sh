@@ -4,7 +4,9 @@
 # or out-of-memory; the offending inputs are in $BUILD/artifacts/<target>/. Not part of CI.
 #   scripts/fuzz.sh [SECONDS]
 # Environment: LOFT_FUZZ_BUILD (build dir, default build/fuzz), LOFT_FUZZ_CXX (default
-# clang++-14), LOFT_FUZZ_TARGETS (default: all), LOFT_FUZZ_JOBS (build jobs, default 2).
+# clang++-14), LOFT_FUZZ_TARGETS (default: all), LOFT_FUZZ_JOBS (build jobs, default 2),
+# LOFT_FUZZ_TIMEOUT (seconds per input, default 5; libFuzzer measures wall time, so on a loaded
+# machine raise it and replay the inputs the log reports as slow, which must take < 5 s alone).
 # The corpus grows in $BUILD/corpus/<target> (seeded from fuzz/corpus/<target>); a summary line
 # per target (executions, coverage) goes to $BUILD/fuzz-summary.txt.
 set -euo pipefail
@@ -14,10 +16,15 @@ BUILD=${LOFT_FUZZ_BUILD:-$ROOT/build/fuzz}
 CXX=${LOFT_FUZZ_CXX:-clang++-14}
 TARGETS=${LOFT_FUZZ_TARGETS:-"contour xyz ply obj protocol candidates tool_vipss tool_sections tool_repair"}
 JOBS=${LOFT_FUZZ_JOBS:-2}
+TIMEOUT=${LOFT_FUZZ_TIMEOUT:-5}
 
 bash "$ROOT/scripts/install-deps.sh" clang-14 libfuzzer-14-dev
 cmake -S "$ROOT/fuzz" -B "$BUILD" -DCMAKE_CXX_COMPILER="$CXX" >/dev/null
-cmake --build "$BUILD" -j"$JOBS" >/dev/null
+# only the targets asked for (a tool target is missing when its dependencies are)
+available=$(cmake --build "$BUILD" --target help | grep -o 'fuzz_[a-z_]*' | sort -u)
+build_targets=()
+for t in $TARGETS; do grep -qx "fuzz_$t" <<<"$available" && build_targets+=("fuzz_$t"); done
+((${#build_targets[@]})) && cmake --build "$BUILD" -j"$JOBS" --target "${build_targets[@]}" >/dev/null
 
 declare -A DICT=([ply]=ply.dict [obj]=obj.dict [candidates]=candidates.dict [xyz]=numbers.dict
   [contour]=numbers.dict [protocol]=numbers.dict [tool_vipss]=numbers.dict
@@ -34,7 +41,8 @@ for t in $TARGETS; do
   art=$BUILD/artifacts/$t
   mkdir -p "$corpus" "$art"
   cp -n "$ROOT/fuzz/corpus/$t/"* "$corpus/" 2>/dev/null || true
-  args=(-max_total_time="$SECONDS_PER_TARGET" -timeout=5 -rss_limit_mb=2048 -malloc_limit_mb=2048
+  args=(-max_total_time="$SECONDS_PER_TARGET" -timeout="$TIMEOUT" -report_slow_units=5
+    -rss_limit_mb=2048 -malloc_limit_mb=2048
     -detect_leaks=1 -print_final_stats=1 -artifact_prefix="$art/")
   [[ -n ${DICT[$t]:-} ]] && args+=(-dict="$ROOT/fuzz/dict/${DICT[$t]}")
   [[ -n ${MAXLEN[$t]:-} ]] && args+=(-max_len="${MAXLEN[$t]}")

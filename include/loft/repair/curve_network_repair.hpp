@@ -199,8 +199,8 @@ struct RepairStats {
 template <class Scalar, class Triangulator, class QpBackend = ActiveSetQp<Scalar>>
 class CurveNetworkRepair {
  public:
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< dense vector
 
   /// \param triangulate the triangulator
   explicit CurveNetworkRepair(Triangulator triangulate = Triangulator())

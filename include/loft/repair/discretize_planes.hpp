@@ -60,11 +60,11 @@ struct DiscretizationParams {
 /// The triangulation of one plane, in a 2D frame of the plane.
 template <class Scalar = double>
 struct PlaneMesh {
-  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
-  Vec3 origin;  ///< a point of the plane, the origin of the frame
-  Vec3 axis_u;  ///< first unit axis of the frame
-  Vec3 axis_v;  ///< second unit axis; `axis_u × axis_v = normal`
-  Vec3 normal;  ///< unit normal of the plane (as in the input network)
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;  ///< a 3D point or direction
+  Vec3 origin;                               ///< a point of the plane, the origin of the frame
+  Vec3 axis_u;                               ///< first unit axis of the frame
+  Vec3 axis_v;                               ///< second unit axis; `axis_u × axis_v = normal`
+  Vec3 normal;                               ///< unit normal of the plane (as in the input network)
   Eigen::Matrix<Scalar, Eigen::Dynamic, 2> vertices;   ///< `#V × 2` frame coordinates
   Eigen::Matrix<int, Eigen::Dynamic, 3> triangles;     ///< `#F × 3` counter-clockwise
   Eigen::Matrix<int, Eigen::Dynamic, 2> curve_edges;   ///< `#C × 2` mesh edges on input curves

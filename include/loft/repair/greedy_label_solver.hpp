@@ -102,7 +102,7 @@ class GreedyLabelSolver {
                 "loft::GreedyLabelSolver: the backend's Scalar must match");
 
  public:
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;  ///< dense vector
 
   GreedyLabelSolver() = default;
 

@@ -26,8 +26,8 @@ namespace loft {
 /// \f$ g_p(v, L(v)) + f_p(v, L(v)) \ge g_p(v, i) + f_p(v, i) + \varepsilon \f$.
 template <class Scalar = double>
 struct LabelProblem {
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< dense vector
 
   /// One plane holding a vertex of `I`.
   struct Entry {

@@ -28,8 +28,8 @@ namespace loft {
 template <class Scalar = double>
 class SchurReduction {
  public:
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Sparse = Eigen::SparseMatrix<Scalar>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
+  using Sparse = Eigen::SparseMatrix<Scalar>;                            ///< sparse matrix
 
   SchurReduction() = default;
 

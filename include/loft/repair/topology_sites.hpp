@@ -121,7 +121,9 @@ struct SiteLineEvidence {
   /// Birth: the same with the planes swapped.
   bool pattern = false;
   /// Runs of `this_input` / `other_input` / `output` as text, e.g. `"3|0|1"`.
-  std::string this_runs, other_runs, output_runs;
+  std::string this_runs;
+  std::string other_runs;   ///< see `this_runs`
+  std::string output_runs;  ///< see `this_runs`
 };
 
 /// A labelling of the reduced set with some vertices pinned, re-solved, and the topology of the
@@ -245,9 +247,9 @@ struct TopologySite {
 template <class Scalar = double, class QpBackend = ActiveSetQp<Scalar>>
 class TopologySiteAnalysis {
  public:
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Site = TopologySite<Scalar>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< dense matrix
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;               ///< dense vector
+  using Site = TopologySite<Scalar>;                                     ///< one topology site
 
   TopologySiteAnalysis() = default;
 

@@ -110,7 +110,7 @@ void line_crossings(const CurvePlane<Scalar>& p, const Eigen::Matrix<Scalar, 3, 
 /// midpoint. A stretch where they differ and that is longer than the tolerance is listed (with
 /// its end points and the two labels); shorter ones only enter `max_length`. Beyond the outermost
 /// crossing both planes are label 0 (checked by `validate_sections_input`). Cost per line:
-/// O((#E_a + #E_b) · #crossings).
+/// O((\#E_a + \#E_b) · \#crossings).
 ///
 /// \param in a validated input (`validate_sections_input`)
 /// \param params the tolerance

@@ -124,7 +124,7 @@ class PlaneLocator {
 /// `(cos 0.3, sin 0.3)` of the plane frame, finds the first curve edge, and the label on `q`'s
 /// side of that edge is returned; with no edge hit, the label is 0 (the outside, as
 /// `validate_sections_input` requires). A point exactly on a curve gets the label of one of the
-/// two sides. Cost O(#edges).
+/// two sides. Cost O(\#edges).
 ///
 /// \param p a plane of a normalised network (edges that do not cross)
 /// \param q the query point

@@ -118,7 +118,7 @@ struct EnumerationParams {
   bool skip_zero_interval = false;
   /// How many of the best-ranked candidates get their `labels` filled (−1: all). The others
   /// keep an empty `labels`; `loft::labels(F, c.offset)` gives them on demand. Large fields can
-  /// have 10^5 distinct topologies, whose labellings would take #V ints each.
+  /// have 10^5 distinct topologies, whose labellings would take \#V ints each.
   int labelled = 256;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {

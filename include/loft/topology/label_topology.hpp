@@ -274,7 +274,7 @@ inline void check_topology_args(const SimplicialComplex& cx, const Eigen::Vector
 
 /// Per-label topology of the labelling `L` of the complex `cx` (see `TopologyComponent` for
 /// what is counted for K = 2 and K = 3). Genus is computed per component, never from one global
-/// Euler characteristic. A label with no vertex has no component. Runs in O(#S) time.
+/// Euler characteristic. A label with no vertex has no component. Runs in O(\#S) time.
 ///
 /// \param cx the complex (K = 2 or 3)
 /// \param L `#V` labels in `[0, num_labels)`

@@ -142,7 +142,7 @@ using BestLoopMap = std::unordered_map<std::vector<int>, BestLoopSample, Signatu
 /// (2.4.2: two groupings with the same counts glue into different shapes, so counts are not
 /// enough). Samples: the midpoint of every interval of every ray except the first interval of
 /// each ray, and the zero offset once. For K = 3 the enumeration tracks component identities
-/// (`IncrementalTopology`), so the grouping of a sample costs O(#loops + #components). Samples
+/// (`IncrementalTopology`), so the grouping of a sample costs O(\#loops + \#components). Samples
 /// with a component of genus > 0 or without a boundary loop are dropped (admissible only);
 /// when all are, the zero-offset sample is returned alone, `admissible = false` (if
 /// `keep_fallback`). One candidate per identity, the best score (ties: the zero sample, then
