@@ -15,6 +15,7 @@
 #include "loft/repair/label_problem.hpp"
 #include "loft/repair/label_qp.hpp"
 #include "loft/repair/qp/active_set_qp.hpp"
+#include "loft/repair/qp/admm_qp.hpp"
 
 namespace {
 
@@ -133,6 +134,11 @@ struct CountingQp {  // a backend that counts its calls and delegates to ActiveS
   }
   loft::ActiveSetQp<double> inner;
   static inline int calls = 0;
+};
+
+// the same backend declaring the optional capability of the QpBackend concept (qp_backend.hpp)
+struct CountingDirectQp : CountingQp {
+  static constexpr bool direct_label_dual = true;
 };
 
 }  // namespace
@@ -336,4 +342,51 @@ TEST_CASE("label_qp: method selection and the backend policy", "[repair][label_q
   REQUIRE(s.solve(lp, none, {}, be, b) == loft::Info::Success);
   CHECK(b.energy == 0);
   CHECK(b.working.empty());
+}
+
+// docs/concepts.md, section 5: LabelQpMethod::Auto follows the capability a backend declares
+// (`direct_label_dual`), never its type; GreedyParams::qp_method chooses the method.
+TEST_CASE("label_qp: Auto reads the backend's declared capability, not its type",
+          "[repair][label_qp]") {
+  static_assert(loft::has_direct_label_dual_v<loft::ActiveSetQp<double>>);
+  static_assert(!loft::has_direct_label_dual_v<loft::AdmmQp<double>>);
+  static_assert(!loft::has_direct_label_dual_v<CountingQp>);
+  static_assert(loft::has_direct_label_dual_v<CountingDirectQp>);
+  const auto lp = random_problem(12u, 2, 12, 3);
+  std::mt19937 rng(6u);
+  const auto lab = random_labels(lp, rng, false);
+  loft::LabelQpSolver<double, CountingDirectQp> s;
+  REQUIRE(s.method() == loft::LabelQpMethod::Auto);
+  CHECK(s.uses_direct());  // a user backend gets the fast path by declaring it
+  s.prepare(lp);
+  CountingDirectQp be;
+  loft::LabelQpSolver<double, CountingDirectQp>::Result a, b;
+  CountingQp::calls = 0;
+  REQUIRE(s.solve(lp, lab, {}, be, a) == loft::Info::Success);
+  CHECK(a.direct);
+  CHECK(CountingQp::calls == 0);
+  s.set_method(loft::LabelQpMethod::Backend);
+  CHECK_FALSE(s.uses_direct());
+  REQUIRE(s.solve(lp, lab, {}, be, b) == loft::Info::Success);
+  CHECK_FALSE(b.direct);
+  CHECK(CountingQp::calls > 0);
+  CHECK(b.energy == Approx(a.energy).epsilon(1e-9));
+  // the greedy forwards GreedyParams::qp_method: the backend path calls the backend, Auto not
+  std::vector<int> init(std::size_t(lp.num_vertices()));
+  for (int v = 0; v < lp.num_vertices(); ++v)
+    init[std::size_t(v)] = lp.candidates[std::size_t(v)][0];
+  loft::GreedyParams gp;
+  gp.threads = 1;
+  gp.max_iterations = 3;
+  loft::GreedyLabelSolver<double, CountingDirectQp> g;
+  CountingQp::calls = 0;
+  g.compute(lp, init, gp);
+  const int auto_calls = CountingQp::calls;
+  const double auto_energy = g.initial_energy();
+  gp.qp_method = loft::LabelQpMethod::Backend;
+  CountingQp::calls = 0;
+  g.compute(lp, init, gp);
+  CHECK(auto_calls == 0);
+  CHECK(CountingQp::calls > 0);
+  CHECK(g.initial_energy() == Approx(auto_energy).epsilon(1e-9));
 }

@@ -62,6 +62,10 @@ struct RepairParams {
   /// growing or shrinking a label over a plane or all planes at once, which reaches the proven
   /// optimum where the energy is not local (small shapes at small λ, docs/repair.md).
   bool region_moves = false;
+  /// How the greedy solves its label-fixed QPs (`GreedyParams::qp_method`): `Auto` takes the
+  /// fast dual method when the backend declares `direct_label_dual` (`loft::ActiveSetQp` does),
+  /// `Backend` hands every working-set dual to the backend.
+  LabelQpMethod qp_method = LabelQpMethod::Auto;
   ProgressCallback progress;  ///< stages `repair.discretize`, `repair.update`, ...
 
   /// \throws loft::InvalidInput naming the bad field
@@ -334,6 +338,7 @@ class CurveNetworkRepair {
     gp.max_iterations = params.max_iterations;
     gp.threads = params.threads;
     gp.progress = params.progress;
+    gp.qp_method = params.qp_method;
     bool first = true;
     // Schur reductions per plane, kept across the re-runs: a plane whose kept vertices did not
     // change keeps its reduced block and inverse

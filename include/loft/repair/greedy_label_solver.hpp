@@ -66,6 +66,9 @@ struct GreedyParams {
   /// are each followed by a single-flip descent, and the lowest end point is taken if it lowers
   /// the energy (0: no descents).
   int region_kicks = 4;
+  /// How the label-fixed QPs are solved (`LabelQpSolver::set_method`): `Auto` takes the fast
+  /// dual method when the backend declares `direct_label_dual` (`loft::ActiveSetQp` does).
+  LabelQpMethod qp_method = LabelQpMethod::Auto;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     if (max_iterations < 0)
@@ -132,6 +135,7 @@ class GreedyLabelSolver {
                            "initial label of vertex " + std::to_string(v) + " is not allowed");
     }
     m_tol = Scalar(params.tight_tolerance);
+    m_qp.set_method(params.qp_method);
     prepare(problem);
     Solution cur = solve(problem, m_labels, {});
     ++m_qp_solves;

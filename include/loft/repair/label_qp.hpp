@@ -27,7 +27,8 @@ namespace loft {
 
 /// How `loft::LabelQpSolver` solves the bound-constrained dual of a label-fixed QP.
 enum class LabelQpMethod {
-  /// `Direct` when the backend is the default `loft::ActiveSetQp`, else `Backend`.
+  /// `Direct` when the backend declares the capability `direct_label_dual = true`
+  /// (`loft::has_direct_label_dual_v`, as `loft::ActiveSetQp` does), else `Backend`.
   Auto,
   /// A built-in active-set method on the dual itself (Lawson–Hanson steps on
   /// \f$\min_{\mu \ge 0} \tfrac12 \mu^T Q \mu - b^T \mu\f$ over all rows, rows priced by the
@@ -56,7 +57,8 @@ enum class LabelQpMethod {
 /// `solve` is `const` and takes the backend by reference, so one prepared solver serves several
 /// threads, each with its own backend.
 ///
-/// **Fast path** (`LabelQpMethod::Direct`, the default with `loft::ActiveSetQp`): instead of
+/// **Fast path** (`LabelQpMethod::Direct`, the default with a backend that declares
+/// `direct_label_dual`, as `loft::ActiveSetQp` does): instead of
 /// handing every working-set dual to the backend (one dense factorisation per round), the dual
 /// over all rows is solved by a primal active-set (Lawson–Hanson) iteration on the multipliers:
 /// the positive set `P` starts from the warm keys, the upper Cholesky factor of \f$Q_{PP}\f$ is
@@ -107,10 +109,11 @@ class LabelQpSolver {
   LabelQpMethod method() const noexcept { return m_method; }
   /// Chooses how the dual is solved (all methods give the same minimiser to the tolerance).
   void set_method(LabelQpMethod method) noexcept { m_method = method; }
-  /// Whether `solve` takes the fast path (`Direct`, or `Auto` with `loft::ActiveSetQp`).
+  /// Whether `solve` takes the fast path (`Direct`, or `Auto` with a backend that declares
+  /// `direct_label_dual = true`; the capability is read from that member, never from the type).
   bool uses_direct() const noexcept {
     return m_method == LabelQpMethod::Direct ||
-           (m_method == LabelQpMethod::Auto && std::is_same_v<QpBackend, ActiveSetQp<Scalar>>);
+           (m_method == LabelQpMethod::Auto && has_direct_label_dual_v<QpBackend>);
   }
 
   /// Inverts the blocks of `problem` (using `problem.block_inverses` when it holds one inverse

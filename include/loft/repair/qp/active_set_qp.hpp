@@ -137,6 +137,10 @@ class ActiveSetQp {
     return run(qp, x, active);
   }
 
+  /// The optional `QpBackend` capability (qp_backend.hpp): under `LabelQpMethod::Auto` the
+  /// repair's label-fixed duals are solved by `LabelQpSolver`'s own method, the fast path.
+  static constexpr bool direct_label_dual = true;
+
   /// Status of the last solve (`Info::NotComputed` before the first, or when it threw).
   Info info() const noexcept { return m_info; }
   /// Add and drop steps of the dual iteration in the last solve (not counting the loading of

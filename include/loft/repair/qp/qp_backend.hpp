@@ -9,13 +9,11 @@
 /// | member | required | meaning |
 /// | --- | --- | --- |
 /// | `using Scalar` | yes | the floating-point type of the problems it solves |
-/// | `Info solve(const QpProblem<Scalar>& qp, Eigen::Ref<Eigen::Matrix<Scalar, -1, 1>> x)` | yes |
-/// solve; `x` (size `n`) is the warm-start hint on entry and the solution on exit. Returns
-/// `Info::Success`, `Info::InvalidInput` (infeasible), `Info::NumericalIssue` (`H` not positive
-/// definite, breakdown) or `Info::NoConvergence`. | | `int iterations() const` | no | iterations of
-/// the last solve | | `const std::vector<int>& active_set() const` | no | rows of `A` active at the
-/// solution | | `const Eigen::Matrix<Scalar, -1, 1>& multipliers() const` | no | `m` Lagrange
-/// multipliers \f$\lambda \ge 0\f$ with \f$H x + g = A^T \lambda\f$ |
+/// | `Info solve(const QpProblem<Scalar>& qp, Eigen::Ref<Eigen::Matrix<Scalar, -1, 1>> x)` | yes | solve; `x` (size `n`) is the warm-start hint on entry and the solution on exit; returns `Info::Success`, `Info::InvalidInput` (infeasible), `Info::NumericalIssue` (`H` not positive definite, breakdown) or `Info::NoConvergence` |
+/// | `int iterations() const` | no | iterations of the last solve |
+/// | `const std::vector<int>& active_set() const` | no | rows of `A` active at the solution |
+/// | `const Eigen::Matrix<Scalar, -1, 1>& multipliers() const` | no | `m` Lagrange multipliers \f$\lambda \ge 0\f$ with \f$H x + g = A^T \lambda\f$ |
+/// | `static constexpr bool direct_label_dual` | no | `true`: under `LabelQpMethod::Auto`, `loft::LabelQpSolver` solves the repair's label-fixed duals by its own Lawson–Hanson method (`LabelQpMethod::Direct`) and calls the backend only if that breaks down; absent or `false`: the backend solves every working-set dual (`LabelQpMethod::Backend`) |
 ///
 /// Models: `loft::ActiveSetQp` (dense dual active set, the default) and `loft::AdmmQp`
 /// (OSQP-style ADMM with polishing). docs/qp.md shows how to write one.
@@ -23,7 +21,8 @@
 /// `loft::is_qp_backend_v<B>` tells whether `B` models the concept, `LOFT_ASSERT_QP_BACKEND(B)`
 /// fails compilation with a readable message when it does not, and the `has_*_v` traits tell
 /// which optional members are present (`loft::qp_iterations(b)` etc. read them, or return a
-/// neutral value).
+/// neutral value). A capability is always read from such a documented member, never from the
+/// backend's type (docs/concepts.md, section 5).
 #ifndef LOFT_REPAIR_QP_QP_BACKEND_HPP
 #define LOFT_REPAIR_QP_QP_BACKEND_HPP
 
@@ -59,6 +58,13 @@ struct is_qp_backend_impl<
           Info> {};
 
 template <class B, class = void>
+struct direct_label_dual_impl : std::false_type {};
+
+template <class B>
+struct direct_label_dual_impl<B, std::void_t<decltype(B::direct_label_dual)>>
+    : std::bool_constant<static_cast<bool>(B::direct_label_dual)> {};
+
+template <class B, class = void>
 struct has_iterations_impl : std::false_type {};
 template <class B>
 struct has_iterations_impl<B, std::void_t<decltype(std::declval<const B&>().iterations())>>
@@ -90,6 +96,11 @@ inline constexpr bool has_active_set_v = detail::has_active_set_impl<B>::value;
 /// True when the backend `B` has the optional `multipliers() const`.
 template <class B>
 inline constexpr bool has_multipliers_v = detail::has_multipliers_impl<B>::value;
+
+/// True when the backend `B` declares the optional `static constexpr bool direct_label_dual =
+/// true` (see the concept table): `LabelQpMethod::Auto` then takes `LabelQpMethod::Direct`.
+template <class B>
+inline constexpr bool has_direct_label_dual_v = detail::direct_label_dual_impl<B>::value;
 
 /// The iterations of the last solve of `backend`, or -1 when it has no `iterations()`.
 template <class B>
