@@ -32,9 +32,8 @@ struct FairingParams {
   }
 };
 
-/// The former name of `loft::FairingParams`, kept so that existing code compiles; new code uses
-/// `FairingParams`.
-using FairingOptions = FairingParams;
+/// The former name of `loft::FairingParams` (docs/concepts.md, section 2), kept for one release.
+using FairingOptions [[deprecated("renamed loft::FairingParams")]] = FairingParams;
 
 namespace detail {
 /// Moves `x` (size dim) to the point of the simplex `P` (rows = dimension + 1 vertices) given by

@@ -587,7 +587,7 @@ class CurveNetworkRepair {
     const Vector c = Vector::Zero(Ff.cols());
     auto iface = pl_interface(mesh, Ff, c);
     if (fairing_iterations > 0 && iface.vertices.rows() > 0) {
-      FairingOptions fo;
+      FairingParams fo;
       fo.iterations = fairing_iterations;
       taubin_fair(mesh, iface, fo);
     }

@@ -400,7 +400,7 @@ CurvePlane<Scalar> extract_agreeing_curves(const Discretization<Scalar>& disc, i
     iface.vertices.row(q) = pm.to_plane(it->second).transpose();
   }
   if (fairing_iterations > 0 && nq > 0) {
-    FairingOptions fo;
+    FairingParams fo;
     fo.iterations = fairing_iterations;
     taubin_fair(mesh, iface, fo);
   }
