@@ -7,6 +7,7 @@
 
 #include "loft/core.hpp"
 #include "loft/curves.hpp"
+#include "loft/generators.hpp"
 #include "loft/interface.hpp"
 #include "loft/io.hpp"
 #include "loft/repair.hpp"
