@@ -93,7 +93,8 @@ ToolRun run_tool(Main tool_main, std::vector<std::string> args) {
 /// Aborts (a finding) unless the run kept the contract: `rc` in `codes`; when `rc != 0`, stderr
 /// is non-empty, every line of it starts with `"<tool>: "`, and none is the `what()` of a
 /// standard-library exception (`std::bad_alloc`, `vector::_M_range_check`, `stoi`, a JSON
-/// library error), which would mean a bad input escaped the library's checks.
+/// library error), which would mean a bad input escaped the library's checks. Text the message
+/// quotes from the input (between single quotes) is not searched.
 inline void check_tool_run(const ToolRun& r, const std::string& tool, std::vector<int> codes,
                            const std::vector<std::string>& args) {
   auto fail = [&](const char* why) {
@@ -113,9 +114,20 @@ inline void check_tool_run(const ToolRun& r, const std::string& tool, std::vecto
   while (std::getline(lines, line)) {
     if (line.empty()) continue;
     if (line.rfind(tool + ": ", 0) != 0) fail("a line not prefixed with the tool's name");
-    for (const char* bad : {"std::", "bad_alloc", "_M_", "json.exception", "basic_string", "stoi",
-                            "stod", "stol", "unknown exception"})
-      if (line.find(bad) != std::string::npos) fail("a standard-library exception escaped");
+    // the message without the input text it quotes ('...'), which may hold anything
+    std::string own;
+    bool quoted = false;
+    for (char c : line.substr(tool.size() + 2)) {
+      if (c == '\'')
+        quoted = !quoted;
+      else if (!quoted)
+        own += c;
+    }
+    for (const char* bad :
+         {"std::", "bad_alloc", "_M_", "json.exception", "basic_string", "unknown exception"})
+      if (own.find(bad) != std::string::npos) fail("a standard-library exception escaped");
+    for (const char* bare : {"stoi", "stol", "stod", "stof", "vector", "map::at"})
+      if (own == bare) fail("a standard-library exception escaped");
   }
 }
 

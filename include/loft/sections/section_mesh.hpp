@@ -303,8 +303,10 @@ class NativeMesher {
         std::vector<char> touched;
         touched.swap(m_touched);
         touched.resize(m_pos.size(), 0);
+        // vertices made by this pass's bisections are beyond `touched` (fuzz finding:
+        // tests/fuzz_regressions/tool_sections/)
         auto flagged = [&](int v) {
-          return touched[std::size_t(v)] ||
+          return (std::size_t(v) < touched.size() && touched[std::size_t(v)]) ||
                  (std::size_t(v) < m_touched.size() && m_touched[std::size_t(v)]);
         };
         for (std::size_t i = 0; i < m_btets.size(); ++i) {
