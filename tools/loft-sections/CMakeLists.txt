@@ -38,3 +38,17 @@ if(LOFT_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/selection_test)
   set_tests_properties(tools.loft_sections_selection PROPERTIES TIMEOUT 300)
 endif()
+
+if(LOFT_BUILD_TESTS)
+  # The inputs fuzz_tool_sections found (tests/fuzz_regressions/tool_sections/), replayed with
+  # the command line that found them: exit 0-4, failures as one prefixed line, no memory error
+  # in the sanitizer build.
+  add_test(NAME tools.loft_sections_fuzz_regressions
+    COMMAND ${CMAKE_COMMAND}
+      -DTOOL=$<TARGET_FILE:loft-sections>
+      -DDIR=${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/tool_sections
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_regressions
+      -DPREFIX=loft-sections -DCODES=0,1,2,3,4 -DARGS=--threads,1,--resolution,3
+      -P ${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/replay_tool.cmake)
+  set_tests_properties(tools.loft_sections_fuzz_regressions PROPERTIES TIMEOUT 300)
+endif()
