@@ -224,18 +224,17 @@ struct TetgenMesherParams : MesherResolutionParams<Scalar> {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const std::string w = "loft::TetgenMesherParams";
     if (!(radius_edge >= 1) || !(radius_edge <= 100))
-      throw InvalidInput(w, "radius_edge must be in [1, 100]");
+      throw InvalidInput("loft::TetgenMesherParams::radius_edge", "must be in [1, 100]");
     if (!(max_volume >= 0) || !(max_volume <= 1))
-      throw InvalidInput(w, "max_volume must be in [0, 1]");
-    this->check_resolution(w);
+      throw InvalidInput("loft::TetgenMesherParams::max_volume", "must be in [0, 1]");
+    this->check_resolution("loft::TetgenMesherParams");
     if (!(boundary_margin > 0) || !(boundary_margin <= Scalar(0.1)))
-      throw InvalidInput(w, "boundary_margin must be in (0, 0.1]");
+      throw InvalidInput("loft::TetgenMesherParams::boundary_margin", "must be in (0, 0.1]");
     if (!(merge_distance >= 0) || !(merge_distance <= Scalar(1e-2)))
-      throw InvalidInput(w, "merge_distance must be in [0, 1e-2]");
+      throw InvalidInput("loft::TetgenMesherParams::merge_distance", "must be in [0, 1e-2]");
     if (!(timeout >= 0) || !(timeout <= Scalar(1e6)))
-      throw InvalidInput(w, "timeout must be in [0, 1e6] seconds");
+      throw InvalidInput("loft::TetgenMesherParams::timeout", "must be in [0, 1e6] seconds");
   }
 };
 

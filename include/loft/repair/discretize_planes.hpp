@@ -44,24 +44,27 @@ struct DiscretizationParams {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const std::string w = "loft::DiscretizationParams";
-    if (!(step > 0) || !std::isfinite(double(step))) throw InvalidInput(w, "step must be > 0");
-    if (!std::isfinite(double(max_area))) throw InvalidInput(w, "max_area must be finite");
+    if (!(step > 0) || !std::isfinite(double(step)))
+      throw InvalidInput("loft::DiscretizationParams::step", "must be > 0");
+    if (!std::isfinite(double(max_area)))
+      throw InvalidInput("loft::DiscretizationParams::max_area", "must be finite");
     if (!(margin > 0) || !std::isfinite(double(margin)))
-      throw InvalidInput(w, "margin must be > 0");
-    if (!(snap >= 0) || !(snap < Scalar(0.5))) throw InvalidInput(w, "snap must be in [0, 0.5)");
-    if (share_rounds < 0) throw InvalidInput(w, "share_rounds must be >= 0");
+      throw InvalidInput("loft::DiscretizationParams::margin", "must be > 0");
+    if (!(snap >= 0) || !(snap < Scalar(0.5)))
+      throw InvalidInput("loft::DiscretizationParams::snap", "must be in [0, 0.5)");
+    if (share_rounds < 0)
+      throw InvalidInput("loft::DiscretizationParams::share_rounds", "must be >= 0");
   }
 };
 
 /// The triangulation of one plane, in a 2D frame of the plane.
 template <class Scalar = double>
 struct PlaneMesh {
-  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
-  Vec3 origin;  ///< a point of the plane, the origin of the frame
-  Vec3 axis_u;  ///< first unit axis of the frame
-  Vec3 axis_v;  ///< second unit axis; `axis_u × axis_v = normal`
-  Vec3 normal;  ///< unit normal of the plane (as in the input network)
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;  ///< a 3D point or direction
+  Vec3 origin;                               ///< a point of the plane, the origin of the frame
+  Vec3 axis_u;                               ///< first unit axis of the frame
+  Vec3 axis_v;                               ///< second unit axis; `axis_u × axis_v = normal`
+  Vec3 normal;                               ///< unit normal of the plane (as in the input network)
   Eigen::Matrix<Scalar, Eigen::Dynamic, 2> vertices;   ///< `#V × 2` frame coordinates
   Eigen::Matrix<int, Eigen::Dynamic, 3> triangles;     ///< `#F × 3` counter-clockwise
   Eigen::Matrix<int, Eigen::Dynamic, 2> curve_edges;   ///< `#C × 2` mesh edges on input curves

@@ -66,7 +66,7 @@ struct MesherResolutionParams {
   /// \throws loft::InvalidInput if `resolution` is out of range
   void check_resolution(const std::string& where) const {
     if (resolution < 1 || resolution > 4096)
-      throw InvalidInput(where, "resolution must be in [1, 4096]");
+      throw InvalidInput(where + "::resolution", "must be in [1, 4096]");
   }
 };
 
@@ -88,12 +88,14 @@ struct NativeMesherParams : MesherResolutionParams<Scalar> {
 
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
-    const std::string w = "loft::NativeMesherParams";
-    this->check_resolution(w);
+    this->check_resolution("loft::NativeMesherParams");
     if (curve_resolution != 0 && (curve_resolution < this->resolution || curve_resolution > 65536))
-      throw InvalidInput(w, "curve_resolution must be 0 or in [resolution, 65536]");
-    if (!(grading > 0) || !(grading <= 16)) throw InvalidInput(w, "grading must be in (0, 16]");
-    if (!(snap > 0) || !(snap <= Scalar(1e-3))) throw InvalidInput(w, "snap must be in (0, 1e-3]");
+      throw InvalidInput("loft::NativeMesherParams::curve_resolution",
+                         "must be 0 or in [resolution, 65536]");
+    if (!(grading > 0) || !(grading <= 16))
+      throw InvalidInput("loft::NativeMesherParams::grading", "must be in (0, 16]");
+    if (!(snap > 0) || !(snap <= Scalar(1e-3)))
+      throw InvalidInput("loft::NativeMesherParams::snap", "must be in (0, 1e-3]");
   }
 };
 
@@ -317,8 +319,10 @@ class NativeMesher {
         std::vector<char> touched;
         touched.swap(m_touched);
         touched.resize(m_pos.size(), 0);
+        // vertices made by this pass's bisections are beyond `touched` (fuzz finding:
+        // tests/fuzz_regressions/tool_sections/)
         auto flagged = [&](int v) {
-          return touched[std::size_t(v)] ||
+          return (std::size_t(v) < touched.size() && touched[std::size_t(v)]) ||
                  (std::size_t(v) < m_touched.size() && m_touched[std::size_t(v)]);
         };
         for (std::size_t i = 0; i < m_btets.size(); ++i) {

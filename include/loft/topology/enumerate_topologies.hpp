@@ -18,14 +18,14 @@
 #include <Eigen/LU>
 
 #include "loft/core/error.hpp"
+#include "loft/core/labels.hpp"
 #include "loft/core/mesh_traits.hpp"
 #include "loft/core/progress.hpp"
-#include "loft/interface/labels.hpp"
+#include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/detail/incremental_topology.hpp"
 #include "loft/topology/detail/single_label_topology.hpp"
 #include "loft/topology/label_topology.hpp"
 #include "loft/topology/ray_sampling.hpp"
-#include "loft/topology/simplicial_complex.hpp"
 
 namespace loft {
 
@@ -118,7 +118,7 @@ struct EnumerationParams {
   bool skip_zero_interval = false;
   /// How many of the best-ranked candidates get their `labels` filled (−1: all). The others
   /// keep an empty `labels`; `loft::labels(F, c.offset)` gives them on demand. Large fields can
-  /// have 10^5 distinct topologies, whose labellings would take #V ints each.
+  /// have 10^5 distinct topologies, whose labellings would take \#V ints each.
   int labelled = 256;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {

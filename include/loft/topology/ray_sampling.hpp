@@ -13,11 +13,11 @@
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
+#include "loft/core/labels.hpp"
 #include "loft/core/parallel.hpp"
 #include "loft/core/progress.hpp"
-#include "loft/interface/labels.hpp"
+#include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/link.hpp"
-#include "loft/topology/simplicial_complex.hpp"
 
 namespace loft {
 
@@ -47,6 +47,9 @@ struct RaySamplingParams {
 };
 /// Old name of `RaySamplingParams` (docs/concepts.md §2).
 using RaySamplingOptions [[deprecated("use loft::RaySamplingParams")]] = RaySamplingParams;
+
+/// The old name of `RaySamplingParams` (docs/concepts.md, section 2), kept for one release.
+using RaySamplingOptions [[deprecated("renamed loft::RaySamplingParams")]] = RaySamplingParams;
 
 /// A vertex label change along a ray: an active offset (eq. 2.3) at parameter `t`.
 struct RayEvent {
