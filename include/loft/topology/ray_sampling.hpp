@@ -48,9 +48,6 @@ struct RaySamplingParams {
 /// Old name of `RaySamplingParams` (docs/concepts.md §2).
 using RaySamplingOptions [[deprecated("use loft::RaySamplingParams")]] = RaySamplingParams;
 
-/// The old name of `RaySamplingParams` (docs/concepts.md, section 2), kept for one release.
-using RaySamplingOptions [[deprecated("renamed loft::RaySamplingParams")]] = RaySamplingParams;
-
 /// A vertex label change along a ray: an active offset (eq. 2.3) at parameter `t`.
 struct RayEvent {
   double t = 0;                ///< ray parameter: the offset is `t * direction`
