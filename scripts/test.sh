@@ -53,10 +53,13 @@ stage "ctest (Release)" run_ctest build/test build/test.ctest.log || status=1
 
 # The sanitizer build: -O1 -g1 (file and line in every report; full -O2 -g cost three times the
 # Release build, docs/development.md), NDEBUG as in Release so both builds test the same code.
+# Without the optional CGAL adapter (GPL-3): loft's own code is what the sanitizers check, and the
+# repair is tested with its default native triangulator as a user without CGAL builds it; the
+# CGAL cross-check runs in the Release build.
 echo "== build (ASan + UBSan)"
 stage "configure (ASan+UBSan)" configure build/asan build/asan.configure.log \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-  -DLOFT_SANITIZE=ON -DLOFT_NATIVE=OFF -DLOFT_BUILD_BENCHMARKS=OFF -DLOFT_BUILD_EXAMPLES=OFF \
+  -DLOFT_SANITIZE=ON -DLOFT_NATIVE=OFF -DLOFT_WITH_CGAL=OFF -DLOFT_BUILD_BENCHMARKS=OFF -DLOFT_BUILD_EXAMPLES=OFF \
   -DLOFT_HEADER_CHECK=OFF -DLOFT_CONSUMER_TESTS=OFF || { report_times; exit 1; }
 stage "build (ASan+UBSan)" cmake --build build/asan -j"$JOBS" || { report_times; exit 1; }
 echo "== ctest (ASan + UBSan)"
