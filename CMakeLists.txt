@@ -131,6 +131,14 @@ endif()
 # most expensive translation units (docs/development.md, "the tail of the build").
 if(LOFT_BUILD_TESTS)
   enable_testing()
+  # The API reference builds without a warning (docs/Doxyfile turns warnings into errors).
+  if(LOFT_IS_TOP_LEVEL AND LOFT_DOXYGEN)
+    add_test(NAME docs.doxygen
+      COMMAND ${CMAKE_COMMAND} -E env LOFT_DOXYGEN_OUTPUT=${CMAKE_BINARY_DIR}/doxygen-test
+              ${LOFT_DOXYGEN} docs/Doxyfile
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(docs.doxygen PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 if(LOFT_BUILD_TOOLS)
   add_subdirectory(tools)
