@@ -540,7 +540,7 @@ TEST_CASE("repair: bad parameters and input", "[repair][pipeline]") {
 // consistent and no run was capped.
 TEST_CASE("repair: info() reports a greedy run stopped at max_iterations", "[repair][pipeline]") {
   const auto net = loft_test::nested_network(0.06, 1);
-  loft::CurveNetworkRepair<double, loft::CgalTriangulator> repair;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   CHECK(repair.info() == loft::Info::NotComputed);
   auto p = small_params();
   repair.compute(net, p);
