@@ -23,7 +23,8 @@ foreach(_block IN LISTS _blocks)
   set(_src "${CMAKE_CURRENT_BINARY_DIR}/readme_example_${_n}.cpp")
   file(WRITE "${_src}.new" "// extracted from README.md (examples/readme/CMakeLists.txt)\n${_code}")
   configure_file("${_src}.new" "${_src}" COPYONLY)  # touched only when it changed
-  loft_add_example(loft-readme-example-${_n} "${_src}")
+  # LIBS: the first example reconstructs with Vipss<3>, compiled once in loft_vipss_instances
+  loft_add_example(loft-readme-example-${_n} "${_src}" LIBS loft_vipss_instances)
 endforeach()
 if(_n LESS 2)
   message(FATAL_ERROR "examples/readme: expected the two C++ examples of README.md, found ${_n}")
