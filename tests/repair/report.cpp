@@ -224,6 +224,34 @@ TEST_CASE("report: Hausdorff distance against dense sampling on random polylines
   }
 }
 
+TEST_CASE("report: Hausdorff distance of identical and partly identical curves",
+          "[repair][report]") {
+  // The pieces that lie on the other curve set are bounded by 0 (convexity of the distance to one
+  // segment) and dropped: an identical curve gives exactly 0 (every vertex is an end point of an
+  // edge of the other set), and one moved vertex gives the dense-sampling value.
+  std::vector<Eigen::Vector2d> pa;
+  std::vector<Eigen::Vector4i> ea;
+  add_polygon(pa, ea, circle(0, 0, 1, 64), 1, 0);
+  const Plane a = plane_z(pa, ea);
+  CHECK(loft::curve_hausdorff(a, a, 1e-9) == 0.0);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> pick(0, 63);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (int trial = 0; trial < 4; ++trial) {
+    std::vector<Eigen::Vector2d> pb = pa;
+    const int moved = pick(rng);
+    pb[std::size_t(moved)] += Eigen::Vector2d(u(rng), u(rng));
+    const Plane b = plane_z(pb, ea);
+    const double h = loft::curve_hausdorff(a, b, 1e-7);
+    // edges are at most 0.17 long (0.098 + the move): 400 samples per edge err by at most
+    // 0.17 / 800 < 2.2e-4 below the true value (the distance is 1-Lipschitz)
+    const double s = std::max(sampled_directed(a, b, 400), sampled_directed(b, a, 400));
+    CHECK(h >= s - 1e-9);
+    CHECK(h <= s + 2.2e-4 + 1e-6);
+    CHECK(h > 0);
+  }
+}
+
 TEST_CASE("report: region topology from curves, hand-made planes", "[repair][report]") {
   std::vector<Eigen::Vector2d> pts;
   std::vector<Eigen::Vector4i> e;

@@ -39,10 +39,31 @@ Scalar point_curves_distance(const Eigen::Matrix<Scalar, 3, 1>& p, const CurvePl
   return best;
 }
 
+// Upper bound of d(., b) on the segment [x0, x1]: the smaller of two bounds.
+//  - Lipschitz: d(., b) is 1-Lipschitz, so with end values d0, d1 and length l it is at most
+//    (d0 + d1 + l) / 2.
+//  - Convexity: d(., b) <= d(., s) for every edge s of b, and d(., s) is convex along a line,
+//    so on the segment it is at most max(d(x0, s), d(x1, s)); the best edge gives the bound.
+//    This one is 0 where a piece lies on an edge of b (identical or partly identical curves,
+//    the common case after a repair), where the Lipschitz bound would halve the piece down to
+//    the tolerance.
+template <class Scalar>
+Scalar piece_bound(const Eigen::Matrix<Scalar, 3, 1>& x0, const Eigen::Matrix<Scalar, 3, 1>& x1,
+                   Scalar d0, Scalar d1, const CurvePlane<Scalar>& b) {
+  Scalar bound = (d0 + d1 + (x1 - x0).norm()) / 2;
+  for (Eigen::Index f = 0; f < b.edges.rows(); ++f) {
+    const Eigen::Matrix<Scalar, 3, 1> s0 = b.vertices.row(b.edges(f, 0)).transpose();
+    const Eigen::Matrix<Scalar, 3, 1> s1 = b.vertices.row(b.edges(f, 1)).transpose();
+    const Scalar e0 = point_segment_distance3<Scalar>(x0, s0, s1);
+    if (e0 >= bound) continue;
+    bound = std::min(bound, std::max(e0, point_segment_distance3<Scalar>(x1, s0, s1)));
+  }
+  return bound;
+}
+
 // Directed Hausdorff distance sup_{x on a} d(x, b), by branch and bound over pieces of the edges
-// of a: d(., b) is 1-Lipschitz, so on a piece of length l with end values d0, d1 it is at most
-// (d0 + d1 + l) / 2. Pieces whose bound does not exceed the best value found + tol are dropped,
-// the others are halved. Returns a value h with h <= sup <= h + tol.
+// of a, with the upper bound of `piece_bound`. Pieces whose bound does not exceed the best value
+// found + tol are dropped, the others are halved. Returns a value h with h <= sup <= h + tol.
 template <class Scalar>
 Scalar directed_curve_distance(const CurvePlane<Scalar>& a, const CurvePlane<Scalar>& b,
                                Scalar tol) {
@@ -62,16 +83,24 @@ Scalar directed_curve_distance(const CurvePlane<Scalar>& a, const CurvePlane<Sca
     return d;
   };
   Scalar best = 0;
-  std::priority_queue<Piece> heap;
+  std::vector<Piece> pieces;
+  pieces.reserve(static_cast<std::size_t>(a.edges.rows()));
   for (Eigen::Index e = 0; e < a.edges.rows(); ++e) {
-    Piece p;
+    Piece p{};
     p.x0 = a.vertices.row(a.edges(e, 0)).transpose();
     p.x1 = a.vertices.row(a.edges(e, 1)).transpose();
     p.d0 = vertex_distance(a.edges(e, 0));
     p.d1 = vertex_distance(a.edges(e, 1));
-    p.bound = (p.d0 + p.d1 + (p.x1 - p.x0).norm()) / 2;
     best = std::max({best, p.d0, p.d1});
-    heap.push(p);
+    pieces.push_back(p);
+  }
+  std::priority_queue<Piece> heap;
+  for (Piece& p : pieces) {
+    // the cheap Lipschitz bound first: most edges are dropped without the O(#E_b) pass
+    p.bound = (p.d0 + p.d1 + (p.x1 - p.x0).norm()) / 2;
+    if (p.bound <= best + tol) continue;
+    p.bound = piece_bound<Scalar>(p.x0, p.x1, p.d0, p.d1, b);
+    if (p.bound > best + tol) heap.push(p);
   }
   while (!heap.empty()) {
     const Piece p = heap.top();
@@ -80,9 +109,12 @@ Scalar directed_curve_distance(const CurvePlane<Scalar>& a, const CurvePlane<Sca
     const V3 m = (p.x0 + p.x1) / 2;
     const Scalar dm = point_curves_distance<Scalar>(m, b);
     best = std::max(best, dm);
-    const Scalar half = (p.x1 - p.x0).norm() / 2;
-    heap.push(Piece{(p.d0 + dm + half) / 2, p.x0, m, p.d0, dm});
-    heap.push(Piece{(dm + p.d1 + half) / 2, m, p.x1, dm, p.d1});
+    for (const Piece& c :
+         {Piece{Scalar(0), p.x0, m, p.d0, dm}, Piece{Scalar(0), m, p.x1, dm, p.d1}}) {
+      Piece q = c;
+      q.bound = piece_bound<Scalar>(q.x0, q.x1, q.d0, q.d1, b);
+      if (q.bound > best + tol) heap.push(q);
+    }
   }
   return best;
 }
@@ -108,8 +140,11 @@ Scalar curves_diagonal(const CurvePlane<Scalar>& a, const CurvePlane<Scalar>& b)
 /// Each directed part is computed by branch and bound over halved pieces of the edges, using
 /// that the distance to a curve set is 1-Lipschitz along a segment; the result `h` is certified:
 /// `h ≤ H ≤ h + tolerance` for the true distance `H`, where the absolute tolerance is
-/// `rel_tolerance` times the bounding-box diagonal of both curve sets. Cost: `O(#E_a · #E_b)` per
-/// pass plus `O(#E_b)` per halving.
+/// `rel_tolerance` times the bounding-box diagonal of both curve sets. The upper bound of a piece
+/// is the smaller of the Lipschitz bound and, for the best single edge `s` of the other set, the
+/// larger distance of the piece's ends to `s` (distance to a segment is convex along a line), so
+/// pieces lying on the other curves (identical or partly identical curves, as after a repair) are
+/// dropped without halving. Cost: `O(#E_a · #E_b)` per pass plus `O(#E_b)` per halving.
 ///
 /// \param a,b the two curve networks (e.g. one plane before and after the repair)
 /// \param rel_tolerance accuracy relative to the bounding-box diagonal, > 0
