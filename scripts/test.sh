@@ -34,11 +34,12 @@ configure() { # configure <dir> <log> <cmake args...>
   shift 2
   cmake -S . -B "$dir" "$@" >"$log" 2>&1 || { cat "$log"; return 1; }
 }
-run_ctest() { # run_ctest <dir> <log> [env...]
-  local dir=$1 log=$2
-  shift 2
+run_ctest() { # run_ctest <dir> <log> "<ctest args>" [env...]
+  local dir=$1 log=$2 args=$3
+  shift 3
   # One BLAS thread per test process (tool tests too): ctest already runs -j"$JOBS" in parallel.
-  (cd "$dir" && env OPENBLAS_NUM_THREADS=1 "$@" ctest --output-on-failure --no-tests=error -j"$JOBS") | tee "$log" | tail -n 40
+  # shellcheck disable=SC2086 # $args is a list of ctest options
+  (cd "$dir" && env OPENBLAS_NUM_THREADS=1 "$@" ctest --output-on-failure --no-tests=error -j"$JOBS" $args) | tee "$log" | tail -n 40
   return "${PIPESTATUS[0]}"
 }
 
@@ -49,7 +50,7 @@ stage "configure (Release)" configure build/test build/test.configure.log \
   -DCMAKE_BUILD_TYPE=Release -DLOFT_BUILD_BENCHMARKS=ON -DLOFT_WITH_TETGEN=ON || { report_times; exit 1; }
 stage "build (Release)" cmake --build build/test -j"$JOBS" || { report_times; exit 1; }
 echo "== ctest (Release)"
-stage "ctest (Release)" run_ctest build/test build/test.ctest.log || status=1
+stage "ctest (Release)" run_ctest build/test build/test.ctest.log "" || status=1
 
 # The sanitizer build: -O1 -g1 (file and line in every report; full -O2 -g cost three times the
 # Release build, docs/development.md), NDEBUG as in Release so both builds test the same code.
@@ -63,8 +64,10 @@ stage "configure (ASan+UBSan)" configure build/asan build/asan.configure.log \
   -DLOFT_HEADER_CHECK=OFF -DLOFT_CONSUMER_TESTS=OFF || { report_times; exit 1; }
 stage "build (ASan+UBSan)" cmake --build build/asan -j"$JOBS" || { report_times; exit 1; }
 echo "== ctest (ASan + UBSan)"
-stage "ctest (ASan+UBSan)" run_ctest build/asan build/asan.ctest.log ASAN_OPTIONS=detect_leaks=1 \
-  UBSAN_OPTIONS=print_stacktrace=1 LOFT_SANITIZER_BUILD=1 || status=1
+# The test cases tagged [.slow] (ctest label `slow`: larger instances of checks that also run at a
+# small size, shipped-data runs) run in the Release build only.
+stage "ctest (ASan+UBSan)" run_ctest build/asan build/asan.ctest.log "-LE slow" ASAN_OPTIONS=detect_leaks=1 \
+  UBSAN_OPTIONS=print_stacktrace=1 || status=1
 
 echo "== clang-format"
 format_check() {
