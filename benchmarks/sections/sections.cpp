@@ -97,6 +97,9 @@ void mesh_tetgen(benchmark::State& state, const char* name) {
   state.counters["rounds"] = r.rounds;
   state.counters["ok"] = r.ok();
   state.counters["mesh_s"] = r.time_mesh;
+  // 1 when TetGen could not embed the crossing points and meshed without them (liver)
+  state.counters["crossing_fallback"] = r.mesh.crossing_fallback.active;
+  state.counters["crossing_points"] = r.mesh.crossing_fallback.points;
 }
 #endif
 }  // namespace

@@ -246,21 +246,15 @@ TEST_CASE("NativeMesher: shipped mug conforms", "[sections][mesh][data]") {
 }
 
 TEST_CASE("mesh_and_check: the shipped liver passes at the defaults", "[sections][mesh][data]") {
-  const std::string file = sections_test::multitopo_contour("liver");
-  if (file.empty()) {
-    WARN("shared data absent (LOFT_SHARED_DIR): skipping liver");
-    return;
-  }
-  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
-  Arr a;
-  a.compute(in);
-  const auto r = loft::mesh_and_check(a, in, loft::NativeMesher<double>());
-  CHECK(r.ok());
+  const auto s = sections_test::shipped_meshing(sections_test::multitopo_contour("liver"), "liver",
+                                                loft::NativeMesher<double>());
+  if (!s.in) return;
+  const auto& in = *s.in;
+  const auto& r = s.r;
   // on the uniform lattice of resolution 16 planes 0, 1 and 3 fail; one round of refinement
   // near their curves passes
   CHECK(r.rounds == 1);
   CHECK(r.refined_planes == std::vector<int>{0, 1, 3});
-  for (const auto& c : r.checks) CHECK(c.mesh == c.input);
   // every plane vertex carries the input label at its point: on one plane by point location,
   // on a line the label of its lowest plane, which the other plane agrees with except at the
   // label conflicts that the consistency tolerance allows
@@ -284,18 +278,9 @@ namespace {
 // mesh_and_check at the defaults on a shipped input: every plane passes after `rounds` rounds
 // (conformity on mug: "shipped mug conforms" above)
 void native_defaults_pass(const char* name, int rounds) {
-  const std::string file = sections_test::multitopo_contour(name);
-  if (file.empty()) {
-    WARN("shared data absent (LOFT_SHARED_DIR): skipping " << name);
-    return;
-  }
-  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
-  Arr a;
-  a.compute(in);
-  const auto r = loft::mesh_and_check(a, in, loft::NativeMesher<double>());
-  CHECK(r.ok());
-  CHECK(r.rounds == rounds);
-  for (const auto& c : r.checks) CHECK(c.mesh == c.input);
+  const auto s = sections_test::shipped_meshing(sections_test::multitopo_contour(name), name,
+                                                loft::NativeMesher<double>());
+  if (s.in) CHECK(s.r.rounds == rounds);
 }
 }  // namespace
 

@@ -9,12 +9,17 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "loft/io/contour.hpp"
 #include "loft/sections/arrangement.hpp"
+#include "loft/sections/mesh_labels.hpp"
+#include "loft/sections/section_input.hpp"
 #include "loft/sections/section_mesh.hpp"
 
 namespace sections_test {
@@ -143,6 +148,39 @@ inline void check_mesh(const loft::PlaneArrangement<double>& a,
     for (int k : m.vertex_planes[std::size_t(v)])
       bad_planes += std::abs(a.wall_normal(k).dot(m.V.row(v).transpose()) - a.wall_offset(k)) > eps;
   CHECK(bad_planes == 0);
+}
+
+/// A shipped input meshed by `mesher` (`mesh_and_check` at its defaults): the checked input,
+/// its arrangement and the meshing. Empty (`in == nullptr`) with a visible WARN when the
+/// shared data is absent (LOFT_SHARED_DIR).
+struct ShippedMeshing {
+  std::unique_ptr<loft::SectionInput<double>> in;
+  loft::PlaneArrangement<double> arr;
+  loft::SectionMeshing<double> r;
+};
+
+/// Reads `file` (a path, "" = absent, e.g. `multitopo_contour(name)`), builds the arrangement
+/// and runs `mesh_and_check` with `mesher`; every plane's mesh topology equals its input's when
+/// `r.ok()` (checked here, so callers assert only what is particular to them).
+template <class Mesher>
+ShippedMeshing shipped_meshing(const std::string& file, const std::string& name,
+                               const Mesher& mesher) {
+  ShippedMeshing s;
+  if (file.empty()) {
+    WARN("shared data absent (LOFT_SHARED_DIR): skipping " << name);
+    return s;
+  }
+  s.in = std::make_unique<loft::SectionInput<double>>(
+      loft::validate_sections_input(loft::read_contour<double>(file)));
+  s.arr.compute(*s.in);
+  s.r = loft::mesh_and_check(s.arr, *s.in, mesher);
+  CHECK(s.r.ok());
+  for (const auto& c : s.r.checks) {
+    INFO(name << " plane " << c.plane << ": input " << c.input.to_string(2) << ", mesh "
+              << c.mesh.to_string(2));
+    CHECK(c.mesh == c.input);
+  }
+  return s;
 }
 
 }  // namespace sections_test

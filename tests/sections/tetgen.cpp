@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
@@ -105,13 +106,20 @@ double curve_distance(const loft::SectionInput<double>& in, int k, const TV3& x)
 int plane_chords(const loft::SectionMesh<double>& m, const loft::SectionInput<double>& in,
                  double tol, double mid_tol) {
   int chords = 0;
+  // whether vertex v lies on plane k's curves, computed once per (vertex, plane): -1 unknown
+  const std::size_t np = in.network.planes.size();
+  std::vector<signed char> on(std::size_t(m.num_vertices()) * np, -1);
+  auto on_curve = [&](int v, int k) {
+    signed char& o = on[std::size_t(v) * np + std::size_t(k)];
+    if (o < 0) o = curve_distance(in, k, m.V.row(v).transpose()) <= tol;
+    return o == 1;
+  };
   for (Eigen::Index t = 0; t < m.plane_triangles.rows(); ++t) {
     const int k = m.triangle_plane(t);
     for (int e = 0; e < 3; ++e) {
-      const TV3 a = m.V.row(m.plane_triangles(t, e)).transpose();
-      const TV3 b = m.V.row(m.plane_triangles(t, (e + 1) % 3)).transpose();
-      if (curve_distance(in, k, a) <= tol && curve_distance(in, k, b) <= tol &&
-          curve_distance(in, k, (a + b) / 2) > mid_tol)
+      const int va = m.plane_triangles(t, e), vb = m.plane_triangles(t, (e + 1) % 3);
+      const TV3 a = m.V.row(va).transpose(), b = m.V.row(vb).transpose();
+      if (on_curve(va, k) && on_curve(vb, k) && curve_distance(in, k, (a + b) / 2) > mid_tol)
         ++chords;
     }
   }
@@ -226,28 +234,16 @@ TEST_CASE("TetgenMesher: bad parameters and an uncomputed arrangement", "[sectio
 namespace {
 // the shipped input at the defaults: mesh_and_check passes, the mesh conforms, the labels are
 // the input labels and no plane edge is a chord between curve points
-void tetgen_shipped(const char* name, loft::SectionMeshing<double>* out = nullptr) {
-  const std::string file = sections_test::multitopo_contour(name);
-  if (file.empty()) {
-    WARN("shared data absent (LOFT_SHARED_DIR): skipping " << name);
-    return;
-  }
-  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
-  TArr a;
-  a.compute(in);
-  auto r = loft::mesh_and_check(a, in, loft::TetgenMesher<double>());
-  sections_test::check_mesh(a, r.mesh);
-  CHECK(check_plane_labels(r.mesh, in) <= 3);
-
-  CHECK(r.ok());
-  for (const auto& c : r.checks) {
-    INFO("plane " << c.plane << ": input " << c.input.to_string(2) << ", mesh "
-                  << c.mesh.to_string(2));
-    CHECK(c.mesh == c.input);
-  }
-  CHECK(plane_chords(r.mesh, in, 1e-9 * (a.box_hi() - a.box_lo()).norm(),
+sections_test::ShippedMeshing tetgen_shipped(const char* name) {
+  auto s = sections_test::shipped_meshing(sections_test::multitopo_contour(name), name,
+                                          loft::TetgenMesher<double>());
+  if (!s.in) return s;
+  const auto& a = s.arr;
+  sections_test::check_mesh(a, s.r.mesh);
+  CHECK(check_plane_labels(s.r.mesh, *s.in) <= 3);
+  CHECK(plane_chords(s.r.mesh, *s.in, 1e-9 * (a.box_hi() - a.box_lo()).norm(),
                      1e-3 * (a.box_hi() - a.box_lo()).norm()) == 0);
-  if (out) *out = std::move(r);
+  return s;
 }
 }  // namespace
 
@@ -276,16 +272,13 @@ int ends_embedded(const TArr& a, const loft::SectionMesh<double>& m, double marg
 }  // namespace
 
 TEST_CASE("TetgenMesher: shipped mug passes the per-plane check", "[sections][tetgen][data]") {
-  loft::SectionMeshing<double> r;
-  tetgen_shipped("mug", &r);
-  if (r.mesh.num_tets() == 0) return;
+  const auto s = tetgen_shipped("mug");
+  if (!s.in) return;
+  const auto& r = s.r;
+  const auto& a = s.arr;
   CHECK(r.rounds == 0);  // no refinement needed
   // the curve pieces reach the arrangement edges (embed_crossings): every arc end on an edge
   // is a mesh vertex on the edge (within the merge margin); without them far fewer are
-  const auto in = loft::validate_sections_input(
-      loft::read_contour<double>(sections_test::multitopo_contour("mug")));
-  TArr a;
-  a.compute(in);
   int ends = 0;
   for (const auto& arc : a.arcs())
     ends += arc.closed ? 0 : int(arc.start.on_boundary()) + int(arc.end.on_boundary());
@@ -298,15 +291,37 @@ TEST_CASE("TetgenMesher: shipped mug passes the per-plane check", "[sections][te
   const double tight = 1e-9 * (a.box_hi() - a.box_lo()).norm();
   CHECK(ends_embedded(a, r.mesh, tight) >
         ends_embedded(a, loft::TetgenMesher<double>(p)(a), tight));
+  CHECK_FALSE(r.mesh.crossing_fallback.active);  // embedded: nothing to report
 }
 
 TEST_CASE("TetgenMesher: shipped liver passes the per-plane check", "[sections][tetgen][data]") {
-  loft::SectionMeshing<double> r;
-  tetgen_shipped("liver", &r);
+  const auto s = tetgen_shipped("liver");
+  if (!s.in) return;
+  const auto& r = s.r;
   // the dissertation's TetGen mesh of liver (table 2.1) has 69 819 tets; ours differs by the
   // curve pieces near the plane-plane lines (TetGen 1.5.0 aborts on liver's crossing points,
   // so they are not embedded) and the chords split by separate_curves
-  if (r.mesh.num_tets() > 0) CHECK(std::abs(r.mesh.num_tets() - 69819) < 69819 / 5);
+  CHECK(std::abs(r.mesh.num_tets() - 69819) < 69819 / 5);
+  // the fallback is reported: the planes whose arcs reach an arrangement edge (recomputed
+  // here from the arcs), at least one crossing point and at most one per such arc end, and
+  // TetGen's abort (signal 6) as the reason
+  std::vector<int> planes;
+  int ends = 0;
+  for (const auto& arc : s.arr.arcs())
+    for (const loft::ArcEnd* e : {&arc.start, &arc.end})
+      if (!arc.closed && e->on_boundary()) {
+        planes.push_back(arc.plane);
+        ++ends;
+      }
+  std::sort(planes.begin(), planes.end());
+  planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
+  const auto& fb = r.mesh.crossing_fallback;
+  INFO("reason: " << fb.reason);
+  CHECK(fb.active);
+  CHECK(fb.planes == planes);
+  CHECK(fb.points > 0);
+  CHECK(fb.points <= ends);
+  CHECK(fb.reason.find("signal 6") != std::string::npos);
 }
 
 // TetGen 1.5.0 aborted (a failed assert in fillregion) on ringc's PLC without the crossing
@@ -314,9 +329,8 @@ TEST_CASE("TetgenMesher: shipped liver passes the per-plane check", "[sections][
 // another build would be a loft::NumericalError from the child process (tested below with
 // run_in_child), which fails this test without killing the executable.
 TEST_CASE("TetgenMesher: shipped ringc passes the per-plane check", "[sections][tetgen][data]") {
-  loft::SectionMeshing<double> r;
-  tetgen_shipped("ringc", &r);
-  if (r.mesh.num_tets() > 0) CHECK(r.rounds == 0);
+  const auto s = tetgen_shipped("ringc");
+  if (s.in) CHECK(s.r.rounds == 0);
 }
 
 TEST_CASE("TetgenMesher: a thin strip passes at round 0 (chords across it are split)",
@@ -373,6 +387,30 @@ TEST_CASE("run_in_child: bytes back, or a loft error on abort, timeout and excep
   } catch (const loft::NumericalError& e) {
     CHECK(e.where() == "abort");
     CHECK(std::string(e.what()).find("signal " + std::to_string(SIGABRT)) != std::string::npos);
+  }
+  // the child's stderr does not reach ours: its last line ends the message (an assert's text)
+  try {
+    loft::detail::run_in_child(
+        [](std::vector<char>&) {
+          std::fputs("first line\nfile.cxx:12: f: Assertion `0' failed.\n", stderr);
+          std::abort();
+        },
+        10, "assert");
+    FAIL("no error");
+  } catch (const loft::NumericalError& e) {
+    const std::string w = e.what();
+    CHECK(w.find("it wrote: file.cxx:12: f: Assertion `0' failed.") != std::string::npos);
+    CHECK(w.find("first line") == std::string::npos);
+  }
+  {  // more stderr than a pipe holds, then bytes: read while the child writes (no deadlock)
+    const auto b = loft::detail::run_in_child(
+        [](std::vector<char>& out) {
+          const std::string line(1023, 'e');
+          for (int i = 0; i < 256; ++i) std::fprintf(stderr, "%s\n", line.c_str());
+          out.assign({'k'});
+        },
+        30, "noisy");
+    CHECK(b == std::vector<char>{'k'});
   }
   const auto t0 = std::chrono::steady_clock::now();
   try {

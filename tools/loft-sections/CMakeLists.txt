@@ -23,6 +23,10 @@ if(LOFT_BUILD_TESTS)
                                                         nlohmann_json::nlohmann_json)
   if(TARGET loft::tetgen)  # the tool has --mesher tetgen
     target_compile_definitions(loft-sections-tool-test PRIVATE LOFT_SECTIONS_WITH_TETGEN=1)
+    if(LOFT_SHARED_DIR)  # liver's crossing-point fallback (skipped when the data is absent)
+      target_compile_definitions(loft-sections-tool-test
+                                 PRIVATE LOFT_SECTIONS_SHARED_DIR="${LOFT_SHARED_DIR}")
+    endif()
   endif()
   add_test(NAME tools.loft_sections
            COMMAND loft-sections-tool-test $<TARGET_FILE:loft-sections>

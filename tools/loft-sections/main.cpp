@@ -26,6 +26,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::string g_mesher = "native";  // --mesher
+bool g_quiet = false;             // --quiet: no progress and no notes on stderr
 // progress on stderr: one bar per stage, only when stderr is a terminal and not --quiet
 loft_tool::Progress g_progress(false);
 void progress(const char* stage, double fraction) {
@@ -133,6 +134,16 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
   progress(g_mesher == "tetgen" ? "mesh (tetgen)" : "mesh", 0);
   const auto meshing = mesh_stage(arr, input, mp, rounds, threads);
   progress(g_mesher == "tetgen" ? "mesh (tetgen)" : "mesh", 1);
+  const auto& fallback = meshing.mesh.crossing_fallback;
+  if (fallback.active && !g_quiet) {  // a note, not an error: the mesh is valid without them
+    g_progress.break_line();
+    std::string planes;
+    for (int k : fallback.planes) planes += (planes.empty() ? "" : ", ") + std::to_string(k);
+    std::fprintf(stderr,
+                 "loft-sections: note: TetGen could not embed the %d crossing points of planes "
+                 "%s on the arrangement edges (%s); meshed without them\n",
+                 fallback.points, planes.c_str(), fallback.reason.c_str());
+  }
   progress("write", 0);
   const auto& mesh = meshing.mesh;
   const auto& checks = meshing.checks;
@@ -151,7 +162,16 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
   if (!stats_file.empty()) {
     nlohmann::json j;
     j["planes"] = input.num_planes();
-    j["num_labels"] = input.num_labels;  // `labels` is the achieved topology (selection runs)
+    j["num_labels"] = input.num_labels;
+    // `labels`: the label count until the selection runs, which replaces it by the achieved
+    // topology (issue 12 vs. issue 16; docs/sections.md, "STATS schema")
+    j["labels"] = input.num_labels;
+    j["mesher"] = {{"name", g_mesher},
+                   {"crossing_fallback",
+                    {{"active", fallback.active},
+                     {"planes", fallback.planes},
+                     {"points", fallback.points},
+                     {"reason", fallback.reason}}}};
     j["cells"] = arr.cells().size();
     j["tets"] = mesh.num_tets();
     j["vertices"] = mesh.num_vertices();
@@ -266,6 +286,7 @@ int main(int argc, char** argv) {
     if (mesher != "native" && mesher != "tetgen")
       throw loft::InvalidInput("--mesher", "unknown mesher '" + mesher + "' (native, tetgen)");
     g_mesher = mesher;
+    g_quiet = quiet;
     g_progress = loft_tool::Progress(!quiet && loft_tool::stderr_is_terminal());
     if (threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
     if (rounds < 0) throw loft::InvalidInput("--refine-rounds", "must be >= 0");

@@ -93,9 +93,10 @@ inline nlohmann::json labels_json(const std::vector<loft::LabelSurfaces>& ls) {
   return j;
 }
 
-/// Adds `picked_per_cell`, `labels` (achieved genera per label; the label count is
-/// `num_labels`, written by every run), `constraints_met`, `closest` (when not met),
-/// `dp_states_max`, `dp_front_max`, `selection` (details) and `timings_s.selection`.
+/// Adds `picked_per_cell`, `labels` (achieved genera per label; it replaces the label count
+/// that runs stopping earlier write there, which is also `num_labels` in every run),
+/// `constraints_met`, `closest` (when not met), `dp_states_max`, `dp_front_max`, `selection`
+/// (details) and `timings_s.selection`.
 inline void add_stats(nlohmann::json& j, const Result& r) {
   const auto& s = r.sel;
   nlohmann::json constraints = nlohmann::json::object();

@@ -96,6 +96,8 @@ int main(int argc, char** argv) {
     expect(!j.contains("closest"), c + ": no closest when met");
     expect(j.value("num_labels", -1) == 2, c + ": num_labels is the label count");
     expect(!j["selection"].contains("num_labels"), c + ": one key per meaning");
+    expect(j.contains("labels") && j["labels"].is_object(),
+           c + ": labels is the achieved topology (an object) in selection runs");
     if (j.contains("labels") && j["labels"].contains("1")) {
       const auto g = j["labels"]["1"];
       expect(c == "1=0,0" ? g == nlohmann::json({0, 0}) : g == nlohmann::json({0}),

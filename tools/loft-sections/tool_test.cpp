@@ -168,7 +168,14 @@ int main(int argc, char** argv) {
     if (j.contains("cells")) {
       check(j["planes"] == 2, "2 planes");
       check(j["num_labels"] == 2, "2 labels");
-      check(!j.contains("labels"), "no achieved topology without --until selection");
+      // before the selection `labels` is the label count too (issue 12); selection runs
+      // replace it by the achieved topology (selection_tool_test.cpp)
+      check(j.contains("labels") && j["labels"].is_number_integer() && j["labels"] == 2,
+            "--until mesh: labels = the label count (2)");
+      check(j.contains("mesher") && j["mesher"]["name"] == "native" &&
+                j["mesher"]["crossing_fallback"]["active"] == false &&
+                j["mesher"]["crossing_fallback"]["points"] == 0,
+            "mesher: native, no crossing fallback");
       check(j["cells"] == 4, "4 cells (two orthogonal planes)");
       check(j["tets"].get<int>() > 6 * 8 * 8, "tets counted");
       check(j["consistency"]["consistent"] == true, "consistent");
@@ -278,7 +285,40 @@ int main(int argc, char** argv) {
     check(j.value("cells", 0) == 4, "--mesher tetgen: 4 cells");
     check(j.value("tets", 0) > 0, "--mesher tetgen: tets");
     for (const auto& c : j["plane_check"]) check(c.value("ok", false), "--mesher tetgen: check ok");
+    // the squares' crossing points (their curves on the planes' common line) embed: no fallback
+    // and no note on stderr (liver's fallback is tested in tests/sections/tetgen.cpp)
+    check(j.contains("mesher") && j["mesher"]["name"] == "tetgen" &&
+              j["mesher"]["crossing_fallback"]["active"] == false,
+          "--mesher tetgen: mesher.name, no crossing fallback");
+    check(r.err.find("note:") == std::string::npos, "--mesher tetgen: no note [" + r.err + "]");
   }
+#ifdef LOFT_SECTIONS_SHARED_DIR
+  {  // liver: TetGen 1.5.0 aborts on its crossing points; the fallback is in STATS and a note
+    const std::string liver =
+        std::string(LOFT_SECTIONS_SHARED_DIR) + "/data/anchor-xsec/Multitopo/data/liver.contour";
+    if (!std::ifstream(liver)) {
+      std::printf("skipped: %s not found (the crossing-point fallback)\n", liver.c_str());
+    } else {
+      const Run r = run(tool, dir,
+                        "\"" + liver + "\" -o \"" + dir + "/tgl\" --mesher tetgen --stats \"" +
+                            dir + "/tgl.json\"");
+      check(r.code == 0, "liver tetgen: exit code " + std::to_string(r.code) + " [" + r.err + "]");
+      check(r.err.rfind("loft-sections: note: TetGen could not embed the ", 0) == 0 &&
+                r.err.find('\n') == r.err.size() - 1 && r.err.find("signal 6") != std::string::npos,
+            "liver tetgen: one note line naming the abort, got [" + r.err + "]");
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(read_all(dir + "/tgl.json"));
+      } catch (const std::exception& e) {
+        check(false, std::string("tgl.json parses: ") + e.what());
+      }
+      const auto& fb = j["mesher"]["crossing_fallback"];
+      check(fb["active"] == true && fb["points"].get<int>() > 0 && !fb["planes"].empty(),
+            "liver tetgen: crossing_fallback active with planes and points, got " + fb.dump());
+      check(j["labels"] == 6 && j["num_labels"] == 6, "liver: labels = num_labels = 6");
+    }
+  }
+#endif
 #else
   expect_error(tool, dir, g + "--mesher tetgen", 1, "--mesher tetgen", "TetGen");
 #endif
@@ -311,6 +351,8 @@ int main(int argc, char** argv) {
     check(r.code == 0, "candidates: exit code " + std::to_string(r.code) + " [" + r.err + "]");
     nlohmann::json j = stats(dir + "/c.json");
     check(j.contains("per_cell") && j["per_cell"].size() == 3, "per_cell: 3 cells");
+    check(j.contains("labels") && j["labels"].is_number_integer() && j["labels"] == 2,
+          "--until candidates: labels = the label count (2)");
     if (j.contains("per_cell") && j["per_cell"].size() == 3) {
       const auto& mid = j["per_cell"][1];
       check(mid["id"] == 1 && mid["labels"] == nlohmann::json({0, 1}), "middle cell labels");

@@ -41,6 +41,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,7 +62,10 @@ namespace detail {
 /// caller. The child restores the default handlers of `SIGABRT`, `SIGSEGV`, `SIGBUS`, `SIGFPE`
 /// and `SIGILL`, runs `work`, writes its bytes (or the message of an exception it threw) into a
 /// pipe and leaves with `_exit`; the caller reads the pipe until the child closes it or the
-/// time is up. POSIX only (`fork`, `pipe`, `poll`, `waitpid`).
+/// time is up. The child's stderr goes into a second pipe, not to the caller's stderr: when the
+/// child fails, the last line it wrote there (e.g. the text of a failed `assert`) ends the
+/// error message, so a failure is one message and nothing else reaches the terminal. POSIX only
+/// (`fork`, `pipe`, `poll`, `waitpid`).
 /// \param work a callable `void(std::vector<char>&)`; it runs in the child only
 /// \param timeout_s seconds the child may take (<= 0: no limit); then it is killed (`SIGKILL`)
 /// \param where the `where()` of the errors
@@ -70,17 +74,24 @@ namespace detail {
 ///         message); or if the pipe or the child cannot be created
 template <class Work>
 std::vector<char> run_in_child(const Work& work, double timeout_s, const std::string& where) {
-  int fd[2];
+  int fd[2], ef[2];
   if (::pipe(fd) != 0) throw NumericalError(where, "cannot create a pipe for the child process");
+  if (::pipe(ef) != 0) {
+    ::close(fd[0]);
+    ::close(fd[1]);
+    throw NumericalError(where, "cannot create a pipe for the child process");
+  }
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) {
-    ::close(fd[0]);
-    ::close(fd[1]);
+    for (int f : {fd[0], fd[1], ef[0], ef[1]}) ::close(f);
     throw NumericalError(where, "cannot start a child process (fork failed)");
   }
   if (pid == 0) {  // the child: never returns
     ::close(fd[0]);
+    ::close(ef[0]);
+    ::dup2(ef[1], 2);  // its stderr (assert messages) goes to the caller's error message
+    ::close(ef[1]);
     for (int s : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(s, SIG_DFL);
     std::vector<char> bytes;
     char status = 0;
@@ -109,11 +120,13 @@ std::vector<char> run_in_child(const Work& work, double timeout_s, const std::st
     ::_exit(0);
   }
   ::close(fd[1]);
+  ::close(ef[1]);
   std::vector<char> data;
+  std::string err;  // the child's stderr (the last 4 KiB)
   const auto start = std::chrono::steady_clock::now();
-  bool timed_out = false;
+  bool timed_out = false, data_open = true, err_open = true;
   std::vector<char> chunk(1 << 16);
-  for (;;) {
+  while (data_open || err_open) {
     int wait_ms = -1;
     if (timeout_s > 0) {
       const double left =
@@ -125,17 +138,35 @@ std::vector<char> run_in_child(const Work& work, double timeout_s, const std::st
       }
       wait_ms = int(std::min(left * 1000 + 1, 1e9));
     }
-    pollfd p{fd[0], POLLIN, 0};
-    const int r = ::poll(&p, 1, wait_ms);
+    pollfd p[2] = {{data_open ? fd[0] : -1, POLLIN, 0}, {err_open ? ef[0] : -1, POLLIN, 0}};
+    const int r = ::poll(p, 2, wait_ms);
     if (r < 0 && errno == EINTR) continue;
     if (r < 0) break;
     if (r == 0) continue;  // the deadline is checked above
-    const ssize_t n = ::read(fd[0], chunk.data(), chunk.size());
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;  // end of file: the child is done (or died)
-    data.insert(data.end(), chunk.begin(), chunk.begin() + n);
+    for (int i = 0; i < 2; ++i) {
+      if (p[i].fd < 0 || p[i].revents == 0) continue;
+      const ssize_t n = ::read(p[i].fd, chunk.data(), chunk.size());
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {  // end of file: the child is done (or died)
+        (i == 0 ? data_open : err_open) = false;
+        continue;
+      }
+      if (i == 0) {
+        data.insert(data.end(), chunk.begin(), chunk.begin() + n);
+      } else {
+        err.append(chunk.data(), std::size_t(n));
+        if (err.size() > 4096) err.erase(0, err.size() - 4096);
+      }
+    }
   }
   ::close(fd[0]);
+  ::close(ef[0]);
+  // the last non-empty line of the child's stderr, appended to its error messages
+  while (!err.empty() && (err.back() == '\n' || err.back() == '\r' || err.back() == ' '))
+    err.pop_back();
+  const std::size_t eol = err.find_last_of('\n');
+  const std::string said = eol == std::string::npos ? err : err.substr(eol + 1);
+  const std::string tail = said.empty() ? std::string() : "; it wrote: " + said;
   if (timed_out) ::kill(pid, SIGKILL);
   int st = 0;
   while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
@@ -152,12 +183,13 @@ std::vector<char> run_in_child(const Work& work, double timeout_s, const std::st
                        : sig == SIGSEGV ? "SIGSEGV"
                        : sig == SIGKILL ? "SIGKILL, e.g. out of memory"
                                         : "a signal";
-    throw NumericalError(
-        where, "the child process died by signal " + std::to_string(sig) + " (" + name + ")");
+    throw NumericalError(where, "the child process died by signal " + std::to_string(sig) + " (" +
+                                    name + ")" + tail);
   }
   if (!WIFEXITED(st) || WEXITSTATUS(st) != 0 || data.empty())
     throw NumericalError(where, "the child process failed (exit status " +
-                                    std::to_string(WIFEXITED(st) ? WEXITSTATUS(st) : -1) + ")");
+                                    std::to_string(WIFEXITED(st) ? WEXITSTATUS(st) : -1) + ")" +
+                                    tail);
   if (data[0] != 0)
     throw NumericalError(where,
                          "in the child process: " + std::string(data.begin() + 1, data.end()));
@@ -206,8 +238,9 @@ struct TetgenMesherParams : MesherResolutionParams<Scalar> {
   /// end of the edge are one point), and the segments reach them. TetGen 1.5.0 aborts on some
   /// such PLCs (the points are collinear with the edge only up to rounding; liver): with
   /// `isolate`, the mesher then meshes the PLC without them (the pieces end at the last curve
-  /// point inside the face farther than the margin from its boundary), without saying so;
-  /// without `isolate` an abort would kill the caller. Default true.
+  /// point inside the face farther than the margin from its boundary) and says so in the
+  /// mesh's `crossing_fallback` (planes, point count, TetGen's error); without `isolate` an
+  /// abort would kill the caller. Default true.
   bool embed_crossings = true;
   /// Curve points of one face closer than `merge_distance ·` box diagonal to each other are one
   /// PLC point (ringc has curve vertices 7e-7 of the diagonal apart, a feature far below any
@@ -251,12 +284,12 @@ struct TetgenMesherParams : MesherResolutionParams<Scalar> {
 /// in `sscoutsegment` on liver: the inserted points are collinear with the edge only up to
 /// rounding); in the child process (`isolate`) that failure makes the mesher fall back to the
 /// PLC without crossing points, whose pieces end at the last curve point inside the face (the
-/// published program's difference). The labels do not depend on it: plane vertices are
-/// labelled by point location (`label_section_mesh`). After TetGen, `separate_curves` makes
-/// the embedded curves a full subcomplex of each plane's triangulation (see there).
-/// TetGen 1.5 runs with the switches `pzQAq<radius_edge>` (+ `a<volume>` when `max_volume >
-/// 0`); tetrahedra get their cell from the region attribute, the plane triangles are the
-/// boundary triangles whose facet marker is a plane face, and a vertex lies on the walls of
+/// published program's difference), and records it in `SectionMesh::crossing_fallback`. The labels
+/// do not depend on it: plane vertices are labelled by point location (`label_section_mesh`). After
+/// TetGen, `separate_curves` makes the embedded curves a full subcomplex of each plane's
+/// triangulation (see there). TetGen 1.5 runs with the switches `pzQAq<radius_edge>` (+ `a<volume>`
+/// when `max_volume > 0`); tetrahedra get their cell from the region attribute, the plane triangles
+/// are the boundary triangles whose facet marker is a plane face, and a vertex lies on the walls of
 /// the facets of its boundary triangles (so Steiner points on facets and segments know their
 /// planes and get labelled like any plane vertex). Vertices that no tetrahedron uses are
 /// dropped.
@@ -292,22 +325,27 @@ class TetgenMesher {
     params.check();
     if (curve_resolution < 0)
       throw InvalidInput("loft::TetgenMesher", "curve_resolution must be >= 0");
+    CrossingFallback fb;
     if (params.embed_crossings && params.isolate) {
       try {
-        return mesh_plc(arr, refine_planes, curve_resolution, true);
-      } catch (const NumericalError&) {
-        // TetGen failed on the crossing points: the PLC without them (documented)
+        return mesh_plc(arr, refine_planes, curve_resolution, true, &fb);
+      } catch (const NumericalError& e) {
+        // TetGen failed on the crossing points: the PLC without them, reported in the mesh
+        fb.active = true;
+        fb.reason = e.what();
       }
     }
-    return mesh_plc(arr, refine_planes, curve_resolution,
-                    params.embed_crossings && !params.isolate);
+    auto m = mesh_plc(arr, refine_planes, curve_resolution,
+                      params.embed_crossings && !params.isolate, nullptr);
+    if (fb.active && fb.points > 0) m.crossing_fallback = std::move(fb);
+    return m;
   }
 
  private:
   // the mesh of one PLC: with the crossing points on the arrangement edges or without
   SectionMesh<Scalar> mesh_plc(const PlaneArrangement<Scalar>& arr,
                                const std::vector<int>& refine_planes, int curve_resolution,
-                               bool crossings) const {
+                               bool crossings, CrossingFallback* asked) const {
     const std::string where = "loft::TetgenMesher";
     if (arr.info() != Info::Success) throw LogicError(where, "the arrangement is not computed");
     const Vec3 lo = arr.box_lo(), hi = arr.box_hi(), ext = hi - lo;
@@ -358,6 +396,7 @@ class TetgenMesher {
       return int(pts.size()) - 1;
     };
     const Scalar merge = params.merge_distance * diag;
+    std::set<int> crossing_ids, crossing_planes;  // for `asked` (the fallback report)
     for (const auto& arc : arr.arcs()) {
       const Eigen::Index n = arc.points.rows();
       if (n < 2) continue;
@@ -369,6 +408,10 @@ class TetgenMesher {
         const ArcEnd* end = first ? &arc.start : last ? &arc.end : nullptr;
         if (end && end->on_boundary()) {
           if (crossings) ids[std::size_t(r)] = crossing_point(*end, x);
+          if (crossings && asked) {
+            crossing_ids.insert(ids[std::size_t(r)]);
+            crossing_planes.insert(arc.plane);
+          }
           continue;
         }
         if (boundary_distance(af, x) <= margin) continue;
@@ -415,6 +458,10 @@ class TetgenMesher {
       }
     }
 
+    if (asked) {  // filled before TetGen runs, so that a failure can report it
+      asked->planes.assign(crossing_planes.begin(), crossing_planes.end());
+      asked->points = int(crossing_ids.size());
+    }
     tetgenio in, out;
     in.firstnumber = 0;
     in.numberofpoints = int(pts.size());

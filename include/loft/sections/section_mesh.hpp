@@ -24,6 +24,18 @@
 
 namespace loft {
 
+/// What a mesher left out when it was asked to embed the points where the curves meet the
+/// arrangement edges (the crossing points of two planes' curves on their common line) and could
+/// not: `TetgenMesher` with `embed_crossings` falls back to the PLC without them when TetGen
+/// fails on it (TetGen 1.5.0 aborts on liver's). Inactive for the native mesher, whose curves
+/// are never mesh edges, and whenever the points were embedded or not asked for.
+struct CrossingFallback {
+  bool active = false;      ///< whether the crossing points were asked for and left out
+  std::vector<int> planes;  ///< the planes with curve pieces that reach an arrangement edge
+  int points = 0;           ///< the distinct crossing points (PLC points) that were left out
+  std::string reason;       ///< the error of the attempt with them (e.g. TetGen's abort)
+};
+
 /// A tetrahedral mesh of the arrangement's box that conforms to the planes: every plane inside
 /// the box is a union of mesh triangles (listed in `plane_triangles`), no tetrahedron crosses a
 /// plane, and each tetrahedron lies in one arrangement cell.
@@ -44,6 +56,8 @@ struct SectionMesh {
   /// Vertices on two or more planes whose planes gave different labels (they take the label of
   /// the lowest-numbered plane); set by `label_section_mesh`.
   int label_conflicts = 0;
+  /// Set by a mesher that could not embed the crossing points it was asked for (`TetgenMesher`).
+  CrossingFallback crossing_fallback;
 
   int num_vertices() const { return int(V.rows()); }  ///< `#V`
   int num_tets() const { return int(T.rows()); }      ///< `#T`
