@@ -10,6 +10,8 @@
 #include "loft/io/contour.hpp"
 #include "loft/sections.hpp"
 #ifdef LOFT_HAVE_TETGEN
+#include <sys/resource.h>
+
 #include "loft/adapters/tetgen_mesher.hpp"  // AGPL, only with loft::tetgen
 #endif
 
@@ -76,6 +78,14 @@ void mesh(benchmark::State& state, const char* name) {
 }
 
 #ifdef LOFT_HAVE_TETGEN
+// user + system CPU seconds of the terminated and waited-for child processes so far
+double children_cpu_s() {
+  rusage u{};
+  ::getrusage(RUSAGE_CHILDREN, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 // the TetGen mesher (Multitopo's setup), state.range(0) refinement rounds as above
 void mesh_tetgen(benchmark::State& state, const char* name) {
   const std::string file = shipped(name);
@@ -88,10 +98,13 @@ void mesh_tetgen(benchmark::State& state, const char* name) {
   arr.compute(in);
   const loft::TetgenMesher<double> mesher;
   loft::SectionMeshing<double> r;
+  // TetGen runs in a child process, whose CPU time the CPU column does not include
+  const double child0 = children_cpu_s();
   for (auto _ : state) {
     r = loft::mesh_and_check(arr, in, mesher, int(state.range(0)));
     benchmark::ClobberMemory();
   }
+  state.counters["child_cpu_s"] = (children_cpu_s() - child0) / double(state.iterations());
   state.counters["tets"] = r.mesh.num_tets();
   state.counters["vertices"] = r.mesh.num_vertices();
   state.counters["rounds"] = r.rounds;
