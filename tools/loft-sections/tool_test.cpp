@@ -293,7 +293,7 @@ int main(int argc, char** argv) {
     check(r.err.find("note:") == std::string::npos, "--mesher tetgen: no note [" + r.err + "]");
   }
 #ifdef LOFT_SECTIONS_SHARED_DIR
-  {  // liver: TetGen 1.5.0 aborts on its crossing points; the fallback is in STATS and a note
+  {  // liver: where TetGen 1.5.0 aborts on its crossing points, the fallback is in STATS and a note
     const std::string liver =
         std::string(LOFT_SECTIONS_SHARED_DIR) + "/data/anchor-xsec/Multitopo/data/liver.contour";
     if (!std::ifstream(liver)) {
@@ -303,18 +303,30 @@ int main(int argc, char** argv) {
                         "\"" + liver + "\" -o \"" + dir + "/tgl\" --mesher tetgen --stats \"" +
                             dir + "/tgl.json\"");
       check(r.code == 0, "liver tetgen: exit code " + std::to_string(r.code) + " [" + r.err + "]");
-      check(r.err.rfind("loft-sections: note: TetGen could not embed the ", 0) == 0 &&
-                r.err.find('\n') == r.err.size() - 1 && r.err.find("signal 6") != std::string::npos,
-            "liver tetgen: one note line naming the abort, got [" + r.err + "]");
       nlohmann::json j;
       try {
         j = nlohmann::json::parse(read_all(dir + "/tgl.json"));
       } catch (const std::exception& e) {
         check(false, std::string("tgl.json parses: ") + e.what());
       }
-      const auto& fb = j["mesher"]["crossing_fallback"];
-      check(fb["active"] == true && fb["points"].get<int>() > 0 && !fb["planes"].empty(),
-            "liver tetgen: crossing_fallback active with planes and points, got " + fb.dump());
+      // TetGen aborts on liver's crossing points in the Release -march=native build (not in
+      // every build: the arrangement's last bits decide); STATS and stderr agree either way
+      const nlohmann::json fb =
+          j.contains("mesher") && j["mesher"].is_object()
+              ? j["mesher"].value("crossing_fallback", nlohmann::json::object())
+              : nlohmann::json::object();
+      if (fb.value("active", false)) {
+        check(fb["points"].get<int>() > 0 && !fb["planes"].empty(),
+              "liver tetgen: crossing_fallback with planes and points, got " + fb.dump());
+        check(r.err.rfind("loft-sections: note: TetGen could not embed the ", 0) == 0 &&
+                  r.err.find('\n') == r.err.size() - 1 &&
+                  r.err.find("signal 6") != std::string::npos,
+              "liver tetgen: one note line naming the abort, got [" + r.err + "]");
+      } else {
+        std::printf("note: TetGen embedded liver's crossing points in this build\n");
+        check(fb.contains("active") && fb["points"] == 0 && r.err.empty(),
+              "liver tetgen: no fallback, no note, got " + fb.dump() + " [" + r.err + "]");
+      }
       check(j["labels"] == 6 && j["num_labels"] == 6, "liver: labels = num_labels = 6");
     }
   }
