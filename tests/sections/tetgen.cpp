@@ -302,9 +302,11 @@ TEST_CASE("TetgenMesher: shipped liver passes the per-plane check", "[sections][
   // curve pieces near the plane-plane lines (TetGen 1.5.0 aborts on liver's crossing points,
   // so they are not embedded) and the chords split by separate_curves
   CHECK(std::abs(r.mesh.num_tets() - 69819) < 69819 / 5);
-  // the fallback is reported: the planes whose arcs reach an arrangement edge (recomputed
-  // here from the arcs), at least one crossing point and at most one per such arc end, and
-  // TetGen's abort (signal 6) as the reason
+  // the fallback is reported exactly when it happened: TetGen 1.5.0 aborts on liver's crossing
+  // points in the Release -march=native build (the arrangement's last bits decide; the -O1
+  // sanitizer build embeds them). Reported: the planes whose arcs reach an arrangement edge
+  // (recomputed here from the arcs), at least one crossing point and at most one per such arc
+  // end, and TetGen's abort (signal 6) as the reason; not reported: every arc end is embedded
   std::vector<int> planes;
   int ends = 0;
   for (const auto& arc : s.arr.arcs())
@@ -317,11 +319,20 @@ TEST_CASE("TetgenMesher: shipped liver passes the per-plane check", "[sections][
   planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
   const auto& fb = r.mesh.crossing_fallback;
   INFO("reason: " << fb.reason);
-  CHECK(fb.active);
-  CHECK(fb.planes == planes);
-  CHECK(fb.points > 0);
-  CHECK(fb.points <= ends);
-  CHECK(fb.reason.find("signal 6") != std::string::npos);
+  const double margin = 1e-3 * (s.arr.box_hi() - s.arr.box_lo()).norm();
+  const int embedded = ends_embedded(s.arr, r.mesh, margin);
+  if (fb.active) {
+    CHECK(fb.planes == planes);
+    CHECK(fb.points > 0);
+    CHECK(fb.points <= ends);
+    CHECK(fb.reason.find("signal 6") != std::string::npos);
+    CHECK(embedded < ends);
+  } else {
+    WARN("TetGen embedded liver's crossing points in this build: no fallback to report");
+    CHECK(fb.planes.empty());
+    CHECK(fb.points == 0);
+    CHECK(embedded == ends);
+  }
 }
 
 // TetGen 1.5.0 aborted (a failed assert in fillregion) on ringc's PLC without the crossing
