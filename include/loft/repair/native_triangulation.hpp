@@ -926,9 +926,22 @@ struct NativeTriangulator {
       if ((x[0] == pa[0] && x[1] == pa[1]) || (x[0] == pb[0] && x[1] == pb[1])) return false;
       // split the edge in place when the four new triangles are valid (x lies on a-b up to
       // rounding); otherwise insert x as a free point and recover the two halves
-      const bool in_place =
-          m.orient_p(w, a, x.data()) > 0 && m.orient2d_x(w, x, b) > 0 &&
-          (z < 0 || (m.orient_p(z, b, x.data()) > 0 && m.orient2d_x(z, x, a) > 0));
+      auto w_side = [&] { return m.orient_p(w, a, x.data()) > 0 && m.orient2d_x(w, x, b) > 0; };
+      auto z_side = [&] {
+        return z < 0 || (m.orient_p(z, b, x.data()) > 0 && m.orient2d_x(z, x, a) > 0);
+      };
+      // when the triangle on one side is a sliver (a vertex within rounding of a-b, e.g. a line
+      // sampled along the domain boundary), the rounded x can fall outside it: move x towards
+      // the other side, one ulp at a time, until both pairs of new triangles are valid
+      for (int k = 0; k < 64; ++k) {
+        const bool ws = w_side(), zs = z_side();
+        if (ws == zs) break;
+        const double nx0 = ws ? -(pb[1] - pa[1]) : pb[1] - pa[1];  // towards the valid side
+        const double ny0 = ws ? pb[0] - pa[0] : -(pb[0] - pa[0]);
+        x[0] = std::nextafter(x[0], nx0 > 0 ? HUGE_VAL : (nx0 < 0 ? -HUGE_VAL : x[0]));
+        x[1] = std::nextafter(x[1], ny0 > 0 ? HUGE_VAL : (ny0 < 0 ? -HUGE_VAL : x[1]));
+      }
+      const bool in_place = w_side() && z_side();
       if (in_place) {
         std::vector<std::pair<int, int>> stack;
         const int id = int(m.P.size());
