@@ -336,3 +336,206 @@ TEST_CASE("native triangulation: nearly collinear and overlapping chains",
     CHECK(T.vertices.rows() < 20000);
   }
 }
+
+// A chain of segments along a hull edge, its points rounded to doubles (so within an ulp inside
+// or outside the edge), as a plane frame puts an intersection line that runs along the domain
+// boundary (Bermano, newliver): the triangles between the chain and the hull edge are slivers,
+// and the rounded midpoint of a chain subsegment falls outside them. Before the fix such
+// subsegments were never split and the area bound was missed by up to 375× on Bermano (here:
+// in every one of 40 trials).
+TEST_CASE("native triangulation: a chain of segments along a hull edge",
+          "[repair][triangulation]") {
+  for (unsigned trial = 1; trial <= 8; ++trial) {
+    std::mt19937 rng(trial);
+    std::uniform_real_distribution<double> u(0, 1);
+    const double th = 0.3 + 1.2 * u(rng), len = 60 + 40 * u(rng);
+    const double dx = len * std::cos(th), dy = len * std::sin(th);
+    const double nx = -50 * std::sin(th), ny = 50 * std::cos(th);
+    std::vector<std::array<double, 2>> pts = {
+        {0.1, 0.3}, {0.1 + dx, 0.3 + dy}, {0.1 + dx + nx, 0.3 + dy + ny}, {0.1 + nx, 0.3 + ny}};
+    std::vector<double> ts;
+    for (int k = 0; k < 4; ++k) ts.push_back(u(rng));
+    std::sort(ts.begin(), ts.end());
+    std::vector<std::array<int, 2>> segs;
+    int prev = 0;
+    for (double t : ts) {
+      pts.push_back({0.1 + t * dx, 0.3 + t * dy});
+      segs.push_back({prev, int(pts.size()) - 1});
+      prev = int(pts.size()) - 1;
+    }
+    segs.push_back({prev, 1});
+    loft_test::TriPts P(Eigen::Index(pts.size()), 2);
+    for (std::size_t i = 0; i < pts.size(); ++i) P.row(Eigen::Index(i)) << pts[i][0], pts[i][1];
+    loft_test::TriSegs S(Eigen::Index(segs.size()), 2);
+    for (std::size_t i = 0; i < segs.size(); ++i) S.row(Eigen::Index(i)) << segs[i][0], segs[i][1];
+    for (double shape : {0.0, 0.125}) {
+      INFO("trial " << trial << " shape " << shape);
+      const loft_test::TriOut T = loft::NativeTriangulator{shape}(P, S, 2.0);
+      const loft_test::TriCheck r = loft_test::tri_check(P, S, T);
+      CHECK(r.not_ccw == 0);
+      CHECK(r.repeated_edges == 0);
+      CHECK(r.segments_missing == 0);
+      CHECK(r.bad_map == 0);
+      CHECK(r.area == Approx(r.hull).epsilon(1e-12));
+      CHECK(loft_test::tri_quality(T).second <= 2.0);
+      // constrained Delaunay except between the points of the chain, which are collinear up
+      // to rounding: the triangles there have area ~1e-14 and the triangulator does not flip
+      // a split point's two halves into one (see tri_check); every other edge is checked
+      std::map<std::pair<int, int>, int> apex;
+      for (Eigen::Index t = 0; t < T.triangles.rows(); ++t)
+        for (int k = 0; k < 3; ++k)
+          apex[{T.triangles(t, k), T.triangles(t, (k + 1) % 3)}] = T.triangles(t, (k + 2) % 3);
+      std::set<std::pair<int, int>> con;
+      for (Eigen::Index c = 0; c < T.constrained_edges.rows(); ++c)
+        con.insert({std::min(T.constrained_edges(c, 0), T.constrained_edges(c, 1)),
+                    std::max(T.constrained_edges(c, 0), T.constrained_edges(c, 1))});
+      auto tri_area = [&](int a, int b, int c) {
+        const auto pa = loft_test::tri_pt(T, a), pb = loft_test::tri_pt(T, b),
+                   pc = loft_test::tri_pt(T, c);
+        return 0.5 *
+               std::abs((pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]));
+      };
+      int not_delaunay = 0, slivers = 0;
+      for (const auto& [e, w] : apex) {
+        const auto it = apex.find({e.second, e.first});
+        if (it == apex.end() || e.first > e.second || con.count(e)) continue;
+        const auto a = loft_test::tri_pt(T, e.first), b = loft_test::tri_pt(T, e.second),
+                   c = loft_test::tri_pt(T, w), d = loft_test::tri_pt(T, it->second);
+        if (loft::incircle(a.data(), b.data(), c.data(), d.data()) <= 0) continue;
+        if (tri_area(e.first, e.second, w) < 1e-9 && tri_area(e.second, e.first, it->second) < 1e-9)
+          ++slivers;
+        else
+          ++not_delaunay;
+      }
+      CHECK(not_delaunay == 0);
+      CHECK(slivers <= 8);
+    }
+  }
+}
+
+// Brute force with segments: on small random PSLGs (non-crossing segments, no refinement) the
+// triangles are exactly the triples that contain no other point, whose edges cross no segment,
+// and whose circumcircle contains no point visible from the triangle's interior (the definition
+// of the constrained Delaunay triangulation, unique for points in general position).
+// Visibility is tested from sample points of the interior (the centroid and points near the
+// corners and the edge midpoints), so the brute force does not share the triangulator's flips.
+TEST_CASE("native triangulation: brute-force constrained Delaunay on small inputs",
+          "[repair][triangulation]") {
+  using Pt = std::array<double, 2>;
+  auto o2 = [](const Pt& a, const Pt& b, const Pt& c) {
+    return loft::orient2d(a.data(), b.data(), c.data());
+  };
+  // the closed segments p-q and r-s meet (touch or cross)
+  auto meet = [&](const Pt& p, const Pt& q, const Pt& r, const Pt& s) {
+    const int d1 = o2(p, q, r), d2 = o2(p, q, s), d3 = o2(r, s, p), d4 = o2(r, s, q);
+    if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+    auto on = [&](const Pt& a, const Pt& b, const Pt& c) {  // c on the closed segment a-b
+      return o2(a, b, c) == 0 && std::min(a[0], b[0]) <= c[0] && c[0] <= std::max(a[0], b[0]) &&
+             std::min(a[1], b[1]) <= c[1] && c[1] <= std::max(a[1], b[1]);
+    };
+    return on(p, q, r) || on(p, q, s) || on(r, s, p) || on(r, s, q);
+  };
+  int compared = 0;
+  for (unsigned seed = 1; seed <= 24; ++seed) {
+    const int n = 6 + int(seed % 7);
+    const loft_test::TriPts P = loft_test::tri_random_points(n, seed * 13 + 5);
+    std::vector<Pt> p(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) p[std::size_t(i)] = {P(i, 0), P(i, 1)};
+    // random segments that meet no accepted one except at a shared end point
+    std::mt19937 rng(seed);
+    std::vector<std::array<int, 2>> seg;
+    for (int tries = 0; tries < 3 * n; ++tries) {
+      const int a = int(rng() % unsigned(n)), b = int(rng() % unsigned(n));
+      if (a == b) continue;
+      bool ok = true;
+      for (int c = 0; c < n && ok; ++c)  // no point on the segment
+        if (c != a && c != b &&
+            meet(p[std::size_t(a)], p[std::size_t(b)], p[std::size_t(c)], p[std::size_t(c)]))
+          ok = false;
+      for (const auto& s : seg) {
+        if (!ok) break;
+        const int shared = (s[0] == a || s[0] == b) + (s[1] == a || s[1] == b);
+        if (shared == 2) ok = false;
+        if (shared == 0 &&
+            meet(p[std::size_t(a)], p[std::size_t(b)], p[std::size_t(s[0])], p[std::size_t(s[1])]))
+          ok = false;
+      }
+      if (ok) seg.push_back({a, b});
+    }
+    loft_test::TriSegs S(Eigen::Index(seg.size()), 2);
+    for (std::size_t s = 0; s < seg.size(); ++s) S.row(Eigen::Index(s)) << seg[s][0], seg[s][1];
+    auto is_seg = [&](int a, int b) {
+      for (const auto& s : seg)
+        if ((s[0] == a && s[1] == b) || (s[0] == b && s[1] == a)) return true;
+      return false;
+    };
+    // segment x-d crosses a segment properly (the sample x is interior, d a vertex)
+    auto blocked = [&](const Pt& x, int d) {
+      for (const auto& s : seg) {
+        if (s[0] == d || s[1] == d) continue;
+        const Pt &r = p[std::size_t(s[0])], &q = p[std::size_t(s[1])];
+        if (meet(x, p[std::size_t(d)], r, q)) return true;
+      }
+      return false;
+    };
+    std::set<std::array<int, 3>> brute, got;
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b)
+        for (int c = b + 1; c < n; ++c) {
+          int v[3] = {a, b, c};
+          const int o = o2(p[std::size_t(a)], p[std::size_t(b)], p[std::size_t(c)]);
+          if (o == 0) continue;
+          if (o < 0) std::swap(v[1], v[2]);
+          const Pt &A = p[std::size_t(v[0])], &B = p[std::size_t(v[1])], &C = p[std::size_t(v[2])];
+          bool ok = true;
+          for (int d = 0; d < n && ok; ++d) {  // no point inside or on the boundary
+            if (d == a || d == b || d == c) continue;
+            const Pt& D = p[std::size_t(d)];
+            ok = !(o2(A, B, D) >= 0 && o2(B, C, D) >= 0 && o2(C, A, D) >= 0);
+          }
+          for (int k = 0; k < 3 && ok; ++k) {  // no edge crosses a segment
+            const int e0 = v[k], e1 = v[(k + 1) % 3];
+            if (is_seg(e0, e1)) continue;
+            for (const auto& s : seg) {
+              if (s[0] == e0 || s[0] == e1 || s[1] == e0 || s[1] == e1) continue;
+              if (meet(p[std::size_t(e0)], p[std::size_t(e1)], p[std::size_t(s[0])],
+                       p[std::size_t(s[1])]))
+                ok = false;
+            }
+          }
+          std::vector<Pt> samples = {{(A[0] + B[0] + C[0]) / 3, (A[1] + B[1] + C[1]) / 3}};
+          const Pt* corner[3] = {&A, &B, &C};
+          for (int k = 0; k < 3; ++k) {
+            const Pt &X = *corner[k], &Y = *corner[(k + 1) % 3], &Z = *corner[(k + 2) % 3];
+            samples.push_back(
+                {0.98 * X[0] + 0.01 * (Y[0] + Z[0]), 0.98 * X[1] + 0.01 * (Y[1] + Z[1])});
+            samples.push_back(
+                {0.49 * (X[0] + Y[0]) + 0.02 * Z[0], 0.49 * (X[1] + Y[1]) + 0.02 * Z[1]});
+          }
+          for (int d = 0; d < n && ok; ++d) {  // no visible point inside the circumcircle
+            if (d == a || d == b || d == c) continue;
+            if (loft::incircle(A.data(), B.data(), C.data(), p[std::size_t(d)].data()) <= 0)
+              continue;
+            for (const Pt& x : samples)
+              if (!blocked(x, d)) ok = false;
+          }
+          if (ok) brute.insert({a, b, c});
+        }
+    const loft_test::TriOut T = loft::NativeTriangulator{0.0}(P, S, 0.0);
+    loft_test::tri_require_valid(P, S, T);
+    REQUIRE(T.vertices.rows() == n);  // no Steiner points
+    std::vector<int> input_of(std::size_t(n), -1);
+    for (int i = 0; i < n; ++i) input_of[std::size_t(T.input_vertex[std::size_t(i)])] = i;
+    for (Eigen::Index t = 0; t < T.triangles.rows(); ++t) {
+      std::array<int, 3> k = {input_of[std::size_t(T.triangles(t, 0))],
+                              input_of[std::size_t(T.triangles(t, 1))],
+                              input_of[std::size_t(T.triangles(t, 2))]};
+      std::sort(k.begin(), k.end());
+      got.insert(k);
+    }
+    INFO("seed " << seed << ", " << seg.size() << " segments");
+    CHECK(got == brute);
+    compared += seg.empty() ? 0 : 1;
+  }
+  CHECK(compared >= 20);  // the inputs do have segments
+}
