@@ -96,11 +96,12 @@ TEST_CASE("cgal cross-check: Bermano and newliver repairs", "[repair][cgal][data
     // energies within a few percent
     WARN(name << ": energy native " << nat.stats.energy_final << ", CGAL " << cg.stats.energy_final
               << "; vertices " << nat.stats.vertices << " / " << cg.stats.vertices);
-    // measured with loft-repair (2026-12-17, published parameters): Bermano energy -1.1 %, mean
-    // displacement -0.2 %; newliver energy -7.2 % (the native run ends lower), mean displacement
-    // +3.9 % (plane 3: 0.111 against 0.099, the other planes equal). newliver's greedy ends in a
-    // different single-flip local minimum on a different mesh (docs/repair.md, "Native
-    // triangulator"), hence the wider bound there; the native energy must not be higher.
+    // measured with loft-repair (2026-12-18, published parameters, after the native meshes met
+    // the area bound on every plane): Bermano energy -1.1 %; newliver plain energy -7.5 % (the
+    // native run ends lower). newliver's greedy ends in a single-flip local minimum that moves
+    // with the mesh (its energy varies as much between resolutions of one triangulator;
+    // docs/repair.md, "Native against CGAL", five resolutions), hence the wider bound there;
+    // the native energy must not be higher.
     const bool bermano = std::string(name) == "Bermano";
     const double tol = bermano ? 0.03 : 0.10;
     CHECK(std::abs(nat.stats.energy_final - cg.stats.energy_final) <=
