@@ -97,11 +97,11 @@ TEST_CASE("cgal cross-check: Bermano and newliver repairs", "[repair][cgal][data
     WARN(name << ": energy native " << nat.stats.energy_final << ", CGAL " << cg.stats.energy_final
               << "; vertices " << nat.stats.vertices << " / " << cg.stats.vertices);
     // measured with loft-repair (2026-12-18, published parameters, after the native meshes met
-    // the area bound on every plane): Bermano energy -1.1 %; newliver plain energy -7.5 % (the
-    // native run ends lower). newliver's greedy ends in a single-flip local minimum that moves
-    // with the mesh (its energy varies as much between resolutions of one triangulator;
-    // docs/repair.md, "Native against CGAL", five resolutions), hence the wider bound there;
-    // the native energy must not be higher.
+    // the area bound on every plane): Bermano energy -1.1 %, mean displacement -0.3 %; newliver
+    // energy -7.5 % (the native run ends lower), mean displacement +5.6 %. newliver's greedy ends
+    // in a single-flip local minimum that moves with the mesh (its energy varies as much between
+    // resolutions of one triangulator; docs/repair.md, "Native against CGAL", five resolutions),
+    // hence the wider bound there; the native energy must not be higher.
     const bool bermano = std::string(name) == "Bermano";
     const double tol = bermano ? 0.03 : 0.10;
     CHECK(std::abs(nat.stats.energy_final - cg.stats.energy_final) <=
