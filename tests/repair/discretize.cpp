@@ -120,6 +120,18 @@ TEST_CASE("discretize: shipped data", "[repair][discretize][data]") {
     loft::SimplexMesh<double, 2, 2> sm(m.vertices, m.triangles);
     CHECK_NOTHROW(
         loft::flood_labels(sm, m.curve_edges, m.curve_labels, "plane " + std::to_string(a)));
+    // the area bound holds on every plane (before 9083212 the native triangulator missed it by
+    // up to 375x where an intersection line runs along the domain boundary)
+    double largest = 0;
+    for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
+      const Eigen::Vector2d a0 = m.vertices.row(m.triangles(t, 0)),
+                            a1 = m.vertices.row(m.triangles(t, 1)),
+                            a2 = m.vertices.row(m.triangles(t, 2));
+      largest =
+          std::max(largest, ((a1 - a0).x() * (a2 - a0).y() - (a1 - a0).y() * (a2 - a0).x()) / 2);
+    }
+    INFO("plane " << a);
+    CHECK(largest <= p.max_area * 1.0001);
   }
   WARN("Bermano: " << nv << " vertices, " << d.points.rows() << " shared, " << d.lines.size()
                    << " lines, " << d.unshared_line_points << " unshared");
