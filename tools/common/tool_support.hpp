@@ -2,9 +2,11 @@
 //
 // - `parse_command_line`: CLI11 parsing with one-line errors and exit code 2; `--help` and
 //   `--version` (added by `add_version_flag`) print to stdout and exit 0.
-// - `report_error`: a caught exception as one line on stderr; a `loft::InvalidInput` about a
-//   parameter field that the tool maps to a flag is reported with the flag's name and exit code
-//   2, every other error with exit code 1.
+// - `check_flags`: the tool's checks of its flag values, run after parsing and before any input
+//   is read; a `loft::InvalidInput` they throw is one line naming the **flag** (the Params field
+//   in `where()` mapped to it by `map_field`, or a `where()` that is a flag already) and exit 2.
+// - `report_error`: an exception of the run (bad input file, numerical failure, ...) as one
+//   line on stderr and exit code 1.
 // - `Progress`: a progress callback that draws on stderr only when stderr is a terminal.
 // - JSON helpers: `json_number` (NaN/Inf -> null) and `write_json` (throws loft::IoError).
 //
@@ -21,6 +23,7 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -32,7 +35,8 @@
 
 namespace loft_tool {
 
-/// Exit codes shared by every tool.
+/// Exit codes shared by every tool (docs/concepts.md §10). Codes from 3 up are the tool's own
+/// "ran, but the result misses a promise" (loft-repair 3, loft-sections 3 and 4).
 enum ExitCode : int {
   kSuccess = 0,  ///< done
   kError = 1,    ///< a loft::Error (bad input file, numerical failure, ...) or another exception
@@ -99,6 +103,13 @@ class Tool {
   /// `"loft::VipssParams::lambda"`) is about the value of command-line flag `flag` (`"--lambda"`).
   void map_field(const std::string& field, const std::string& flag) { m_flags[field] = flag; }
 
+  /// The flag that `where` (of a `loft::InvalidInput`) is about: the flag mapped to the field
+  /// `where` by `map_field`, else `where` itself (tools throw with the flag as `where()`).
+  std::string flag_of(const std::string& where) const {
+    const auto it = m_flags.find(where);
+    return it != m_flags.end() ? it->second : where;
+  }
+
   /// Adds `--version`, which prints `"<name> <loft version>"` on stdout and exits 0.
   void add_version_flag(CLI::App& app) const {
     app.set_version_flag("--version", m_name + " " + loft::version_string(),
@@ -126,21 +137,35 @@ class Tool {
     std::fprintf(stderr, "%s: %s (see --help)\n", m_name.c_str(), message.c_str());
   }
 
-  /// Reports a caught exception on one line of stderr and returns the exit code: `kUsage` with
-  /// the flag's name when `e` is a `loft::InvalidInput` about a mapped field, else `kError`
-  /// with `what()`. `progress` (may be null) ends an open progress line first.
+  /// Runs `checks`, the tool's checks of its flag values (the `check()` of the Params it fills
+  /// from flags, and its own), after parsing and before any input is read. Returns -1 when they
+  /// pass; on a `loft::InvalidInput` it prints one line naming the flag,
+  /// `"<name>: <flag>: <message> (see --help)"`, and returns `kUsage`. Other exceptions (for
+  /// example a `loft::IoError` of a file a flag names) pass through to the tool's handler.
+  int check_flags(const std::function<void()>& checks) const {
+    try {
+      checks();
+    } catch (const loft::InvalidInput& e) {
+      usage_error(flag_of(e.where()) + ": " + e.message());
+      return kUsage;
+    }
+    return -1;
+  }
+
+  /// Reports an exception of the run on one line of stderr, `"<name>: <what()>"`, and returns
+  /// `kError`. `progress` (may be null) ends an open progress line first. Flag values are
+  /// checked before the run (`check_flags`), so an error here is about the data, even when a
+  /// `loft::InvalidInput` names a parameter (for example a step derived from the input's size).
   int report_error(const std::exception& e, Progress* progress = nullptr) const {
     if (progress) progress->break_line();
-    if (const auto* bad = dynamic_cast<const loft::InvalidInput*>(&e)) {
-      const auto it = m_flags.find(bad->where());
-      if (it != m_flags.end()) {
-        std::fprintf(stderr, "%s: %s: %s (see --help)\n", m_name.c_str(), it->second.c_str(),
-                     bad->message().c_str());
-        return kUsage;
-      }
-    }
     std::fprintf(stderr, "%s: %s\n", m_name.c_str(), e.what());
     return kError;
+  }
+
+  /// Prints `"<name>: warning: <message>"` on stderr (after ending an open progress line).
+  void warning(const std::string& message, Progress* progress = nullptr) const {
+    if (progress) progress->break_line();
+    std::fprintf(stderr, "%s: warning: %s\n", m_name.c_str(), message.c_str());
   }
 
  private:

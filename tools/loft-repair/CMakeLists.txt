@@ -8,6 +8,8 @@ if(NOT CLI11_FOUND OR NOT nlohmann_json_FOUND)
   return()
 endif()
 add_executable(loft-repair main.cpp)
+# tools/common/tool_support.hpp: the command-line conventions shared by every tool.
+target_include_directories(loft-repair PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(loft-repair PRIVATE loft::loft loft_dev_flags CLI11::CLI11
                                           nlohmann_json::nlohmann_json)
 if(TARGET loft::cgal)
@@ -18,17 +20,18 @@ endif()
 if(LOFT_BUILD_TESTS)
   # Exit codes, one-line errors and STATS.json fields on a synthetic network (tool_test.cpp).
   add_executable(loft-repair-tool-test tool_test.cpp)
+  target_include_directories(loft-repair-tool-test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
   target_link_libraries(loft-repair-tool-test PRIVATE loft::loft loft_dev_flags
                                                       nlohmann_json::nlohmann_json)
   add_test(NAME tools.loft_repair
            COMMAND loft-repair-tool-test $<TARGET_FILE:loft-repair>
                    ${CMAKE_CURRENT_BINARY_DIR}/tool_test)
   set_tests_properties(tools.loft_repair PROPERTIES TIMEOUT 600)
-  # Every shipped network in ../shared with only -i and -o: consistent, exact on the lines, within
+  # Every shipped network in LOFT_SHARED_DIR with only INPUT and -o: consistent, exact on the lines, within
   # 10x of the published-parameter run (issue 14). Skipped under LOFT_SANITIZER_BUILD; warns and
   # passes when the data are absent.
   add_test(NAME tools.loft_repair_shipped
            COMMAND loft-repair-tool-test $<TARGET_FILE:loft-repair>
-                   ${CMAKE_CURRENT_BINARY_DIR}/tool_test_shipped ${PROJECT_SOURCE_DIR}/../shared)
+                   ${CMAKE_CURRENT_BINARY_DIR}/tool_test_shipped ${LOFT_SHARED_DIR})
   set_tests_properties(tools.loft_repair_shipped PROPERTIES TIMEOUT 600)
 endif()

@@ -1,17 +1,20 @@
 // loft-repair: repairs an inconsistent curve network on non-parallel planes (dissertation ch. 3).
+//
+// loft-repair INPUT -o OUTPUT [flags] (`-i INPUT` is an alias). Exit codes: 0 consistent, 1 bad
+// input or a failed run, 2 a bad command line (one line naming the flag), 3 inconsistent
+// vertices left. Progress is drawn on stderr only when it is a terminal (docs/concepts.md §10).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #ifdef LOFT_REPAIR_WITH_CGAL
 #include "loft/adapters/cgal_triangulation.hpp"
 #endif
+#include "common/tool_support.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
 #include "loft/repair/native_triangulation.hpp"
@@ -20,8 +23,6 @@
 #include "loft/repair/topology_sites.hpp"
 
 namespace {
-bool line_open = false;
-
 // The triangulator chosen by --triangulator, dispatched at run time so that the pipeline is
 // instantiated once per QP backend: loft's own (default, MIT) or, in a build with CGAL, the
 // CGAL adapter (GPL-3) as a cross-check.
@@ -36,7 +37,7 @@ struct ToolTriangulator {
 #endif
     return loft::NativeTriangulator{shape_bound}(p, s, max_area);
   }
-};  // a progress line without its newline is on stderr
+};
 
 // per label, the hole counts of its components (sorted)
 nlohmann::json topology_json(const loft::LabelTopology& t) {
@@ -140,10 +141,22 @@ nlohmann::json sites_json(const Repair& repair, const loft::RepairParams<double>
   return j;
 }
 
+// What the command line asks of a run besides the parameters.
+struct RunOptions {
+  std::string out, obj, stats;  // -o, --obj, --stats
+  std::string backend;          // --qp
+  bool keep_topology = true;    // not --allow-topology-changes
+  bool site_analysis = false;   // --site-analysis (into STATS.json)
+};
+
 template <class Backend>
 int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>& params,
-        const std::string& out, const std::string& obj, const std::string& stats_file,
-        const std::string& backend_name, const ToolTriangulator& triangulator, bool keep_topology) {
+        const RunOptions& ro, const ToolTriangulator& triangulator, const loft_tool::Tool& tool,
+        loft_tool::Progress& progress) {
+  const std::string& out = ro.out;
+  const std::string& obj = ro.obj;
+  const std::string& stats_file = ro.stats;
+  const bool keep_topology = ro.keep_topology;
   loft::CurveNetworkRepair<double, ToolTriangulator, Backend> repair(triangulator);
   repair.compute(net, params);
   const double energy_plain = repair.stats().energy_final;
@@ -159,14 +172,14 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
   const auto& s = repair.stats();
   loft::write_contour(out, repair.result());
   if (!obj.empty()) loft::write_contour_obj(obj, repair.result());
+  progress.break_line();
   if (!stats_file.empty()) {
-    // The report and the site analysis are optional: if either fails, the repaired network is
-    // already written, so the run keeps the repair's exit code; the failure is one warning line
-    // on stderr and a `report_error` / `topology_sites_error` field in STATS.json.
-    auto warn = [](const char* what, const std::exception& e) {
-      std::fprintf(stderr, "%sloft-repair: warning: %s failed, the repair is written: %s\n",
-                   line_open ? "\n" : "", what, e.what());
-      line_open = false;
+    // The report and the site analysis (--site-analysis) are optional: if either fails, the
+    // repaired network is already written, so the run keeps the repair's exit code; the failure
+    // is one warning line on stderr and a `report_error` / `topology_sites_error` field in
+    // STATS.json.
+    auto warn = [&](const char* what, const std::exception& e) {
+      tool.warning(std::string(what) + " failed, the repair is written: " + e.what(), &progress);
     };
     nlohmann::json j;
     j["planes"] = s.planes;
@@ -185,7 +198,7 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
     j["line_crossings"] = s.line_crossings;
     j["line_edges_skipped"] = s.line_edges_skipped;
     j["boundary_labels_kept"] = s.boundary_labels_kept;
-    j["qp_backend"] = backend_name;
+    j["qp_backend"] = ro.backend;
     j["triangulator"] = triangulator.cgal ? "cgal" : "native";
     j["diagonal"] = loft::curve_network_diagonal(net);
     j["step"] = params.step;
@@ -219,11 +232,9 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
         // the topology of some planes is unknown: the rest of the report stands
         j["report_partial"] = "topology unknown on " + std::to_string(report.topology_unknown) +
                               " plane(s): " + partial;
-        std::fprintf(stderr,
-                     "%sloft-repair: warning: the report (--stats planes_report) is partial, the "
-                     "repair is written: %s\n",
-                     line_open ? "\n" : "", j["report_partial"].get<std::string>().c_str());
-        line_open = false;
+        tool.warning("the report (--stats planes_report) is partial, the repair is written: " +
+                         j["report_partial"].get<std::string>(),
+                     &progress);
       }
     } catch (const std::exception& e) {
       warn("the report (--stats planes_report)", e);
@@ -238,31 +249,47 @@ int run(const loft::CurveNetwork<double>& net, const loft::RepairParams<double>&
                             {"fixed_labels", kept.fixed.size()},
                             {"changed", pairs_json(kept.changed)},
                             {"unforced", pairs_json(kept.unforced)}};
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      j["topology_sites"] = sites_json<Backend>(repair, params);
-    } catch (const std::exception& e) {
-      warn("the topology site analysis (--stats topology_sites)", e);
-      j["topology_sites_error"] = e.what();
+    j["timings_s"] = {{"preprocess", s.time_preprocess},
+                      {"initial", s.time_initial},
+                      {"update", s.time_update},
+                      {"output", s.time_output},
+                      {"total", s.time_total},
+                      {"keep_topology", time_keep},
+                      {"report", time_report}};
+    if (ro.site_analysis) {  // only on request: it re-solves the repair per site
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        j["topology_sites"] = sites_json<Backend>(repair, params);
+      } catch (const std::exception& e) {
+        warn("the topology site analysis (--site-analysis topology_sites)", e);
+        j["topology_sites_error"] = e.what();
+      }
+      j["timings_s"]["sites"] =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
-    const double time_sites =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    j["timings_s"] = {{"preprocess", s.time_preprocess}, {"initial", s.time_initial},
-                      {"update", s.time_update},         {"output", s.time_output},
-                      {"total", s.time_total},           {"keep_topology", time_keep},
-                      {"report", time_report},           {"sites", time_sites}};
-    std::ofstream f(stats_file);
-    if (!f) throw loft::IoError(stats_file, 0, "cannot open the file for writing");
-    f << j.dump(2) << "\n";
+    loft_tool::write_json(stats_file, j);
   }
   return s.inconsistent_after == 0 ? 0 : 3;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
+  const loft_tool::Tool tool = [] {
+    loft_tool::Tool t("loft-repair");
+    t.map_field("loft::RepairParams::lambda", "--lambda");
+    t.map_field("loft::RepairParams::step", "--step");
+    t.map_field("loft::RepairParams::max_area", "--max-area");
+    t.map_field("loft::RepairParams::eta", "--eta");
+    t.map_field("loft::RepairParams::max_iterations", "--max-iter");
+    t.map_field("loft::RelativeSizes::step", "--step-fraction");
+    t.map_field("loft::RelativeSizes::max_area", "--area-fraction");
+    return t;
+  }();
   CLI::App app{
       "loft-repair: make curve networks on non-parallel planes consistent (Huang 2019, ch. 3)"};
-  std::string in, out, obj, stats, qp = "active-set", tri = "native";
+  std::string in, tri = "native";
+  RunOptions ro;
+  ro.backend = "active-set";
   loft::RepairParams<double> params;
   bool quiet = false;
   double shape_bound = 0.125;
@@ -275,11 +302,14 @@ int main(int argc, char** argv) {
       "0.5 --max-area 1 --lambda 0.005 --shape-bound 0, newliver: --step 0.03 --max-area 0.001 "
       "--lambda 0.005. By default the repair is followed by keep_unforced_topology (the "
       "topology changes that consistency does not force are undone by a re-repair); "
-      "--allow-topology-changes skips it.");
-  app.add_option("-i,--input", in, "input .contour file")->required();
-  app.add_option("-o,--output", out, "output .contour file")->required();
+      "--allow-topology-changes skips it.\n"
+      "exit codes: 0 consistent, 1 bad input or a failed run, 2 a bad command line (one line "
+      "naming the flag), 3 the output still has inconsistent vertices");
+  app.add_option("input,-i,--input", in, "input .contour file (INPUT; -i INPUT also works)")
+      ->required();
+  app.add_option("-o,--output", ro.out, "output .contour file")->required();
   app.add_option("--lambda", params.lambda,
-                 "weight lambda of the magnitude term (eq. 3.2; absolute, not scaled with D)")
+                 "weight lambda > 0 of the magnitude term (eq. 3.2; absolute, not scaled with D)")
       ->capture_default_str();
   auto* step_opt = app.add_option(
       "--step", step,
@@ -303,11 +333,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--threads", params.threads, "worker threads (0: all cores)")
       ->capture_default_str();
-  app.add_option("--qp", qp, "QP backend")
+  app.add_option("--qp", ro.backend, "QP backend")
       ->check(CLI::IsMember({"active-set", "admm"}))
       ->capture_default_str();
-  app.add_option("--obj", obj, "write the repaired curves as OBJ polylines");
-  app.add_option("--stats", stats, "write counters and timings as JSON");
+  app.add_option("--obj", ro.obj, "write the repaired curves as OBJ polylines");
+  auto* stats_opt = app.add_option(
+      "--stats", ro.stats,
+      "write the run's counters and timings, and the comparison of input and output per plane "
+      "(Hausdorff distance, topology), as JSON");
+  app.add_flag("--site-analysis", ro.site_analysis,
+               "also analyse every topology change (loft::TopologySiteAnalysis: forced or not, "
+               "re-solving the repair per site) into the --stats file (topology_sites)")
+      ->needs(stats_opt);
 #ifdef LOFT_REPAIR_WITH_CGAL
   app.add_option("--triangulator", tri,
                  "plane triangulator: native (loft's own, MIT) or cgal (the GPL-3 CGAL adapter, "
@@ -335,29 +372,32 @@ int main(int argc, char** argv) {
       "the dissertation's plain repair (3.4.2) without the re-repair: faster, but it keeps the "
       "topology changes of the greedy's local minimum (see docs/repair.md)");
   keep_opt->excludes(allow_opt);
-  app.add_flag("--quiet", quiet, "no progress on stderr");
+  app.add_flag("-q,--quiet", quiet,
+               "no progress on stderr (drawn only when stderr is a terminal; errors and warnings "
+               "are printed)");
+  tool.add_version_flag(app);
+  if (const int rc = tool.parse_command_line(app, argc, argv); rc >= 0) return rc;
+  loft_tool::Progress progress(!quiet && loft_tool::stderr_is_terminal());
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {  // --help
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "loft-repair: %s (see --help)\n", e.what());
-    return 2;
-  }
-  try {
-    rel.check();
-    if (!(shape_bound >= 0) || !std::isfinite(shape_bound))
-      throw loft::InvalidInput("--shape-bound", "must be >= 0 and finite");
-    if (tri == "native" && shape_bound > 0.25)
-      throw loft::InvalidInput("--shape-bound", "must be at most 0.25 with --triangulator native");
-    if (params.threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
-    if (!quiet)
-      params.progress = [](const std::string& stage, double f) {
-        std::fprintf(stderr, "\r%-20s %5.1f%%", stage.c_str(), 100 * f);
-        line_open = f < 1;
-        if (!line_open) std::fprintf(stderr, "\n");
-        return true;
-      };
+    // Every flag value is checked before the input is read: a bad one is a usage error (exit 2,
+    // one line naming the flag). Without --step / --max-area the sizes follow the input; the
+    // check then stands in a valid value for them.
+    if (const int rc = tool.check_flags([&] {
+          rel.check();
+          loft::RepairParams<double> given = params;
+          given.step = *step_opt ? step : 1.0;
+          given.max_area = *area_opt ? max_area : 0.0;
+          given.check();
+          if (!(shape_bound >= 0) || !std::isfinite(shape_bound))
+            throw loft::InvalidInput("--shape-bound", "must be >= 0 and finite");
+          if (tri == "native" && shape_bound > 0.25)
+            throw loft::InvalidInput("--shape-bound",
+                                     "must be at most 0.25 with --triangulator native");
+          if (params.threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
+        });
+        rc >= 0)
+      return rc;
+    params.progress = progress.callback();
     const auto net = loft::read_contour<double>(in);
     // sizes relative to the input unless given in input units
     params = loft::with_relative_sizes(params, net, rel);
@@ -365,16 +405,15 @@ int main(int argc, char** argv) {
     if (*area_opt) params.max_area = max_area;
     params.check();
     const ToolTriangulator triangulator{tri == "cgal", shape_bound};
-    keep_topology = !allow_changes;
-    const int rc = qp == "admm" ? run<loft::AdmmQp<double>>(net, params, out, obj, stats, qp,
-                                                            triangulator, keep_topology)
-                                : run<loft::ActiveSetQp<double>>(net, params, out, obj, stats, qp,
-                                                                 triangulator, keep_topology);
-    if (line_open) std::fprintf(stderr, "\n");
+    ro.keep_topology = !allow_changes;
+    const int rc =
+        ro.backend == "admm"
+            ? run<loft::AdmmQp<double>>(net, params, ro, triangulator, tool, progress)
+            : run<loft::ActiveSetQp<double>>(net, params, ro, triangulator, tool, progress);
+    progress.break_line();
     if (rc != 0) std::fprintf(stderr, "loft-repair: some vertices are still inconsistent\n");
     return rc;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%sloft-repair: %s\n", line_open ? "\n" : "", e.what());
-    return 1;
+    return tool.report_error(e, &progress);
   }
 }

@@ -18,8 +18,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../../tests/repair/line_agreement.hpp"
+#include "common/tool_test_support.hpp"
+#include "loft/core/version.hpp"
 #include "loft/curves/curve_distance.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/repair/repair_report.hpp"
@@ -64,15 +67,20 @@ int lines(const std::string& s) {
 }
 
 // A failing run: non-zero exit code `expect` (or any non-zero if expect < 0), one stderr line
-// naming the tool.
+// naming the tool and, if `names` is given, containing it (a usage error names the flag, never
+// the Params field behind it).
 void expect_error(const std::string& tool, const std::string& dir, const std::string& args,
-                  int expect, const std::string& what) {
+                  int expect, const std::string& what, const std::string& names = "") {
   const Run r = run(tool, dir, args);
   check(expect < 0 ? r.code > 0 : r.code == expect,
         what + ": exit code " + std::to_string(r.code) + " (expected " +
             (expect < 0 ? std::string("non-zero") : std::to_string(expect)) + ")");
   check(lines(r.err) == 1 && r.err.rfind("loft-repair: ", 0) == 0,
         what + ": stderr should be one 'loft-repair: ...' line, got [" + r.err + "]");
+  if (!names.empty())
+    check(r.err.find(names) != std::string::npos && r.err.find("Params") == std::string::npos &&
+              r.err.find("RelativeSizes") == std::string::npos,
+          what + ": the line should name " + names + " (not a Params field), got [" + r.err + "]");
 }
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -173,11 +181,11 @@ int main(int argc, char** argv) {
   loft::write_contour(in, net);
   const std::string params = " --step 0.15 --max-area 0.02 --lambda 0.005 --threads 1";
 
-  // a good run
+  // a good run, INPUT positional, with the site analysis
   std::remove(stats.c_str());
   const Run ok = run(tool, dir,
-                     "-i \"" + in + "\" -o \"" + out + "\" --stats \"" + stats + "\" --obj \"" +
-                         obj + "\" --quiet" + params);
+                     "\"" + in + "\" -o \"" + out + "\" --stats \"" + stats + "\" --obj \"" + obj +
+                         "\" --quiet --site-analysis" + params);
   check(ok.code == 0,
         "good run: exit code " + std::to_string(ok.code) + ", stderr [" + ok.err + "]");
   check(ok.err.empty(), "good run with --quiet: stderr should be empty, got [" + ok.err + "]");
@@ -193,7 +201,7 @@ int main(int argc, char** argv) {
         "timings_s", "planes_report", "topology_changes", "max_hausdorff", "topology_sites"})
     check(j.contains(key), std::string("STATS.json lacks ") + key);
   if (j.contains("timings_s"))
-    for (const char* key : {"preprocess", "initial", "update", "total"})
+    for (const char* key : {"preprocess", "initial", "update", "total", "report", "sites"})
       check(j["timings_s"].contains(key) && j["timings_s"][key].get<double>() >= 0,
             std::string("timings_s lacks ") + key);
   if (failures == 0) {
@@ -283,6 +291,10 @@ int main(int argc, char** argv) {
     }
     check(k.contains("keep_topology") && k["keep_topology"].contains("rounds"),
           "STATS.json has keep_topology.rounds");
+    // --stats alone writes what the run computed: no site analysis without --site-analysis
+    check(!k.contains("topology_sites") && !k.contains("topology_sites_error") &&
+              k.contains("timings_s") && !k["timings_s"].contains("sites"),
+          "--stats without --site-analysis: no topology_sites, no timings_s.sites");
     if (k.contains("keep_topology") && k.contains("planes_report")) {
       check(k["inconsistent_after"] == 0, "--keep-topology: consistent");
       nlohmann::json expect = nlohmann::json::array();
@@ -350,13 +362,13 @@ int main(int argc, char** argv) {
   {
     const std::string ref = dir + "/hook_ref.contour", fout = dir + "/hook_out.contour",
                       fst = dir + "/hook_stats.json";
+    // (the reference run takes -i INPUT, the hooked one the positional INPUT: the same file)
     const Run rr = run(tool, dir, "-i \"" + in + "\" -o \"" + ref + "\" --quiet" + params);
     std::remove(fout.c_str());
     std::remove(fst.c_str());
     setenv("LOFT_REPAIR_TEST_OPEN_CURVE", "1", 1);
-    const Run fr =
-        run(tool, dir,
-            "-i \"" + in + "\" -o \"" + fout + "\" --stats \"" + fst + "\" --quiet" + params);
+    const Run fr = run(
+        tool, dir, "\"" + in + "\" -o \"" + fout + "\" --stats \"" + fst + "\" --quiet" + params);
     unsetenv("LOFT_REPAIR_TEST_OPEN_CURVE");
     check(rr.code == 0 && fr.code == 0,
           "report fallback: exit code " + std::to_string(fr.code) + ", stderr [" + fr.err + "]");
@@ -439,9 +451,11 @@ int main(int argc, char** argv) {
               h.value("max_area", -1.0) == 0.0,
           "--step-fraction 0.02 --area-fraction 0: step 0.02 D, no area bound");
     expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --step 0.1 --step-fraction 0.02",
-                 2, "--step with --step-fraction");
-    expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --step-fraction 0", -1,
-                 "--step-fraction 0");
+                 2, "--step with --step-fraction", "--step");
+    expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --step-fraction 0", 2,
+                 "--step-fraction 0", "--step-fraction");
+    expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --area-fraction nan", 2,
+                 "--area-fraction nan", "--area-fraction");
     const std::string help = dir + "/help.txt";
     std::system(("\"" + tool + "\" --help > \"" + help + "\" 2>&1").c_str());
     const std::string ht = read_all(help);
@@ -464,13 +478,46 @@ int main(int argc, char** argv) {
     for (const char* s :
          {"--allow-topology-changes", "--step-fraction FLOAT=0.01", "--area-fraction FLOAT=0.0001",
           "--lambda FLOAT=0.001", "--eta FLOAT=0.1", "--max-iter INT=30",
-          "--shape-bound FLOAT=0.125", "--triangulator", "=native", "bounding-box diagonal"})
+          "--shape-bound FLOAT=0.125", "--triangulator", "=native", "bounding-box diagonal",
+          "INPUT", "--site-analysis", "--version", "--quiet", "exit codes", "2 a bad command line",
+          "3 the output still has inconsistent vertices"})
       check(ht.find(s) != std::string::npos, std::string("--help names ") + s);
   }
 
-  // progress goes to stderr without --quiet
+  // progress only on a terminal: without --quiet and with stderr redirected to a file there is
+  // none (no carriage return in a log file); on a pseudo-terminal it is drawn, unless --quiet
   const Run loud = run(tool, dir, "-i \"" + in + "\" -o \"" + out + "\"" + params);
-  check(loud.code == 0 && !loud.err.empty(), "without --quiet: exit 0 and progress on stderr");
+  check(loud.code == 0 && loud.err.empty() && loud.err.find('\r') == std::string::npos,
+        "without --quiet, stderr not a terminal: exit 0 and no progress, got [" + loud.err + "]");
+  {
+    const std::vector<std::string> args = {
+        in,     "-o",       out,     "--step",    "0.15", "--max-area",
+        "0.02", "--lambda", "0.005", "--threads", "1",    "--allow-topology-changes"};
+    bool tty_ok = false;
+    const std::string shown = loft_tool_test::run_on_tty(tool, args, tty_ok);
+    if (!tty_ok && shown.empty()) {
+      std::cout << "SKIPPED: progress on a terminal (no pseudo-terminal)\n";
+    } else {
+      check(tty_ok, "progress run on a terminal: exit code 0 [" + shown + "]");
+      check(shown.find("repair.") != std::string::npos && shown.find("100%") != std::string::npos &&
+                shown.find('\r') != std::string::npos,
+            "on a terminal the repair stages are drawn, got [" + shown + "]");
+      for (const char* q : {"--quiet", "-q"}) {
+        auto qargs = args;
+        qargs.push_back(q);
+        const std::string quiet = loft_tool_test::run_on_tty(tool, qargs, tty_ok);
+        check(tty_ok && quiet.empty(),
+              std::string(q) + " on a terminal: exit 0 and nothing drawn, got [" + quiet + "]");
+      }
+    }
+  }
+  {  // --version on stdout; --site-analysis needs --stats
+    const auto v = loft_tool_test::run_capture(tool, dir, "--version");
+    check(v.code == 0 && v.out.rfind(std::string("loft-repair ") + loft::version_string(), 0) == 0,
+          "--version: exit 0, 'loft-repair <version>' on stdout, got [" + v.out + "]");
+    expect_error(tool, dir, "\"" + in + "\" -o \"" + out + "\" --site-analysis", 2,
+                 "--site-analysis without --stats", "--site-analysis");
+  }
 
   // bad input and options: one line, non-zero exit code
   expect_error(tool, dir, "-i \"" + dir + "/missing.contour\" -o \"" + out + "\"", 1,
@@ -486,21 +533,30 @@ int main(int argc, char** argv) {
     f << "1\n0 0 1 0\n3 2\n0 0 0\n1 0 0\n0 1 0\n0 1 1 0\n1 2 1 0\n";
   }
   expect_error(tool, dir, "-i \"" + dir + "/open.contour\" -o \"" + out + "\"", 1, "open curve");
-  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --lambda abc", 2,
-               "non-numeric --lambda");
-  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --lambda -1", -1,
-               "negative --lambda");
-  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --eta 2", -1, "--eta 2");
-  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --step 0", -1, "--step 0");
-  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --shape-bound -1", -1,
-               "--shape-bound -1");
-  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --qp simplex", 2, "--qp simplex");
-  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --triangulator triangle", 2,
-               "--triangulator triangle");
-  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --shape-bound 0.3", -1,
-               "--shape-bound 0.3 with the native triangulator");
-  expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --bogus", 2, "unknown option");
-  expect_error(tool, dir, "-o \"" + out + "\"", 2, "no input");
+  // a bad flag value: exit 2, one line naming the flag (issue 13: not "loft::RepairParams:
+  // lambda must be > 0"), found before the input is read (here: also with a missing input)
+  const std::string missing = dir + "/missing.contour";
+  for (const std::string& input : {in, missing}) {
+    const std::string io = "\"" + input + "\" -o \"" + out + "\" ";
+    const std::string w = input == in ? "" : " (missing input)";
+    expect_error(tool, dir, io + "--lambda abc", 2, "non-numeric --lambda" + w, "--lambda");
+    expect_error(tool, dir, io + "--lambda -1", 2, "negative --lambda" + w, "--lambda");
+    expect_error(tool, dir, io + "--lambda 0", 2, "--lambda 0" + w, "--lambda");
+    expect_error(tool, dir, io + "--eta 2", 2, "--eta 2" + w, "--eta");
+    expect_error(tool, dir, io + "--eta nan", 2, "--eta nan" + w, "--eta");
+    expect_error(tool, dir, io + "--step 0", 2, "--step 0" + w, "--step");
+    expect_error(tool, dir, io + "--max-area inf", 2, "--max-area inf" + w, "--max-area");
+    expect_error(tool, dir, io + "--max-iter -1", 2, "--max-iter -1" + w, "--max-iter");
+    expect_error(tool, dir, io + "--threads -1", 2, "--threads -1" + w, "--threads");
+    expect_error(tool, dir, io + "--shape-bound -1", 2, "--shape-bound -1" + w, "--shape-bound");
+    expect_error(tool, dir, io + "--shape-bound 0.3", 2,
+                 "--shape-bound 0.3 with the native triangulator" + w, "--shape-bound");
+    expect_error(tool, dir, io + "--qp simplex", 2, "--qp simplex" + w, "--qp");
+    expect_error(tool, dir, io + "--triangulator triangle", 2, "--triangulator triangle" + w,
+                 "--triangulator");
+    expect_error(tool, dir, io + "--bogus", 2, "unknown option" + w, "--bogus");
+  }
+  expect_error(tool, dir, "-o \"" + out + "\"", 2, "no input", "input");
   expect_error(tool, dir,
                "-i \"" + in + "\" -o \"" + dir + "/no/such/dir/out.contour\" --quiet" + params, 1,
                "unwritable output");

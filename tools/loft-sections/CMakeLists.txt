@@ -19,6 +19,8 @@ endif()
 if(LOFT_BUILD_TESTS)
   # Exit codes, one-line errors, output files and STATS.json fields on small networks.
   add_executable(loft-sections-tool-test tool_test.cpp)
+  # tools/common/tool_test_support.hpp: the pseudo-terminal and capture helpers of tool tests
+  target_include_directories(loft-sections-tool-test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
   target_link_libraries(loft-sections-tool-test PRIVATE loft::loft loft_dev_flags
                                                         nlohmann_json::nlohmann_json)
   if(TARGET loft::tetgen)  # the tool has --mesher tetgen

@@ -2,6 +2,10 @@
 // 2.4), growing stage by stage. Part 1 runs up to the tetrahedral mesh (--until mesh): it reads
 // and checks the input, reports its consistency along plane-plane lines, builds the plane
 // arrangement and the conforming tet mesh, labels the plane vertices and checks every plane.
+//
+// loft-sections INPUT -o OUTDIR [flags]. Exit codes: 0 done, 1 bad input or a failed run, 2 a
+// bad command line (one line naming the flag), 3 the per-plane check failed, 4 the selection
+// missed its topology constraints. Progress only on a terminal (docs/concepts.md §10).
 #include <sys/stat.h>
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -218,15 +222,26 @@ int run(const std::string& in, const std::string& outdir, const std::string& sta
 }  // namespace
 
 int main(int argc, char** argv) {
+  const loft_tool::Tool tool = [] {
+    loft_tool::Tool t("loft-sections");
+    t.map_field("loft::NativeMesherParams::resolution", "--resolution");
+    t.map_field("loft::CandidateParams::density", "--density");
+    return t;
+  }();
   CLI::App app{
       "loft-sections: multi-labelled reconstruction from cross-sections (Huang 2019, "
       "ch. 2.4); part 1, up to the tetrahedral mesh"};
+  app.footer(
+      "exit codes: 0 done, 1 bad input or a failed run, 2 a bad command line (one line naming "
+      "the flag), 3 the per-plane check failed, 4 the selection missed its topology constraints "
+      "(STATS is written)");
   std::string in, outdir, until = "mesh", mesher = "native", stats;
   loft::NativeMesherParams<double> mp;
   mp.curve_resolution = 0;  // refinement only where the per-plane check fails
   int threads = 0, rounds = 2;
   bool quiet = false;
-  app.add_option("input", in, "input .contour file")->required();
+  app.add_option("input,-i,--input", in, "input .contour file (INPUT; -i INPUT also works)")
+      ->required();
   app.add_option("-o,--output", outdir, "output folder (created if missing)")->required();
   app.add_option("--until", until, "last stage to run: mesh (default), candidates or selection");
   app.add_option("--mesher", mesher,
@@ -241,43 +256,42 @@ int main(int argc, char** argv) {
   candidates_stage::add_options(app, co);
   selection_stage::Options so;
   selection_stage::add_options(app, so);
-  app.add_flag("--quiet", quiet,
+  app.add_flag("-q,--quiet", quiet,
                "no progress on stderr (drawn only when stderr is a terminal; errors are printed)");
-  app.set_version_flag("--version", std::string("loft-sections ") + loft::version_string());
+  tool.add_version_flag(app);
+  if (const int rc = tool.parse_command_line(app, argc, argv); rc >= 0) return rc;
+  g_mesher = mesher;
+  g_progress = loft_tool::Progress(!quiet && loft_tool::stderr_is_terminal());
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {  // --help, --version
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "loft-sections: %s (see --help)\n", e.what());
-    return 2;
-  }
-  try {
-    if (until != "mesh" && until != "candidates" && until != "selection")
-      throw loft::InvalidInput(
-          "--until", "stage '" + until + "' is not implemented yet (mesh, candidates, selection)");
-    selection_stage::check(so);             // --topology, --constrain, --pin
-    candidates_stage::params(co, threads);  // checks --rays and --density
+    // Every flag value is checked before the input is read: a bad one is a usage error (exit 2,
+    // one line naming the flag). A --topology file that cannot be read is an input error (1).
+    if (const int rc = tool.check_flags([&] {
+          if (until != "mesh" && until != "candidates" && until != "selection")
+            throw loft::InvalidInput(
+                "--until",
+                "stage '" + until + "' is not implemented yet (mesh, candidates, selection)");
+          selection_stage::check(so);             // --topology, --constrain, --pin
+          candidates_stage::params(co, threads);  // checks --rays and --density
 #ifndef LOFT_HAVE_TETGEN
-    if (mesher == "tetgen")
-      throw loft::InvalidInput("--mesher",
-                               "this build has no TetGen (configure with -DLOFT_WITH_TETGEN=ON)");
+          if (mesher == "tetgen")
+            throw loft::InvalidInput(
+                "--mesher", "this build has no TetGen (configure with -DLOFT_WITH_TETGEN=ON)");
 #endif
-    if (mesher != "native" && mesher != "tetgen")
-      throw loft::InvalidInput("--mesher", "unknown mesher '" + mesher + "' (native, tetgen)");
-    g_mesher = mesher;
-    g_progress = loft_tool::Progress(!quiet && loft_tool::stderr_is_terminal());
-    if (threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
-    if (rounds < 0) throw loft::InvalidInput("--refine-rounds", "must be >= 0");
-    mp.check();
+          if (mesher != "native" && mesher != "tetgen")
+            throw loft::InvalidInput("--mesher",
+                                     "unknown mesher '" + mesher + "' (native, tetgen)");
+          if (threads < 0) throw loft::InvalidInput("--threads", "must be >= 0");
+          if (rounds < 0) throw loft::InvalidInput("--refine-rounds", "must be >= 0");
+          mp.check();
+        });
+        rc >= 0)
+      return rc;
     ::mkdir(outdir.c_str(), 0755);
     struct stat st;
     if (::stat(outdir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
       throw loft::IoError(outdir, 0, "cannot create the output folder");
     return run(in, outdir, stats, mp, rounds, until, co, so, threads);
   } catch (const std::exception& e) {
-    g_progress.break_line();
-    std::fprintf(stderr, "loft-sections: %s\n", e.what());
-    return 1;
+    return tool.report_error(e, &g_progress);
   }
 }

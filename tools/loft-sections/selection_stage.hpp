@@ -48,7 +48,11 @@ inline loft::CellPin parse_pin(const std::string& s) {
 inline loft::TopologyConstraints constraints(const Options& o, int num_labels) {
   loft::TopologyConstraints tc;
   if (!o.topology.empty()) tc = loft::read_topology_protocol(o.topology, num_labels);
-  for (const std::string& c : o.constrain) tc.set(loft::parse_label_constraint(c));
+  for (const std::string& c : o.constrain) try {
+      tc.set(loft::parse_label_constraint(c));
+    } catch (const loft::InvalidInput& e) {  // name the flag: "--constrain '1=x'"
+      throw loft::InvalidInput("--constrain '" + c + "'", e.message());
+    }
   if (num_labels >= 0) {
     for (const auto& c : tc.labels)
       if (c.label >= num_labels)

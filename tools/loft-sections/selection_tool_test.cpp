@@ -155,15 +155,24 @@ int main(int argc, char** argv) {
                err.find("3 entries") != std::string::npos,
            "label count mismatch names line 1: " + err);
   }
-  // malformed options: one line, exit 1
-  for (const auto& bad : {std::string("--constrain 1=x"), std::string("--constrain 5=0"),
-                          std::string("--pin 7=0"), std::string("--pin 1=9"),
-                          std::string("--pin x"), std::string("--topology /nonexistent/p.txt")}) {
-    const int code = tool_run(tool, dir, base + bad, err);
+  // malformed options: exit 2 (a bad command line, checked before the input is read) with one
+  // line naming the flag; options that do not fit the input (a label or cell it does not have,
+  // a missing protocol file): exit 1 with one line
+  struct Bad {
+    std::string args;
+    int code;
+    std::string names;
+  };
+  for (const Bad& bad : {Bad{"--constrain 1=x", 2, "--constrain '1=x'"}, Bad{"--pin x", 2, "--pin"},
+                         Bad{"--constrain 5=0", 1, "--constrain"}, Bad{"--pin 7=0", 1, ""},
+                         Bad{"--pin 1=9", 1, ""}, Bad{"--topology /nonexistent/p.txt", 1, ""}}) {
+    const int code = tool_run(tool, dir, base + bad.args, err);
     int lines = 0;
     for (char ch : err) lines += ch == '\n';
-    expect(code == 1 && lines == 1,
-           bad + ": exit 1 with one line, got " + std::to_string(code) + " [" + err + "]");
+    expect(code == bad.code && lines == 1 && err.rfind("loft-sections: ", 0) == 0 &&
+               err.find(bad.names) != std::string::npos,
+           bad.args + ": exit " + std::to_string(bad.code) + " with one line naming '" + bad.names +
+               "', got " + std::to_string(code) + " [" + err + "]");
   }
   if (failures) std::cerr << failures << " failure(s)\n";
   return failures ? 1 : 0;

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "common/tool_test_support.hpp"
+#include "loft/core/version.hpp"
 #include "loft/io/contour.hpp"
 
 namespace {
@@ -51,45 +53,7 @@ Run run(const std::string& tool, const std::string& dir, const std::string& args
   return r;
 }
 
-// runs the tool with its stderr on a pseudo-terminal (progress is drawn only on a terminal) and
-// stdout on /dev/null; returns what it wrote to the terminal, or sets `ok` false if no
-// pseudo-terminal is available
-std::string run_on_tty(const std::string& tool, const std::vector<std::string>& args, bool& ok) {
-  ok = false;
-  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
-  if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) return "";
-  const char* slave_name = ::ptsname(master);
-  if (!slave_name) return "";
-  const std::string slave(slave_name);
-  const pid_t pid = ::fork();
-  if (pid < 0) return "";
-  if (pid == 0) {
-    ::setsid();
-    const int s = ::open(slave.c_str(), O_RDWR);
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (s < 0 || null < 0) ::_exit(126);
-    ::dup2(s, STDERR_FILENO);
-    ::dup2(null, STDOUT_FILENO);
-    ::close(master);
-    std::vector<char*> argv{const_cast<char*>(tool.c_str())};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(tool.c_str(), argv.data());
-    ::_exit(127);
-  }
-  std::string out;
-  char buf[4096];
-  for (;;) {  // until the child closes the terminal (read fails with EIO)
-    const ssize_t n = ::read(master, buf, sizeof buf);
-    if (n <= 0) break;
-    out.append(buf, std::size_t(n));
-  }
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  ::close(master);
-  ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
-  return out;
-}
+using loft_tool_test::run_on_tty;  // progress is drawn only on a terminal
 
 int lines(const std::string& s) {
   int n = 0;
@@ -256,13 +220,16 @@ int main(int argc, char** argv) {
           tool, {dir + "/good.contour", "-o", dir + "/tty", "--resolution", "8", "--quiet"}, ok);
       check(ok, "--quiet run: exit code 0");
       check(quiet.empty(), "--quiet: nothing on the terminal, got [" + quiet + "]");
+      const std::string q = run_on_tty(
+          tool, {dir + "/good.contour", "-o", dir + "/tty", "--resolution", "8", "-q"}, ok);
+      check(ok && q.empty(), "-q: nothing on the terminal, got [" + q + "]");
     }
   }
   // options
   const std::string g = "\"" + dir + "/good.contour\" -o \"" + dir + "/o\" ";
-  expect_error(tool, dir, g + "--until surface", 1, "--until surface", "not implemented");
-  expect_error(tool, dir, g + "--until candidates --rays foo", 1, "--rays foo", "--rays");
-  expect_error(tool, dir, g + "--until candidates --density -1", 1, "--density -1", "--density");
+  expect_error(tool, dir, g + "--until surface", 2, "--until surface", "--until");
+  expect_error(tool, dir, g + "--until candidates --rays foo", 2, "--rays foo", "--rays");
+  expect_error(tool, dir, g + "--until candidates --density -1", 2, "--density -1", "--density");
 #ifdef LOFT_SECTIONS_WITH_TETGEN
   {  // built with the TetGen adapter: the two squares mesh and pass the check
     const Run r = run(tool, dir,
@@ -280,15 +247,40 @@ int main(int argc, char** argv) {
     for (const auto& c : j["plane_check"]) check(c.value("ok", false), "--mesher tetgen: check ok");
   }
 #else
-  expect_error(tool, dir, g + "--mesher tetgen", 1, "--mesher tetgen", "TetGen");
+  expect_error(tool, dir, g + "--mesher tetgen", 2, "--mesher tetgen", "--mesher");
 #endif
-  expect_error(tool, dir, g + "--mesher foo", 1, "--mesher foo", "unknown mesher");
-  expect_error(tool, dir, g + "--resolution 0", 1, "--resolution 0", "resolution");
-  expect_error(tool, dir, g + "--resolution x", 2, "--resolution x");
-  expect_error(tool, dir, g + "--threads -1", 1, "--threads -1", "--threads");
-  expect_error(tool, dir, g + "--bogus", 2, "unknown option");
+  expect_error(tool, dir, g + "--mesher foo", 2, "--mesher foo", "--mesher");
+  expect_error(tool, dir, g + "--resolution 0", 2, "--resolution 0", "--resolution");
+  expect_error(tool, dir, g + "--resolution x", 2, "--resolution x", "--resolution");
+  expect_error(tool, dir, g + "--threads -1", 2, "--threads -1", "--threads");
+  expect_error(tool, dir, g + "--bogus", 2, "unknown option", "--bogus");
   expect_error(tool, dir, g + "--stats /nonexistent/dir/s.json --resolution 2", 1,
                "unwritable stats", "cannot open");
+  {  // the command-line style of every tool (docs/concepts.md §10)
+    using loft_tool_test::run_capture;
+    // a bad value names the flag, not the Params field, and is found before the input is read
+    const auto r = run_capture(
+        tool, dir, "\"" + dir + "/missing.contour\" -o \"" + dir + "/o\" --resolution 0");
+    check(r.code == 2 && lines(r.err) == 1 && r.err.find("--resolution") != std::string::npos &&
+              r.err.find("Params") == std::string::npos,
+          "--resolution 0 with a missing input: exit 2, one line naming --resolution, got " +
+              std::to_string(r.code) + " [" + r.err + "]");
+    // -i INPUT is an alias of the positional INPUT; without --quiet and without a terminal
+    // there is no progress: stderr stays empty (no carriage return in a log file)
+    const auto i = run_capture(
+        tool, dir, "-i \"" + dir + "/good.contour\" -o \"" + dir + "/alias\" --resolution 8");
+    check(i.code == 0 && read_all(dir + "/alias/planes.ply").rfind("ply\n", 0) == 0,
+          "-i INPUT: exit 0 and planes.ply, got " + std::to_string(i.code) + " [" + i.err + "]");
+    check(i.err.empty() && i.err.find('\r') == std::string::npos,
+          "no progress into a redirected stderr, got [" + i.err + "]");
+    const auto v = run_capture(tool, dir, "--version");
+    check(v.code == 0 && v.out.rfind(std::string("loft-sections ") + loft::version_string(), 0) == 0,
+          "--version: exit 0, 'loft-sections <version>' on stdout, got [" + v.out + "]");
+    const auto h = run_capture(tool, dir, "--help");
+    for (const char* t : {"INPUT", "--output", "--quiet", "--version", "exit codes", "2 a bad"})
+      check(h.code == 0 && h.out.find(t) != std::string::npos,
+            std::string("--help: exit 0 and names ") + t);
+  }
   // part 2: candidates of two parallel squares (the middle cell: a tube or two caps)
   {
     loft::CurveNetwork<double> two;

@@ -184,7 +184,9 @@ int main(int argc, char** argv) {
       "loft-vipss: VIPSS normals and implicit function of unoriented points (Huang 2019, ch. 4), "
       "then its zero level set: a closed, oriented triangle mesh (3D, OUTPUT .ply or .obj) or "
       "closed polylines (2D, OUTPUT .obj or .svg)."};
-  app.footer("exit codes: 0 done, 1 bad input, 2 usage error");
+  app.footer(
+      "exit codes: 0 done, 1 bad input or a failed run, 2 a bad command line (one line naming "
+      "the flag)");
   Options o;
   app.add_option("input,-i,--input", o.input, "unoriented points, .xyz or .ply (INPUT)")
       ->required();
@@ -220,14 +222,19 @@ int main(int argc, char** argv) {
   }
   loft_tool::Progress progress(!o.quiet && loft_tool::stderr_is_terminal());
   try {
-    // Parameters are checked before any input is read, so that a bad flag value is a usage error.
+    // Parameters are checked before any input is read, so that a bad flag value is a usage error
+    // (exit 2, one line naming the flag).
     loft::VipssParams<double> vp;
     vp.lambda = o.lambda;
     vp.threads = o.threads;
-    vp.check();
-    loft::SurfaceParams<double> sp;
-    sp.resolution = o.grid;
-    sp.check();
+    if (const int rc = tool.check_flags([&] {
+          vp.check();
+          loft::SurfaceParams<double> sp;
+          sp.resolution = o.grid;
+          sp.check();
+        });
+        rc >= 0)
+      return rc;
 
     const std::string ext = lower_extension(o.input);
     loft::PointSet ps;
@@ -252,7 +259,7 @@ int main(int argc, char** argv) {
     }
     throw loft::InvalidInput(o.input, "points have dimension " + std::to_string(ps.dimension()) +
                                           "; loft-vipss handles 2D and 3D input");
-  } catch (const std::exception& e) {  // one line; 2 for a mapped parameter, else 1
+  } catch (const std::exception& e) {  // one line, exit 1
     return tool.report_error(e, &progress);
   }
 }
