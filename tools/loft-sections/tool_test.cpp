@@ -274,8 +274,9 @@ int main(int argc, char** argv) {
     check(i.err.empty() && i.err.find('\r') == std::string::npos,
           "no progress into a redirected stderr, got [" + i.err + "]");
     const auto v = run_capture(tool, dir, "--version");
-    check(v.code == 0 && v.out.rfind(std::string("loft-sections ") + loft::version_string(), 0) == 0,
-          "--version: exit 0, 'loft-sections <version>' on stdout, got [" + v.out + "]");
+    check(
+        v.code == 0 && v.out.rfind(std::string("loft-sections ") + loft::version_string(), 0) == 0,
+        "--version: exit 0, 'loft-sections <version>' on stdout, got [" + v.out + "]");
     const auto h = run_capture(tool, dir, "--help");
     for (const char* t : {"INPUT", "--output", "--quiet", "--version", "exit codes", "2 a bad"})
       check(h.code == 0 && h.out.find(t) != std::string::npos,
