@@ -50,7 +50,8 @@ expect_usage_naming(-o "${DATA}/torus_n50.xyz" -o "${WORK}/x.stl")
 run_tool(2 "${WORK}/missing.xyz" -o "${WORK}/x.ply" --lambda -1)
 # Help and version: exit code 0, on stdout.
 run_tool(0 --help)
-if(NOT LAST_OUT MATCHES "loft-vipss" OR NOT LAST_OUT MATCHES "--lambda" OR NOT LAST_OUT MATCHES "--version")
+if(NOT LAST_OUT MATCHES "loft-vipss" OR NOT LAST_OUT MATCHES "--lambda" OR NOT LAST_OUT MATCHES "--version"
+   OR NOT LAST_OUT MATCHES "exit codes: 0 done, 1 [^\n]*, 2 a bad command line")
   message(FATAL_ERROR "--help did not print the usage: ${LAST_OUT}")
 endif()
 run_tool(0 --version)
