@@ -9,7 +9,8 @@ loft_add_test(
           triangulation.cpp
           discretize.cpp
           pipeline.cpp
-          report.cpp)
+          report.cpp
+          threads.cpp)
 if(TARGET loft::cgal)
   loft_add_test(test_repair_cgal SOURCES cgal_crosscheck.cpp LIBS loft::cgal)
 endif()

@@ -1,9 +1,11 @@
 /// \file
-/// \brief `loft::parallel_for`: a small std::thread loop splitter used by batch evaluators.
+/// \brief `loft::parallel_for` and `loft::parallel_tasks`: the std::thread loop splitters of loft
+/// (batch evaluators, the per-plane and per-run tasks of the repair).
 #ifndef LOFT_CORE_PARALLEL_HPP
 #define LOFT_CORE_PARALLEL_HPP
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <exception>
 #include <thread>
@@ -49,6 +51,46 @@ void parallel_for(std::ptrdiff_t begin, std::ptrdiff_t end, Body&& body, int thr
   for (std::ptrdiff_t c = 1; c < chunks; ++c) pool.emplace_back(run, c);
   run(0);
   for (auto& t : pool) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+/// Calls `task(t)` for `t` in `[0, count)` on up to `threads` threads (`threads <= 0`:
+/// `default_thread_count()`), each thread taking the next task not yet taken (in increasing
+/// order), so tasks of uneven cost balance (`parallel_for` instead splits a range into equal
+/// contiguous chunks). With one thread or one task the tasks run in order on the calling thread.
+///
+/// Results do not depend on the thread count when every task writes only its own results (only
+/// the schedule does). After a task throws no further task is started; the exception of the
+/// lowest failing task is rethrown on the calling thread once the running tasks ended. Every task
+/// below it had been started before it, so this is the exception a sequential loop would throw.
+template <class Task>
+void parallel_tasks(int count, Task&& task, int threads = 0) {
+  if (count <= 0) return;
+  if (threads <= 0) threads = default_thread_count();
+  if (threads <= 1 || count == 1) {
+    for (int t = 0; t < count; ++t) task(t);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
+  std::atomic<int> next{0};
+  std::atomic<bool> failed{false};
+  auto work = [&]() {
+    for (int t = next++; t < count && !failed; t = next++) {
+      try {
+        task(t);
+      } catch (...) {
+        errors[static_cast<std::size_t>(t)] = std::current_exception();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const int workers = std::min(threads, count);
+  pool.reserve(static_cast<std::size_t>(workers - 1));
+  for (int k = 1; k < workers; ++k) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
 }

@@ -129,44 +129,55 @@ class SimplicialComplex {
   }
 
  private:
-  void build() {
-    const int ne = edges_per_simplex();
-    // Edges: (a < b) keys bucketed by a (counting sort), each bucket sorted by (b, slot); the
-    // order is the lexicographic one of a global sort, in O(n + Σ bucket log bucket).
-    {
-      const std::size_t n = static_cast<std::size_t>(m_ns) * static_cast<std::size_t>(ne);
-      std::vector<int> first(static_cast<std::size_t>(m_nv) + 1, 0);
-      for (int s = 0; s < m_ns; ++s)
-        for (int l = 0; l < ne; ++l) {
-          const auto le = local_edge(m_K, l);
-          ++first[static_cast<std::size_t>(std::min(vertex(s, le[0]), vertex(s, le[1]))) + 1];
+  // Numbers the distinct keys of `n` slots in lexicographic order: `key_of(q)` is the key
+  // `(first, rest)` of slot `q`, `first` a vertex. Keys are bucketed by `first` (counting sort),
+  // each bucket sorted by `(rest, slot)`: the order of a global lexicographic sort, in
+  // O(n + Σ bucket log bucket). Calls `new_key(first, rest)` for each distinct key in order and
+  // sets `slot_id[q]` to the number of slot q's key and `count[k]` to the slots of key k.
+  template <class Rest, class KeyOf, class NewKey>
+  void number_keys(std::size_t n, KeyOf&& key_of, NewKey&& new_key, std::vector<int>& slot_id,
+                   std::vector<int>& count) const {
+    std::vector<int> first(static_cast<std::size_t>(m_nv) + 1, 0);
+    for (std::size_t q = 0; q < n; ++q) ++first[static_cast<std::size_t>(key_of(q).first) + 1];
+    for (int v = 0; v < m_nv; ++v) first[v + 1] += first[v];
+    std::vector<std::pair<Rest, int>> keys(n);  // (rest, slot) per bucket `first`
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (std::size_t q = 0; q < n; ++q) {
+      const auto k = key_of(q);
+      keys[static_cast<std::size_t>(fill[static_cast<std::size_t>(k.first)]++)] = {
+          k.second, static_cast<int>(q)};
+    }
+    slot_id.assign(n, -1);
+    for (int a = 0; a < m_nv; ++a) {
+      const auto lo = keys.begin() + first[static_cast<std::size_t>(a)];
+      const auto hi = keys.begin() + first[static_cast<std::size_t>(a) + 1];
+      std::sort(lo, hi);
+      for (auto it = lo; it != hi; ++it) {
+        if (it == lo || it->first != (it - 1)->first) {
+          new_key(a, it->first);
+          count.push_back(0);
         }
-      for (int v = 0; v < m_nv; ++v) first[v + 1] += first[v];
-      std::vector<std::pair<int, int>> keys(n);  // (b, slot) per bucket a
-      std::vector<int> fill(first.begin(), first.end() - 1);
-      for (int s = 0; s < m_ns; ++s)
-        for (int l = 0; l < ne; ++l) {
-          const auto le = local_edge(m_K, l);
-          int a = vertex(s, le[0]), b = vertex(s, le[1]);
-          if (a > b) std::swap(a, b);
-          keys[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = {b, s * ne + l};
-        }
-      m_simplex_edges.assign(n, -1);
-      for (int a = 0; a < m_nv; ++a) {
-        const auto lo = keys.begin() + first[static_cast<std::size_t>(a)];
-        const auto hi = keys.begin() + first[static_cast<std::size_t>(a) + 1];
-        std::sort(lo, hi);
-        for (auto it = lo; it != hi; ++it) {
-          if (it == lo || it->first != (it - 1)->first) {
-            m_edges.push_back({a, it->first});
-            m_edge_count.push_back(0);
-          }
-          m_simplex_edges[static_cast<std::size_t>(it->second)] =
-              static_cast<int>(m_edges.size()) - 1;
-          ++m_edge_count.back();
-        }
+        slot_id[static_cast<std::size_t>(it->second)] = static_cast<int>(count.size()) - 1;
+        ++count.back();
       }
     }
+  }
+
+  void build() {
+    const int ne = edges_per_simplex();
+    // Edges: keys (a, b), a < b, of slot s * ne + l (local edge l of simplex s).
+    number_keys<int>(
+        static_cast<std::size_t>(m_ns) * static_cast<std::size_t>(ne),
+        [&](std::size_t q) {
+          const auto le = local_edge(m_K, static_cast<int>(q % static_cast<std::size_t>(ne)));
+          const int s = static_cast<int>(q / static_cast<std::size_t>(ne));
+          const int a = vertex(s, le[0]), b = vertex(s, le[1]);
+          return std::make_pair(std::min(a, b), std::max(a, b));
+        },
+        [&](int a, int b) {
+          m_edges.push_back({a, b});
+        },
+        m_simplex_edges, m_edge_count);
     m_boundary_vertex.assign(static_cast<std::size_t>(m_nv), 0);
     m_boundary_edge.assign(m_edges.size(), 0);
     if (m_K == 2) {
@@ -177,11 +188,9 @@ class SimplicialComplex {
           m_boundary_vertex[static_cast<std::size_t>(m_edges[e][1])] = 1;
         }
     } else {
-      // Faces: sorted vertex triples bucketed by their smallest vertex, each bucket sorted by
-      // (second, third, slot): the order of a global lexicographic sort.
+      // Faces: sorted vertex triples (a, (b, c)) of slot 4 s + k (the face opposite vertex k).
       const std::size_t n = static_cast<std::size_t>(m_ns) * 4;
       std::vector<std::array<int, 3>> tri(n);
-      std::vector<int> first(static_cast<std::size_t>(m_nv) + 1, 0);
       for (int s = 0; s < m_ns; ++s)
         for (int k = 0; k < 4; ++k) {
           std::array<int, 3> f;
@@ -190,29 +199,16 @@ class SimplicialComplex {
             if (j != k) f[c++] = vertex(s, j);
           std::sort(f.begin(), f.end());
           tri[static_cast<std::size_t>(s) * 4 + static_cast<std::size_t>(k)] = f;
-          ++first[static_cast<std::size_t>(f[0]) + 1];
         }
-      for (int v = 0; v < m_nv; ++v) first[v + 1] += first[v];
-      std::vector<std::pair<std::array<int, 2>, int>> keys(n);  // ((second, third), slot)
-      std::vector<int> fill(first.begin(), first.end() - 1);
-      for (std::size_t q = 0; q < n; ++q)
-        keys[static_cast<std::size_t>(fill[static_cast<std::size_t>(tri[q][0])]++)] = {
-            {{tri[q][1], tri[q][2]}}, static_cast<int>(q)};
-      m_simplex_faces.assign(n, -1);
-      for (int a = 0; a < m_nv; ++a) {
-        const auto lo = keys.begin() + first[static_cast<std::size_t>(a)];
-        const auto hi = keys.begin() + first[static_cast<std::size_t>(a) + 1];
-        std::sort(lo, hi);
-        for (auto it = lo; it != hi; ++it) {
-          if (it == lo || it->first != (it - 1)->first) {
-            m_faces.push_back({{a, it->first[0], it->first[1]}});
-            m_face_count.push_back(0);
-          }
-          m_simplex_faces[static_cast<std::size_t>(it->second)] =
-              static_cast<int>(m_faces.size()) - 1;
-          ++m_face_count.back();
-        }
-      }
+      number_keys<std::array<int, 2>>(
+          n,
+          [&](std::size_t q) {
+            return std::make_pair(tri[q][0], std::array<int, 2>{{tri[q][1], tri[q][2]}});
+          },
+          [&](int a, const std::array<int, 2>& bc) {
+            m_faces.push_back({{a, bc[0], bc[1]}});
+          },
+          m_simplex_faces, m_face_count);
       for (int s = 0; s < m_ns; ++s)
         for (int k = 0; k < 4; ++k) {
           const int f = simplex_face(s, k);
@@ -254,6 +250,32 @@ class SimplicialComplex {
   std::vector<char> m_boundary_vertex;
   std::vector<char> m_boundary_edge;
 };
+
+namespace detail {
+/// Throws `loft::InvalidInput` (from `where`) unless `cx` is the complex of `mesh`: the same
+/// simplex dimension, vertex count and top simplices (O(#S)). Used by the overloads that take a
+/// prebuilt complex.
+template <class Mesh>
+void check_complex_of(const SimplicialComplex& cx, const Mesh& mesh, const char* where) {
+  using T = mesh_traits<Mesh>;
+  const bool counts =
+      cx.simplex_dimension() == T::simplex_dimension &&
+      static_cast<long long>(cx.num_vertices()) == static_cast<long long>(T::num_vertices(mesh)) &&
+      static_cast<long long>(cx.num_simplices()) == static_cast<long long>(T::num_simplices(mesh));
+  if (!counts)
+    throw InvalidInput(where, "the SimplicialComplex (" + std::to_string(cx.num_vertices()) +
+                                  " vertices, " + std::to_string(cx.num_simplices()) +
+                                  " simplices) was not built from this mesh (" +
+                                  std::to_string(T::num_vertices(mesh)) + " vertices, " +
+                                  std::to_string(T::num_simplices(mesh)) + " simplices)");
+  for (int s = 0; s < cx.num_simplices(); ++s)
+    for (int k = 0; k <= T::simplex_dimension; ++k)
+      if (static_cast<long long>(T::simplex_vertex(mesh, static_cast<typename T::Index>(s), k)) !=
+          cx.vertex(s, k))
+        throw InvalidInput(where, "the SimplicialComplex was not built from this mesh (simplex " +
+                                      std::to_string(s) + " differs)");
+}
+}  // namespace detail
 
 }  // namespace loft
 

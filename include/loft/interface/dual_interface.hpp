@@ -71,14 +71,20 @@ struct DualInterface {
 /// barycentres of its two triangles; a boundary edge gives the segment from its triangle's
 /// barycentre to its midpoint.
 ///
+/// This overload takes the complex `cx` of `mesh` built once by the caller
+/// (`loft::SimplicialComplex(mesh)`); the overload without it builds the complex on every call
+/// and gives the same result.
+///
 /// \tparam Mesh a model of `loft::mesh_traits` with `simplex_dimension` 2 or 3
+/// \param cx `SimplicialComplex(mesh)`
 /// \param L `#V` vertex labels (for example `loft::labels(F, c)`)
-/// \throws loft::InvalidInput if `L` has the wrong size, or (K = 3) an edge's tetrahedra do not
-/// form a manifold fan
+/// \throws loft::InvalidInput if `L` has the wrong size, `cx` is not the complex of `mesh`, or
+/// (K = 3) an edge's tetrahedra do not form a manifold fan
 template <class Mesh>
 DualInterface<typename mesh_traits<Mesh>::Scalar, mesh_traits<Mesh>::dimension,
               mesh_traits<Mesh>::simplex_dimension>
-dual_interface(const Mesh& mesh, const Eigen::VectorXi& L, const DualInterfaceParams& opts = {}) {
+dual_interface(const Mesh& mesh, const SimplicialComplex& cx, const Eigen::VectorXi& L,
+               const DualInterfaceParams& opts = {}) {
   LOFT_ASSERT_MESH(Mesh);
   using T = mesh_traits<Mesh>;
   using Scalar = typename T::Scalar;
@@ -86,7 +92,7 @@ dual_interface(const Mesh& mesh, const Eigen::VectorXi& L, const DualInterfacePa
   constexpr int K = T::simplex_dimension;
   static_assert(K == 2 || K == 3, "loft::dual_interface: simplex_dimension must be 2 or 3");
   const char* where = "loft::dual_interface";
-  const SimplicialComplex cx(mesh);
+  detail::check_complex_of(cx, mesh, where);
   if (L.size() != cx.num_vertices())
     throw InvalidInput(where, "labels have " + std::to_string(L.size()) + " entries, the mesh " +
                                   std::to_string(cx.num_vertices()) + " vertices");
@@ -282,6 +288,18 @@ dual_interface(const Mesh& mesh, const Eigen::VectorXi& L, const DualInterfacePa
     out.triangle_labels(t, 1) = tl[static_cast<std::size_t>(2 * t + 1)];
   }
   return out;
+}
+
+/// The dual interface set of the labelling `L` of `mesh`: as the overload above, with the
+/// complex built here (`SimplicialComplex(mesh)`).
+/// \throws loft::InvalidInput if `L` has the wrong size, a simplex repeats a vertex, or (K = 3)
+/// an edge's tetrahedra do not form a manifold fan
+template <class Mesh>
+DualInterface<typename mesh_traits<Mesh>::Scalar, mesh_traits<Mesh>::dimension,
+              mesh_traits<Mesh>::simplex_dimension>
+dual_interface(const Mesh& mesh, const Eigen::VectorXi& L, const DualInterfaceParams& opts = {}) {
+  LOFT_ASSERT_MESH(Mesh);
+  return dual_interface(mesh, SimplicialComplex(mesh), L, opts);
 }
 
 }  // namespace loft

@@ -104,17 +104,23 @@ struct PLBuilder {
 /// wherever the primal complex is closed: every interface edge inside the complex is shared by
 /// at least two cells (exactly two away from junctions).
 ///
+/// This overload takes the complex `cx` of `mesh` built once by the caller
+/// (`loft::SimplicialComplex(mesh)`), for callers that extract interfaces of one mesh repeatedly;
+/// the overload without it builds the complex on every call and gives the same result.
+///
 /// \tparam Mesh a model of `loft::mesh_traits` with `simplex_dimension` 2 or 3
 /// \param mesh the primal complex (`#V` vertices)
+/// \param cx `SimplicialComplex(mesh)`
 /// \param F `#V × n` per-vertex vector function (n = `NumLabels`, fixed or `loft::Dynamic`)
 /// \param c n offsets
 /// \param opts options
 /// \return the interface set; its `primal` records name the edge/face/cell of each point
-/// \throws loft::InvalidInput if `F` has not `#V` rows, sizes disagree or values are not finite
+/// \throws loft::InvalidInput if `F` has not `#V` rows, sizes disagree or values are not finite,
+/// or `cx` is not the complex of `mesh`
 template <class Mesh, class DerivedF, class DerivedC>
 PLInterface<typename mesh_traits<Mesh>::Scalar, mesh_traits<Mesh>::dimension,
             mesh_traits<Mesh>::simplex_dimension>
-pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
+pl_interface(const Mesh& mesh, const SimplicialComplex& cx, const Eigen::MatrixBase<DerivedF>& F,
              const Eigen::MatrixBase<DerivedC>& c, const PLInterfaceParams& opts = {}) {
   LOFT_ASSERT_MESH(Mesh);
   using T = mesh_traits<Mesh>;
@@ -123,6 +129,7 @@ pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
   constexpr int K = T::simplex_dimension;
   static_assert(K == 2 || K == 3, "loft::pl_interface: simplex_dimension must be 2 or 3");
   const char* where = "loft::pl_interface";
+  detail::check_complex_of(cx, mesh, where);
   if (F.rows() != static_cast<Eigen::Index>(T::num_vertices(mesh)))
     throw InvalidInput(where, "F has " + std::to_string(F.rows()) + " rows, the mesh has " +
                                   std::to_string(T::num_vertices(mesh)) + " vertices");
@@ -131,7 +138,6 @@ pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
   else if (c.size() != F.cols())
     throw InvalidInput(where, "offset vector c and F disagree in size");
 
-  const SimplicialComplex cx(mesh);
   const int dim = T::ambient_dimension(mesh);
   const int nv = cx.num_vertices();
   PLInterface<Scalar, Dim, K> out;
@@ -337,6 +343,19 @@ pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
   }
   out.primal = std::move(b.primal);
   return out;
+}
+
+/// The piecewise-linear interface set of the labelling of `mesh` by `F` at offset `c`: as the
+/// overload above, with the complex built here (`SimplicialComplex(mesh)`).
+/// \throws loft::InvalidInput if `F` has not `#V` rows, sizes disagree or values are not finite,
+/// or a simplex of `mesh` repeats a vertex
+template <class Mesh, class DerivedF, class DerivedC>
+PLInterface<typename mesh_traits<Mesh>::Scalar, mesh_traits<Mesh>::dimension,
+            mesh_traits<Mesh>::simplex_dimension>
+pl_interface(const Mesh& mesh, const Eigen::MatrixBase<DerivedF>& F,
+             const Eigen::MatrixBase<DerivedC>& c, const PLInterfaceParams& opts = {}) {
+  LOFT_ASSERT_MESH(Mesh);
+  return pl_interface(mesh, SimplicialComplex(mesh), F, c, opts);
 }
 
 }  // namespace loft

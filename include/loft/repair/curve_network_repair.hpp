@@ -5,24 +5,22 @@
 #define LOFT_REPAIR_CURVE_NETWORK_REPAIR_HPP
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <set>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "loft/core/detail/union_find.hpp"
 #include "loft/core/error.hpp"
 #include "loft/core/info.hpp"
 #include "loft/core/parallel.hpp"
 #include "loft/core/progress.hpp"
-#include "loft/core/simplex_mesh.hpp"
 #include "loft/curves/curve_network.hpp"
 #include "loft/curves/flood_labels.hpp"
 #include "loft/interface/pl_interface.hpp"
@@ -269,21 +267,25 @@ class CurveNetworkRepair {
       m_W.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
       m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
       m_R.assign(std::size_t(np), {});
+      m_cx.assign(std::size_t(np), SimplicialComplex());
       // the planes are independent: one task per plane (each writes only its own slots)
       const int plane_threads = std::max(1, std::min(threads, np));
       const int inner_threads = std::max(1, threads / plane_threads);
-      run_tasks(np, plane_threads, [&](int p) {
-        const auto& pm = m_disc.planes[std::size_t(p)];
-        SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
-        const auto reg =
-            flood_labels(mesh, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
-        m_F[std::size_t(p)] = signed_distances(mesh, pm.curve_edges, pm.curve_labels, reg, n,
-                                               params.epsilon, inner_threads);
-        for (int i = 0; i < n; ++i)
-          if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
-            m_R[std::size_t(p)].push_back(i);
-        plane_energy_matrices(mesh, m_W[std::size_t(p)], m_L[std::size_t(p)]);
-      });
+      parallel_tasks(
+          np,
+          [&](int p) {
+            const auto& pm = m_disc.planes[std::size_t(p)];
+            const auto reg =
+                flood_labels(pm, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
+            m_F[std::size_t(p)] = signed_distances(pm, pm.curve_edges, pm.curve_labels, reg, n,
+                                                   params.epsilon, inner_threads);
+            for (int i = 0; i < n; ++i)
+              if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
+                m_R[std::size_t(p)].push_back(i);
+            plane_energy_matrices(pm, m_W[std::size_t(p)], m_L[std::size_t(p)]);
+            m_cx[std::size_t(p)] = SimplicialComplex(pm);  // built once, used by every output
+          },
+          plane_threads);
       m_pre_net = net;
       m_pre_step = params.step;
       m_pre_area = params.max_area;
@@ -404,14 +406,17 @@ class CurveNetworkRepair {
         return kept[std::size_t(a)].size() * m_R[std::size_t(a)].size() >
                kept[std::size_t(b)].size() * m_R[std::size_t(b)].size();
       });
-      run_tasks(int(todo.size()), std::max(1, std::min(threads, int(todo.size()))), [&](int t) {
-        const int p = todo[std::size_t(t)];
-        red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)],
-                                    int(m_R[std::size_t(p)].size()), params.lambda,
-                                    kept[std::size_t(p)]);
-        red_N[std::size_t(p)] = red[std::size_t(p)].reduced();
-        red_Ninv[std::size_t(p)] = red[std::size_t(p)].reduced_inverse();
-      });
+      parallel_tasks(
+          int(todo.size()),
+          [&](int t) {
+            const int p = todo[std::size_t(t)];
+            red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)],
+                                        int(m_R[std::size_t(p)].size()), params.lambda,
+                                        kept[std::size_t(p)]);
+            red_N[std::size_t(p)] = red[std::size_t(p)].reduced();
+            red_Ninv[std::size_t(p)] = red[std::size_t(p)].reduced_inverse();
+          },
+          std::max(1, std::min(threads, int(todo.size()))));
       for (int p : todo) red_kept[std::size_t(p)] = kept[std::size_t(p)];
       m_stats.reductions += int(todo.size());
       for (int p = 0; p < np; ++p) {
@@ -458,18 +463,21 @@ class CurveNetworkRepair {
       for (std::size_t s = 0; s < S.size(); ++s) m_labels[std::size_t(S[s])] = greedy.labels()[s];
       // extend to every vertex (planes as parallel tasks)
       const Vector& x = greedy.solution();
-      run_tasks(np, std::max(1, std::min(threads, np)), [&](int p) {
-        m_G[std::size_t(p)].setZero();
-        if (kept[std::size_t(p)].empty()) return;
-        const int m = int(m_R[std::size_t(p)].size());
-        const int o = lp.block_offset[std::size_t(block_of[std::size_t(p)])];
-        Matrix gK(Eigen::Index(kept[std::size_t(p)].size()), m);
-        for (Eigen::Index k = 0; k < gK.rows(); ++k)
-          for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
-        const Matrix full = red[std::size_t(p)].extend(gK);
-        for (int i = 0; i < m; ++i)
-          m_G[std::size_t(p)].col(m_R[std::size_t(p)][std::size_t(i)]) = full.col(i);
-      });
+      parallel_tasks(
+          np,
+          [&](int p) {
+            m_G[std::size_t(p)].setZero();
+            if (kept[std::size_t(p)].empty()) return;
+            const int m = int(m_R[std::size_t(p)].size());
+            const int o = lp.block_offset[std::size_t(block_of[std::size_t(p)])];
+            Matrix gK(Eigen::Index(kept[std::size_t(p)].size()), m);
+            for (Eigen::Index k = 0; k < gK.rows(); ++k)
+              for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
+            const Matrix full = red[std::size_t(p)].extend(gK);
+            for (int i = 0; i < m; ++i)
+              m_G[std::size_t(p)].col(m_R[std::size_t(p)][std::size_t(i)]) = full.col(i);
+          },
+          std::max(1, std::min(threads, np)));
       m_lp = std::move(lp);  // the reduced problem of the last run (moved, not copied)
       // newly inconsistent vertices
       std::vector<Matrix> Fm(static_cast<std::size_t>(np));
@@ -522,13 +530,16 @@ class CurveNetworkRepair {
     m_result.planes.resize(std::size_t(np));
     report_progress(params.progress, "repair.output", 0.0);
     // the planes are independent here too: parallel tasks, each writing its own plane
-    run_tasks(np, std::max(1, std::min(threads, np)), [&](int p) {
-      auto& out = m_result.planes[std::size_t(p)];
-      out = extract_agreeing_curves(m_disc, p, Fm[std::size_t(p)], crossings,
-                                    params.fairing_iterations);
-      out.offset = net.planes[std::size_t(p)].offset;
-      collapse_coincident(out);
-    });
+    parallel_tasks(
+        np,
+        [&](int p) {
+          auto& out = m_result.planes[std::size_t(p)];
+          out = extract_agreeing_curves(m_disc, p, m_cx[std::size_t(p)], Fm[std::size_t(p)],
+                                        crossings, params.fairing_iterations);
+          out.offset = net.planes[std::size_t(p)].offset;
+          collapse_coincident(out);
+        },
+        std::max(1, std::min(threads, np)));
     const auto t4 = clock::now();
     m_stats.time_output = secs(t3, t4);
     m_stats.time_total = secs(t0, t4);
@@ -569,6 +580,12 @@ class CurveNetworkRepair {
     check();
     return m_G.at(std::size_t(p));
   }
+  /// The combinatorics of the triangulation of plane `p` (`SimplicialComplex` of
+  /// `discretization().planes[p]`), built once per discretisation.
+  const SimplicialComplex& plane_complex(int p) const {
+    check();
+    return m_cx.at(std::size_t(p));
+  }
   /// The reduced problem of the last greedy run (for checks against `BranchAndBoundLabels`).
   const LabelProblem<Scalar>& label_problem() const {
     check();
@@ -606,13 +623,12 @@ class CurveNetworkRepair {
       if (std::isfinite(double(Ff.data()[i]))) lo = std::min(lo, -std::abs(Ff.data()[i]));
     for (Eigen::Index i = 0; i < Ff.size(); ++i)
       if (!std::isfinite(double(Ff.data()[i]))) Ff.data()[i] = 10 * lo - 1;
-    SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
     const Vector c = Vector::Zero(Ff.cols());
-    auto iface = pl_interface(mesh, Ff, c);
+    auto iface = pl_interface(pm, Ff, c);
     if (fairing_iterations > 0 && iface.vertices.rows() > 0) {
       FairingParams fo;
       fo.iterations = fairing_iterations;
-      taubin_fair(mesh, iface, fo);
+      taubin_fair(pm, iface, fo);
     }
     CurvePlane<Scalar> out;
     out.normal = pm.normal;
@@ -634,17 +650,13 @@ class CurveNetworkRepair {
   /// \return the number of edges dropped
   static int collapse_coincident(CurvePlane<Scalar>& p) {
     const Eigen::Index nv = p.vertices.rows();
-    std::vector<int> root(static_cast<std::size_t>(nv));
-    for (std::size_t v = 0; v < root.size(); ++v) root[v] = static_cast<int>(v);
-    auto find = [&](int v) {
-      while (root[static_cast<std::size_t>(v)] != v) v = root[static_cast<std::size_t>(v)];
-      return v;
-    };
+    detail::UnionFind uf(static_cast<std::size_t>(nv));
+    auto find = [&](int v) { return uf.find(v); };
     bool any = false;
     for (Eigen::Index e = 0; e < p.edges.rows(); ++e) {
       const int a = find(p.edges(e, 0)), b = find(p.edges(e, 1));
       if (a != b && p.vertices.row(a) == p.vertices.row(b)) {
-        root[static_cast<std::size_t>(b)] = a;
+        uf.unite(b, a);  // a represents the merged point
         any = true;
       }
     }
@@ -682,35 +694,6 @@ class CurveNetworkRepair {
   void check() const {
     if (m_info == Info::NotComputed)
       throw LogicError("loft::CurveNetworkRepair", "compute() has not run");
-  }
-  // Runs task(0..count-1) on up to `threads` threads, each taking the next task (so uneven
-  // tasks balance). Every task writes only its own results, so the outcome does not depend on
-  // the thread count; the exception of the lowest failing task is rethrown, as a sequential
-  // loop would.
-  template <class Task>
-  static void run_tasks(int count, int threads, Task&& task) {
-    if (count <= 0) return;
-    if (threads <= 1 || count == 1) {
-      for (int t = 0; t < count; ++t) task(t);
-      return;
-    }
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
-    std::atomic<int> next{0};
-    auto work = [&]() {
-      for (int t = next++; t < count; t = next++) {
-        try {
-          task(t);
-        } catch (...) {
-          errors[std::size_t(t)] = std::current_exception();
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int k = 1; k < std::min(threads, count); ++k) pool.emplace_back(work);
-    work();
-    for (auto& th : pool) th.join();
-    for (auto& e : errors)
-      if (e) std::rethrow_exception(e);
   }
   // does compute(net, params) need the same preprocessing as the one held?
   bool same_preprocessing(const CurveNetwork<Scalar>& net,
@@ -753,7 +736,8 @@ class CurveNetworkRepair {
   std::vector<Matrix> m_F, m_G;
   std::vector<Eigen::SparseMatrix<Scalar>> m_W, m_L;  // eq. 3.4 matrices per plane
   std::vector<std::vector<int>> m_R;
-  // the input of the preprocessing held in m_disc, m_F, m_W, m_L, m_R (reused if equal)
+  std::vector<SimplicialComplex> m_cx;  // the complex of each plane mesh
+  // the input of the preprocessing held in m_disc, m_F, m_W, m_L, m_R, m_cx (reused if equal)
   bool m_pre_valid = false;
   CurveNetwork<Scalar> m_pre_net;
   Scalar m_pre_step = 0, m_pre_area = 0, m_pre_epsilon = 0;

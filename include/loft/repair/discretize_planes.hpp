@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include "loft/core/error.hpp"
+#include "loft/core/mesh_traits.hpp"
 #include "loft/core/progress.hpp"
 #include "loft/curves/curve_network.hpp"
 #include "loft/repair/planar_triangulation.hpp"
@@ -86,6 +87,33 @@ struct PlaneMesh {
     const Vec3 d = x - origin;
     return Eigen::Matrix<Scalar, 2, 1>(d.dot(axis_u), d.dot(axis_v));
   }
+};
+
+/// `mesh_traits` for `PlaneMesh`: the plane's triangulation in its 2D frame (`vertices`,
+/// `triangles`), so a plane mesh can be passed to any algorithm that takes a mesh (for example
+/// `loft::pl_interface`, `loft::flood_labels`, `loft::SimplicialComplex`) without wrapping it in a
+/// `SimplexMesh`. Unlike `SimplexMesh`, nothing is checked (`discretize_planes` made it).
+template <class Scalar_>
+struct mesh_traits<PlaneMesh<Scalar_>> {
+  using Mesh = PlaneMesh<Scalar_>;             ///< the modelled type
+  using Scalar = Scalar_;                      ///< coordinate type
+  using Index = int;                           ///< index type
+  static constexpr int dimension = 2;          ///< ambient dimension (the frame of the plane)
+  static constexpr int simplex_dimension = 2;  ///< triangles
+  /// Always 2.
+  static int ambient_dimension(const Mesh&) noexcept { return 2; }
+  /// `#V`.
+  static Index num_vertices(const Mesh& m) noexcept {
+    return static_cast<Index>(m.vertices.rows());
+  }
+  /// `#F`.
+  static Index num_simplices(const Mesh& m) noexcept {
+    return static_cast<Index>(m.triangles.rows());
+  }
+  /// Vertex `k` (0..2) of triangle `s`.
+  static Index simplex_vertex(const Mesh& m, Index s, int k) noexcept { return m.triangles(s, k); }
+  /// Frame coordinate `d` (0: along `axis_u`, 1: along `axis_v`) of vertex `v`.
+  static Scalar coordinate(const Mesh& m, Index v, int d) noexcept { return m.vertices(v, d); }
 };
 
 /// An intersection line between two planes, with its shared vertices in order.

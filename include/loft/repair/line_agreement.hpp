@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-#include "loft/core/simplex_mesh.hpp"
+#include "loft/core/simplicial_complex.hpp"
 #include "loft/interface/pl_interface.hpp"
 #include "loft/interface/taubin_fair.hpp"
 #include "loft/repair/discretize_planes.hpp"
@@ -340,8 +340,12 @@ LineCrossingPoints<Scalar> line_crossing_points(
 /// (a curve touching the line) is moved `min_fraction` of the way towards the centre of its
 /// primal edge or triangle.
 ///
+/// This overload takes the complex of the plane mesh built once by the caller (e.g.
+/// `CurveNetworkRepair::plane_complex`); the one without it builds it on every call.
+///
 /// \param disc the discretisation
 /// \param plane the plane
+/// \param cx `SimplicialComplex(disc.planes[plane])`
 /// \param F its function (`#V × n`, `−∞` for absent labels), e.g. after
 ///        `agree_on_shared_vertices`
 /// \param crossings `line_crossing_points` of the same functions
@@ -349,9 +353,10 @@ LineCrossingPoints<Scalar> line_crossing_points(
 /// \param min_fraction as in `line_crossing_points`
 /// \return the curves in space (`labels(e, 0)` on the left seen from `+normal`); coincident
 ///         points are not merged here (`CurveNetworkRepair::collapse_coincident`)
+/// \throws loft::InvalidInput if `cx` is not the complex of the plane mesh
 template <class Scalar, class Matrix>
 CurvePlane<Scalar> extract_agreeing_curves(const Discretization<Scalar>& disc, int plane,
-                                           const Matrix& F,
+                                           const SimplicialComplex& cx, const Matrix& F,
                                            const LineCrossingPoints<Scalar>& crossings,
                                            int fairing_iterations,
                                            Scalar min_fraction = Scalar(1e-5)) {
@@ -364,10 +369,9 @@ CurvePlane<Scalar> extract_agreeing_curves(const Discretization<Scalar>& disc, i
     if (std::isfinite(double(Ff.data()[i]))) lo = std::min(lo, -std::abs(Ff.data()[i]));
   for (Eigen::Index i = 0; i < Ff.size(); ++i)
     if (!std::isfinite(double(Ff.data()[i]))) Ff.data()[i] = 10 * lo - 1;
-  SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
   const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> c =
       Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(Ff.cols());
-  auto iface = pl_interface(mesh, Ff, c);
+  auto iface = pl_interface(pm, cx, Ff, c);
   const Eigen::Index nq = iface.vertices.rows();
   // the common crossing of each point on a line edge
   std::vector<const Vec3*> common(std::size_t(nq), nullptr);
@@ -402,7 +406,7 @@ CurvePlane<Scalar> extract_agreeing_curves(const Discretization<Scalar>& disc, i
   if (fairing_iterations > 0 && nq > 0) {
     FairingParams fo;
     fo.iterations = fairing_iterations;
-    taubin_fair(mesh, iface, fo);
+    taubin_fair(pm, iface, fo);
   }
   // whether two shared vertices lie on one line
   auto same_line = [&](int ga, int gb) {
@@ -466,6 +470,18 @@ CurvePlane<Scalar> extract_agreeing_curves(const Discretization<Scalar>& disc, i
   out.labels = iface.cell_labels;
   out.offset = pm.normal.dot(pm.origin);
   return out;
+}
+
+/// The faired PL interface of one plane's function, as the overload above, with the complex of
+/// the plane mesh built here.
+template <class Scalar, class Matrix>
+CurvePlane<Scalar> extract_agreeing_curves(const Discretization<Scalar>& disc, int plane,
+                                           const Matrix& F,
+                                           const LineCrossingPoints<Scalar>& crossings,
+                                           int fairing_iterations,
+                                           Scalar min_fraction = Scalar(1e-5)) {
+  return extract_agreeing_curves(disc, plane, SimplicialComplex(disc.planes.at(std::size_t(plane))),
+                                 F, crossings, fairing_iterations, min_fraction);
 }
 
 }  // namespace loft

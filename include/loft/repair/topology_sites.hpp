@@ -21,7 +21,6 @@
 #include <Eigen/SparseCore>
 
 #include "loft/core/error.hpp"
-#include "loft/core/simplex_mesh.hpp"
 #include "loft/repair/curve_network_repair.hpp"
 #include "loft/repair/deformation_energy.hpp"
 #include "loft/repair/discretize_planes.hpp"
@@ -309,9 +308,8 @@ class TopologySiteAnalysis {
         if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
           m_R[std::size_t(p)].push_back(i);
       m_pos[std::size_t(p)] = pm.positions();
-      SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
-      plane_energy_matrices(mesh, m_W[std::size_t(p)], m_L[std::size_t(p)]);
-      m_cx[std::size_t(p)] = SimplicialComplex(mesh);
+      plane_energy_matrices(pm, m_W[std::size_t(p)], m_L[std::size_t(p)]);
+      m_cx[std::size_t(p)] = repair.plane_complex(p);  // a copy: built once by the repair
       build_adjacency(p);
       m_before[std::size_t(p)] = argmax_labels(m_F[std::size_t(p)]);
       m_G[std::size_t(p)] = repair.change(p);
