@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "loft/core/detail/union_find.hpp"
 #include "loft/core/error.hpp"
 #include "loft/curves/topology_constraints.hpp"
 #include "loft/sections/cell_candidates.hpp"
@@ -357,15 +358,16 @@ class CandidateSelection {
     }
     Dsu d(static_cast<int>(chi.size()));
     for (std::size_t s = 0; s < inc.segs.size(); ++s)
-      d.unite(node_of_loop[std::size_t(inc.seg_cells[s][0])][std::size_t(inc.seg_loops[s][0])],
-              node_of_loop[std::size_t(inc.seg_cells[s][1])][std::size_t(inc.seg_loops[s][1])]);
+      d.unite_to_smaller(
+          node_of_loop[std::size_t(inc.seg_cells[s][0])][std::size_t(inc.seg_loops[s][0])],
+          node_of_loop[std::size_t(inc.seg_cells[s][1])][std::size_t(inc.seg_loops[s][1])]);
     for (std::size_t p = 0; p < inc.points.size(); ++p) {
       const auto& ws = inc.point_wedges[p];
       for (std::size_t i = 1; i < ws.size(); ++i)
-        d.unite(node_of_loop[std::size_t(inc.wedges[std::size_t(ws[0])].cell)]
-                            [std::size_t(inc.wedges[std::size_t(ws[0])].loop)],
-                node_of_loop[std::size_t(inc.wedges[std::size_t(ws[i])].cell)]
-                            [std::size_t(inc.wedges[std::size_t(ws[i])].loop)]);
+        d.unite_to_smaller(node_of_loop[std::size_t(inc.wedges[std::size_t(ws[0])].cell)]
+                                       [std::size_t(inc.wedges[std::size_t(ws[0])].loop)],
+                           node_of_loop[std::size_t(inc.wedges[std::size_t(ws[i])].cell)]
+                                       [std::size_t(inc.wedges[std::size_t(ws[i])].loop)]);
     }
     std::vector<int> sum(chi.size(), 0);
     for (std::size_t i = 0; i < chi.size(); ++i) sum[std::size_t(d.find(int(i)))] += chi[i];
@@ -397,26 +399,8 @@ class CandidateSelection {
     return ls;
   }
 
-  struct Dsu {
-    std::vector<int> p;
-    explicit Dsu(int n) : p(std::size_t(std::max(n, 0))) { std::iota(p.begin(), p.end(), 0); }
-    void reset(int n) {
-      p.resize(static_cast<std::size_t>(n));
-      std::iota(p.begin(), p.end(), 0);
-    }
-    int find(int x) {
-      while (p[std::size_t(x)] != x) {
-        p[std::size_t(x)] = p[std::size_t(p[std::size_t(x)])];
-        x = p[std::size_t(x)];
-      }
-      return x;
-    }
-    void unite(int a, int b) {
-      a = find(a);
-      b = find(b);
-      if (a != b) p[std::size_t(std::max(a, b))] = std::min(a, b);
-    }
-  };
+  // the core union-find; a set is represented by its smallest element (unite_to_smaller)
+  using Dsu = ::loft::detail::UnionFind;
 
   void build();
 
@@ -665,7 +649,7 @@ inline CandidateSelection::Front CandidateSelection::compute_front(
         const int a = (j + 1) % m;  // g_a between present w_j and absent w_a
         int k = a;
         while (!present[std::size_t(k)]) k = (k + 1) % m;
-        d.unite(gs[std::size_t(a)] >> 1, gs[std::size_t(k)] >> 1);
+        d.unite_to_smaller(gs[std::size_t(a)] >> 1, gs[std::size_t(k)] >> 1);
         mixed_germ[p] = gs[std::size_t(a)];
       }
     }
@@ -999,7 +983,7 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
           for (int p : newpts) {
             const auto& ll = newpt_loops[std::size_t(p)];
             for (std::size_t t = 1; t < ll.size(); ++t)
-              d.unite(lp[std::size_t(ll[0])], lp[std::size_t(ll[t])]);
+              d.unite_to_smaller(lp[std::size_t(ll[0])], lp[std::size_t(ll[t])]);
           }
           std::vector<int> gid(std::size_t(np), -1);
           for (int q = 0; q < np; ++q)
@@ -1153,7 +1137,8 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
             const int nn = p.n_open + ls.groups;
             d.reset(nn);
             for (int g = 0; g < ls.groups; ++g)
-              for (int a : ls.touch[std::size_t(g)]) d.unite(p.n_open + g, p.comp[std::size_t(a)]);
+              for (int a : ls.touch[std::size_t(g)])
+                d.unite_to_smaller(p.n_open + g, p.comp[std::size_t(a)]);
             sum.assign(std::size_t(nn), 0);
             for (int i = 0; i < p.n_open; ++i) sum[std::size_t(d.find(i))] += p.chi[std::size_t(i)];
             for (int g = 0; g < ls.groups; ++g)

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "loft/core/detail/union_find.hpp"
 #include "loft/core/error.hpp"
 #include "loft/core/simplicial_complex.hpp"
 
@@ -34,7 +35,8 @@ struct Link {
 namespace detail {
 /// Reusable storage for link computations (no heap traffic once warmed up).
 struct LinkScratch {
-  std::vector<int> verts, parent;
+  std::vector<int> verts;
+  UnionFind parent;
   std::vector<std::array<int, 2>> edges;
   int triangles = 0;
   void clear() {
@@ -54,28 +56,15 @@ struct LinkScratch {
       if (e[0] == a && e[1] == b) return;
     edges.push_back({a, b});
   }
-  int find(int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) {
-      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[x])];
-      x = parent[static_cast<std::size_t>(x)];
-    }
-    return x;
-  }
   /// True if the collected complex is non-empty, connected and has Euler characteristic 1.
   bool contractible() {
     const int nv = static_cast<int>(verts.size());
     if (nv == 0) return false;
     if (nv - static_cast<int>(edges.size()) + triangles != 1) return false;
-    parent.resize(static_cast<std::size_t>(nv));
-    for (int k = 0; k < nv; ++k) parent[static_cast<std::size_t>(k)] = k;
+    parent.reset(static_cast<std::size_t>(nv));
     int comps = nv;
-    for (const auto& e : edges) {
-      const int a = find(add_vertex(e[0])), b = find(add_vertex(e[1]));
-      if (a != b) {
-        parent[static_cast<std::size_t>(a)] = b;
-        --comps;
-      }
-    }
+    for (const auto& e : edges)
+      if (parent.unite(add_vertex(e[0]), add_vertex(e[1]))) --comps;
     return comps == 1;
   }
 };

@@ -18,6 +18,7 @@
 #include <Eigen/SVD>
 
 #include "loft/core/constants.hpp"
+#include "loft/core/detail/union_find.hpp"
 #include "loft/core/error.hpp"
 #include "loft/core/info.hpp"
 #include "loft/core/parallel.hpp"
@@ -45,23 +46,15 @@ std::vector<Eigen::Index> duplicate_representatives(const Matrix& X, double tol)
   std::vector<Index> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), Index(0));
   std::sort(order.begin(), order.end(), [&](Index a, Index b) { return X(a, axis) < X(b, axis); });
-  std::vector<Index> parent(static_cast<std::size_t>(n));
-  std::iota(parent.begin(), parent.end(), Index(0));
-  auto find = [&](Index i) {
-    while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)];
-    return i;
-  };
+  BasicUnionFind<Index> uf(static_cast<std::size_t>(n));  // representatives: smallest indices
   for (std::size_t a = 0; a < order.size(); ++a)
     for (std::size_t b = a + 1; b < order.size(); ++b) {
       const Index i = order[a], j = order[b];
       if (static_cast<double>(X(j, axis) - X(i, axis)) > tol) break;
-      if (static_cast<double>((X.row(i) - X.row(j)).norm()) <= tol) {
-        const Index ri = find(i), rj = find(j);
-        if (ri != rj) parent[static_cast<std::size_t>(std::max(ri, rj))] = std::min(ri, rj);
-      }
+      if (static_cast<double>((X.row(i) - X.row(j)).norm()) <= tol) uf.unite_to_smaller(i, j);
     }
-  for (Index i = 0; i < n; ++i) parent[static_cast<std::size_t>(i)] = find(i);
-  return parent;
+  for (Index i = 0; i < n; ++i) uf.p[static_cast<std::size_t>(i)] = uf.find(i);
+  return uf.p;
 }
 
 template <class Opt, class Obj, class Mat, class Par, class = void>

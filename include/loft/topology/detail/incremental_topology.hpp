@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "loft/core/detail/union_find.hpp"
 #include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/detail/single_label_topology.hpp"
 #include "loft/topology/label_topology.hpp"
@@ -419,12 +420,11 @@ class IncrementalTopology {
   void local_star(const int* L, int v, int i, LocalStar& out) {
     const SimplicialComplex& cx = *m_cx;
     const int st = ++m_stamp;
-    m_parent.clear();
+    m_parent.reset(0);
     auto local = [&](int e) {
       if (m_edge_stamp[static_cast<std::size_t>(e)] != st) {
         m_edge_stamp[static_cast<std::size_t>(e)] = st;
-        m_edge_local[static_cast<std::size_t>(e)] = static_cast<int>(m_parent.size());
-        m_parent.push_back(static_cast<int>(m_parent.size()));
+        m_edge_local[static_cast<std::size_t>(e)] = m_parent.add();
       }
       return m_edge_local[static_cast<std::size_t>(e)];
     };
@@ -597,7 +597,7 @@ class IncrementalTopology {
               bool& open, bool allow_open) {
     const SimplicialComplex& cx = *m_cx;
     const int st = ++m_stamp;
-    m_parent.clear();    // boundary union-find over local node ids
+    m_parent.reset(0);   // boundary union-find over local node ids
     m_boundary.clear();  // per local node: on a boundary face
     m_owner.clear();     // per local node: group
     m_nodes.clear();     // per local node: edge id
@@ -623,8 +623,7 @@ class IncrementalTopology {
         return;
       }
       m_edge_stamp[static_cast<std::size_t>(e)] = st;
-      m_edge_local[static_cast<std::size_t>(e)] = static_cast<int>(m_parent.size());
-      m_parent.push_back(static_cast<int>(m_parent.size()));
+      m_edge_local[static_cast<std::size_t>(e)] = m_parent.add();
       m_boundary.push_back(0);
       m_owner.push_back(g);
       m_nodes.push_back(e);
@@ -813,24 +812,14 @@ class IncrementalTopology {
     return true;
   }
 
-  int find(int x) {
-    while (m_parent[static_cast<std::size_t>(x)] != x) {
-      m_parent[static_cast<std::size_t>(x)] =
-          m_parent[static_cast<std::size_t>(m_parent[static_cast<std::size_t>(x)])];
-      x = m_parent[static_cast<std::size_t>(x)];
-    }
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) m_parent[static_cast<std::size_t>(a)] = b;
-  }
+  int find(int x) { return m_parent.find(x); }
+  void unite(int a, int b) { m_parent.unite(a, b); }
 
   const SimplicialComplex* m_cx;
   std::vector<int> m_edge_stamp, m_edge_local, m_tet_stamp, m_face_stamp, m_vertex_stamp;
   int m_stamp = 0;
-  std::vector<int> m_parent, m_queue, m_starts, m_owner, m_nodes, m_gparent, m_ghead, m_tet_owner,
+  UnionFind m_parent;  // region / boundary union-find over local node ids
+  std::vector<int> m_queue, m_starts, m_owner, m_nodes, m_gparent, m_ghead, m_tet_owner,
       m_face_owner, m_gcomp, m_local_comp, m_anodes, m_acomp, m_gone_id, m_born_id;
   std::vector<std::vector<int>> m_gqueue;
   std::vector<char> m_active;

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "loft/core/detail/union_find.hpp"
 #include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/label_topology.hpp"
 
@@ -20,7 +21,8 @@ namespace detail {
 struct SingleLabelScratch {
   std::vector<int> tet_stamp, edge_stamp, edge_local, face_stamp;
   int stamp = 0;
-  std::vector<int> tets, parent, bparent, vertex_local;
+  std::vector<int> tets, vertex_local;
+  UnionFind parent, bparent;  // region and boundary union-finds over local ids
   std::vector<char> on_boundary;
   std::vector<std::array<int, 2>> sedges;
   void init(const SimplicialComplex& cx) {
@@ -30,13 +32,6 @@ struct SingleLabelScratch {
     face_stamp.assign(static_cast<std::size_t>(cx.simplex_dimension() == 3 ? cx.num_faces() : 0),
                       0);
     stamp = 0;
-  }
-  static int find(std::vector<int>& p, int x) {
-    while (p[static_cast<std::size_t>(x)] != x) {
-      p[static_cast<std::size_t>(x)] = p[static_cast<std::size_t>(p[x])];
-      x = p[static_cast<std::size_t>(x)];
-    }
-    return x;
   }
 };
 
@@ -58,14 +53,12 @@ inline std::vector<TopologyComponent> single_label_topology(const SimplicialComp
   std::vector<TopologyComponent> comps;
   if (cx.simplex_dimension() == 2) {
     // Region components: union-find over member vertices (local ids via edge_local reuse).
-    sc.parent.resize(members.size());
+    sc.parent.reset(members.size());
     // Vertex -> local id (valid for members only; every member is written before use).
     if (sc.vertex_local.size() < static_cast<std::size_t>(cx.num_vertices()))
       sc.vertex_local.assign(static_cast<std::size_t>(cx.num_vertices()), -1);
-    for (std::size_t k = 0; k < members.size(); ++k) {
-      sc.parent[k] = static_cast<int>(k);
+    for (std::size_t k = 0; k < members.size(); ++k)
       sc.vertex_local[static_cast<std::size_t>(members[k])] = static_cast<int>(k);
-    }
     auto local = [&](int v) { return sc.vertex_local[static_cast<std::size_t>(v)]; };
     sc.sedges.clear();
     for (int u : members) {
@@ -80,16 +73,14 @@ inline std::vector<TopologyComponent> single_label_topology(const SimplicialComp
           if (L[a] != label || L[b] != label) continue;
           sc.edge_stamp[static_cast<std::size_t>(e)] = st;
           sc.sedges.push_back({local(a), local(b)});
-          const int ra = SingleLabelScratch::find(sc.parent, local(a)),
-                    rb = SingleLabelScratch::find(sc.parent, local(b));
-          if (ra != rb) sc.parent[static_cast<std::size_t>(ra)] = rb;
+          sc.parent.unite(local(a), local(b));
         }
       }
     }
     // Count per root.
     std::vector<int> root_comp(members.size(), -1);
     for (std::size_t k = 0; k < members.size(); ++k) {
-      const int r = SingleLabelScratch::find(sc.parent, static_cast<int>(k));
+      const int r = sc.parent.find(static_cast<int>(k));
       if (root_comp[static_cast<std::size_t>(r)] < 0) {
         root_comp[static_cast<std::size_t>(r)] = static_cast<int>(comps.size());
         comps.emplace_back();
@@ -97,8 +88,7 @@ inline std::vector<TopologyComponent> single_label_topology(const SimplicialComp
       ++comps[static_cast<std::size_t>(root_comp[static_cast<std::size_t>(r)])].vertices;
     }
     for (const auto& e : sc.sedges)
-      ++comps[static_cast<std::size_t>(
-                  root_comp[static_cast<std::size_t>(SingleLabelScratch::find(sc.parent, e[0]))])]
+      ++comps[static_cast<std::size_t>(root_comp[static_cast<std::size_t>(sc.parent.find(e[0]))])]
             .edges;
     for (int u : members) {
       const auto star = cx.star(u);
@@ -111,8 +101,8 @@ inline std::vector<TopologyComponent> single_label_topology(const SimplicialComp
           minv = std::min(minv, x);
         }
         if (mine == 3 && minv == u)
-          ++comps[static_cast<std::size_t>(root_comp[static_cast<std::size_t>(
-                      SingleLabelScratch::find(sc.parent, local(u)))])]
+          ++comps[static_cast<std::size_t>(
+                      root_comp[static_cast<std::size_t>(sc.parent.find(local(u)))])]
                 .faces;
       }
     }
@@ -138,16 +128,16 @@ inline std::vector<TopologyComponent> single_label_topology(const SimplicialComp
     }
   }
   int nodes = 0;
-  sc.parent.clear();
-  sc.bparent.clear();
+  sc.parent.reset(0);
+  sc.bparent.reset(0);
   sc.on_boundary.clear();
   sc.sedges.clear();
   auto node_of = [&](int e) {
     if (sc.edge_stamp[static_cast<std::size_t>(e)] != st) {
       sc.edge_stamp[static_cast<std::size_t>(e)] = st;
       sc.edge_local[static_cast<std::size_t>(e)] = nodes++;
-      sc.parent.push_back(nodes - 1);
-      sc.bparent.push_back(nodes - 1);
+      sc.parent.add();
+      sc.bparent.add();
       sc.on_boundary.push_back(0);
     }
     return sc.edge_local[static_cast<std::size_t>(e)];
@@ -184,21 +174,17 @@ inline std::vector<TopologyComponent> single_label_topology(const SimplicialComp
             sep[ns++] =
                 node_of(cx.simplex_edge(s, SimplicialComplex::local_edge_index3(lv[a], lv[b])));
       sc.sedges.push_back({sep[0], sep[1]});
-      int ra = SingleLabelScratch::find(sc.parent, sep[0]),
-          rb = SingleLabelScratch::find(sc.parent, sep[1]);
-      if (ra != rb) sc.parent[static_cast<std::size_t>(ra)] = rb;
+      sc.parent.unite(sep[0], sep[1]);
       if (cx.face_simplex_count(f) == 1) {
         sc.on_boundary[static_cast<std::size_t>(sep[0])] = 1;
         sc.on_boundary[static_cast<std::size_t>(sep[1])] = 1;
-        ra = SingleLabelScratch::find(sc.bparent, sep[0]);
-        rb = SingleLabelScratch::find(sc.bparent, sep[1]);
-        if (ra != rb) sc.bparent[static_cast<std::size_t>(ra)] = rb;
+        sc.bparent.unite(sep[0], sep[1]);
       }
     }
   }
   std::vector<int> root_comp(static_cast<std::size_t>(nodes), -1);
   auto comp_of = [&](int nd) -> TopologyComponent& {
-    const int r = SingleLabelScratch::find(sc.parent, nd);
+    const int r = sc.parent.find(nd);
     if (root_comp[static_cast<std::size_t>(r)] < 0) {
       root_comp[static_cast<std::size_t>(r)] = static_cast<int>(comps.size());
       comps.emplace_back();
@@ -211,7 +197,7 @@ inline std::vector<TopologyComponent> single_label_topology(const SimplicialComp
   std::vector<char> seen(static_cast<std::size_t>(nodes), 0);
   for (int nd = 0; nd < nodes; ++nd) {
     if (!sc.on_boundary[static_cast<std::size_t>(nd)]) continue;
-    const int r = SingleLabelScratch::find(sc.bparent, nd);
+    const int r = sc.bparent.find(nd);
     if (seen[static_cast<std::size_t>(r)]) continue;
     seen[static_cast<std::size_t>(r)] = 1;
     ++comp_of(nd).boundary_loops;
@@ -227,8 +213,7 @@ inline std::vector<TopologyComponent> single_label_topology(const SimplicialComp
         const int e = cx.simplex_edge(s, le);
         const int a = cx.edge(e)[0], b = cx.edge(e)[1];
         if ((L[a] == label) == (L[b] == label)) continue;
-        const int r =
-            SingleLabelScratch::find(sc.parent, sc.edge_local[static_cast<std::size_t>(e)]);
+        const int r = sc.parent.find(sc.edge_local[static_cast<std::size_t>(e)]);
         node_comp[2 * static_cast<std::size_t>(e) + (L[a] == label ? 0 : 1)] =
             root_comp[static_cast<std::size_t>(r)];
       }
