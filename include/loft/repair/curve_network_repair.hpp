@@ -38,6 +38,12 @@
 
 namespace loft {
 
+// (the deprecated field `shape_bound` would warn in the implicit constructors: only uses of it
+// in user code should)
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+#endif
 /// Parameters of `loft::CurveNetworkRepair` (the `fcm` options in brackets).
 template <class Scalar = double>
 struct RepairParams {
@@ -53,9 +59,14 @@ struct RepairParams {
   /// inconsistent after the last one, a closing run takes every shared line vertex into I
   /// (consistent by construction, larger QPs; `RepairStats::closing_run`).
   int max_reruns = 5;
-  int fairing_iterations = 10;         ///< Taubin fairing steps of the output curves, >= 0
-  Scalar shape_bound = Scalar(0.125);  ///< passed to triangulators that take one (informative)
-  int threads = 0;                     ///< worker threads (0: all cores)
+  int fairing_iterations = 10;  ///< Taubin fairing steps of the output curves, >= 0
+  /// Not used: the repair cannot pass a bound to an arbitrary triangulator. Set the
+  /// triangulator's own (`NativeTriangulator{b}`, `CgalTriangulator{b}`, given to the repair's
+  /// constructor) instead.
+  [[deprecated(
+      "not used; set the triangulator's shape_bound (NativeTriangulator{b})")]] Scalar shape_bound =
+      Scalar(0.125);
+  int threads = 0;  ///< worker threads (0: all cores)
   /// The greedy's optional region moves (`GreedyParams::region_moves`, `--region-moves`): off by
   /// default (the dissertation's 3.4.2); on, the greedy escapes single-flip local minima by
   /// growing or shrinking a label over a plane or all planes at once, which reaches the proven
@@ -84,6 +95,9 @@ struct RepairParams {
       throw InvalidInput("loft::RepairParams::fairing_iterations", "must be >= 0");
   }
 };
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 
 /// The diagonal of the bounding box of all curve vertices of a network (0 if it has none).
 template <class Scalar>

@@ -513,7 +513,6 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
       seg_a[std::size_t(a)].clear();
       seg_b[std::size_t(a)].clear();
       seg_lab[std::size_t(a)].clear();
-      const std::size_t first_curve_seg = segs.size();
       for (Eigen::Index e = 0; e < pc.edges.rows(); ++e) {
         auto sp = esplit[std::size_t(a)][std::size_t(e)];
         std::sort(sp.begin(), sp.end());
@@ -529,7 +528,6 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
           seg_lab[std::size_t(a)].push_back({pc.labels(e, 0), pc.labels(e, 1)});
         }
       }
-      (void)first_curve_seg;
       Eigen::Matrix<Scalar, Eigen::Dynamic, 2> PM(Eigen::Index(P.size()), 2);
       for (std::size_t i = 0; i < P.size(); ++i) PM.row(Eigen::Index(i)) = P[i].transpose();
       Eigen::Matrix<int, Eigen::Dynamic, 2> SM(Eigen::Index(segs.size()), 2);

@@ -89,8 +89,7 @@ std::vector<int> initial_labels(
   const int nI = int(disc.holders.size());
   const auto allowed = allowed_labels(disc, F);
   std::vector<int> labels(std::size_t(nI), -1);
-  auto avg_label = [&](int g, const std::vector<const Matrix*>& extra_f) {
-    (void)extra_f;
+  auto avg_label = [&](int g) {
     return detail::argmax_label(allowed[std::size_t(g)], [&](int i) {
       Scalar s = 0;
       for (const auto& h : disc.holders[std::size_t(g)]) s += F[std::size_t(h.first)](h.second, i);
@@ -98,7 +97,7 @@ std::vector<int> initial_labels(
     });
   };
   for (int g = 0; g < nI; ++g)
-    if (disc.point_lines[std::size_t(g)].size() >= 2) labels[std::size_t(g)] = avg_label(g, {});
+    if (disc.point_lines[std::size_t(g)].size() >= 2) labels[std::size_t(g)] = avg_label(g);
   for (const auto& line : disc.lines) {
     const int planes[2] = {line.plane_a, line.plane_b};
     // sum over the line's planes of f + h at each point
@@ -195,7 +194,7 @@ std::vector<int> initial_labels(
     }
   }
   for (int g = 0; g < nI; ++g)
-    if (labels[std::size_t(g)] < 0) labels[std::size_t(g)] = avg_label(g, {});
+    if (labels[std::size_t(g)] < 0) labels[std::size_t(g)] = avg_label(g);
   return labels;
 }
 

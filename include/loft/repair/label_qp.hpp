@@ -451,7 +451,6 @@ class LabelQpSolver {
       e += mu(i) * (x(ra.plus) - x(ra.minus));
     }
     out.energy = e / 2;
-    (void)pb;
     for (int i = 0; i < k; ++i)
       if (mu(i) > 0) out.working.push_back(rows[std::size_t(P[std::size_t(i)])].key);
     return true;

@@ -254,7 +254,8 @@ class TopologySiteAnalysis {
 
   /// Analyses a finished repair.
   /// \param repair a repair after `compute`
-  /// \param params the parameters the repair ran with (λ and `step` are used)
+  /// \param params the parameters the repair ran with (λ, `step`, `region_moves` and `qp_method`
+  ///        are used)
   /// \param site_params parameters (checked)
   /// \return `*this`
   /// \throws loft::LogicError if `repair` has not run or its data do not fit together;
@@ -300,6 +301,7 @@ class TopologySiteAnalysis {
     m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
     m_lambda = params.lambda;
     m_region_moves = params.region_moves;
+    m_qp_method = params.qp_method;
     m_kept.assign(std::size_t(np), {});
     for (int p = 0; p < np; ++p) {
       const auto& pm = m_disc.planes[std::size_t(p)];
@@ -507,6 +509,7 @@ class TopologySiteAnalysis {
       gp.max_iterations = m_sp.max_iterations;
       gp.threads = m_sp.threads;
       gp.region_moves = m_region_moves;
+      gp.qp_method = m_qp_method;
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       greedy.compute(lp, lab, gp);
       cf.capped = greedy.info() == Info::NoConvergence;
@@ -627,6 +630,7 @@ class TopologySiteAnalysis {
     gp.max_iterations = m_sp.max_iterations;
     gp.threads = m_sp.threads;
     gp.region_moves = m_region_moves;
+    gp.qp_method = m_qp_method;
     std::vector<std::vector<int>> L(static_cast<std::size_t>(np));
     std::vector<Matrix> Fm(static_cast<std::size_t>(np));
     for (int run = 0;; ++run) {
@@ -1193,6 +1197,7 @@ class TopologySiteAnalysis {
   std::vector<Eigen::SparseMatrix<Scalar>> m_W, m_L;
   Scalar m_lambda = 0;
   bool m_region_moves = false;
+  LabelQpMethod m_qp_method = LabelQpMethod::Auto;  // the repair's RepairParams::qp_method
   double m_energy_repair = 0, m_reconstruction_error = 0;
   std::vector<Site> m_sites;
 };

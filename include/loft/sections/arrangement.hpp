@@ -746,12 +746,11 @@ class PlaneArrangement {
       for (int s = 0; s < 2; ++s) incident[std::size_t(p.edges(e, s))].push_back(int(e));
     std::vector<char> used(pieces.size(), 0);
     // an end continues if it is an interior curve vertex of degree 2 whose other edge has a piece
-    auto continuation = [&](const Piece& pc, bool at_end, const ArcEnd& end) -> int {
+    auto continuation = [&](const Piece& pc, const ArcEnd& end) -> int {
       if (end.on_boundary() || end.curve_vertex < 0) return -1;
       if (degree[std::size_t(end.curve_vertex)] != 2) return -1;
       for (int e2 : incident[std::size_t(end.curve_vertex)])
         if (e2 != pc.edge && piece_of[std::size_t(e2)] >= 0) return piece_of[std::size_t(e2)];
-      (void)at_end;
       return -1;
     };
     auto walk = [&](int first, bool forward, FaceArc<Scalar>& arc) {
@@ -771,7 +770,7 @@ class PlaneArrangement {
         arc.curve_edges.push_back(pc.edge);
         pts.push_back(point_of(pc, fw));
         const ArcEnd end = classify(pc, fw);
-        const int nxt = continuation(pc, fw, end);
+        const int nxt = continuation(pc, end);
         if (nxt < 0 || used[std::size_t(nxt)]) {
           if (nxt >= 0 && nxt == first) {
             arc.closed = true;
@@ -796,7 +795,7 @@ class PlaneArrangement {
       for (int s = 0; s < 2 && !used[i]; ++s) {
         const bool at_end = s == 1;
         const ArcEnd e = classify(pieces[i], at_end);
-        if (continuation(pieces[i], at_end, e) >= 0) continue;
+        if (continuation(pieces[i], e) >= 0) continue;
         FaceArc<Scalar> arc;
         arc.face = f;
         arc.plane = af.wall;
