@@ -158,6 +158,120 @@ Scalar seg_dist2(const Eigen::Matrix<Scalar, 2, 1>& p, const Eigen::Matrix<Scala
   return (a + t * ab - p).squaredNorm();
 }
 
+/// The domain of `discretize_planes`: the bounding box of all curve vertices enlarged by
+/// `margin` times its diagonal, with the tolerances derived from its diagonal.
+template <class Scalar>
+struct DiscDomain {
+  Eigen::Matrix<Scalar, 3, 1> lo, hi, center;  // the enlarged box and its centre
+  Scalar tol = 0;                              // 1e-9 × the enlarged diagonal
+};
+
+template <class Scalar>
+DiscDomain<Scalar> discretization_domain(const CurveNetwork<Scalar>& net, Scalar margin) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  DiscDomain<Scalar> d;
+  d.lo = Vec3::Constant(std::numeric_limits<Scalar>::max());
+  d.hi = -d.lo;
+  for (const auto& p : net.planes)
+    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
+      const Vec3 x = p.vertices.row(i).transpose();
+      d.lo = d.lo.cwiseMin(x);
+      d.hi = d.hi.cwiseMax(x);
+    }
+  if (!(d.lo.array() <= d.hi.array()).all())
+    throw InvalidInput("loft::discretize_planes", "the network has no vertices");
+  const Scalar diag0 = std::max((d.hi - d.lo).norm(), Scalar(1e-12));
+  d.lo.array() -= margin * diag0;
+  d.hi.array() += margin * diag0;
+  d.tol = Scalar(1e-9) * (d.hi - d.lo).norm();
+  d.center = (d.lo + d.hi) / 2;
+  return d;
+}
+
+/// Sets the frame of plane mesh `m` (normal `normal`, offset `offset`): unit axes with
+/// `axis_u × axis_v = normal`, the origin the projection of `center` on the plane.
+template <class Scalar>
+void set_plane_frame(PlaneMesh<Scalar>& m, const Eigen::Matrix<Scalar, 3, 1>& normal, Scalar offset,
+                     const Eigen::Matrix<Scalar, 3, 1>& center) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  m.normal = normal.normalized();
+  const Vec3 ax = std::abs(m.normal(0)) < Scalar(0.9) ? Vec3::UnitX() : Vec3::UnitY();
+  m.axis_u = m.normal.cross(ax).normalized();
+  m.axis_v = m.normal.cross(m.axis_u);
+  m.origin = center - (m.normal.dot(center) - offset) * m.normal;
+}
+
+/// The line where the planes `(na, oa)` and `(nb, ob)` (unit normals, offsets) meet inside the
+/// domain: `p0 + t d` for `t` in `[t0, t1]`, `p0` the point of the line nearest the centre.
+/// \return false if the planes are parallel or the line misses the domain
+template <class Scalar>
+bool plane_pair_line(const Eigen::Matrix<Scalar, 3, 1>& na, Scalar oa,
+                     const Eigen::Matrix<Scalar, 3, 1>& nb, Scalar ob,
+                     const DiscDomain<Scalar>& dom, Eigen::Matrix<Scalar, 3, 1>& p0,
+                     Eigen::Matrix<Scalar, 3, 1>& d, Scalar& t0, Scalar& t1) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  d = na.cross(nb);
+  if (d.norm() < Scalar(1e-6)) return false;  // parallel
+  d.normalize();
+  // point on both planes closest to the box center
+  Eigen::Matrix<Scalar, 3, 3> Ms;
+  Ms.row(0) = na.transpose();
+  Ms.row(1) = nb.transpose();
+  Ms.row(2) = d.transpose();
+  const Vec3 rhs(oa, ob, d.dot(dom.center));
+  p0 = Ms.fullPivLu().solve(rhs);
+  t0 = -std::numeric_limits<Scalar>::max();
+  t1 = std::numeric_limits<Scalar>::max();
+  for (int c = 0; c < 3; ++c) {
+    if (std::abs(d(c)) < Scalar(1e-12)) {
+      if (p0(c) < dom.lo(c) || p0(c) > dom.hi(c)) return false;
+      continue;
+    }
+    Scalar u0 = (dom.lo(c) - p0(c)) / d(c), u1 = (dom.hi(c) - p0(c)) / d(c);
+    if (u0 > u1) std::swap(u0, u1);
+    t0 = std::max(t0, u0);
+    t1 = std::min(t1, u1);
+  }
+  return t1 - t0 > 10 * dom.tol;
+}
+
+/// The polygon where the plane of `m` (offset `offset`) cuts the box of `dom`, in the frame of
+/// `m`, counter-clockwise, without repeated corners.
+template <class Scalar>
+std::vector<Eigen::Matrix<Scalar, 2, 1>> plane_box_polygon(const PlaneMesh<Scalar>& m,
+                                                           Scalar offset,
+                                                           const DiscDomain<Scalar>& dom) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  const Vec3 &lo = dom.lo, &hi = dom.hi;
+  const Scalar off = offset, tol = dom.tol;
+  std::vector<Vec2> pts;
+  for (int c = 0; c < 3; ++c)
+    for (int mask = 0; mask < 4; ++mask) {
+      Vec3 x0, x1;
+      const int c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+      x0(c) = lo(c);
+      x1(c) = hi(c);
+      x0(c1) = x1(c1) = (mask & 1) ? hi(c1) : lo(c1);
+      x0(c2) = x1(c2) = (mask & 2) ? hi(c2) : lo(c2);
+      const Scalar s0 = m.normal.dot(x0) - off, s1 = m.normal.dot(x1) - off;
+      if ((s0 < 0) == (s1 < 0) && s0 != 0) continue;
+      const Scalar s = s0 == s1 ? Scalar(0) : s0 / (s0 - s1);
+      pts.push_back(m.to_plane(x0 + s * (x1 - x0)));
+    }
+  Vec2 c = Vec2::Zero();
+  for (const auto& x : pts) c += x;
+  c /= Scalar(std::max<std::size_t>(pts.size(), 1));
+  std::sort(pts.begin(), pts.end(), [&](const Vec2& x, const Vec2& y) {
+    return std::atan2(x(1) - c(1), x(0) - c(0)) < std::atan2(y(1) - c(1), y(0) - c(0));
+  });
+  std::vector<Vec2> uniq;
+  for (const auto& x : pts)
+    if (uniq.empty() || (uniq.back() - x).norm() > 1e3 * tol) uniq.push_back(x);
+  while (uniq.size() > 1 && (uniq.front() - uniq.back()).norm() <= 1e3 * tol) uniq.pop_back();
+  return uniq;
+}
+
 }  // namespace detail
 
 /// Triangulates each plane of `net` (dissertation 3.3.1, "Discretization").
@@ -184,23 +298,10 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
   params.check();
   const int np = static_cast<int>(net.planes.size());
   if (np == 0) throw InvalidInput("loft::discretize_planes", "the network has no planes");
-  // bounding box
-  Vec3 lo = Vec3::Constant(std::numeric_limits<Scalar>::max()), hi = -lo;
-  for (const auto& p : net.planes)
-    for (Eigen::Index i = 0; i < p.vertices.rows(); ++i) {
-      const Vec3 x = p.vertices.row(i).transpose();
-      lo = lo.cwiseMin(x);
-      hi = hi.cwiseMax(x);
-    }
-  if (!(lo.array() <= hi.array()).all())
-    throw InvalidInput("loft::discretize_planes", "the network has no vertices");
-  const Scalar diag0 = std::max((hi - lo).norm(), Scalar(1e-12));
-  lo.array() -= params.margin * diag0;
-  hi.array() += params.margin * diag0;
-  const Scalar diag = (hi - lo).norm();
-  const Scalar tol = Scalar(1e-9) * diag;
+  const auto dom = detail::discretization_domain(net, params.margin);
+  const Vec3& center = dom.center;
+  const Scalar tol = dom.tol;
   const Scalar snapd = params.snap * params.step;
-  const Vec3 center = (lo + hi) / 2;
 
   Discretization<Scalar> out;
   out.planes.resize(static_cast<std::size_t>(np));
@@ -211,12 +312,7 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
       static_cast<std::size_t>(np));
   for (int a = 0; a < np; ++a) {
     const auto& p = net.planes[std::size_t(a)];
-    auto& m = out.planes[std::size_t(a)];
-    m.normal = p.normal.normalized();
-    const Vec3 ax = std::abs(m.normal(0)) < Scalar(0.9) ? Vec3::UnitX() : Vec3::UnitY();
-    m.axis_u = m.normal.cross(ax).normalized();
-    m.axis_v = m.normal.cross(m.axis_u);
-    m.origin = center - (m.normal.dot(center) - p.offset) * m.normal;
+    detail::set_plane_frame(out.planes[std::size_t(a)], p.normal, p.offset, center);
     cv[std::size_t(a)] = p.vertices;
     vshared[std::size_t(a)].assign(std::size_t(p.vertices.rows()), -1);
     esplit[std::size_t(a)].resize(std::size_t(p.edges.rows()));
@@ -240,30 +336,12 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
     for (int b = a + 1; b < np; ++b) {
       const auto& pa = net.planes[std::size_t(a)];
       const auto& pb = net.planes[std::size_t(b)];
-      const Vec3 na = out.planes[std::size_t(a)].normal, nb = out.planes[std::size_t(b)].normal;
-      Vec3 d = na.cross(nb);
-      if (d.norm() < Scalar(1e-6)) continue;  // parallel
-      d.normalize();
-      // point on both planes closest to the box center
-      Eigen::Matrix<Scalar, 3, 3> Ms;
-      Ms.row(0) = na.transpose();
-      Ms.row(1) = nb.transpose();
-      Ms.row(2) = d.transpose();
-      const Vec3 rhs(pa.offset, pb.offset, d.dot(center));
-      const Vec3 p0 = Ms.fullPivLu().solve(rhs);
-      Scalar t0 = -std::numeric_limits<Scalar>::max(), t1 = std::numeric_limits<Scalar>::max();
-      bool empty = false;
-      for (int c = 0; c < 3; ++c) {
-        if (std::abs(d(c)) < Scalar(1e-12)) {
-          if (p0(c) < lo(c) || p0(c) > hi(c)) empty = true;
-          continue;
-        }
-        Scalar u0 = (lo(c) - p0(c)) / d(c), u1 = (hi(c) - p0(c)) / d(c);
-        if (u0 > u1) std::swap(u0, u1);
-        t0 = std::max(t0, u0);
-        t1 = std::min(t1, u1);
-      }
-      if (empty || t1 - t0 <= 10 * tol) continue;
+      Vec3 p0, d;
+      Scalar t0 = 0, t1 = 0;
+      if (!detail::plane_pair_line(out.planes[std::size_t(a)].normal, pa.offset,
+                                   out.planes[std::size_t(b)].normal, pb.offset, dom, p0, d, t0,
+                                   t1))
+        continue;
       IntersectionLine line;
       line.plane_a = a;
       line.plane_b = b;
@@ -396,33 +474,8 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
 
   // plane polygons (plane ∩ box), counter-clockwise in the frame
   auto plane_polygon = [&](int a) {
-    const auto& m = out.planes[std::size_t(a)];
-    const Scalar off = net.planes[std::size_t(a)].offset;
-    std::vector<Vec2> pts;
-    for (int c = 0; c < 3; ++c)
-      for (int mask = 0; mask < 4; ++mask) {
-        Vec3 x0, x1;
-        const int c1 = (c + 1) % 3, c2 = (c + 2) % 3;
-        x0(c) = lo(c);
-        x1(c) = hi(c);
-        x0(c1) = x1(c1) = (mask & 1) ? hi(c1) : lo(c1);
-        x0(c2) = x1(c2) = (mask & 2) ? hi(c2) : lo(c2);
-        const Scalar s0 = m.normal.dot(x0) - off, s1 = m.normal.dot(x1) - off;
-        if ((s0 < 0) == (s1 < 0) && s0 != 0) continue;
-        const Scalar s = s0 == s1 ? Scalar(0) : s0 / (s0 - s1);
-        pts.push_back(m.to_plane(x0 + s * (x1 - x0)));
-      }
-    Vec2 c = Vec2::Zero();
-    for (const auto& x : pts) c += x;
-    c /= Scalar(std::max<std::size_t>(pts.size(), 1));
-    std::sort(pts.begin(), pts.end(), [&](const Vec2& x, const Vec2& y) {
-      return std::atan2(x(1) - c(1), x(0) - c(0)) < std::atan2(y(1) - c(1), y(0) - c(0));
-    });
-    std::vector<Vec2> uniq;
-    for (const auto& x : pts)
-      if (uniq.empty() || (uniq.back() - x).norm() > 1e3 * tol) uniq.push_back(x);
-    while (uniq.size() > 1 && (uniq.front() - uniq.back()).norm() <= 1e3 * tol) uniq.pop_back();
-    return uniq;
+    return detail::plane_box_polygon(out.planes[std::size_t(a)], net.planes[std::size_t(a)].offset,
+                                     dom);
   };
 
   // per plane, the geometric lines through it (indices into geoms and line_pts)
