@@ -269,43 +269,7 @@ class CurveNetworkRepair {
     const bool reuse = m_pre_valid && same_preprocessing(net, params);
     const int n = std::max(net.num_labels(), 1);
     const int threads = params.threads <= 0 ? default_thread_count() : params.threads;
-    if (!reuse) {
-      m_pre_valid = false;
-      DiscretizationParams<Scalar> dp;
-      dp.step = params.step;
-      dp.max_area = params.max_area;
-      dp.progress = params.progress;
-      m_disc = discretize_planes(net, dp, m_triangulate);
-      const int np = int(m_disc.planes.size());
-      m_F.assign(std::size_t(np), Matrix());
-      m_W.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
-      m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
-      m_R.assign(std::size_t(np), {});
-      m_cx.assign(std::size_t(np), SimplicialComplex());
-      // the planes are independent: one task per plane (each writes only its own slots)
-      const int plane_threads = std::max(1, std::min(threads, np));
-      const int inner_threads = std::max(1, threads / plane_threads);
-      parallel_tasks(
-          np,
-          [&](int p) {
-            const auto& pm = m_disc.planes[std::size_t(p)];
-            const auto reg =
-                flood_labels(pm, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
-            m_F[std::size_t(p)] = signed_distances(pm, pm.curve_edges, pm.curve_labels, reg, n,
-                                                   params.epsilon, inner_threads);
-            for (int i = 0; i < n; ++i)
-              if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
-                m_R[std::size_t(p)].push_back(i);
-            plane_energy_matrices(pm, m_W[std::size_t(p)], m_L[std::size_t(p)]);
-            m_cx[std::size_t(p)] = SimplicialComplex(pm);  // built once, used by every output
-          },
-          plane_threads);
-      m_pre_net = net;
-      m_pre_step = params.step;
-      m_pre_area = params.max_area;
-      m_pre_epsilon = params.epsilon;
-      m_pre_valid = true;
-    }
+    if (!reuse) preprocess(net, params, n, threads);
     const int np = int(m_disc.planes.size());
     const auto& W = m_W;
     const auto& L = m_L;
@@ -317,27 +281,7 @@ class CurveNetworkRepair {
       m_stats.vertices += long(m_disc.planes[std::size_t(p)].vertices.rows());
     const int nI = int(m_disc.holders.size());
     m_stats.intersection_vertices = nI;
-    {
-      std::set<std::pair<int, int>> seen;
-      for (std::size_t k = 0; k < fixed.size(); ++k) {
-        const auto& f = fixed[k];
-        const std::string w = "loft::CurveNetworkRepair::compute";
-        const std::string e = "fixed label " + std::to_string(k) + ": ";
-        if (f.plane < 0 || f.plane >= np) throw InvalidInput(w, e + "plane out of range");
-        const auto& pm = m_disc.planes[std::size_t(f.plane)];
-        if (f.vertex < 0 || f.vertex >= int(pm.vertices.rows()))
-          throw InvalidInput(w, e + "vertex out of range on plane " + std::to_string(f.plane));
-        if (pm.shared[std::size_t(f.vertex)] >= 0)
-          throw InvalidInput(w, e + "vertex " + std::to_string(f.vertex) + " of plane " +
-                                    std::to_string(f.plane) + " is on an intersection line");
-        const auto& r = m_R[std::size_t(f.plane)];
-        if (!std::binary_search(r.begin(), r.end(), f.label))
-          throw InvalidInput(w, e + "label " + std::to_string(f.label) +
-                                    " is not present on plane " + std::to_string(f.plane));
-        if (!seen.insert({f.plane, f.vertex}).second)
-          throw InvalidInput(w, e + "vertex fixed twice");
-      }
-    }
+    check_fixed(fixed);
     const auto allowed = allowed_labels(m_disc, m_F);
     std::vector<char> bad = inconsistent(m_F);
     for (char b : bad) m_stats.inconsistent_before += b;
@@ -531,29 +475,7 @@ class CurveNetworkRepair {
     const auto t3 = clock::now();
     m_stats.time_update = secs(t2, t3);
 
-    // output curves: the input labels kept on the domain boundary (closed curves), the
-    // functions made equal on the shared vertices, the crossings of the curves with the lines
-    // computed once, written identically in every plane through a line
-    m_stats.boundary_labels_kept = keep_boundary_labels(m_disc, m_F, Fm, params.epsilon);
-    const auto steiner = line_steiner_points(m_disc);
-    agree_on_shared_vertices(m_disc, Fm, &steiner);
-    const auto crossings = line_crossing_points(m_disc, Fm, Scalar(1e-5), &steiner);
-    m_stats.line_crossings = int(crossings.points.size());
-    m_stats.line_edges_skipped = crossings.skipped;
-    m_result = CurveNetwork<Scalar>{};
-    m_result.planes.resize(std::size_t(np));
-    report_progress(params.progress, "repair.output", 0.0);
-    // the planes are independent here too: parallel tasks, each writing its own plane
-    parallel_tasks(
-        np,
-        [&](int p) {
-          auto& out = m_result.planes[std::size_t(p)];
-          out = extract_agreeing_curves(m_disc, p, m_cx[std::size_t(p)], Fm[std::size_t(p)],
-                                        crossings, params.fairing_iterations);
-          out.offset = net.planes[std::size_t(p)].offset;
-          collapse_coincident(out);
-        },
-        std::max(1, std::min(threads, np)));
+    write_output(net, params, Fm, threads);
     const auto t4 = clock::now();
     m_stats.time_output = secs(t3, t4);
     m_stats.time_total = secs(t0, t4);
@@ -708,6 +630,97 @@ class CurveNetworkRepair {
   void check() const {
     if (m_info == Info::NotComputed)
       throw LogicError("loft::CurveNetworkRepair", "compute() has not run");
+  }
+  // The preprocessing of `net` (depends only on the network, the sizes and epsilon): the
+  // discretisation, and per plane the initial function, its labels, the energy matrices and
+  // the complex.
+  void preprocess(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params, int n,
+                  int threads) {
+    m_pre_valid = false;
+    DiscretizationParams<Scalar> dp;
+    dp.step = params.step;
+    dp.max_area = params.max_area;
+    dp.progress = params.progress;
+    m_disc = discretize_planes(net, dp, m_triangulate);
+    const int np = int(m_disc.planes.size());
+    m_F.assign(std::size_t(np), Matrix());
+    m_W.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
+    m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
+    m_R.assign(std::size_t(np), {});
+    m_cx.assign(std::size_t(np), SimplicialComplex());
+    // the planes are independent: one task per plane (each writes only its own slots)
+    const int plane_threads = std::max(1, std::min(threads, np));
+    const int inner_threads = std::max(1, threads / plane_threads);
+    parallel_tasks(
+        np,
+        [&](int p) {
+          const auto& pm = m_disc.planes[std::size_t(p)];
+          const auto reg =
+              flood_labels(pm, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
+          m_F[std::size_t(p)] = signed_distances(pm, pm.curve_edges, pm.curve_labels, reg, n,
+                                                 params.epsilon, inner_threads);
+          for (int i = 0; i < n; ++i)
+            if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
+              m_R[std::size_t(p)].push_back(i);
+          plane_energy_matrices(pm, m_W[std::size_t(p)], m_L[std::size_t(p)]);
+          m_cx[std::size_t(p)] = SimplicialComplex(pm);  // built once, used by every output
+        },
+        plane_threads);
+    m_pre_net = net;
+    m_pre_step = params.step;
+    m_pre_area = params.max_area;
+    m_pre_epsilon = params.epsilon;
+    m_pre_valid = true;
+  }
+  // Throws loft::InvalidInput naming the first bad entry of `fixed` (after the preprocessing).
+  void check_fixed(const std::vector<FixedLabel>& fixed) const {
+    const int np = int(m_disc.planes.size());
+    std::set<std::pair<int, int>> seen;
+    for (std::size_t k = 0; k < fixed.size(); ++k) {
+      const auto& f = fixed[k];
+      const std::string w = "loft::CurveNetworkRepair::compute";
+      const std::string e = "fixed label " + std::to_string(k) + ": ";
+      if (f.plane < 0 || f.plane >= np) throw InvalidInput(w, e + "plane out of range");
+      const auto& pm = m_disc.planes[std::size_t(f.plane)];
+      if (f.vertex < 0 || f.vertex >= int(pm.vertices.rows()))
+        throw InvalidInput(w, e + "vertex out of range on plane " + std::to_string(f.plane));
+      if (pm.shared[std::size_t(f.vertex)] >= 0)
+        throw InvalidInput(w, e + "vertex " + std::to_string(f.vertex) + " of plane " +
+                                  std::to_string(f.plane) + " is on an intersection line");
+      const auto& r = m_R[std::size_t(f.plane)];
+      if (!std::binary_search(r.begin(), r.end(), f.label))
+        throw InvalidInput(w, e + "label " + std::to_string(f.label) + " is not present on plane " +
+                                  std::to_string(f.plane));
+      if (!seen.insert({f.plane, f.vertex}).second) throw InvalidInput(w, e + "vertex fixed twice");
+    }
+  }
+  // The repaired curves (m_result) of the functions `Fm` = f + g of every plane.
+  void write_output(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params,
+                    std::vector<Matrix>& Fm, int threads) {
+    const int np = int(m_disc.planes.size());
+    // output curves: the input labels kept on the domain boundary (closed curves), the
+    // functions made equal on the shared vertices, the crossings of the curves with the lines
+    // computed once, written identically in every plane through a line
+    m_stats.boundary_labels_kept = keep_boundary_labels(m_disc, m_F, Fm, params.epsilon);
+    const auto steiner = line_steiner_points(m_disc);
+    agree_on_shared_vertices(m_disc, Fm, &steiner);
+    const auto crossings = line_crossing_points(m_disc, Fm, Scalar(1e-5), &steiner);
+    m_stats.line_crossings = int(crossings.points.size());
+    m_stats.line_edges_skipped = crossings.skipped;
+    m_result = CurveNetwork<Scalar>{};
+    m_result.planes.resize(std::size_t(np));
+    report_progress(params.progress, "repair.output", 0.0);
+    // the planes are independent here too: parallel tasks, each writing its own plane
+    parallel_tasks(
+        np,
+        [&](int p) {
+          auto& out = m_result.planes[std::size_t(p)];
+          out = extract_agreeing_curves(m_disc, p, m_cx[std::size_t(p)], Fm[std::size_t(p)],
+                                        crossings, params.fairing_iterations);
+          out.offset = net.planes[std::size_t(p)].offset;
+          collapse_coincident(out);
+        },
+        std::max(1, std::min(threads, np)));
   }
   // does compute(net, params) need the same preprocessing as the one held?
   bool same_preprocessing(const CurveNetwork<Scalar>& net,
