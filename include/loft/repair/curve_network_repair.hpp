@@ -5,24 +5,22 @@
 #define LOFT_REPAIR_CURVE_NETWORK_REPAIR_HPP
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <set>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "loft/core/detail/union_find.hpp"
 #include "loft/core/error.hpp"
 #include "loft/core/info.hpp"
 #include "loft/core/parallel.hpp"
 #include "loft/core/progress.hpp"
-#include "loft/core/simplex_mesh.hpp"
 #include "loft/curves/curve_network.hpp"
 #include "loft/curves/flood_labels.hpp"
 #include "loft/interface/pl_interface.hpp"
@@ -40,6 +38,12 @@
 
 namespace loft {
 
+// (the deprecated field `shape_bound` would warn in the implicit constructors: only uses of it
+// in user code should)
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+#endif
 /// Parameters of `loft::CurveNetworkRepair` (the `fcm` options in brackets).
 template <class Scalar = double>
 struct RepairParams {
@@ -55,9 +59,14 @@ struct RepairParams {
   /// inconsistent after the last one, a closing run takes every shared line vertex into I
   /// (consistent by construction, larger QPs; `RepairStats::closing_run`).
   int max_reruns = 5;
-  int fairing_iterations = 10;         ///< Taubin fairing steps of the output curves, >= 0
-  Scalar shape_bound = Scalar(0.125);  ///< passed to triangulators that take one (informative)
-  int threads = 0;                     ///< worker threads (0: all cores)
+  int fairing_iterations = 10;  ///< Taubin fairing steps of the output curves, >= 0
+  /// Not used: the repair cannot pass a bound to an arbitrary triangulator. Set the
+  /// triangulator's own (`NativeTriangulator{b}`, `CgalTriangulator{b}`, given to the repair's
+  /// constructor) instead.
+  [[deprecated(
+      "not used; set the triangulator's shape_bound (NativeTriangulator{b})")]] Scalar shape_bound =
+      Scalar(0.125);
+  int threads = 0;  ///< worker threads (0: all cores)
   /// The greedy's optional region moves (`GreedyParams::region_moves`, `--region-moves`): off by
   /// default (the dissertation's 3.4.2); on, the greedy escapes single-flip local minima by
   /// growing or shrinking a label over a plane or all planes at once, which reaches the proven
@@ -86,6 +95,9 @@ struct RepairParams {
       throw InvalidInput("loft::RepairParams::fairing_iterations", "must be >= 0");
   }
 };
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 
 /// The diagonal of the bounding box of all curve vertices of a network (0 if it has none).
 template <class Scalar>
@@ -257,39 +269,7 @@ class CurveNetworkRepair {
     const bool reuse = m_pre_valid && same_preprocessing(net, params);
     const int n = std::max(net.num_labels(), 1);
     const int threads = params.threads <= 0 ? default_thread_count() : params.threads;
-    if (!reuse) {
-      m_pre_valid = false;
-      DiscretizationParams<Scalar> dp;
-      dp.step = params.step;
-      dp.max_area = params.max_area;
-      dp.progress = params.progress;
-      m_disc = discretize_planes(net, dp, m_triangulate);
-      const int np = int(m_disc.planes.size());
-      m_F.assign(std::size_t(np), Matrix());
-      m_W.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
-      m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
-      m_R.assign(std::size_t(np), {});
-      // the planes are independent: one task per plane (each writes only its own slots)
-      const int plane_threads = std::max(1, std::min(threads, np));
-      const int inner_threads = std::max(1, threads / plane_threads);
-      run_tasks(np, plane_threads, [&](int p) {
-        const auto& pm = m_disc.planes[std::size_t(p)];
-        SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
-        const auto reg =
-            flood_labels(mesh, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
-        m_F[std::size_t(p)] = signed_distances(mesh, pm.curve_edges, pm.curve_labels, reg, n,
-                                               params.epsilon, inner_threads);
-        for (int i = 0; i < n; ++i)
-          if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
-            m_R[std::size_t(p)].push_back(i);
-        plane_energy_matrices(mesh, m_W[std::size_t(p)], m_L[std::size_t(p)]);
-      });
-      m_pre_net = net;
-      m_pre_step = params.step;
-      m_pre_area = params.max_area;
-      m_pre_epsilon = params.epsilon;
-      m_pre_valid = true;
-    }
+    if (!reuse) preprocess(net, params, n, threads);
     const int np = int(m_disc.planes.size());
     const auto& W = m_W;
     const auto& L = m_L;
@@ -301,27 +281,7 @@ class CurveNetworkRepair {
       m_stats.vertices += long(m_disc.planes[std::size_t(p)].vertices.rows());
     const int nI = int(m_disc.holders.size());
     m_stats.intersection_vertices = nI;
-    {
-      std::set<std::pair<int, int>> seen;
-      for (std::size_t k = 0; k < fixed.size(); ++k) {
-        const auto& f = fixed[k];
-        const std::string w = "loft::CurveNetworkRepair::compute";
-        const std::string e = "fixed label " + std::to_string(k) + ": ";
-        if (f.plane < 0 || f.plane >= np) throw InvalidInput(w, e + "plane out of range");
-        const auto& pm = m_disc.planes[std::size_t(f.plane)];
-        if (f.vertex < 0 || f.vertex >= int(pm.vertices.rows()))
-          throw InvalidInput(w, e + "vertex out of range on plane " + std::to_string(f.plane));
-        if (pm.shared[std::size_t(f.vertex)] >= 0)
-          throw InvalidInput(w, e + "vertex " + std::to_string(f.vertex) + " of plane " +
-                                    std::to_string(f.plane) + " is on an intersection line");
-        const auto& r = m_R[std::size_t(f.plane)];
-        if (!std::binary_search(r.begin(), r.end(), f.label))
-          throw InvalidInput(w, e + "label " + std::to_string(f.label) +
-                                    " is not present on plane " + std::to_string(f.plane));
-        if (!seen.insert({f.plane, f.vertex}).second)
-          throw InvalidInput(w, e + "vertex fixed twice");
-      }
-    }
+    check_fixed(fixed);
     const auto allowed = allowed_labels(m_disc, m_F);
     std::vector<char> bad = inconsistent(m_F);
     for (char b : bad) m_stats.inconsistent_before += b;
@@ -404,14 +364,17 @@ class CurveNetworkRepair {
         return kept[std::size_t(a)].size() * m_R[std::size_t(a)].size() >
                kept[std::size_t(b)].size() * m_R[std::size_t(b)].size();
       });
-      run_tasks(int(todo.size()), std::max(1, std::min(threads, int(todo.size()))), [&](int t) {
-        const int p = todo[std::size_t(t)];
-        red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)],
-                                    int(m_R[std::size_t(p)].size()), params.lambda,
-                                    kept[std::size_t(p)]);
-        red_N[std::size_t(p)] = red[std::size_t(p)].reduced();
-        red_Ninv[std::size_t(p)] = red[std::size_t(p)].reduced_inverse();
-      });
+      parallel_tasks(
+          int(todo.size()),
+          [&](int t) {
+            const int p = todo[std::size_t(t)];
+            red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)],
+                                        int(m_R[std::size_t(p)].size()), params.lambda,
+                                        kept[std::size_t(p)]);
+            red_N[std::size_t(p)] = red[std::size_t(p)].reduced();
+            red_Ninv[std::size_t(p)] = red[std::size_t(p)].reduced_inverse();
+          },
+          std::max(1, std::min(threads, int(todo.size()))));
       for (int p : todo) red_kept[std::size_t(p)] = kept[std::size_t(p)];
       m_stats.reductions += int(todo.size());
       for (int p = 0; p < np; ++p) {
@@ -458,18 +421,21 @@ class CurveNetworkRepair {
       for (std::size_t s = 0; s < S.size(); ++s) m_labels[std::size_t(S[s])] = greedy.labels()[s];
       // extend to every vertex (planes as parallel tasks)
       const Vector& x = greedy.solution();
-      run_tasks(np, std::max(1, std::min(threads, np)), [&](int p) {
-        m_G[std::size_t(p)].setZero();
-        if (kept[std::size_t(p)].empty()) return;
-        const int m = int(m_R[std::size_t(p)].size());
-        const int o = lp.block_offset[std::size_t(block_of[std::size_t(p)])];
-        Matrix gK(Eigen::Index(kept[std::size_t(p)].size()), m);
-        for (Eigen::Index k = 0; k < gK.rows(); ++k)
-          for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
-        const Matrix full = red[std::size_t(p)].extend(gK);
-        for (int i = 0; i < m; ++i)
-          m_G[std::size_t(p)].col(m_R[std::size_t(p)][std::size_t(i)]) = full.col(i);
-      });
+      parallel_tasks(
+          np,
+          [&](int p) {
+            m_G[std::size_t(p)].setZero();
+            if (kept[std::size_t(p)].empty()) return;
+            const int m = int(m_R[std::size_t(p)].size());
+            const int o = lp.block_offset[std::size_t(block_of[std::size_t(p)])];
+            Matrix gK(Eigen::Index(kept[std::size_t(p)].size()), m);
+            for (Eigen::Index k = 0; k < gK.rows(); ++k)
+              for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
+            const Matrix full = red[std::size_t(p)].extend(gK);
+            for (int i = 0; i < m; ++i)
+              m_G[std::size_t(p)].col(m_R[std::size_t(p)][std::size_t(i)]) = full.col(i);
+          },
+          std::max(1, std::min(threads, np)));
       m_lp = std::move(lp);  // the reduced problem of the last run (moved, not copied)
       // newly inconsistent vertices
       std::vector<Matrix> Fm(static_cast<std::size_t>(np));
@@ -509,26 +475,7 @@ class CurveNetworkRepair {
     const auto t3 = clock::now();
     m_stats.time_update = secs(t2, t3);
 
-    // output curves: the input labels kept on the domain boundary (closed curves), the
-    // functions made equal on the shared vertices, the crossings of the curves with the lines
-    // computed once, written identically in every plane through a line
-    m_stats.boundary_labels_kept = keep_boundary_labels(m_disc, m_F, Fm, params.epsilon);
-    const auto steiner = line_steiner_points(m_disc);
-    agree_on_shared_vertices(m_disc, Fm, &steiner);
-    const auto crossings = line_crossing_points(m_disc, Fm, Scalar(1e-5), &steiner);
-    m_stats.line_crossings = int(crossings.points.size());
-    m_stats.line_edges_skipped = crossings.skipped;
-    m_result = CurveNetwork<Scalar>{};
-    m_result.planes.resize(std::size_t(np));
-    report_progress(params.progress, "repair.output", 0.0);
-    // the planes are independent here too: parallel tasks, each writing its own plane
-    run_tasks(np, std::max(1, std::min(threads, np)), [&](int p) {
-      auto& out = m_result.planes[std::size_t(p)];
-      out = extract_agreeing_curves(m_disc, p, Fm[std::size_t(p)], crossings,
-                                    params.fairing_iterations);
-      out.offset = net.planes[std::size_t(p)].offset;
-      collapse_coincident(out);
-    });
+    write_output(net, params, Fm, threads);
     const auto t4 = clock::now();
     m_stats.time_output = secs(t3, t4);
     m_stats.time_total = secs(t0, t4);
@@ -569,6 +516,12 @@ class CurveNetworkRepair {
     check();
     return m_G.at(std::size_t(p));
   }
+  /// The combinatorics of the triangulation of plane `p` (`SimplicialComplex` of
+  /// `discretization().planes[p]`), built once per discretisation.
+  const SimplicialComplex& plane_complex(int p) const {
+    check();
+    return m_cx.at(std::size_t(p));
+  }
   /// The reduced problem of the last greedy run (for checks against `BranchAndBoundLabels`).
   const LabelProblem<Scalar>& label_problem() const {
     check();
@@ -606,13 +559,12 @@ class CurveNetworkRepair {
       if (std::isfinite(double(Ff.data()[i]))) lo = std::min(lo, -std::abs(Ff.data()[i]));
     for (Eigen::Index i = 0; i < Ff.size(); ++i)
       if (!std::isfinite(double(Ff.data()[i]))) Ff.data()[i] = 10 * lo - 1;
-    SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
     const Vector c = Vector::Zero(Ff.cols());
-    auto iface = pl_interface(mesh, Ff, c);
+    auto iface = pl_interface(pm, Ff, c);
     if (fairing_iterations > 0 && iface.vertices.rows() > 0) {
       FairingParams fo;
       fo.iterations = fairing_iterations;
-      taubin_fair(mesh, iface, fo);
+      taubin_fair(pm, iface, fo);
     }
     CurvePlane<Scalar> out;
     out.normal = pm.normal;
@@ -634,17 +586,13 @@ class CurveNetworkRepair {
   /// \return the number of edges dropped
   static int collapse_coincident(CurvePlane<Scalar>& p) {
     const Eigen::Index nv = p.vertices.rows();
-    std::vector<int> root(static_cast<std::size_t>(nv));
-    for (std::size_t v = 0; v < root.size(); ++v) root[v] = static_cast<int>(v);
-    auto find = [&](int v) {
-      while (root[static_cast<std::size_t>(v)] != v) v = root[static_cast<std::size_t>(v)];
-      return v;
-    };
+    detail::UnionFind uf(static_cast<std::size_t>(nv));
+    auto find = [&](int v) { return uf.find(v); };
     bool any = false;
     for (Eigen::Index e = 0; e < p.edges.rows(); ++e) {
       const int a = find(p.edges(e, 0)), b = find(p.edges(e, 1));
       if (a != b && p.vertices.row(a) == p.vertices.row(b)) {
-        root[static_cast<std::size_t>(b)] = a;
+        uf.unite(b, a);  // a represents the merged point
         any = true;
       }
     }
@@ -683,34 +631,96 @@ class CurveNetworkRepair {
     if (m_info == Info::NotComputed)
       throw LogicError("loft::CurveNetworkRepair", "compute() has not run");
   }
-  // Runs task(0..count-1) on up to `threads` threads, each taking the next task (so uneven
-  // tasks balance). Every task writes only its own results, so the outcome does not depend on
-  // the thread count; the exception of the lowest failing task is rethrown, as a sequential
-  // loop would.
-  template <class Task>
-  static void run_tasks(int count, int threads, Task&& task) {
-    if (count <= 0) return;
-    if (threads <= 1 || count == 1) {
-      for (int t = 0; t < count; ++t) task(t);
-      return;
+  // The preprocessing of `net` (depends only on the network, the sizes and epsilon): the
+  // discretisation, and per plane the initial function, its labels, the energy matrices and
+  // the complex.
+  void preprocess(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params, int n,
+                  int threads) {
+    m_pre_valid = false;
+    DiscretizationParams<Scalar> dp;
+    dp.step = params.step;
+    dp.max_area = params.max_area;
+    dp.progress = params.progress;
+    m_disc = discretize_planes(net, dp, m_triangulate);
+    const int np = int(m_disc.planes.size());
+    m_F.assign(std::size_t(np), Matrix());
+    m_W.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
+    m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
+    m_R.assign(std::size_t(np), {});
+    m_cx.assign(std::size_t(np), SimplicialComplex());
+    // the planes are independent: one task per plane (each writes only its own slots)
+    const int plane_threads = std::max(1, std::min(threads, np));
+    const int inner_threads = std::max(1, threads / plane_threads);
+    parallel_tasks(
+        np,
+        [&](int p) {
+          const auto& pm = m_disc.planes[std::size_t(p)];
+          const auto reg =
+              flood_labels(pm, pm.curve_edges, pm.curve_labels, "plane " + std::to_string(p));
+          m_F[std::size_t(p)] = signed_distances(pm, pm.curve_edges, pm.curve_labels, reg, n,
+                                                 params.epsilon, inner_threads);
+          for (int i = 0; i < n; ++i)
+            if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
+              m_R[std::size_t(p)].push_back(i);
+          plane_energy_matrices(pm, m_W[std::size_t(p)], m_L[std::size_t(p)]);
+          m_cx[std::size_t(p)] = SimplicialComplex(pm);  // built once, used by every output
+        },
+        plane_threads);
+    m_pre_net = net;
+    m_pre_step = params.step;
+    m_pre_area = params.max_area;
+    m_pre_epsilon = params.epsilon;
+    m_pre_valid = true;
+  }
+  // Throws loft::InvalidInput naming the first bad entry of `fixed` (after the preprocessing).
+  void check_fixed(const std::vector<FixedLabel>& fixed) const {
+    const int np = int(m_disc.planes.size());
+    std::set<std::pair<int, int>> seen;
+    for (std::size_t k = 0; k < fixed.size(); ++k) {
+      const auto& f = fixed[k];
+      const std::string w = "loft::CurveNetworkRepair::compute";
+      const std::string e = "fixed label " + std::to_string(k) + ": ";
+      if (f.plane < 0 || f.plane >= np) throw InvalidInput(w, e + "plane out of range");
+      const auto& pm = m_disc.planes[std::size_t(f.plane)];
+      if (f.vertex < 0 || f.vertex >= int(pm.vertices.rows()))
+        throw InvalidInput(w, e + "vertex out of range on plane " + std::to_string(f.plane));
+      if (pm.shared[std::size_t(f.vertex)] >= 0)
+        throw InvalidInput(w, e + "vertex " + std::to_string(f.vertex) + " of plane " +
+                                  std::to_string(f.plane) + " is on an intersection line");
+      const auto& r = m_R[std::size_t(f.plane)];
+      if (!std::binary_search(r.begin(), r.end(), f.label))
+        throw InvalidInput(w, e + "label " + std::to_string(f.label) + " is not present on plane " +
+                                  std::to_string(f.plane));
+      if (!seen.insert({f.plane, f.vertex}).second) throw InvalidInput(w, e + "vertex fixed twice");
     }
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
-    std::atomic<int> next{0};
-    auto work = [&]() {
-      for (int t = next++; t < count; t = next++) {
-        try {
-          task(t);
-        } catch (...) {
-          errors[std::size_t(t)] = std::current_exception();
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int k = 1; k < std::min(threads, count); ++k) pool.emplace_back(work);
-    work();
-    for (auto& th : pool) th.join();
-    for (auto& e : errors)
-      if (e) std::rethrow_exception(e);
+  }
+  // The repaired curves (m_result) of the functions `Fm` = f + g of every plane.
+  void write_output(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params,
+                    std::vector<Matrix>& Fm, int threads) {
+    const int np = int(m_disc.planes.size());
+    // output curves: the input labels kept on the domain boundary (closed curves), the
+    // functions made equal on the shared vertices, the crossings of the curves with the lines
+    // computed once, written identically in every plane through a line
+    m_stats.boundary_labels_kept = keep_boundary_labels(m_disc, m_F, Fm, params.epsilon);
+    const auto steiner = line_steiner_points(m_disc);
+    agree_on_shared_vertices(m_disc, Fm, &steiner);
+    const auto crossings = line_crossing_points(m_disc, Fm, Scalar(1e-5), &steiner);
+    m_stats.line_crossings = int(crossings.points.size());
+    m_stats.line_edges_skipped = crossings.skipped;
+    m_result = CurveNetwork<Scalar>{};
+    m_result.planes.resize(std::size_t(np));
+    report_progress(params.progress, "repair.output", 0.0);
+    // the planes are independent here too: parallel tasks, each writing its own plane
+    parallel_tasks(
+        np,
+        [&](int p) {
+          auto& out = m_result.planes[std::size_t(p)];
+          out = extract_agreeing_curves(m_disc, p, m_cx[std::size_t(p)], Fm[std::size_t(p)],
+                                        crossings, params.fairing_iterations);
+          out.offset = net.planes[std::size_t(p)].offset;
+          collapse_coincident(out);
+        },
+        std::max(1, std::min(threads, np)));
   }
   // does compute(net, params) need the same preprocessing as the one held?
   bool same_preprocessing(const CurveNetwork<Scalar>& net,
@@ -753,7 +763,8 @@ class CurveNetworkRepair {
   std::vector<Matrix> m_F, m_G;
   std::vector<Eigen::SparseMatrix<Scalar>> m_W, m_L;  // eq. 3.4 matrices per plane
   std::vector<std::vector<int>> m_R;
-  // the input of the preprocessing held in m_disc, m_F, m_W, m_L, m_R (reused if equal)
+  std::vector<SimplicialComplex> m_cx;  // the complex of each plane mesh
+  // the input of the preprocessing held in m_disc, m_F, m_W, m_L, m_R, m_cx (reused if equal)
   bool m_pre_valid = false;
   CurveNetwork<Scalar> m_pre_net;
   Scalar m_pre_step = 0, m_pre_area = 0, m_pre_epsilon = 0;

@@ -21,7 +21,6 @@
 #include <Eigen/SparseCore>
 
 #include "loft/core/error.hpp"
-#include "loft/core/simplex_mesh.hpp"
 #include "loft/repair/curve_network_repair.hpp"
 #include "loft/repair/deformation_energy.hpp"
 #include "loft/repair/discretize_planes.hpp"
@@ -255,7 +254,8 @@ class TopologySiteAnalysis {
 
   /// Analyses a finished repair.
   /// \param repair a repair after `compute`
-  /// \param params the parameters the repair ran with (λ and `step` are used)
+  /// \param params the parameters the repair ran with (λ, `step`, `region_moves` and `qp_method`
+  ///        are used)
   /// \param site_params parameters (checked)
   /// \return `*this`
   /// \throws loft::LogicError if `repair` has not run or its data do not fit together;
@@ -301,6 +301,7 @@ class TopologySiteAnalysis {
     m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
     m_lambda = params.lambda;
     m_region_moves = params.region_moves;
+    m_qp_method = params.qp_method;
     m_kept.assign(std::size_t(np), {});
     for (int p = 0; p < np; ++p) {
       const auto& pm = m_disc.planes[std::size_t(p)];
@@ -309,9 +310,8 @@ class TopologySiteAnalysis {
         if (pm.vertices.rows() > 0 && std::isfinite(double(m_F[std::size_t(p)](0, i))))
           m_R[std::size_t(p)].push_back(i);
       m_pos[std::size_t(p)] = pm.positions();
-      SimplexMesh<Scalar, 2, 2> mesh(pm.vertices, pm.triangles);
-      plane_energy_matrices(mesh, m_W[std::size_t(p)], m_L[std::size_t(p)]);
-      m_cx[std::size_t(p)] = SimplicialComplex(mesh);
+      plane_energy_matrices(pm, m_W[std::size_t(p)], m_L[std::size_t(p)]);
+      m_cx[std::size_t(p)] = repair.plane_complex(p);  // a copy: built once by the repair
       build_adjacency(p);
       m_before[std::size_t(p)] = argmax_labels(m_F[std::size_t(p)]);
       m_G[std::size_t(p)] = repair.change(p);
@@ -509,6 +509,7 @@ class TopologySiteAnalysis {
       gp.max_iterations = m_sp.max_iterations;
       gp.threads = m_sp.threads;
       gp.region_moves = m_region_moves;
+      gp.qp_method = m_qp_method;
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       greedy.compute(lp, lab, gp);
       cf.capped = greedy.info() == Info::NoConvergence;
@@ -629,6 +630,7 @@ class TopologySiteAnalysis {
     gp.max_iterations = m_sp.max_iterations;
     gp.threads = m_sp.threads;
     gp.region_moves = m_region_moves;
+    gp.qp_method = m_qp_method;
     std::vector<std::vector<int>> L(static_cast<std::size_t>(np));
     std::vector<Matrix> Fm(static_cast<std::size_t>(np));
     for (int run = 0;; ++run) {
@@ -1195,6 +1197,7 @@ class TopologySiteAnalysis {
   std::vector<Eigen::SparseMatrix<Scalar>> m_W, m_L;
   Scalar m_lambda = 0;
   bool m_region_moves = false;
+  LabelQpMethod m_qp_method = LabelQpMethod::Auto;  // the repair's RepairParams::qp_method
   double m_energy_repair = 0, m_reconstruction_error = 0;
   std::vector<Site> m_sites;
 };
