@@ -3,7 +3,8 @@
 // area bound met and similar triangle counts; on the shipped Bermano and newliver the repairs
 // with either triangulator are consistent, with energies and curve displacements within a few
 // percent of each other.
-// test_repair_cgal, built only when CGAL is found (tests/repair/CMakeLists.txt).
+// test_repair_cgal, built only when CGAL is found (tests/repair/CMakeLists.txt), so never in the
+// sanitizer build (scripts/test.sh configures it without CGAL).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "loft/io/contour.hpp"
 #include "loft/repair.hpp"
 #include "loft/repair/native_triangulation.hpp"
+#include "repair_checks.hpp"
 #include "triangulation_check.hpp"
 
 TEST_CASE("cgal cross-check: the same PSLGs", "[repair][cgal]") {
@@ -76,16 +78,9 @@ CrossRun cross_run(const loft::CurveNetwork<double>& net, const loft::RepairPara
 
 TEST_CASE("cgal cross-check: Bermano and newliver repairs", "[repair][cgal][data]") {
   for (const char* name : {"Bermano", "newliver"}) {
-    const std::string file = loft_test::shipped_contour(name);
-    if (file.empty()) {
-      WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
-      return;
-    }
-    if (std::getenv("LOFT_SANITIZER_BUILD")) {
-      WARN("the shipped repairs are skipped under the sanitizer build");
-      return;
-    }
-    const auto net = loft::read_contour<double>(file);
+    const auto input = loft_test::shipped_network(name);
+    if (!input) return;
+    const auto& net = *input;
     const auto p = loft_test::published_params(name);
     const double shape = std::string(name) == "Bermano" ? 0.0 : 0.125;
     const auto nat = cross_run<loft::NativeTriangulator>(net, p, shape);

@@ -23,10 +23,6 @@ using Mat = Eigen::MatrixXd;
 using Vec = Eigen::VectorXd;
 using Solver = loft::LabelQpSolver<double, loft::ActiveSetQp<double>>;
 
-bool sanitizer_build() {
-  return std::getenv("LOFT_SANITIZER_BUILD") != nullptr;
-}
-
 // A random reduced repair problem shaped like the real one: `planes` blocks, each with its own
 // label set R_p (2..labels labels, always containing 0) and `per_plane` vertices on a line;
 // some vertices (junctions) lie on two or three planes. Each block is a chain Laplacian over its
@@ -143,55 +139,66 @@ struct CountingDirectQp : CountingQp {
 
 }  // namespace
 
-TEST_CASE("label_qp: the fast path and the backend path give the same QP solutions",
-          "[repair][label_qp]") {
-  const int seeds = sanitizer_build() ? 6 : 24;
-  int checked = 0;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    const int planes = 2 + seed % 3, per_plane = 8 + (seed * 7) % 30, labels = 2 + seed % 3;
-    const auto lp = random_problem(unsigned(seed), planes, per_plane, labels);
-    Solver direct, plain;
-    direct.set_method(loft::LabelQpMethod::Direct);
-    plain.set_method(loft::LabelQpMethod::Backend);
-    REQUIRE(direct.uses_direct());
-    REQUIRE_FALSE(plain.uses_direct());
-    direct.prepare(lp);
-    plain.prepare(lp);
-    std::mt19937 rng(unsigned(100 + seed));
-    for (int trial = 0; trial < 4; ++trial) {
-      const bool partial = trial == 3;
-      const auto labels_v = random_labels(lp, rng, partial);
-      loft::ActiveSetQp<double> be;
-      Solver::Result a, b;
-      REQUIRE(plain.solve(lp, labels_v, {}, be, a) == loft::Info::Success);
-      REQUIRE(direct.solve(lp, labels_v, {}, be, b) == loft::Info::Success);
-      CHECK(b.direct);
-      CHECK_FALSE(a.direct);
-      CHECK_FALSE(b.cut_off);
-      const double scale = std::max(1.0, a.x.cwiseAbs().maxCoeff());
-      CHECK(std::abs(a.energy - b.energy) <= 1e-9 * std::max(1e-12, std::abs(a.energy)));
-      CHECK((a.x - b.x).cwiseAbs().maxCoeff() <= 1e-7 * scale);
-      CHECK(max_violation(lp, labels_v, b.x) <= 1e-7);
-      CHECK(b.energy == Approx(lp.energy(b.x)).epsilon(1e-10));
-      if (!partial) {
-        // an independent primal solve of the explicit QP (H = 2 blockdiag N_p, A x >= b)
-        const auto qp = lp.qp(labels_v);
-        Vec x = Vec::Zero(lp.num_variables());
-        loft::ActiveSetQp<double> primal;
-        REQUIRE(primal.solve(qp, x) == loft::Info::Success);
-        CHECK(std::abs(primal.objective() - b.energy) <=
-              1e-9 * std::max(1e-12, std::abs(b.energy)));
-      }
-      ++checked;
+namespace {
+// The fast path against the backend path on four labellings (the last one partial) of one
+// random problem, and against an independent primal QP solve.
+void check_paths_agree(int seed) {
+  INFO("seed " << seed);
+  const int planes = 2 + seed % 3, per_plane = 8 + (seed * 7) % 30, labels = 2 + seed % 3;
+  const auto lp = random_problem(unsigned(seed), planes, per_plane, labels);
+  Solver direct, plain;
+  direct.set_method(loft::LabelQpMethod::Direct);
+  plain.set_method(loft::LabelQpMethod::Backend);
+  REQUIRE(direct.uses_direct());
+  REQUIRE_FALSE(plain.uses_direct());
+  direct.prepare(lp);
+  plain.prepare(lp);
+  std::mt19937 rng(unsigned(100 + seed));
+  for (int trial = 0; trial < 4; ++trial) {
+    const bool partial = trial == 3;
+    const auto labels_v = random_labels(lp, rng, partial);
+    loft::ActiveSetQp<double> be;
+    Solver::Result a, b;
+    REQUIRE(plain.solve(lp, labels_v, {}, be, a) == loft::Info::Success);
+    REQUIRE(direct.solve(lp, labels_v, {}, be, b) == loft::Info::Success);
+    CHECK(b.direct);
+    CHECK_FALSE(a.direct);
+    CHECK_FALSE(b.cut_off);
+    const double scale = std::max(1.0, a.x.cwiseAbs().maxCoeff());
+    CHECK(std::abs(a.energy - b.energy) <= 1e-9 * std::max(1e-12, std::abs(a.energy)));
+    CHECK((a.x - b.x).cwiseAbs().maxCoeff() <= 1e-7 * scale);
+    CHECK(max_violation(lp, labels_v, b.x) <= 1e-7);
+    CHECK(b.energy == Approx(lp.energy(b.x)).epsilon(1e-10));
+    if (!partial) {
+      // an independent primal solve of the explicit QP (H = 2 blockdiag N_p, A x >= b)
+      const auto qp = lp.qp(labels_v);
+      Vec x = Vec::Zero(lp.num_variables());
+      loft::ActiveSetQp<double> primal;
+      REQUIRE(primal.solve(qp, x) == loft::Info::Success);
+      CHECK(std::abs(primal.objective() - b.energy) <= 1e-9 * std::max(1e-12, std::abs(b.energy)));
     }
   }
-  CHECK(checked == 4 * seeds);
+}
+}  // namespace
+
+// Seeds 1..6 cover 2..4 planes, 2..4 labels and 13..36 vertices per plane; the [.slow] cases
+// (Release only: tests/repair/CMakeLists.txt) run more instances of the same check.
+TEST_CASE("label_qp: the fast path and the backend path give the same QP solutions",
+          "[repair][label_qp]") {
+  for (int seed = 1; seed <= 6; ++seed) check_paths_agree(seed);
 }
 
-TEST_CASE("label_qp: warm starts from related labellings give the cold-start solution",
-          "[repair][label_qp]") {
-  const int seeds = sanitizer_build() ? 3 : 10;
-  for (int seed = 1; seed <= seeds; ++seed) {
+TEST_CASE("label_qp: the fast path and the backend path agree on 18 more instances",
+          "[repair][label_qp][.slow]") {
+  for (int seed = 7; seed <= 24; ++seed) check_paths_agree(seed);
+}
+
+namespace {
+// Warm starts on problems `first..last`: from the parent's working set and from every row (a
+// deliberately bad guess) the solver finds the cold-start solution.
+void check_warm_starts(int first, int last) {
+  for (int seed = first; seed <= last; ++seed) {
+    INFO("seed " << seed);
     const auto lp = random_problem(unsigned(40 + seed), 3, 25, 3);
     Solver s;
     s.prepare(lp);
@@ -226,11 +233,11 @@ TEST_CASE("label_qp: warm starts from related labellings give the cold-start sol
   }
 }
 
-TEST_CASE("label_qp: the dual-bound cutoff stops only candidates that cannot beat it",
-          "[repair][label_qp]") {
-  const int seeds = sanitizer_build() ? 3 : 10;
+// The dual-bound cutoff on problems `first..last`; returns how many solves it cut off.
+int check_cutoff(int first, int last) {
   int cut = 0;
-  for (int seed = 1; seed <= seeds; ++seed) {
+  for (int seed = first; seed <= last; ++seed) {
+    INFO("seed " << seed);
     const auto lp = random_problem(unsigned(70 + seed), 3, 30, 4);
     Solver s;
     s.prepare(lp);
@@ -264,11 +271,13 @@ TEST_CASE("label_qp: the dual-bound cutoff stops only candidates that cannot bea
     CHECK_FALSE(r.cut_off);
     CHECK(r.energy == Approx(full.energy).epsilon(1e-9));
   }
-  CHECK(cut > 0);  // the low cutoffs do cut (a cold start begins at bound 0)
+  return cut;
 }
 
-TEST_CASE("label_qp: results do not depend on the thread count", "[repair][label_qp]") {
-  const auto lp = random_problem(7u, 4, sanitizer_build() ? 15 : 35, 3);
+// Every single flip of one random problem with `per_plane` vertices on each of its 4 planes,
+// evaluated on 1 and on 2 threads, and the greedy on top of it.
+void check_thread_independence(int per_plane) {
+  const auto lp = random_problem(7u, 4, per_plane, 3);
   Solver s;
   s.prepare(lp);
   std::mt19937 rng(3u);
@@ -314,6 +323,36 @@ TEST_CASE("label_qp: results do not depend on the thread count", "[repair][label
   CHECK(g1.labels() == g2.labels());
   CHECK(g1.energy() == g2.energy());
   CHECK(g1.energy() <= parent.energy);
+}
+}  // namespace
+
+TEST_CASE("label_qp: warm starts from related labellings give the cold-start solution",
+          "[repair][label_qp]") {
+  check_warm_starts(1, 3);
+}
+
+TEST_CASE("label_qp: warm starts give the cold-start solution on 7 more instances",
+          "[repair][label_qp][.slow]") {
+  check_warm_starts(4, 10);
+}
+
+// the low cutoffs do cut (a cold start begins at bound 0)
+TEST_CASE("label_qp: the dual-bound cutoff stops only candidates that cannot beat it",
+          "[repair][label_qp]") {
+  CHECK(check_cutoff(1, 3) > 0);
+}
+
+TEST_CASE("label_qp: the dual-bound cutoff on 7 more instances", "[repair][label_qp][.slow]") {
+  CHECK(check_cutoff(4, 10) > 0);
+}
+
+TEST_CASE("label_qp: results do not depend on the thread count", "[repair][label_qp]") {
+  check_thread_independence(15);
+}
+
+TEST_CASE("label_qp: results do not depend on the thread count at 35 vertices a plane",
+          "[repair][label_qp][.slow]") {
+  check_thread_independence(35);
 }
 
 TEST_CASE("label_qp: method selection and the backend policy", "[repair][label_qp]") {

@@ -81,6 +81,21 @@ FlatPlane flatten(const Plane& p) {
   return f;
 }
 
+// Every plane of `net` flattened; [lo, hi] the bounding box of all their curve vertices.
+template <class Network>
+std::vector<FlatPlane> flatten_all(const Network& net, V3& lo, V3& hi) {
+  std::vector<FlatPlane> fp;
+  lo = V3::Constant(std::numeric_limits<double>::max());
+  hi = -lo;
+  for (const auto& p : net.planes) {
+    fp.push_back(flatten(p));
+    if (!p.vertices.rows()) continue;
+    lo = lo.cwiseMin(fp.back().lo);
+    hi = hi.cwiseMax(fp.back().hi);
+  }
+  return fp;
+}
+
 inline double seg_dist(const V2& x, const V2& a, const V2& b) {
   const V2 ab = b - a;
   const double l2 = ab.squaredNorm();
@@ -146,14 +161,8 @@ template <class Network>
 LineDisagreement line_disagreement(const Network& net, double samples_per_diagonal = 2000,
                                    double skip_steps = 3) {
   using namespace detail_agree;
-  std::vector<FlatPlane> fp;
-  V3 lo = V3::Constant(std::numeric_limits<double>::max()), hi = -lo;
-  for (const auto& p : net.planes) {
-    fp.push_back(flatten(p));
-    if (!p.vertices.rows()) continue;
-    lo = lo.cwiseMin(fp.back().lo);
-    hi = hi.cwiseMax(fp.back().hi);
-  }
+  V3 lo, hi;
+  const std::vector<FlatPlane> fp = flatten_all(net, lo, hi);
   LineDisagreement out;
   const double h = (hi - lo).norm() / samples_per_diagonal;
   for (std::size_t i = 0; i < fp.size(); ++i)
@@ -203,14 +212,8 @@ struct LineCrossings {
 template <class Network>
 LineCrossings line_crossings(const Network& net, double tol = 1e-10) {
   using namespace detail_agree;
-  std::vector<FlatPlane> fp;
-  V3 lo = V3::Constant(std::numeric_limits<double>::max()), hi = -lo;
-  for (const auto& p : net.planes) {
-    fp.push_back(flatten(p));
-    if (!p.vertices.rows()) continue;
-    lo = lo.cwiseMin(fp.back().lo);
-    hi = hi.cwiseMax(fp.back().hi);
-  }
+  V3 lo, hi;
+  const std::vector<FlatPlane> fp = flatten_all(net, lo, hi);
   const double eps = tol * (hi - lo).norm();
   LineCrossings out;
   for (std::size_t i = 0; i < fp.size(); ++i)

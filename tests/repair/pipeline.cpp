@@ -16,6 +16,7 @@
 #include "loft/repair/native_triangulation.hpp"
 #include "loft/repair/repair_report.hpp"
 #include "loft/repair/topology_sites.hpp"
+#include "repair_checks.hpp"
 
 namespace {
 // A hand-written QP backend: projected coordinate descent for bound-constrained problems
@@ -68,11 +69,6 @@ struct Builder {
     return out;
   }
 };
-
-// Seeds 1..12 of the optimality comparison (1..6 under the sanitizer build, ~10x slower).
-unsigned last_seed() {
-  return std::getenv("LOFT_SANITIZER_BUILD") ? 6u : 12u;
-}
 
 // One instance of the greedy-versus-optimum comparison: the reduced problem of the last run of
 // CurveNetworkRepair (3.4.1 initial labels, 3.4.2 greedy, re-runs) against the proven optimum.
@@ -233,8 +229,22 @@ TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeli
     CHECK(s.planes == 3);
     CHECK(s.labels == 3);
     CHECK(s.inconsistent_before > 0);
-    CHECK(s.inconsistent_after == 0);
-    CHECK(s.energy_final >= 0);  // later runs add vertices, so it may exceed energy_initial
+    // the final energy is the optimum of the explicit QP of the final labels on the last reduced
+    // problem, solved here by the primal active-set method; it is > 0: the input is
+    // inconsistent, so the change g is not zero
+    {
+      const auto& lp = repair.label_problem();
+      const auto& S = repair.reduced_set();
+      std::vector<int> last_labels(S.size());
+      for (std::size_t k = 0; k < S.size(); ++k)
+        last_labels[k] = repair.labels()[std::size_t(S[k])];
+      const auto q = lp.qp(last_labels);
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(q.g.size());
+      loft::ActiveSetQp<double> primal;
+      REQUIRE(primal.solve(q, x) == loft::Info::Success);
+      CHECK(s.energy_final > 0);
+      CHECK(lp.energy(x) == Approx(s.energy_final).epsilon(1e-6).margin(1e-12));
+    }
     // the output is a valid network close to the input, without zero-length edges (coincident
     // PL edge points are merged by the output stage)
     auto out = repair.result();
@@ -251,15 +261,10 @@ TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeli
     // planes' vertex lists
     CHECK(loft_test::line_disagreement(net).fraction() > 0.01);
     CHECK(loft_test::line_crossings(net).edge_crossings > 0);
-    const auto agree = loft_test::line_disagreement(repair.result());
-    CHECK(agree.pairs == 3);
-    CHECK(agree.labelled > 1);
-    CHECK(agree.differ == 0);
-    const auto cross = loft_test::line_crossings(repair.result());
-    CHECK(cross.on_line >= 8);  // each plane's shell and core cross its two lines
-    CHECK(cross.unmatched == 0);
-    CHECK(cross.edge_crossings == 0);
-    CHECK(s.line_crossings * 2 == cross.on_line);
+    const auto agree = loft_test::check_repaired(repair, 1.0);
+    CHECK(agree.labels.pairs == 3);
+    CHECK(agree.crossings.on_line >= 8);  // each plane's shell and core cross its two lines
+    CHECK(s.line_crossings * 2 == agree.crossings.on_line);
     CHECK(s.line_edges_skipped == 0);
     // the change of every plane is the extension of its values on the reduced set: the modified
     // functions agree on the labels at all shared vertices
@@ -278,20 +283,12 @@ TEST_CASE("repair: synthetic nested spheres become consistent", "[repair][pipeli
   }
 }
 
-// The issue asks that the greedy energy EQUAL the proven optimum on |I| <= 40. With the
-// parameters of the small synthetic networks (lambda 0.005 on shapes of radius 1, like
-// newliver's size at its published lambda) the single flips of 3.4.2 do not reach it on most
-// instances (every instance of seeds 1..12 is run and reported; docs/repair.md, "Optimality"):
-// a change of the functions decays over sqrt(m / (6 lambda)) = 10 (m = 3 labels; eq. 3.4), far
-// more than the whole shape, so the cheap changes are near-constant offsets of a label over a
-// whole plane, which move all interface points of a curve on all its lines at once. The greedy
-// with the optional region moves (GreedyParams::region_moves: grow or shrink one label on one
-// plane or on all planes at once, then single flips again) reaches the proven optimum on every
-// instance, both continued from the greedy result and started from the labels of 3.4.1.
-TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances",
-          "[repair][pipeline][bnb]") {
+namespace {
+// The greedy-versus-optimum comparison at scale 1 on seeds `first..last`; returns the instances
+// compared (those whose last reduced set has at most 40 vertices).
+int optimality_at_scale_1(unsigned first, unsigned last) {
   int checked = 0, equal = 0;
-  for (unsigned seed = 1; seed <= last_seed(); ++seed) {
+  for (unsigned seed = first; seed <= last; ++seed) {
     const OptimalityRow row = compare_with_optimum(seed, 1.0);
     if (!row.compared) {
       WARN("scale 1 seed " << seed << ": reduced set " << row.vertices << ", not compared");
@@ -304,21 +301,16 @@ TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances"
     equal += row.equal(row.greedy);
     ++checked;
   }
-  WARN("scale 1: single flips (3.4.2) reached the proven optimum on "
-       << equal << " of " << checked << " instances, region moves on all of them");
-  CHECK(checked >= int(last_seed()) - 4);
+  WARN("scale 1, seeds " << first << ".." << last << ": single flips (3.4.2) reached the proven "
+                         << "optimum on " << equal << " of " << checked
+                         << " instances, region moves on all of them");
+  return checked;
 }
 
-// The same instances scaled by 30 (domain diagonal about 110, like Bermano's 93), at the same
-// lambda 0.005: the energy becomes s^2 (lambda s^2 int g^2 + int |grad g|^2), as for lambda 4.5
-// at scale 1 (up to the fixed margin epsilon), and the decay length 10 is now small against the
-// shape (radius 30). There the dissertation's claims hold as in its table 3.2: the initial labels
-// of 3.4.1 are close to the optimum (table 3.2: within 2-22 %), and the greedy of 3.4.2 reaches the
-// proven optimum on every instance.
-TEST_CASE("repair: at a local energy scale the greedy reaches the proven optimum",
-          "[repair][pipeline][bnb]") {
+// The same comparison at scale 30 on seeds `first..last`; returns the instances compared.
+int optimality_at_scale_30(unsigned first, unsigned last) {
   int checked = 0, equal = 0;
-  for (unsigned seed = 1; seed <= last_seed(); ++seed) {
+  for (unsigned seed = first; seed <= last; ++seed) {
     const OptimalityRow row = compare_with_optimum(seed, 30.0);
     if (!row.compared) {
       WARN("scale 30 seed " << seed << ": reduced set " << row.vertices << ", not compared");
@@ -333,18 +325,18 @@ TEST_CASE("repair: at a local energy scale the greedy reaches the proven optimum
     equal += row.equal(row.greedy);
     ++checked;
   }
-  WARN("scale 30: greedy reached the proven optimum on " << equal << " of " << checked
-                                                         << " instances");
-  CHECK(checked >= int(last_seed()) - 2);
+  WARN("scale 30, seeds " << first << ".." << last << ": greedy reached the proven optimum on "
+                          << equal << " of " << checked << " instances");
+  return checked;
 }
 
-// The whole pipeline with RepairParams::region_moves (every run, re-runs included): consistent,
-// and where the last reduced set is small, its energy is the proven optimum of that set.
-TEST_CASE("repair: the pipeline with region moves reaches the proven optimum",
-          "[repair][pipeline][bnb]") {
+// The whole pipeline with RepairParams::region_moves (every run, re-runs included) on seeds
+// `first..last`: consistent, and where the last reduced set is small, its energy is the proven
+// optimum of that set. Returns the instances compared with the optimum (measured: 3 of seeds
+// 1..4, 4 of seeds 5..9).
+int pipeline_region_moves(unsigned first, unsigned last) {
   int compared = 0;
-  const unsigned last = std::getenv("LOFT_SANITIZER_BUILD") ? 4u : 9u;
-  for (unsigned seed = 1; seed <= last; ++seed) {
+  for (unsigned seed = first; seed <= last; ++seed) {
     const auto net = loft_test::nested_network(0.05, seed);
     auto params = small_params();
     params.eta = 0.05;
@@ -363,7 +355,59 @@ TEST_CASE("repair: the pipeline with region moves reaches the proven optimum",
     CHECK(repair.stats().energy_final <= bnb.objective() * (1 + 1e-9) + 1e-15);
     ++compared;
   }
-  CHECK(compared >= int(last) / 2);
+  WARN("region moves in the pipeline, seeds " << first << ".." << last << ": " << compared
+                                              << " compared with the proven optimum");
+  return compared;
+}
+}  // namespace
+
+// The issue asks that the greedy energy EQUAL the proven optimum on |I| <= 40. With the
+// parameters of the small synthetic networks (lambda 0.005 on shapes of radius 1, like
+// newliver's size at its published lambda) the single flips of 3.4.2 do not reach it on most
+// instances (every instance of seeds 1..12 is run and reported; docs/repair.md, "Optimality"):
+// a change of the functions decays over sqrt(m / (6 lambda)) = 10 (m = 3 labels; eq. 3.4), far
+// more than the whole shape, so the cheap changes are near-constant offsets of a label over a
+// whole plane, which move all interface points of a curve on all its lines at once. The greedy
+// with the optional region moves (GreedyParams::region_moves: grow or shrink one label on one
+// plane or on all planes at once, then single flips again) reaches the proven optimum on every
+// instance, both continued from the greedy result and started from the labels of 3.4.1.
+// Seeds 1..6 here, 7..12 in the [.slow] case (Release only: tests/repair/CMakeLists.txt). Every
+// instance had a reduced set of at most 40 vertices when measured (seed 12: 40), so at most one
+// of six may pass the bound on another compiler.
+TEST_CASE("repair: branch-and-bound bounds the greedy energy on small instances",
+          "[repair][pipeline][bnb]") {
+  CHECK(optimality_at_scale_1(1, 6) >= 5);
+}
+
+TEST_CASE("repair: branch-and-bound bounds the greedy energy, seeds 7..12",
+          "[repair][pipeline][bnb][.slow]") {
+  CHECK(optimality_at_scale_1(7, 12) >= 5);
+}
+
+// The same instances scaled by 30 (domain diagonal about 110, like Bermano's 93), at the same
+// lambda 0.005: the energy becomes s^2 (lambda s^2 int g^2 + int |grad g|^2), as for lambda 4.5
+// at scale 1 (up to the fixed margin epsilon), and the decay length 10 is now small against the
+// shape (radius 30). There the dissertation's claims hold as in its table 3.2: the initial labels
+// of 3.4.1 are close to the optimum (table 3.2: within 2-22 %), and the greedy of 3.4.2 reaches the
+// proven optimum on every instance.
+TEST_CASE("repair: at a local energy scale the greedy reaches the proven optimum",
+          "[repair][pipeline][bnb]") {
+  CHECK(optimality_at_scale_30(1, 6) >= 5);
+}
+
+TEST_CASE("repair: at a local energy scale the greedy reaches the proven optimum, seeds 7..12",
+          "[repair][pipeline][bnb][.slow]") {
+  CHECK(optimality_at_scale_30(7, 12) >= 5);
+}
+
+TEST_CASE("repair: the pipeline with region moves reaches the proven optimum",
+          "[repair][pipeline][bnb]") {
+  CHECK(pipeline_region_moves(1, 4) >= 2);
+}
+
+TEST_CASE("repair: the pipeline with region moves reaches the proven optimum, seeds 5..9",
+          "[repair][pipeline][bnb][.slow]") {
+  CHECK(pipeline_region_moves(5, 9) >= 3);
 }
 
 // With no re-runs allowed, the vertices the first run leaves inconsistent are taken care of by
@@ -576,7 +620,6 @@ TEST_CASE("repair: three planes through one line agree on it", "[repair][pipelin
   repair.compute(net, small_params());
   const auto& s = repair.stats();
   CHECK(s.inconsistent_before > 0);
-  CHECK(s.inconsistent_after == 0);
   // the pairs (0,1), (0,2), (1,2) have the same shared vertices
   const auto& d = repair.discretization();
   std::vector<const loft::IntersectionLine*> z;
@@ -587,14 +630,8 @@ TEST_CASE("repair: three planes through one line agree on it", "[repair][pipelin
   CHECK(z[1]->points == z[0]->points);
   CHECK(z[2]->points == z[0]->points);
   for (int g : z[0]->points) CHECK(d.holders[std::size_t(g)].size() >= 3);
-  const auto agree = loft_test::line_disagreement(repair.result());
   CHECK(loft_test::line_disagreement(net).differ > 0);
-  CHECK(agree.pairs == 6);
-  CHECK(agree.differ == 0);
-  const auto cross = loft_test::line_crossings(repair.result());
-  CHECK(cross.on_line > 0);
-  CHECK(cross.unmatched == 0);
-  CHECK(cross.edge_crossings == 0);
+  CHECK(loft_test::check_repaired(repair).labels.pairs == 6);
 }
 
 // A curve that touches a line without crossing it: on one plane, the function of an off-line
@@ -640,11 +677,7 @@ TEST_CASE("repair: a curve touching a line is kept off it", "[repair][pipeline][
     nearest = std::min(nearest, (out.planes[0].vertices.row(q) - xv).norm());
   CHECK(nearest > 0);
   CHECK(nearest < 1e-4);
-  const auto cross = loft_test::line_crossings(out);
-  CHECK(cross.on_line > 0);
-  CHECK(cross.unmatched == 0);
-  CHECK(cross.edge_crossings == 0);
-  CHECK(loft_test::line_disagreement(out).differ == 0);
+  loft_test::check_agrees_on_lines(out);
 }
 
 // The defect of issue 14, part 2: a plane whose repaired label reaches the boundary of its
@@ -719,8 +752,7 @@ TEST_CASE("repair: a label reaching the domain boundary still gives closed curve
   REQUIRE_NOTHROW(report = loft::repair_report(net, repair.result(), s.labels));
   CHECK(report.planes.size() == 3);
   // and the planes still agree exactly on their lines
-  CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
-  CHECK(loft_test::line_crossings(repair.result()).unmatched == 0);
+  loft_test::check_agrees_on_lines(repair.result());
 }
 
 // newliver at sizes relative to its diagonal D = 2.973 (step 0.01 D, area 1e-4 D^2, the default
@@ -730,35 +762,23 @@ TEST_CASE("repair: a label reaching the domain boundary still gives closed curve
 // are the interpolation between the shared vertices around them, and the crossings on the split
 // edges are the common points, so the agreement is exact there too.
 TEST_CASE("repair: newliver at relative sizes agrees exactly on its lines",
-          "[repair][pipeline][data][agree]") {
-  const std::string file = loft_test::shipped_contour("newliver");
-  if (file.empty()) {
-    WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
-    return;
-  }
-  if (std::getenv("LOFT_SANITIZER_BUILD")) {
-    WARN("newliver at relative sizes skipped under the sanitizer build (~30 s)");
-    return;
-  }
-  const auto net = loft::read_contour<double>(file);
+          "[repair][pipeline][data][agree][.slow]") {
+  const auto input = loft_test::shipped_network("newliver");
+  if (!input) return;
+  const auto& net = *input;
   loft::RepairParams<double> p;
   p.step = 0.029731031391724373;    // 0.01 D
   p.max_area = 0.0008839342276157;  // 1e-4 D^2
   loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, p);
   const auto& s = repair.stats();
-  CHECK(s.inconsistent_after == 0);
   WARN("newliver at relative sizes: " << s.unshared_line_points << " unshared line points");
   const auto steiner = loft::line_steiner_points(repair.discretization());
   int on_lines = 0;
   for (const auto& plane : steiner)
     for (const auto& seg : plane) on_lines += seg.first >= 0;
   CHECK(on_lines == s.unshared_line_points);
-  const auto cross = loft_test::line_crossings(repair.result());
-  CHECK(cross.on_line > 0);
-  CHECK(cross.unmatched == 0);
-  CHECK(cross.edge_crossings == 0);
-  CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
+  loft_test::check_repaired(repair);
 }
 
 // issue 14, part 3: sizes relative to the input (loft-repair's defaults)
@@ -796,41 +816,29 @@ TEST_CASE("repair: step and area relative to the input's size", "[repair][pipeli
 // Bermano with no parameter but the defaults (relative sizes, lambda 0.001, the quality
 // bound 0.125), as `loft-repair -i Bermano.contour -o out.contour` runs it: consistent, exact on
 // the lines.
-TEST_CASE("repair: shipped Bermano data at the default parameters", "[repair][pipeline][data]") {
-  const std::string file = loft_test::shipped_contour("Bermano");
-  if (file.empty()) {
-    WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
-    return;
-  }
-  if (std::getenv("LOFT_SANITIZER_BUILD")) {
-    WARN("Bermano at the default parameters skipped under the sanitizer build");
-    return;
-  }
-  const auto net = loft::read_contour<double>(file);
+TEST_CASE("repair: shipped Bermano data at the default parameters",
+          "[repair][pipeline][data][.slow]") {
+  const auto input = loft_test::shipped_network("Bermano");
+  if (!input) return;
+  const auto& net = *input;
   const auto p = loft::with_relative_sizes(loft::RepairParams<double>{}, net);
   CHECK(p.step == Approx(0.01 * loft_test::network_diagonal(net)));
   loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair(
       loft::NativeTriangulator{0.125});
   repair.compute(net, p);
   CHECK(repair.stats().inconsistent_before > 0);
-  CHECK(repair.stats().inconsistent_after == 0);
-  CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
-  CHECK(loft_test::line_crossings(repair.result()).unmatched == 0);
+  loft_test::check_repaired(repair);
 }
 
 TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
-  const std::string file = loft_test::shipped_contour("Bermano");
-  if (file.empty()) {
-    WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
-    return;
-  }
-  const auto net = loft::read_contour<double>(file);
+  const auto input = loft_test::shipped_network("Bermano");
+  if (!input) return;
+  const auto& net = *input;
   const auto p = loft_test::published_params("Bermano");
   loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair(loft::NativeTriangulator{0.0});
   repair.compute(net, p);
   const auto& s = repair.stats();
   CHECK(s.inconsistent_before > 0);
-  CHECK(s.inconsistent_after == 0);
   for (std::size_t k = 0; k < net.planes.size(); ++k) {
     const double h = loft::curve_hausdorff(net.planes[k], repair.result().planes[k]);
     WARN("Bermano plane " << k << ": Hausdorff distance to the input " << h);
@@ -842,15 +850,9 @@ TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
   // and every crossing is one point in both planes' vertex lists
   const auto before = loft_test::line_disagreement(net);
   CHECK(before.fraction() == Approx(0.106).margin(0.005));
-  const auto after = loft_test::line_disagreement(repair.result());
+  const auto after = loft_test::check_repaired(repair, 150).labels;
   WARN("Bermano line disagreement: input " << 100 * before.fraction() << " %, output "
                                            << 100 * after.fraction() << " %");
-  CHECK(after.labelled > 150);
-  CHECK(after.differ == 0);
-  const auto cross = loft_test::line_crossings(repair.result());
-  CHECK(cross.on_line > 0);
-  CHECK(cross.unmatched == 0);
-  CHECK(cross.edge_crossings == 0);
   // loft-repair's default then keeps the topology changes that consistency does not force:
   // Bermano has none (every plane keeps one label-1 disk), so the default path is this repair
   const double e_plain = s.energy_final;
@@ -866,11 +868,7 @@ TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
 // consistent, the output curves agree exactly on all 45 pairs of planes (test-side measurement
 // from the curves alone), and every crossing is one point in both planes' vertex lists.
 TEST_CASE("repair: a 10-plane 2-label network agrees exactly on its lines",
-          "[repair][pipeline][agree]") {
-  if (std::getenv("LOFT_SANITIZER_BUILD")) {
-    WARN("the 10-plane network skipped under the sanitizer build (~90 s)");
-    return;
-  }
+          "[repair][pipeline][agree][.slow]") {
   const std::vector<loft::SyntheticSphere> balls = {{Eigen::Vector3d(-0.45, 0, 0), 0.6, 1, 0},
                                                     {Eigen::Vector3d(0.7, 0.1, 0), 0.35, 1, 0}};
   std::vector<loft::SyntheticPlane> planes;
@@ -888,20 +886,13 @@ TEST_CASE("repair: a 10-plane 2-label network agrees exactly on its lines",
   repair.compute(net, p);
   const auto& s = repair.stats();
   CHECK(s.inconsistent_before > 0);
-  CHECK(s.inconsistent_after == 0);
   CHECK(s.line_edges_skipped == 0);
   const auto before = loft_test::line_disagreement(net);
-  const auto after = loft_test::line_disagreement(repair.result());
+  const auto after = loft_test::check_repaired(repair).labels;
   WARN("10 planes, 2 labels: " << s.inconsistent_before << " inconsistent vertices, line "
                                << "disagreement input " << 100 * before.fraction() << " %, output "
                                << 100 * after.fraction() << " %");
   CHECK(before.fraction() > 0.02);
-  CHECK(after.labelled > 0);
-  CHECK(after.differ == 0);
-  const auto cross = loft_test::line_crossings(repair.result());
-  CHECK(cross.on_line > 0);
-  CHECK(cross.unmatched == 0);
-  CHECK(cross.edge_crossings == 0);
   // the output is a valid network (closed curves, consistent labels around every vertex) whose
   // report is complete, and no plane's curves moved far
   auto out = repair.result();

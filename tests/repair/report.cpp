@@ -26,6 +26,7 @@
 #include "line_agreement.hpp"
 #include "loft/sections/consistency.hpp"
 #include "loft/sections/section_input.hpp"
+#include "repair_checks.hpp"
 
 namespace {
 using Plane = loft::CurvePlane<double>;
@@ -271,8 +272,7 @@ TEST_CASE("report: region topology from curves, hand-made planes", "[repair][rep
 
 TEST_CASE("report: an already consistent input changes nothing", "[repair][report]") {
   // noise 0: the planes cut the same spheres, fine polygons so that they agree on the lines
-  auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.0, 1, 96);
-  loft::normalize_curve_network(net, "synthetic");
+  const auto net = loft_test::nested_network(0.0, 1, 96);
   loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, small_params());
   const auto& s = repair.stats();
@@ -292,12 +292,13 @@ TEST_CASE("report: an already consistent input changes nothing", "[repair][repor
                                                 << r.max_hausdorff);
 }
 
-TEST_CASE("report: perturbed networks against an independent raster count", "[repair][report]") {
-  const int res = std::getenv("LOFT_SANITIZER_BUILD") ? 120 : 240;
+namespace {
+// The report of two perturbed networks against the topology counted on a `res` x `res` raster of
+// each plane (ray casting to the nearest curve edge) and a dense sampling of the curves.
+void check_against_raster(int res) {
   int planes_checked = 0;
   for (unsigned seed : {1u, 2u}) {
-    auto net = loft::synthetic_sphere_network(nested_shape(), three_planes(), 0.06, seed);
-    loft::normalize_curve_network(net, "synthetic");
+    const auto net = loft_test::nested_network(0.06, seed);
     loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
     repair.compute(net, small_params());
     REQUIRE(repair.stats().inconsistent_before > 0);
@@ -328,6 +329,16 @@ TEST_CASE("report: perturbed networks against an independent raster count", "[re
     CHECK(r.topology_changes == changes);
   }
   CHECK(planes_checked == 6);
+}
+}  // namespace
+
+TEST_CASE("report: perturbed networks against an independent raster count", "[repair][report]") {
+  check_against_raster(120);
+}
+
+TEST_CASE("report: perturbed networks against a raster count at twice the resolution",
+          "[repair][report][.slow]") {
+  check_against_raster(240);
 }
 
 TEST_CASE("report: bad input", "[repair][report]") {
@@ -438,12 +449,21 @@ loft::CurvePlane<double> polygons_plane(const Eigen::Vector3d& n,
   return p;
 }
 
+// Plane A (z = 0) with the label-1 polygons `a`, plane B (y = 0) with `b`, normalised.
+loft::CurveNetwork<double> two_plane_network(const std::vector<std::vector<Eigen::Vector2d>>& a,
+                                             const std::vector<std::vector<Eigen::Vector2d>>& b) {
+  loft::CurveNetwork<double> net;
+  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitZ(), a, 1));
+  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitY(), b, 1));
+  loft::normalize_curve_network(net, "two planes");
+  return net;
+}
+
+// small_params() at the finer sizes of the two-plane networks
 loft::RepairParams<double> two_plane_params() {
-  loft::RepairParams<double> p;
+  auto p = small_params();
   p.step = 0.02;
   p.max_area = 0.005;
-  p.lambda = 0.005;
-  p.threads = 1;
   return p;
 }
 
@@ -477,11 +497,8 @@ TEST_CASE("topology sites: a gap that consistency forces closed", "[repair][repo
   // radius 1.15 at the origin, so the same line reads 0 | 1 | 0 with no gap. Consistency forces
   // either A to close the gap (A's disks merge: label 1 loses a component, label 0 a hole) or B to
   // open it (a background island inside B's disk: B's label 1 gains a hole, label 0 a component).
-  loft::CurveNetwork<double> net;
-  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitZ(),
-                                      {circle(-0.6, 0, 0.55, 64), circle(0.6, 0, 0.55, 64)}, 1));
-  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitY(), {circle(0, 0, 1.15, 96)}, 1));
-  loft::normalize_curve_network(net, "two planes");
+  const auto net = two_plane_network({circle(-0.6, 0, 0.55, 64), circle(0.6, 0, 0.55, 64)},
+                                     {circle(0, 0, 1.15, 96)});
   const auto params = two_plane_params();
   loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, params);
@@ -541,10 +558,7 @@ TEST_CASE("topology sites: an inconsistency fixed without a topology change",
           "[repair][report][sites]") {
   // Plane A (z = 0): a label-1 disk of radius 0.5; plane B (y = 0): radius 0.6, both at the
   // origin. The line disagrees at 0.5 < |x| < 0.6; moving the ends of either disk fixes it.
-  loft::CurveNetwork<double> net;
-  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitZ(), {circle(0, 0, 0.5, 64)}, 1));
-  net.planes.push_back(polygons_plane(Eigen::Vector3d::UnitY(), {circle(0, 0, 0.6, 64)}, 1));
-  loft::normalize_curve_network(net, "two planes");
+  const auto net = two_plane_network({circle(0, 0, 0.5, 64)}, {circle(0, 0, 0.6, 64)});
   const auto params = two_plane_params();
   loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, params);
@@ -602,12 +616,9 @@ TEST_CASE("topology sites: an inconsistency fixed without a topology change",
 }
 
 TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data]") {
-  const std::string file = loft_test::shipped_contour("newliver");
-  if (file.empty()) {
-    WARN("shipped data absent (../shared/data/anchor-xsec/EG2018), skipped");
-    return;
-  }
-  const auto net = loft::read_contour<double>(file);
+  const auto input = loft_test::shipped_network("newliver");
+  if (!input) return;
+  const auto& net = *input;
   const auto p = loft_test::published_params("newliver");
   loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
   repair.compute(net, p);
@@ -618,15 +629,9 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
   {
     const auto before = loft_test::line_disagreement(net);
     CHECK(before.fraction() == Approx(0.097).margin(0.005));
-    const auto after = loft_test::line_disagreement(repair.result());
+    const auto after = loft_test::check_repaired(repair, 8).labels;
     WARN("newliver line disagreement: input " << 100 * before.fraction() << " %, output "
                                               << 100 * after.fraction() << " %");
-    CHECK(after.labelled > 8);
-    CHECK(after.differ == 0);
-    const auto cross = loft_test::line_crossings(repair.result());
-    CHECK(cross.on_line > 0);
-    CHECK(cross.unmatched == 0);
-    CHECK(cross.edge_crossings == 0);
     // the raw consistency check of the reconstruction from cross-sections: the input fails it,
     // the repaired network passes it (loft-repair followed by the reconstruction)
     CHECK_FALSE(loft::section_consistency(loft::validate_sections_input(net)).consistent());
@@ -665,11 +670,11 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
           const std::pair<int, int> pl{int(k), int(l)};
           INFO("plane " << k << " label " << l << " changes in the counterfactual");
           CHECK(std::find(cf.changed.begin(), cf.changed.end(), pl) != cf.changed.end());
-          // a site whose event the repair's own line labels do not make near it (the
-          // counterfactual is the least-change labelling, unpinned) may still change its label
+          // a site whose event the repair's own line labels do not make near it is not forced
+          // without any pin (the counterfactual is the least-change labelling, unpinned: the
+          // only not-forced sites with no pinned vertex) and may still change its label
           // elsewhere on the plane; otherwise the site itself keeps its topology
-          if (s.reason.find("do not make it") == std::string::npos)
-            CHECK_FALSE((int(k) == s.plane && int(l) == s.label));
+          if (!cf.pinned.empty()) CHECK_FALSE((int(k) == s.plane && int(l) == s.label));
         }
       }
     }
@@ -687,12 +692,19 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
       }
     }
   }
-  // keep_unforced_topology: repairs again with the not-forced sites fixed, until none is left;
-  // the final repair is consistent and its output curves keep every plane's topology
-  if (std::getenv("LOFT_SANITIZER_BUILD")) {
-    WARN("keep_unforced_topology on newliver skipped under the sanitizer build (~1 min)");
-    return;
-  }
+}
+
+// keep_unforced_topology: repairs again with the not-forced sites fixed, until none is left;
+// the final repair is consistent and its output curves keep every plane's topology (~1 min in
+// the sanitizer build, hence [.slow]: Release only, tests/repair/CMakeLists.txt)
+TEST_CASE("topology sites: shipped newliver without its unforced topology changes",
+          "[repair][report][sites][data][.slow]") {
+  const auto input = loft_test::shipped_network("newliver");
+  if (!input) return;
+  const auto& net = *input;
+  const auto p = loft_test::published_params("newliver");
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
+  repair.compute(net, p);
   const auto kept = loft::keep_unforced_topology(repair, net, p);
   WARN("newliver keep_unforced_topology: "
        << kept.rounds << " rounds, " << kept.kept_sites << " sites, " << kept.fixed.size()
@@ -700,7 +712,6 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
   CHECK(kept.rounds >= 1);
   CHECK(kept.unforced.empty());
   CHECK(kept.changed.empty());
-  CHECK(repair.stats().inconsistent_after == 0);
   CHECK(repair.fixed_labels().size() == kept.fixed.size());
   const auto after = loft::repair_report(net, repair.result(), repair.stats().labels);
   CHECK(after.topology_changes == 0);
@@ -711,8 +722,7 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
                                        << after.max_hausdorff / loft_test::network_diagonal(net)
                                        << " of the diagonal");
   CHECK(after.max_hausdorff <= 0.022 * loft_test::network_diagonal(net));
-  CHECK(loft_test::line_disagreement(repair.result()).differ == 0);
-  CHECK(loft_test::line_crossings(repair.result()).unmatched == 0);
+  loft_test::check_repaired(repair);
   // this is loft-repair's default: its output also passes the raw consistency check of the
   // reconstruction from cross-sections, and its re-repairs reused the first preprocessing
   CHECK(repair.stats().preprocessing_reused);
