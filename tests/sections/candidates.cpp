@@ -749,12 +749,10 @@ std::string multitopo_protocol(const std::string& name) {
   return probe ? file : std::string();
 }
 
-bool sanitizer_build() {
-  return std::getenv("LOFT_SANITIZER_BUILD") != nullptr;
-}
-
-TEST_CASE("candidates and selection: mug (resolution 16), the published counts and picks",
-          "[sections][candidates][selection][data]") {
+// mug and liver below: with `assembled`, also the achieved genera recomputed independently
+// (the picked candidates' labellings written into the whole SectionMesh): the [.slow] cases,
+// Release only (tests/sections/CMakeLists.txt), a few seconds under the sanitizers
+void mug_selection(bool assembled) {
   const std::string file = sections_test::multitopo_contour("mug");
   const std::string protocol = multitopo_protocol("mug");
   if (file.empty() || protocol.empty()) {
@@ -794,15 +792,14 @@ TEST_CASE("candidates and selection: mug (resolution 16), the published counts a
   CHECK(differ == 8);
   CHECK(con.fallback_cells.empty());
   // the assembled labellings have the reported topology
-  if (!sanitizer_build()) {
+  if (assembled) {
     const loft::SimplicialComplex whole(c.meshing.mesh.view());
     CHECK(assembled_genera(c, cc, con.picks, nl, whole) == achieved(con));
     CHECK(assembled_genera(c, cc, unc.picks, nl, whole) == achieved(unc));
   }
 }
 
-TEST_CASE("candidates and selection: liver (native mesher), the published counts and topology",
-          "[sections][candidates][selection][data]") {
+void liver_selection(bool assembled) {
   const std::string file = sections_test::multitopo_contour("liver");
   const auto published = published_liver_counts();
   const std::string protocol = multitopo_protocol("liver");
@@ -856,22 +853,39 @@ TEST_CASE("candidates and selection: liver (native mesher), the published counts
   CHECK(achieved(con) == suf);
   const auto unc = sel.solve({});
   CHECK(achieved(unc) != suf);  // unconstrained, the best candidates add tunnels/components
-  if (!sanitizer_build()) {
+  if (assembled) {
     const loft::SimplicialComplex whole(c.meshing.mesh.view());
     CHECK(assembled_genera(c, cc, con.picks, nl, whole) == achieved(con));
     CHECK(assembled_genera(c, cc, unc.picks, nl, whole) == achieved(unc));
   }
 }
 
-TEST_CASE("candidates and selection: ringc unconstrained and with the published genera",
+TEST_CASE("candidates and selection: mug (resolution 16), the published counts and picks",
           "[sections][candidates][selection][data]") {
+  mug_selection(false);
+}
+
+TEST_CASE("candidates and selection: mug, the assembled labellings have the achieved genera",
+          "[sections][candidates][selection][data][.slow]") {
+  mug_selection(true);
+}
+
+TEST_CASE("candidates and selection: liver (native mesher), the published counts and topology",
+          "[sections][candidates][selection][data]") {
+  liver_selection(false);
+}
+
+TEST_CASE("candidates and selection: liver, the assembled labellings have the achieved genera",
+          "[sections][candidates][selection][data][.slow]") {
+  liver_selection(true);
+}
+
+// Release only: [.slow] (a few seconds in Release)
+TEST_CASE("candidates and selection: ringc unconstrained and with the published genera",
+          "[sections][candidates][selection][data][.slow]") {
   const std::string file = sections_test::multitopo_contour("ringc");
   if (file.empty()) {
     WARN("skipped: ringc.contour not found under ../shared");
-    return;
-  }
-  if (sanitizer_build()) {
-    WARN("ringc skipped under the sanitizer build (a few seconds in Release)");
     return;
   }
   const auto c = cell_case(loft::read_contour<double>(file), 16);
