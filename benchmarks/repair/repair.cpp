@@ -6,8 +6,10 @@
 // *Cgal benchmarks run the same repairs with the CGAL adapter (GPL-3) for comparison.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #ifdef LOFT_REPAIR_WITH_CGAL
 #include "loft/adapters/cgal_triangulation.hpp"
@@ -65,51 +67,38 @@ void run(benchmark::State& state, const char* rel, double step, double area, dou
   state.counters["keep_rounds"] = kept.rounds;
   state.counters["keep_changed"] = double(kept.changed.size());
 }
-// Bermano: fcm -s 0.5 -t pzQYYa1 (no quality bound); newliver: -s 0.03 -t pqzYYa0.001
-void BM_RepairBermano(benchmark::State& st) {
-  run<loft::NativeTriangulator>(st, "Bermano/Bermano.contour", 0.5, 1.0, 0.0);
+// The shipped inputs with the formats note's parameters. Bermano: fcm -s 0.5 -t pzQYYa1 (no
+// quality bound); newliver: -s 0.03 -t pqzYYa0.001.
+struct Input {
+  const char* name;  // in the benchmark's name: BM_Repair<name>[Cgal]
+  const char* rel;   // below EG2018/data
+  double step, area, shape;
+};
+constexpr Input kInputs[] = {{"Bermano", "Bermano/Bermano.contour", 0.5, 1.0, 0.0},
+                             {"Newliver", "newliver/newliver.contour", 0.03, 0.001, 0.125}};
+
+// Registers BM_Repair<input><suffix> for both inputs with `Triangulator`, one run per argument
+// triple (threads, region moves, keep topology).
+template <class Triangulator>
+void register_repairs(const std::string& suffix, const std::vector<std::vector<int64_t>>& args) {
+  for (const Input& in : kInputs) {
+    auto* b = benchmark::RegisterBenchmark(
+        ("BM_Repair" + std::string(in.name) + suffix).c_str(),
+        [in](benchmark::State& st) { run<Triangulator>(st, in.rel, in.step, in.area, in.shape); });
+    for (const auto& a : args) b->Args(a);
+    b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+  }
 }
-void BM_RepairNewliver(benchmark::State& st) {
-  run<loft::NativeTriangulator>(st, "newliver/newliver.contour", 0.03, 0.001, 0.125);
-}
-#ifdef LOFT_REPAIR_WITH_CGAL
-void BM_RepairBermanoCgal(benchmark::State& st) {
-  run<loft::CgalTriangulator>(st, "Bermano/Bermano.contour", 0.5, 1.0, 0.0);
-}
-void BM_RepairNewliverCgal(benchmark::State& st) {
-  run<loft::CgalTriangulator>(st, "newliver/newliver.contour", 0.03, 0.001, 0.125);
-}
-#endif
 }  // namespace
 
-BENCHMARK(BM_RepairBermano)
-    ->Args({1, 0, 0})
-    ->Args({2, 0, 0})
-    ->Args({2, 1, 0})
-    ->Args({2, 0, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
-BENCHMARK(BM_RepairNewliver)
-    ->Args({1, 0, 0})
-    ->Args({2, 0, 0})
-    ->Args({2, 1, 0})
-    ->Args({2, 0, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
+int main(int argc, char** argv) {
+  register_repairs<loft::NativeTriangulator>("", {{1, 0, 0}, {2, 0, 0}, {2, 1, 0}, {2, 0, 1}});
 #ifdef LOFT_REPAIR_WITH_CGAL
-BENCHMARK(BM_RepairBermanoCgal)
-    ->Args({1, 0, 0})
-    ->Args({2, 0, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
-BENCHMARK(BM_RepairNewliverCgal)
-    ->Args({1, 0, 0})
-    ->Args({2, 0, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
+  register_repairs<loft::CgalTriangulator>("Cgal", {{1, 0, 0}, {2, 0, 0}});
 #endif
-BENCHMARK_MAIN();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -25,10 +25,10 @@ if(LOFT_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/tool_test)
   set_tests_properties(tools.loft_repair PROPERTIES TIMEOUT 600)
   # Every shipped network in ../shared with only -i and -o: consistent, exact on the lines, within
-  # 10x of the published-parameter run (issue 14). Skipped under LOFT_SANITIZER_BUILD; warns and
-  # passes when the data are absent.
+  # 10x of the published-parameter run (issue 14). Label `slow` (~1 min under the sanitizers):
+  # the sanitizer run leaves it out (`ctest -LE slow`); warns and passes when the data are absent.
   add_test(NAME tools.loft_repair_shipped
            COMMAND loft-repair-tool-test $<TARGET_FILE:loft-repair>
                    ${CMAKE_CURRENT_BINARY_DIR}/tool_test_shipped ${PROJECT_SOURCE_DIR}/../shared)
-  set_tests_properties(tools.loft_repair_shipped PROPERTIES TIMEOUT 600)
+  set_tests_properties(tools.loft_repair_shipped PROPERTIES TIMEOUT 600 LABELS slow)
 endif()

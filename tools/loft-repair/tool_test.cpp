@@ -84,10 +84,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // curves alone) and, for the inputs with published parameters, takes at most 10 times as long
 // as the run with them (same binary, one after the other).
 int shipped(const std::string& tool, const std::string& dir, const std::string& shared) {
-  if (std::getenv("LOFT_SANITIZER_BUILD")) {
-    std::cout << "tools.loft_repair_shipped: skipped under the sanitizer build (~1 min)\n";
-    return 0;
-  }
   struct Input {
     const char* name;
     const char* path;       // below <shared>/data/anchor-xsec
