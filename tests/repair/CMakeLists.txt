@@ -1,7 +1,7 @@
 # The repair's tests use loft::NativeTriangulator (MIT) and need no CGAL. With CGAL found,
 # test_repair_cgal cross-checks it against the CGAL adapter (GPL-3) on the same inputs.
 loft_add_test(
-  test_repair
+  test_repair SLOW
   SOURCES contour.cpp
           energy.cpp
           label_qp.cpp

@@ -169,10 +169,10 @@ TEST_CASE("candidates: liver with TetGen, the published lattice and vertex rule 
 }
 
 // All cells (six-label ones too), loft's point-location rule and the published max and min
-// rules: the table of docs/sections.md. Hidden (about 20 s of CPU): run it by hand with
-// `test_sections "[slow]"`.
+// rules: the table of docs/sections.md. Hidden and not registered with ctest (about 20 s of CPU,
+// more than the [slow] cases of the Release run): run it by hand with `test_sections "[manual]"`.
 TEST_CASE("candidates: liver with TetGen, all cells and vertex rules vs. published (slow)",
-          "[.][slow][sections][candidates][tetgen][data]") {
+          "[.][manual][sections][candidates][tetgen][data]") {
   sections_test::ShippedMeshing s;
   std::vector<int> theirs;
   if (!tg_liver(s, theirs)) return;
