@@ -689,7 +689,11 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
     // recomputed topology differs from the input's is one the counterfactual lists as changed,
     // none of them new (with the native mesh the repair's other change can stay: measured
     // 2026-12-17; with the CGAL mesh it went away too)
-    if (s.verdict == loft::SiteVerdict::NotForced) {
+    // a NotForced verdict rests on the counterfactual or on a kept repair with a smooth g that is
+    // consistent and changes no topology (the witness, re-checked on its curves below)
+    const bool witness = s.keep.computed && !s.keep.capped && s.keep.keeps &&
+                         s.keep.inconsistent == 0 && s.keep.changed.empty();
+    if (s.verdict == loft::SiteVerdict::NotForced && !witness) {
       CHECK(cf.new_changes.empty());
       for (std::size_t k = 0; k < topo.size(); ++k) {
         const auto sig = topo[k].signature(), before = a.topology_before(int(k)).signature();
@@ -706,7 +710,10 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
         }
       }
     }
-    if (s.verdict == loft::SiteVerdict::Forced) CHECK_FALSE(cf.new_changes.empty());
+    if (s.verdict == loft::SiteVerdict::Forced) {
+      CHECK_FALSE(cf.new_changes.empty());
+      CHECK_FALSE(witness);  // a witness overrules the counterfactual
+    }
     // keeping the site with a smooth g: when the analysis finds no topology change on any plane,
     // the curves of that repair (PL interface, faired, as the repair's output) say the same
     const auto& k = s.keep;
@@ -757,4 +764,31 @@ TEST_CASE("topology sites: shipped newliver without its unforced topology change
   const auto raw_kept = loft::section_consistency(loft::validate_sections_input(repair.result()));
   CHECK(raw_kept.consistent());
   CHECK(raw_kept.max_length() < 1e-9 * loft_test::network_diagonal(net));
+}
+
+// loft-repair without parameters (sizes relative to the input, the default lambda) and its
+// default keep step: no topology change is left and the curves move at most 0.022 of the
+// diagonal (1.25x the published program's 0.0175). On the native mesh the counterfactual of one
+// site makes another change, and only the kept repair with a smooth g shows that consistency
+// does not force it (TopologySiteParams::keep_witness).
+TEST_CASE("topology sites: shipped newliver, the tool's default run keeps its topology",
+          "[repair][report][sites][data][.slow]") {
+  const auto input = loft_test::shipped_network("newliver");
+  if (!input) return;
+  const auto& net = *input;
+  const auto p = loft::with_relative_sizes(loft::RepairParams<double>{}, net);
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
+  repair.compute(net, p);
+  const auto plain = loft::repair_report(net, repair.result(), repair.stats().labels);
+  const auto kept = loft::keep_unforced_topology(repair, net, p);
+  const auto after = loft::repair_report(net, repair.result(), repair.stats().labels);
+  const double D = loft_test::network_diagonal(net);
+  WARN("newliver default: plain " << plain.topology_changes << " changes, max Hausdorff "
+                                  << plain.max_hausdorff / D << " D; kept " << kept.rounds
+                                  << " rounds, " << after.topology_changes << " changes, "
+                                  << after.max_hausdorff / D << " D");
+  CHECK(kept.changed.empty());
+  CHECK(after.topology_changes == 0);
+  CHECK(after.max_hausdorff <= 0.022 * D);
+  loft_test::check_repaired(repair);
 }

@@ -89,8 +89,14 @@ struct TopologySiteParams {
   int max_iterations = 100;  ///< greedy flips at most in a counterfactual, >= 0
   int threads = 0;           ///< threads of the counterfactual greedy (0: all cores)
   /// Whether `compute` prices keeping every site (`TopologySite::keep`, a re-reduction and
-  /// re-solve per site, most of the analysis's time). The verdicts do not depend on it.
+  /// re-solve per site, most of the analysis's time).
   bool price_keep = true;
+  /// Whether a site that the counterfactual calls forced or inconclusive is priced too (even
+  /// with `price_keep` false): when keeping it with a smooth g is consistent and changes no
+  /// topology on any plane, that repair is a witness that consistency does not force the change,
+  /// and the verdict is NotForced. The counterfactual's least-change labelling is a heuristic
+  /// that can make a change the smooth extension does not need.
+  bool keep_witness = true;
   /// \throws loft::InvalidInput naming the bad field
   void check() const {
     if (!std::isfinite(double(radius)))
@@ -236,7 +242,10 @@ struct TopologySite {
 /// In addition `keep_cost` prices keeping the site with a smooth `g` (the site's changed vertices
 /// off the lines fixed to their input labels, the pins applied, the plane's Schur reduction
 /// recomputed with them, eqs. 3.7–3.8): its energy against the repair's, and the topology of
-/// `argmax(f + g)` on every plane.
+/// `argmax(f + g)` on every plane. A site that the counterfactual calls Forced or Inconclusive is
+/// NotForced after all when that kept repair is consistent, was not capped and changes no
+/// topology on any plane (a witness; `TopologySiteParams::keep_witness`, on by default, prices
+/// those sites even when `price_keep` is off).
 ///
 /// The counterfactual is a greedy search, not a proof over all labellings: "Forced" means the
 /// best labelling the greedy finds with the plane kept changes another plane.
@@ -1071,6 +1080,12 @@ class TopologySiteAnalysis {
     const auto& cf = s.counterfactual;
     const bool keep = cf.feasible && !near_event(s, cf.labels[std::size_t(p)]);
     if (m_sp.price_keep) s.keep = keep_cost(s, pins, pin_labels);
+    // keeping the site with a smooth g (keep_cost): consistent, nothing capped, and no plane's
+    // topology changed, so consistency does not force the change whatever the counterfactual says
+    auto witness = [&] {
+      const KeepCost& k = s.keep;
+      return k.computed && !k.capped && k.keeps && k.inconsistent == 0 && k.changed.empty();
+    };
     std::string others;
     for (const auto& c : cf.new_changes)
       others += (others.empty() ? "" : ", ") + std::string("plane ") + std::to_string(c.first) +
@@ -1104,6 +1119,18 @@ class TopologySiteAnalysis {
     } else {
       s.verdict = SiteVerdict::NotForced;
       s.reason = "a consistent labelling keeps every topology (" + pinned + "); " + buf;
+    }
+    if (s.verdict != SiteVerdict::NotForced && by_lines && !pins.empty() && cf.feasible &&
+        (m_sp.price_keep || m_sp.keep_witness)) {
+      if (!m_sp.price_keep) s.keep = keep_cost(s, pins, pin_labels);
+      if (witness()) {
+        std::snprintf(buf, sizeof buf, "energy %.6g vs %.6g", s.keep.energy, s.keep.energy_repair);
+        s.verdict = SiteVerdict::NotForced;
+        s.reason = "keeping it with a smooth g (" + std::to_string(s.keep.constrained) +
+                   " vertices off the lines fixed, " + pinned +
+                   ") is consistent and changes no topology; " + buf +
+                   " (the least-change counterfactual: " + s.reason + ")";
+      }
     }
     std::snprintf(buf, sizeof buf, "plane %d label %d: %s of the %s at (%.4g, %.4g, %.4g)", p,
                   s.label, to_string(s.event),
