@@ -678,6 +678,97 @@ TEST_CASE("candidate file: round trip and malformed input", "[sections][candidat
   CHECK_THROWS_AS(loft::read_cell_candidates(std::string("/nonexistent/x.cand")), loft::IoError);
 }
 
+// docs/formats.md, "What each reader accepts and rejects": one check per row of the candidate
+// file table, on a hand-written one-cell file.
+TEST_CASE("candidate file: the docs/formats.md table, row by row", "[sections][candidates][io]") {
+  const std::string good =
+      "loft-cell-candidates 1\ncells 1\ncell 4 labels 2 0 3 loops 2 candidates 1\n"
+      "loop 0 3 0 1 2\nloop 1 3 5 6 7\ncandidate 0 0.5 0 offset 0.25 -1e-3\nlabel 0 1\n"
+      "patch 1 1 0\nlabel 1 1 closed 2 0 1\npatch 1 1 1\nend\n";
+  const auto read = [](const std::string& text) {
+    std::istringstream in(text);
+    return loft::read_cell_candidates(in, "c.cand");
+  };
+  const auto error = [&](const std::string& text) -> std::string {
+    try {
+      read(text);
+    } catch (const loft::IoError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const auto check_good = [](const std::vector<loft::CellCandidates>& cells) {
+    REQUIRE(cells.size() == 1);
+    CHECK(cells[0].cell == 4);
+    CHECK(cells[0].labels == std::vector<int>{0, 3});
+    REQUIRE(cells[0].loops.size() == 2);
+    CHECK(cells[0].loops[1].segments == std::vector<int>{5, 6, 7});
+    REQUIRE(cells[0].candidates.size() == 1);
+    const auto& k = cells[0].candidates[0];
+    CHECK(k.score == 0.5);
+    CHECK(k.offset(1) == -1e-3);
+    CHECK(k.closed_of(1) == std::vector<int>{0, 1});
+    REQUIRE(k.patches.size() == 2);
+    CHECK(k.patches[1][0].loops == std::vector<int>{1});
+  };
+  check_good(read(good));
+  {  // blank lines, blanks and tabs, CRLF
+    std::string t = "\n";
+    for (char c : good)
+      t += c == '\n' ? std::string("\r\n\r\n") : c == ' ' ? std::string(" \t ") : std::string(1, c);
+    check_good(read(t));
+  }
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto pos = t.find(from);
+    REQUIRE(pos != std::string::npos);
+    return t.replace(pos, from.size(), to);
+  };
+  using Catch::Matchers::Contains;
+  CHECK_THAT(error(with("patch 1 1 0", "ptach 1 1 0")),
+             Contains("c.cand:8: expected 'patch', found 'ptach'"));
+  CHECK_THAT(error(good.substr(0, good.size() - 4)),
+             Contains("c.cand:11: unexpected end of file, expected 'end'"));
+  CHECK_THAT(error(with("cells 1", "cells 1 x")),
+             Contains("c.cand:2: unexpected 'x' at the end of the line"));
+  CHECK_THAT(error(with("loft-cell-candidates 1", "loft-cell-candidates 2")),
+             Contains("c.cand:1: unsupported version (1 expected)"));
+  CHECK_THAT(error(with("0.5 0 offset", "nan 0 offset")),
+             Contains("c.cand:6: bad number 'nan' (score)"));
+  CHECK_THAT(error(with("0.25 -1e-3", "0.25 1e999")), Contains("bad number '1e999' (offset)"));
+  CHECK_THAT(error(with("cells 1", "cells -1")),
+             Contains("c.cand:2: cell count -1 out of range [0, 1073741824]"));
+  CHECK_THAT(error(with("labels 2 0 3", "labels 0")),
+             Contains("label count 0 out of range [1, 65536]"));
+  CHECK_THAT(error(with("loop 1 3 5", "loop 2 3 5")),
+             Contains("c.cand:5: loop label 2 out of range [0, 1]"));
+  CHECK_THAT(error(with("candidate 0 ", "candidate 1 ")), Contains("rank 1 out of range [0, 0]"));
+  CHECK_THAT(error(with("labels 2 0 3", "labels 2 3 0")),
+             Contains("c.cand:3: labels are not ascending"));
+  CHECK_THAT(error(with("patch 1 1 1", "patch 1 1 0")),
+             Contains("c.cand:10: loop 0 is not a loop of label 1"));
+  CHECK_THAT(error(with("closed 2 0 1", "closed 2 1 0")),
+             Contains("c.cand:9: closed genera are not ascending"));
+  CHECK_THAT(error(with("closed 2 0 1", "open 2 0 1")),
+             Contains("expected 'closed' or the end of the line, found 'open'"));
+  {  // patch loops ascending: a second loop of label 0 listed before the first
+    std::string t = with("loop 1 3 5 6 7", "loop 0 3 5 6 7\nloop 1 1 8");
+    t.replace(t.find("loops 2"), 7, "loops 3");
+    t.replace(t.find("patch 1 1 0"), 11, "patch 1 2 1 0");
+    t.replace(t.find("patch 1 1 1"), 11, "patch 1 1 2");
+    CHECK_THAT(error(t), Contains("patch loops are not ascending"));
+  }
+  // hostile counts allocate nothing: every announced item needs its own line
+  CHECK_THAT(error("loft-cell-candidates 1\ncells 1073741824\nend\n"),
+             Contains("c.cand:3: expected 'cell', found 'end'"));
+  CHECK_THAT(error("loft-cell-candidates 1\ncells 1073741824\n"),
+             Contains("unexpected end of file, expected 'cell'"));
+  CHECK_THAT(error(with("loops 2 candidates 1", "loops 2 candidates 1073741824")),
+             Contains("c.cand:11: expected 'candidate', found 'end'"));
+  CHECK_THAT(error(with("loop 0 3 0 1 2", "loop 0 1073741824 0 1 2")),
+             Contains("c.cand:4: expected an integer (segment)"));
+}
+
 // ---------------------------------------------------------------------------------------------
 // The shipped inputs
 
