@@ -83,3 +83,53 @@ TEST_CASE("svg: closed and open polylines, y flipped", "[io]") {
   }
   CHECK_THROWS_AS(loft::write_svg(p, V, {{0, 7}}), loft::InvalidInput);
 }
+
+// docs/formats.md, "What each reader accepts and rejects": one check per row of the .obj table.
+TEST_CASE("obj: the docs/formats.md table, row by row", "[io][formats]") {
+  // comments, blank lines, CRLF, blanks/tabs/commas; skipped records; w ignored
+  const auto a = loft::read_obj(
+      write_text("t_a.obj",
+                 "# c\r\n\r\nv 0 0 0 # tail\r\nv\t1,0 0\r\nvt 0 0\r\nvn 0 0 1\r\no x\r\ng y\r\n"
+                 "usemtl m\r\nv 0 1 0 1\r\nv 1 1 0\r\nf 1/1/1 2//1 3/1\r\nf -4 -2 -1\r\n"));
+  REQUIRE(a.vertices.rows() == 4);
+  CHECK(a.vertices(1, 0) == 1.0);
+  REQUIRE(a.faces.rows() == 2);
+  CHECK(a.faces(0, 0) == 0);
+  CHECK(a.faces(0, 1) == 1);
+  CHECK(a.faces(0, 2) == 2);
+  CHECK(a.faces(1, 0) == 0);  // -4 of 4 vertices
+  CHECK(a.faces(1, 1) == 2);
+  CHECK(a.faces(1, 2) == 3);
+  // polygons split into fans; l records
+  const auto q = loft::read_obj(
+      write_text("t_q.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nl 1 2 3 1\n"));
+  REQUIRE(q.faces.rows() == 2);
+  CHECK(q.faces(1, 0) == 0);
+  CHECK(q.faces(1, 1) == 2);
+  CHECK(q.faces(1, 2) == 3);
+  REQUIRE(q.lines.size() == 1);
+  CHECK(q.lines[0] == std::vector<int>{0, 1, 2, 0});
+  // rejected, with the message of the table
+  CHECK(error_of(write_text("t_v2.obj", "v 0 0\n"))
+            .find("t_v2.obj:1: expected 'v x y z', found 2 numbers") != std::string::npos);
+  CHECK(error_of(write_text("t_v5.obj", "v 0 0 0 1 2\n")).find("found 5 numbers") !=
+        std::string::npos);
+  CHECK(error_of(write_text("t_x.obj", "v 0 x 0\n"))
+            .find("t_x.obj:1: coordinate 2 'x' is not a number") != std::string::npos);
+  CHECK(error_of(write_text("t_inf.obj", "v 0 0 inf\n"))
+            .find("coordinate 3 'inf' is not a finite number") != std::string::npos);
+  CHECK(error_of(write_text("t_f2.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n"))
+            .find("t_f2.obj:3: face with fewer than 3 vertices") != std::string::npos);
+  CHECK(error_of(write_text("t_l1.obj", "v 0 0 0\nl 1\n"))
+            .find("t_l1.obj:2: line with fewer than 2 vertices") != std::string::npos);
+  CHECK(error_of(write_text("t_ref.obj", "v 0 0 0\nf 1 a 1\n")).find("bad vertex reference 'a'") !=
+        std::string::npos);
+  const std::string range = "vertex reference ";
+  CHECK(error_of(write_text("t_r0.obj", "v 0 0 0\nf 1 1 0\n"))
+            .find(range + "0 out of range (1 vertices so far)") != std::string::npos);
+  CHECK(error_of(write_text("t_rf.obj", "v 0 0 0\nf 1 1 2\nv 1 0 0\n"))
+            .find(range + "2 out of range (1 vertices so far)") !=
+        std::string::npos);  // a forward reference
+  CHECK(error_of(write_text("t_rn.obj", "v 0 0 0\nl 1 -2\n")).find(range + "-2 out of range") !=
+        std::string::npos);
+}

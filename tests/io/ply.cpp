@@ -156,3 +156,108 @@ TEST_CASE("ply: writers reject bad input", "[io]") {
   CHECK_THROWS_AS(loft::write_ply("/nonexistent_dir/x.ply", tet_vertices(), tet_faces()),
                   loft::IoError);
 }
+
+// docs/formats.md, "What each reader accepts and rejects": one check per row of the .ply table.
+TEST_CASE("ply: the docs/formats.md table, row by row", "[io][formats]") {
+  const std::string xyz = "property float x\r\nproperty float y\r\nproperty float z\r\n";
+  // CRLF header and body, blank header lines, comment and obj_info, version not checked; ASCII
+  // body with blanks, tabs, commas, blank lines and scientific notation; an element without
+  // properties, an unknown element with a list, data after the last element
+  const auto a = loft::read_ply(
+      write_text("t_a.ply",
+                 "ply\r\nformat ascii 9.9\r\n\r\ncomment c\r\nobj_info o\r\nelement empty 0\r\n"
+                 "element vertex 3\r\n" +
+                     xyz +
+                     "property uchar red\r\nelement extra 1\r\nproperty list uint8 int32 ids\r\n"
+                     "element face 1\r\nproperty list uchar int vertex_indices\r\nend_header\r\n"
+                     "0 0 0 1\r\n\r\n1e0,\t0 0 2\r\n0 2.5E-1 -0 3\r\n2 7 8\r\n3 0 1 2\r\n"
+                     "trailing data\r\n"));
+  REQUIRE(a.vertices.rows() == 3);
+  CHECK(a.vertices(1, 0) == 1.0);
+  CHECK(a.vertices(2, 1) == 0.25);
+  REQUIRE(a.faces.rows() == 1);
+  CHECK(a.format == loft::PlyFormat::Ascii);
+  // the other scalar spellings; vertex_index; elements in any order (faces first)
+  const auto b = loft::read_ply(
+      write_text("t_b.ply",
+                 "ply\nformat ascii 1.0\nelement face 1\nproperty list uint16 uint32 vertex_index\n"
+                 "element vertex 3\nproperty int8 a\nproperty float64 x\nproperty int16 b\n"
+                 "property float32 y\nproperty uint16 c\nproperty int32 d\nproperty uint32 e\n"
+                 "property double z\nproperty char f\nproperty ushort g\nproperty short h\n"
+                 "property uint i\nend_header\n3 2 1 0\n" +
+                     std::string("0 1 0 2 0 0 0 3 0 0 0 0\n0 4 0 5 0 0 0 6 0 0 0 0\n") +
+                     "0 7 0 8 0 0 0 9 0 0 0 0\n"));
+  REQUIRE(b.vertices.rows() == 3);
+  CHECK(b.vertices(0, 0) == 1.0);
+  CHECK(b.vertices(0, 1) == 2.0);
+  CHECK(b.vertices(0, 2) == 3.0);
+  REQUIRE(b.faces.rows() == 1);
+  CHECK(b.faces(0, 0) == 2);
+  // a polygon split into a fan
+  const std::string head3 = "ply\nformat ascii 1.0\nelement vertex 4\n" + xyz;
+  const auto q = loft::read_ply(write_text(
+      "t_q.ply", head3 + "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                         "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"));
+  CHECK(q.faces.rows() == 2);
+
+  // rejected, with the message of the table
+  const auto err = [](const std::string& name, const std::string& text) {
+    return ply_error_of(write_text(name, text));
+  };
+  const std::string vhead = "ply\nformat ascii 1.0\nelement vertex 2\n" + xyz;
+  CHECK(err("t_m.ply", "plx\n").find("t_m.ply:1: not a PLY file (missing 'ply')") !=
+        std::string::npos);
+  CHECK(err("t_m2.ply", "ply \nformat ascii 1.0\n").find("missing 'ply'") != std::string::npos);
+  CHECK(err("t_f.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n")
+            .find("t_f.ply:2: unknown PLY format 'binary_middle_endian'") != std::string::npos);
+  CHECK(err("t_nf.ply", "ply\nelement vertex 0\n" + xyz + "end_header\n")
+            .find("header has no 'format' line") != std::string::npos);
+  CHECK(err("t_ne.ply", vhead).find("header has no 'end_header'") != std::string::npos);
+  CHECK(err("t_ty.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n")
+            .find("t_ty.ply:4: unknown property type") != std::string::npos);
+  CHECK(err("t_lc.ply", vhead + "element face 1\nproperty list float int vertex_indices\n")
+            .find("invalid list count type 'float'") != std::string::npos);
+  CHECK(err("t_mp.ply", vhead + "property list uchar int\nend_header\n")
+            .find("malformed property line") != std::string::npos);
+  CHECK(err("t_pb.ply", "ply\nformat ascii 1.0\nproperty float x\n")
+            .find("t_pb.ply:3: property before any element") != std::string::npos);
+  CHECK(err("t_uh.ply", vhead + "elephant 3\nend_header\n")
+            .find("unexpected header line 'elephant 3'") != std::string::npos);
+  CHECK(err("t_nv.ply", "ply\nformat ascii 1.0\nelement point 1\n" + xyz + "end_header\n0 0 0\n")
+            .find("no 'vertex' element") != std::string::npos);
+  CHECK(err("t_nz.ply",
+            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+            "property float y\nend_header\n0 0\n")
+            .find("the vertex element lacks x, y or z") != std::string::npos);
+  CHECK(err("t_nn.ply", vhead + "end_header\n0 0 0\n0 inf 0\n")
+            .find("t_nn.ply:9: y 'inf' is not a finite number") != std::string::npos);
+  CHECK(err("t_few.ply", vhead + "end_header\n0 0 0\n0 0\n")
+            .find("t_few.ply:9: too few values for vertex 1") != std::string::npos);
+  CHECK(err("t_many.ply", vhead + "end_header\n0 0 0 0\n")
+            .find("t_many.ply:8: too many values for vertex 0") != std::string::npos);
+  const std::string fhead = vhead + "element face 1\nproperty list uchar int vertex_indices\n";
+  CHECK(err("t_bl.ply", fhead + "end_header\n0 0 0\n1 0 0\n2.5 0 1\n")
+            .find("bad list count for vertex_indices") != std::string::npos);
+  CHECK(err("t_bl2.ply", fhead + "end_header\n0 0 0\n1 0 0\n2000000 0 1\n")
+            .find("bad list count for vertex_indices") != std::string::npos);
+  CHECK(err("t_f2.ply", fhead + "end_header\n0 0 0\n1 0 0\n2 0 1\n")
+            .find("t_f2.ply:12: face with fewer than 3 vertices") != std::string::npos);
+  CHECK(err("t_fi.ply", fhead + "end_header\n0 0 0\n1 0 0\n3 0 1 7\n")
+            .find("face vertex index 7 out of range [0, 2)") != std::string::npos);
+  CHECK(err("t_fh.ply", fhead + "end_header\n0 0 0\n1 0 0\n3 0 1 0.5\n")
+            .find("face vertex index 0.5 out of range [0, 2)") != std::string::npos);
+  CHECK(err("t_eof.ply", vhead + "end_header\n0 0 0\n")
+            .find("file ends inside element vertex 1 of 2") != std::string::npos);
+  // hostile counts: 10^12 vertices; 2·10^9 binary vertices in a 4-byte body (before allocating)
+  CHECK(err("t_big.ply",
+            "ply\nformat ascii 1.0\nelement vertex 1000000000000\n" + xyz + "end_header\n0 0 0\n")
+            .find("t_big.ply:3: element count too large") != std::string::npos);
+  CHECK(err("t_body.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n" +
+                              xyz + "end_header\nabcd")
+            .find("the header announces 2000000000 vertices (and the other elements) in at least "
+                  "24000000000 bytes but only 4 bytes follow") != std::string::npos);
+  CHECK(err("t_cut.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2\n" + xyz +
+                             "end_header\n" + std::string(12, '\0'))
+            .find("t_cut.ply: vertex 1: truncated binary PLY (element 1 of 2)") !=
+        std::string::npos);
+}

@@ -80,3 +80,58 @@ TEST_CASE("xyz: malformed files name the file and line", "[io]") {
   const auto glued = write_text("glued.xyz", "1 2 3x\n");
   CHECK(xyz_error_of(glued).find("glued.xyz:1") != std::string::npos);
 }
+
+// docs/formats.md, "What each reader accepts and rejects": one check per row of the .xyz table.
+TEST_CASE("xyz: the docs/formats.md table, row by row", "[io][formats]") {
+  // comments (whole line and after the data), blank lines
+  const auto c = loft::read_xyz(write_text("t_com.xyz", "# a\n\n1 2 3 # b\n   \n4 5 6\n"));
+  REQUIRE(c.points.rows() == 2);
+  CHECK(c.points(1, 2) == 6.0);
+  // separators: blanks, tabs, commas, CRLF, \v, \f; leading and trailing spaces
+  const auto s = loft::read_xyz(write_text("t_sep.xyz", "  1\t2,3  \r\n4\v5\f6\r\n"));
+  REQUIRE(s.points.rows() == 2);
+  CHECK(s.points(0, 2) == 3.0);
+  CHECK(s.points(1, 1) == 5.0);
+  // strtod numbers: scientific notation, a sign, no leading digit, hex floats, underflow
+  const auto n = loft::read_xyz(write_text("t_num.xyz", "1e-3 +2 .5\n0x1p3 1e-310 1e-400\n"));
+  REQUIRE(n.points.rows() == 2);
+  CHECK(n.points(0, 0) == 1e-3);
+  CHECK(n.points(0, 1) == 2.0);
+  CHECK(n.points(0, 2) == 0.5);
+  CHECK(n.points(1, 0) == 8.0);
+  CHECK(n.points(1, 1) > 0);
+  CHECK(n.points(1, 2) == 0.0);
+  // 1 ... n columns; 4 columns = 2D points + normals (noted)
+  CHECK(loft::read_xyz(write_text("t_1.xyz", "1\n2\n")).dimension() == 1);
+  CHECK(loft::read_xyz(write_text("t_5.xyz", "1 2 3 4 5\n")).dimension() == 5);
+  const auto p4 = loft::read_xyz(write_text("t_4.xyz", "0 1 1 0\n"));
+  CHECK(p4.dimension() == 2);
+  CHECK(p4.normals.rows() == 1);
+  CHECK(p4.notes.size() == 1);
+  // rejected, with the message of the table
+  CHECK(xyz_error_of(write_text("t_five.xyz", "1 2 3\n4 five 6\n"))
+            .find("t_five.xyz:2: column 2 'five' is not a number") != std::string::npos);
+  CHECK(xyz_error_of(write_text("t_glued.xyz", "1 2 3x\n")).find("column 3 '3x' is not a number") !=
+        std::string::npos);
+  CHECK(xyz_error_of(write_text("t_over.xyz", "1 2 1e999\n"))
+            .find("t_over.xyz:1: column 3 '1e999' is not a finite number") != std::string::npos);
+  CHECK(xyz_error_of(write_text("t_nan.xyz", "nan 2 3\n"))
+            .find("column 1 'nan' is not a finite number") != std::string::npos);
+  CHECK(xyz_error_of(write_text("t_inf.xyz", "1 -inf 3\n"))
+            .find("column 2 '-inf' is not a finite number") != std::string::npos);
+  CHECK(xyz_error_of(write_text("t_cols.xyz", "1 2 3\n4 5\n"))
+            .find("t_cols.xyz:2: expected 3 columns as on the first data line, found 2") !=
+        std::string::npos);
+  loft::XyzReadParams d3;
+  d3.dimension = 3;
+  std::string msg;
+  try {
+    loft::read_xyz(write_text("t_dim.xyz", "1 2\n"), d3);
+  } catch (const loft::IoError& e) {
+    msg = e.what();
+  }
+  CHECK(msg.find("t_dim.xyz:1: expected 3 or 6 columns for dimension 3, found 2") !=
+        std::string::npos);
+  CHECK(xyz_error_of(write_text("t_none.xyz", "# only a comment\n\n")).find("no points found") !=
+        std::string::npos);
+}

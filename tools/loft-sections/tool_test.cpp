@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "loft/io/contour.hpp"
@@ -354,6 +355,30 @@ int main(int argc, char** argv) {
     }
     expect_error(tool, dir, t + "--until candidates --scribbles \"" + dir + "/badscrib.txt\"", 1,
                  "malformed scribbles", "badscrib.txt:2");
+    // docs/formats.md, the scribbles file: comments, blank lines, CRLF, extra blanks accepted
+    // (above and here); each rejected line with its message
+    for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+             {"0.5 0.5 x 1\n", "badscrib.txt:1: expected 'x y z label'"},
+             {"0.5 0.5 0.4\n", "badscrib.txt:1: expected 'x y z label'"},
+             {"0.5 0.5 0.4 1 7\n", "badscrib.txt:1: expected 'x y z label'"},
+             {"0.5 0.5 0.4 1.5\n", "badscrib.txt:1: expected 'x y z label'"},
+             {"\r\n# c\n0.5 0.5 1e999 1\n", "badscrib.txt:3: expected 'x y z label'"},
+             {"0.5 0.5 0.4 -1\n", "badscrib.txt:1: the label must be >= 0"},
+             {"0.5 0.5 0.4 1\n9 9 9 0\n", "badscrib.txt: scribble 2: lies outside the box"}}) {
+      {
+        std::ofstream f(dir + "/badscrib.txt");
+        f << text;
+      }
+      expect_error(tool, dir, t + "--until candidates --scribbles \"" + dir + "/badscrib.txt\"", 1,
+                   "malformed scribbles", message);
+    }
+    {
+      std::ofstream f(dir + "/scrib.txt");
+      f << "\r\n  # x y z label\r\n\t0.5  0.5\t4e-1 1 \r\n\n";
+    }
+    r = run(tool, dir, t + "--until candidates --scribbles \"" + dir + "/scrib.txt\"");
+    check(r.code == 0,
+          "scribbles with CRLF: exit code " + std::to_string(r.code) + " [" + r.err + "]");
     {
       std::ofstream f(dir + "/bad.cand");
       f << "loft-cell-candidates 1\ncells 3\ncell 0 labels 2 0 1 loops x\n";
