@@ -38,18 +38,13 @@ endforeach()
 
 # The tool targets: each tool's main.cpp compiled in under another name (fuzz/tool_harness.hpp),
 # run on the fuzzed file with a command line chosen by the first input byte. They need what the
-# tools need (CLI11, nlohmann_json; loft-repair also CGAL).
+# tools need (CLI11, nlohmann_json; loft-repair is built without CGAL: its default native
+# triangulator).
 find_package(CLI11 QUIET CONFIG)
 find_package(nlohmann_json QUIET CONFIG)
-find_package(CGAL QUIET CONFIG)
 set(LOFT_FUZZ_TOOL_TARGETS)
 if(CLI11_FOUND AND nlohmann_json_FOUND)
-  list(APPEND LOFT_FUZZ_TOOL_TARGETS tool_vipss tool_sections)
-  if(CGAL_FOUND)
-    list(APPEND LOFT_FUZZ_TOOL_TARGETS tool_repair)
-  else()
-    message(STATUS "fuzz_tool_repair: skipped (needs CGAL)")
-  endif()
+  list(APPEND LOFT_FUZZ_TOOL_TARGETS tool_vipss tool_sections tool_repair)
 else()
   message(STATUS "tool fuzz targets: skipped (need CLI11 and nlohmann_json)")
 endif()
@@ -63,7 +58,3 @@ foreach(t IN LISTS LOFT_FUZZ_TOOL_TARGETS)
   target_compile_options(fuzz_${t} PRIVATE ${LOFT_FUZZ_FLAGS})
   target_link_options(fuzz_${t} PRIVATE -fsanitize=${LOFT_FUZZ_SANITIZERS})
 endforeach()
-if(TARGET fuzz_tool_repair)
-  target_link_libraries(fuzz_tool_repair PRIVATE CGAL::CGAL)
-  target_compile_definitions(fuzz_tool_repair PRIVATE LOFT_HAVE_CGAL=1)
-endif()

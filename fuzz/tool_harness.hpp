@@ -131,20 +131,74 @@ inline void check_tool_run(const ToolRun& r, const std::string& tool, std::vecto
   }
 }
 
-/// The first byte of a fuzz input picks the command line; the rest is the input file.
-struct ToolInput {
-  std::uint8_t choice = 0;
-  const std::uint8_t* data = nullptr;
-  std::size_t size = 0;
+/// A command line.
+using Args = std::vector<std::string>;
+
+/// One column of a tool target's command-line table: `bits` bits of the choice byte (the first
+/// input byte) pick one of `alternatives`; an index past the end adds nothing.
+struct Field {
+  int bits = 0;
+  std::vector<Args> alternatives;
 };
 
-inline ToolInput split_tool_input(const std::uint8_t* data, std::size_t size) {
-  ToolInput t;
-  if (size == 0) return t;
-  t.choice = data[0];
-  t.data = data + 1;
-  t.size = size - 1;
-  return t;
+/// A tool fuzz target: the tool's name (the prefix of its stderr lines), its documented exit
+/// codes, and its command-line table: `base`, then one alternative per field, the fields taking
+/// the choice byte's bits from the lowest up. The fuzzed file is written under the name of the
+/// first argument that starts with `in.` (e.g. `in.contour`).
+struct ToolTarget {
+  std::string tool;
+  std::vector<int> exit_codes;
+  Args base;
+  std::vector<Field> fields;
+
+  /// The command line the choice byte `choice` picks.
+  Args command_line(std::uint8_t choice) const {
+    Args args = base;
+    int shift = 0;
+    for (const Field& f : fields) {
+      const unsigned index = (static_cast<unsigned>(choice) >> shift) & ((1u << f.bits) - 1u);
+      shift += f.bits;
+      if (index < f.alternatives.size())
+        args.insert(args.end(), f.alternatives[index].begin(), f.alternatives[index].end());
+    }
+    if (shift > 8) std::abort();  // the table uses more than the choice byte
+    return args;
+  }
+
+  /// The input file's name in `args` (the first argument starting with `in.`).
+  static std::string input_name(const Args& args) {
+    for (const auto& a : args)
+      if (a.rfind("in.", 0) == 0) return a;
+    std::abort();  // a table without an input file
+  }
+};
+
+/// The body of a tool target's LLVMFuzzerTestOneInput: the first input byte picks the command
+/// line of `target`, the rest is written to the input file; `accept(path)` (optional) may skip
+/// the run of an input too large for the target's size limit (it must exercise the reader the
+/// tool would use, so that no reader finding is hidden); then the tool runs and its contract is
+/// checked (a finding aborts).
+template <class Main, class Accept>
+int fuzz_tool(const ToolTarget& target, Main tool_main, const std::uint8_t* data, std::size_t size,
+              Accept accept) {
+  const Args args = target.command_line(size ? data[0] : 0);
+  const std::string input = ToolTarget::input_name(args);
+  tool_write_input(input, size ? data + 1 : data, size ? size - 1 : 0);
+  const std::string path = tool_workdir() + "/" + input;
+  if (!accept(path)) {
+    std::filesystem::remove(path);
+    return 0;
+  }
+  const ToolRun r = run_tool(tool_main, args);
+  check_tool_run(r, target.tool, target.exit_codes, args);
+  return 0;
+}
+
+/// fuzz_tool without a size filter.
+template <class Main>
+int fuzz_tool(const ToolTarget& target, Main tool_main, const std::uint8_t* data,
+              std::size_t size) {
+  return fuzz_tool(target, tool_main, data, size, [](const std::string&) { return true; });
 }
 
 }  // namespace loft_fuzz

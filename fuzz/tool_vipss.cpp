@@ -1,8 +1,12 @@
 // libFuzzer target: the whole input path of loft-vipss (tools/loft-vipss/main.cpp, compiled in
-// under another name): the argument handling (the first input byte picks one of 64 command lines,
-// good and bad), the .xyz / .ply reader, the parameter checks, VIPSS and the surfacing on a tiny
-// grid. The contract is the tool's (fuzz/tool_harness.hpp): exit 0, 1 or 2, and on failure one
-// line "loft-vipss: <message>".
+// under another name): the argument handling (the first input byte picks one of 256 command
+// lines, good and bad), the .xyz / .ply reader, the parameter checks, VIPSS and the surfacing on
+// a tiny grid. The contract is the tool's (fuzz/tool_harness.hpp): exit 0, 1 or 2, and on
+// failure one line "loft-vipss: <message>".
+//
+// The tiny size limit: an input that reads as more than kMaxPoints points is read (so the
+// reader's contract is still checked on it) but not run through VIPSS, whose dense solves and
+// optimisation would take seconds under the sanitizers (a 25-point input took 3.3 CPU-s).
 #include "common/tool_support.hpp"
 #include "loft/io.hpp"
 #include "loft/surface.hpp"
@@ -13,63 +17,56 @@
 #include "../tools/loft-vipss/main.cpp"
 #undef main
 
+namespace {
+
+constexpr Eigen::Index kMaxPoints = 16;
+
+// false when the file reads as more than kMaxPoints points; a loft::Error is the tool's to
+// report, anything else escapes (a reader finding)
+bool small_enough(const std::string& path) {
+  try {
+    const bool ply = path.size() >= 4 && path.compare(path.size() - 4, 4, ".ply") == 0;
+    const loft::PointSet ps = ply ? loft::read_ply_points(path) : loft::read_xyz(path);
+    return ps.points.rows() <= kMaxPoints;
+  } catch (const loft::Error&) {
+    return true;
+  }
+}
+
+const loft_fuzz::ToolTarget& target() {
+  static const loft_fuzz::ToolTarget t{
+      "loft-vipss",
+      {0, 1, 2},
+      {"loft-vipss"},
+      {
+          {2,  // input: positional or -i, .xyz or .ply
+           {{"in.xyz", "-q", "--threads", "1"},
+            {"in.ply", "-q", "--threads", "1"},
+            {"-i", "in.xyz", "--quiet", "--threads", "1"},
+            {"-i", "in.ply", "--quiet", "--threads", "1"}}},
+          {3,  // outputs and surfacing; the last three are usage errors
+           {{"-o", "out.ply", "--grid", "6"},
+            {"-o", "out.obj", "--grid", "6", "--stats", "s.json", "--normals", "n.ply"},
+            {"-o", "out.svg", "--grid", "6"},
+            {"--no-surface", "--stats", "s.json"},
+            {"-o", "out.ply", "--grid", "4", "--full-grid", "--ascii"},
+            {"-o", "out.ply", "--grid", "1"},
+            {"-o", "out.txt"},
+            {"--grid", "6", "--bogus"}}},
+          {3,  // --lambda, --threads (bad: -1, nan, -3, a missing value)
+           {{},
+            {"--lambda", "0.01"},
+            {"--lambda", "1e300"},
+            {"--lambda", "-1"},
+            {"--lambda", "nan"},
+            {"--threads", "-3"},
+            {"--lambda"}}},
+      }};
+  return t;
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto in = loft_fuzz::split_tool_input(data, size);
-  const bool ply = in.choice & 1;
-  const std::string file = ply ? "in.ply" : "in.xyz";
-  loft_fuzz::tool_write_input(file, in.data, in.size);
-  std::vector<std::string> args = {"loft-vipss", file, "-q", "--threads", "1"};
-  if (in.choice & 2) args = {"loft-vipss", "-i", file, "--quiet", "--threads", "1"};
-  switch ((in.choice >> 2) & 7) {  // outputs and surfacing
-    case 0:
-      args.insert(args.end(), {"-o", "out.ply", "--grid", "6"});
-      break;
-    case 1:
-      args.insert(args.end(),
-                  {"-o", "out.obj", "--grid", "6", "--stats", "s.json", "--normals", "n.ply"});
-      break;
-    case 2:
-      args.insert(args.end(), {"-o", "out.svg", "--grid", "6"});
-      break;
-    case 3:
-      args.insert(args.end(), {"--no-surface", "--stats", "s.json"});
-      break;
-    case 4:
-      args.insert(args.end(), {"-o", "out.ply", "--grid", "4", "--full-grid", "--ascii"});
-      break;
-    case 5:
-      args.insert(args.end(), {"-o", "out.ply", "--grid", "1"});
-      break;  // usage error
-    case 6:
-      args.insert(args.end(), {"-o", "out.txt"});
-      break;  // usage error
-    default:
-      args.insert(args.end(), {"--grid", "6", "--bogus"});
-      break;  // usage error
-  }
-  switch ((in.choice >> 5) & 7) {  // --lambda, --threads
-    case 1:
-      args.insert(args.end(), {"--lambda", "0.01"});
-      break;
-    case 2:
-      args.insert(args.end(), {"--lambda", "1e300"});
-      break;
-    case 3:
-      args.insert(args.end(), {"--lambda", "-1"});
-      break;  // exit 2 naming --lambda
-    case 4:
-      args.insert(args.end(), {"--lambda", "nan"});
-      break;
-    case 5:
-      args.insert(args.end(), {"--threads", "-3"});
-      break;
-    case 6:
-      args.insert(args.end(), {"--lambda"});
-      break;  // missing value
-    default:
-      break;
-  }
-  const auto r = loft_fuzz::run_tool(loft_vipss_main, args);
-  loft_fuzz::check_tool_run(r, "loft-vipss", {0, 1, 2}, args);
-  return 0;
+  return loft_fuzz::fuzz_tool(target(), loft_vipss_main, data, size, small_enough);
 }

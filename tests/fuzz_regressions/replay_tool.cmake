@@ -1,10 +1,10 @@
 # Replays the tool inputs the fuzzers found (tests/fuzz_regressions/<tool folder>/): runs
-#   TOOL <file> -o WORK/out<OUT_EXT> <ARGS>
+#   TOOL [INPUT_FLAG] <file> -o WORK/out<OUT_EXT> <ARGS>
 # on every file of DIR and fails unless the exit code is one of CODES and, when it is not 0,
 # stderr is non-empty and every line starts with "PREFIX: " (docs/concepts.md, "Tools"). Under
 # the sanitizer build the tool is instrumented, so a memory error fails the run too.
 #   cmake -DTOOL=... -DDIR=... -DWORK=... -DPREFIX=loft-x -DCODES=0,1,2 -DARGS=a,b [-DOUT_EXT=.x]
-#         -P replay_tool.cmake
+#         [-DINPUT_FLAG=-i] -P replay_tool.cmake
 foreach(v TOOL DIR WORK PREFIX CODES)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "replay_tool.cmake: -D${v}= is required")
@@ -25,7 +25,7 @@ foreach(_f IN LISTS _files)
   endif()
   file(REMOVE_RECURSE "${WORK}")
   file(MAKE_DIRECTORY "${WORK}")
-  execute_process(COMMAND "${TOOL}" "${_f}" -o "${WORK}/out${OUT_EXT}" ${_args}
+  execute_process(COMMAND "${TOOL}" ${INPUT_FLAG} "${_f}" -o "${WORK}/out${OUT_EXT}" ${_args}
                   RESULT_VARIABLE _rc ERROR_VARIABLE _err OUTPUT_QUIET TIMEOUT 60)
   list(FIND _codes "${_rc}" _known)
   set(_why "")
