@@ -94,9 +94,13 @@ ToolRun run_tool(Main tool_main, std::vector<std::string> args) {
 /// is non-empty, every line of it starts with `"<tool>: "`, and none is the `what()` of a
 /// standard-library exception (`std::bad_alloc`, `vector::_M_range_check`, `stoi`, a JSON
 /// library error), which would mean a bad input escaped the library's checks. Text the message
-/// quotes from the input (between single quotes) is not searched.
+/// quotes from the input (between single quotes) is not searched, and neither is a marker that
+/// the input itself contains (`input`, the file's bytes): a quote inside a quoted token would
+/// otherwise end the quoted text early (the input `1'basic_string` is quoted as
+/// `'1'basic_string'`).
 inline void check_tool_run(const ToolRun& r, const std::string& tool, std::vector<int> codes,
-                           const std::vector<std::string>& args) {
+                           const std::vector<std::string>& args, const std::string& input = "") {
+  const auto in_input = [&](const char* marker) { return input.find(marker) != std::string::npos; };
   auto fail = [&](const char* why) {
     std::string cmd;
     for (const auto& a : args) cmd += a + " ";
@@ -125,9 +129,10 @@ inline void check_tool_run(const ToolRun& r, const std::string& tool, std::vecto
     }
     for (const char* bad :
          {"std::", "bad_alloc", "_M_", "json.exception", "basic_string", "unknown exception"})
-      if (own.find(bad) != std::string::npos) fail("a standard-library exception escaped");
+      if (own.find(bad) != std::string::npos && !in_input(bad))
+        fail("a standard-library exception escaped");
     for (const char* bare : {"stoi", "stol", "stod", "stof", "vector", "map::at"})
-      if (own == bare) fail("a standard-library exception escaped");
+      if (own == bare && !in_input(bare)) fail("a standard-library exception escaped");
   }
 }
 
@@ -190,7 +195,9 @@ int fuzz_tool(const ToolTarget& target, Main tool_main, const std::uint8_t* data
     return 0;
   }
   const ToolRun r = run_tool(tool_main, args);
-  check_tool_run(r, target.tool, target.exit_codes, args);
+  const std::string text(reinterpret_cast<const char*>(size ? data + 1 : data),
+                         size ? size - 1 : 0);
+  check_tool_run(r, target.tool, target.exit_codes, args, text);
   return 0;
 }
 
