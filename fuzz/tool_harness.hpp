@@ -97,7 +97,8 @@ ToolRun run_tool(Main tool_main, std::vector<std::string> args) {
 /// quotes from the input (between single quotes) is not searched, and neither is a marker that
 /// the input itself contains (`input`, the file's bytes): a quote inside a quoted token would
 /// otherwise end the quoted text early (the input `1'basic_string` is quoted as
-/// `'1'basic_string'`).
+/// `'1'basic_string'`). A quote separates words, so that pieces of the input between quotes
+/// do not join into a marker (`'ba''d_alloc'` is not `bad_alloc`).
 inline void check_tool_run(const ToolRun& r, const std::string& tool, std::vector<int> codes,
                            const std::vector<std::string>& args, const std::string& input = "") {
   const auto in_input = [&](const char* marker) { return input.find(marker) != std::string::npos; };
@@ -122,10 +123,12 @@ inline void check_tool_run(const ToolRun& r, const std::string& tool, std::vecto
     std::string own;
     bool quoted = false;
     for (char c : line.substr(tool.size() + 2)) {
-      if (c == '\'')
+      if (c == '\'') {
         quoted = !quoted;
-      else if (!quoted)
+        own += ' ';  // text on both sides of a quote is not one word
+      } else if (!quoted) {
         own += c;
+      }
     }
     for (const char* bad :
          {"std::", "bad_alloc", "_M_", "json.exception", "basic_string", "unknown exception"})
