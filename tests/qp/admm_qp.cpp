@@ -162,3 +162,27 @@ TEST_CASE("AdmmQp: unconstrained problem and copies", "[qp]") {
   REQUIRE(t.solve(qp, y) == loft::Info::Success);
   CHECK((x - y).cwiseAbs().maxCoeff() < 1e-12);
 }
+
+// docs/concepts.md, section 1: result accessors throw LogicError until a solve returned, and
+// again after a solve that threw.
+TEST_CASE("AdmmQp: accessors need a solve", "[qp]") {
+  loft::AdmmQp<double> s;
+  CHECK(s.info() == loft::Info::NotComputed);
+  CHECK_THROWS_AS(s.iterations(), loft::LogicError);
+  CHECK_THROWS_AS(s.polished(), loft::LogicError);
+  CHECK_THROWS_AS(s.rho(), loft::LogicError);
+  CHECK_THROWS_AS(s.used_sparse(), loft::LogicError);
+  CHECK_THROWS_AS(s.active_set(), loft::LogicError);
+  CHECK_THROWS_AS(s.multipliers(), loft::LogicError);
+  CHECK_THROWS_AS(s.objective(), loft::LogicError);
+  CHECK_NOTHROW(s.params());  // configuration, not a result
+  auto qp = qptest::random_qp(4, 4, 9);
+  Vec x = Vec::Zero(4);
+  REQUIRE(s.solve(qp, x) == loft::Info::Success);
+  CHECK(s.multipliers().size() == 4);
+  CHECK(s.objective() == Approx(qp.objective(x)).epsilon(1e-12));
+  Vec x3 = Vec::Zero(3);
+  CHECK_THROWS_AS(s.solve(qp, x3), loft::InvalidInput);
+  CHECK(s.info() == loft::Info::NotComputed);
+  CHECK_THROWS_AS(s.objective(), loft::LogicError);
+}

@@ -351,3 +351,26 @@ TEST_CASE("BranchAndBoundLabels: restricted candidates, infeasible labels, limit
     CHECK_THROWS_WITH(bb.compute(toy.candidates(), toy, p), Catch::Contains("relative_gap"));
   }
 }
+
+// docs/concepts.md, section 1: result accessors throw LogicError until compute returned, and
+// again after a compute that threw; the backend (a policy object) is always readable.
+TEST_CASE("BranchAndBoundLabels: accessors need a compute", "[qp]") {
+  loft::BranchAndBoundLabels<double> bb;
+  CHECK(bb.info() == loft::Info::NotComputed);
+  CHECK_FALSE(bb.proven_optimal());
+  CHECK_THROWS_AS(bb.labels(), loft::LogicError);
+  CHECK_THROWS_AS(bb.objective(), loft::LogicError);
+  CHECK_THROWS_AS(bb.solution(), loft::LogicError);
+  CHECK_THROWS_AS(bb.root_bound(), loft::LogicError);
+  CHECK_THROWS_AS(bb.nodes(), loft::LogicError);
+  CHECK_THROWS_AS(bb.qp_solves(), loft::LogicError);
+  CHECK_NOTHROW(bb.backend());
+  const Toy toy(1, 5, 2, 7);
+  bb.compute(toy.candidates(), toy);
+  REQUIRE(bb.info() == loft::Info::Success);
+  CHECK(bb.labels().size() == 5u);
+  CHECK(bb.qp_solves() > 0);
+  CHECK_THROWS_AS(bb.compute(toy.candidates(), toy, {}, std::vector<int>{0}), loft::InvalidInput);
+  CHECK(bb.info() == loft::Info::NotComputed);
+  CHECK_THROWS_AS(bb.labels(), loft::LogicError);
+}

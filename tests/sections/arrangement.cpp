@@ -432,3 +432,42 @@ TEST_CASE("PlaneArrangement: shipped inputs", "[sections][arrangement][data]") {
     check_arcs(a, in.network.planes);
   }
 }
+
+// docs/concepts.md, section 1: every result accessor and query throws LogicError until compute
+// returned, and again after a compute that threw; a wall or plane that does not exist is an
+// InvalidInput, not a standard-library exception.
+TEST_CASE("PlaneArrangement: accessors need a compute", "[sections][arrangement]") {
+  Arr a;
+  CHECK_THROWS_AS(a.cells(), loft::LogicError);
+  CHECK_THROWS_AS(a.faces(), loft::LogicError);
+  CHECK_THROWS_AS(a.edges(), loft::LogicError);
+  CHECK_THROWS_AS(a.vertices(), loft::LogicError);
+  CHECK_THROWS_AS(a.arcs(), loft::LogicError);
+  CHECK_THROWS_AS(a.box_lo(), loft::LogicError);
+  CHECK_THROWS_AS(a.box_hi(), loft::LogicError);
+  CHECK_THROWS_AS(a.tolerance(), loft::LogicError);
+  CHECK_THROWS_AS(a.num_planes(), loft::LogicError);
+  CHECK_THROWS_AS(a.crosses_box(0), loft::LogicError);
+  CHECK_THROWS_AS(a.cell_of(V3::Constant(0.5)), loft::LogicError);
+  CHECK_THROWS_AS(a.find_cell({}), loft::LogicError);
+  CHECK_THROWS_AS(a.wall_normal(-1), loft::LogicError);
+  CHECK_THROWS_AS(a.wall_offset(-1), loft::LogicError);
+  a.compute({sections_test::bare_plane(V3::UnitZ(), 0.5)}, V3::Zero(), V3::Ones());
+  REQUIRE(a.info() == loft::Info::Success);
+  CHECK(a.num_planes() == 1u);
+  CHECK(a.cells().size() == 2u);  // one plane through the box: two cells
+  CHECK(a.crosses_box(0));
+  CHECK(a.cell_of(V3(0.5, 0.5, 0.25)) != a.cell_of(V3(0.5, 0.5, 0.75)));
+  CHECK(a.wall_normal(0) == V3::UnitZ());
+  CHECK(a.wall_offset(0) == 0.5);
+  CHECK(a.wall_normal(-6) == V3::UnitZ());  // z = max, outwards
+  CHECK(a.wall_offset(-6) == 1.0);
+  CHECK_THROWS_AS(a.crosses_box(1), loft::InvalidInput);
+  CHECK_THROWS_AS(a.crosses_box(-1), loft::InvalidInput);
+  CHECK_THROWS_AS(a.wall_normal(1), loft::InvalidInput);
+  CHECK_THROWS_AS(a.wall_offset(-7), loft::InvalidInput);
+  CHECK_THROWS_AS(a.compute({}, V3::Ones(), V3::Zero()), loft::InvalidInput);  // empty box
+  CHECK(a.info() == loft::Info::NotComputed);
+  CHECK_THROWS_AS(a.cells(), loft::LogicError);
+  CHECK_THROWS_AS(a.wall_normal(0), loft::LogicError);
+}

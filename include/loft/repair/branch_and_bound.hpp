@@ -131,12 +131,7 @@ class BranchAndBoundLabels {
     } else if (!m_failed && !m_stopped) {
       search(build, assign, 0, x, 1.0);
     }
-    if (m_failed)
-      m_info = Info::NumericalIssue;
-    else if (m_stopped)
-      m_info = Info::NoConvergence;
-    else
-      m_info = std::isfinite(static_cast<double>(m_best)) ? Info::Success : Info::InvalidInput;
+    finish();
     return *this;
   }
 
@@ -188,21 +183,35 @@ class BranchAndBoundLabels {
   /// True when the last search closed the whole tree (the result is optimal within the gap).
   bool proven_optimal() const noexcept { return m_info == Info::Success; }
   /// The best labelling found, `|I|` labels (empty if none was found).
-  const std::vector<int>& labels() const noexcept { return m_labels; }
+  /// \throws loft::LogicError before `compute`
+  const std::vector<int>& labels() const { return solved(m_labels); }
   /// Its QP optimum \f$\tfrac12 x^T H x + g^T x\f$ (\f$+\infty\f$ if none was found).
-  Scalar objective() const noexcept { return m_best; }
+  /// \throws loft::LogicError before `compute`
+  Scalar objective() const { return solved(m_best); }
   /// The QP solution of the best labelling (size `n`).
-  const Vector& solution() const noexcept { return m_solution; }
+  /// \throws loft::LogicError before `compute`
+  const Vector& solution() const { return solved(m_solution); }
   /// The bound at the root (all vertices unassigned).
-  Scalar root_bound() const noexcept { return m_root_bound; }
+  /// \throws loft::LogicError before `compute`
+  Scalar root_bound() const { return solved(m_root_bound); }
   /// Search-tree nodes expanded (vertices branched on).
-  long nodes() const noexcept { return m_nodes; }
+  /// \throws loft::LogicError before `compute`
+  long nodes() const { return solved(m_nodes); }
   /// QP solves made.
-  long qp_solves() const noexcept { return m_qp_solves; }
+  /// \throws loft::LogicError before `compute`
+  long qp_solves() const { return solved(m_qp_solves); }
   /// The backend (for its statistics).
   const QpBackend& backend() const noexcept { return m_backend; }
 
  private:
+  // `value` once `compute` returned (docs/concepts.md, section 1)
+  template <class T>
+  const T& solved(const T& value) const {
+    if (m_info == Info::NotComputed)
+      throw LogicError("loft::BranchAndBoundLabels", "compute() has not run");
+    return value;
+  }
+
   template <class Builder>
   QpProblem<Scalar> make(Builder& build, const std::vector<int>& a) {
     if constexpr (std::is_invocable_r_v<QpProblem<Scalar>, Builder&, const std::vector<int>&>) {
@@ -299,6 +308,7 @@ class BranchAndBoundLabels {
 
   void start(const std::vector<std::vector<int>>& candidates, const Params& params,
              const std::vector<int>& initial) {
+    m_info = Info::NotComputed;  // until this compute returns
     params.check();
     const char* where = "loft::BranchAndBoundLabels::compute";
     const std::size_t N = candidates.size();

@@ -197,8 +197,9 @@ class PlaneArrangement {
   PlaneArrangement& compute(const std::vector<CurvePlane<Scalar>>& planes, const Vec3& lo,
                             const Vec3& hi, const ArrangementParams<Scalar>& params = {}) {
     const std::string where = "loft::PlaneArrangement";
+    m_info = Info::NotComputed;  // until this compute returns
+    m_has_input = false;
     params.check();
-    m_info = Info::NotComputed;
     if (!lo.allFinite() || !hi.allFinite() || !((hi - lo).minCoeff() > 0))
       throw InvalidInput(where, "the box is empty or not finite");
     for (std::size_t k = 0; k < planes.size(); ++k)
@@ -213,6 +214,7 @@ class PlaneArrangement {
     m_eps = params.tolerance * (hi - lo).norm();
     m_planes.clear();
     for (const auto& p : planes) m_planes.push_back({p.normal, p.offset});
+    m_has_input = true;  // the walls are known from here on
     cut_cells();
     build_complex();
     build_arcs(planes);
@@ -220,26 +222,42 @@ class PlaneArrangement {
     return *this;
   }
 
-  /// `Success` after `compute`, `NotComputed` before.
-  Info info() const { return m_info; }
-  const std::vector<ArrangementCell<Scalar>>& cells() const { return m_cells; }  ///< cells
-  const std::vector<ArrangementFace>& faces() const { return m_faces; }          ///< faces
-  const std::vector<ArrangementEdge>& edges() const { return m_edges; }          ///< edges
-  const std::vector<ArrangementVertex<Scalar>>& vertices() const {
-    return m_vertices;
-  }                                                                    ///< vertices
-  const std::vector<FaceArc<Scalar>>& arcs() const { return m_arcs; }  ///< arcs
-  const Vec3& box_lo() const { return m_lo; }                          ///< lower corner of the box
-  const Vec3& box_hi() const { return m_hi; }                          ///< upper corner of the box
-  Scalar tolerance() const { return m_eps; }  ///< the absolute tolerance used
-  /// The number of planes.
-  std::size_t num_planes() const { return m_planes.size(); }
+  /// `Success` after `compute`, `NotComputed` before (or when it threw). Every other accessor
+  /// and query throws loft::LogicError while it is `NotComputed` (docs/concepts.md, section 1).
+  Info info() const noexcept { return m_info; }
+  /// The cells. \throws loft::LogicError before `compute`
+  const std::vector<ArrangementCell<Scalar>>& cells() const { return computed(m_cells); }
+  /// The faces. \throws loft::LogicError before `compute`
+  const std::vector<ArrangementFace>& faces() const { return computed(m_faces); }
+  /// The edges. \throws loft::LogicError before `compute`
+  const std::vector<ArrangementEdge>& edges() const { return computed(m_edges); }
+  /// The vertices. \throws loft::LogicError before `compute`
+  const std::vector<ArrangementVertex<Scalar>>& vertices() const { return computed(m_vertices); }
+  /// The curve arcs on the faces. \throws loft::LogicError before `compute`
+  const std::vector<FaceArc<Scalar>>& arcs() const { return computed(m_arcs); }
+  /// The lower corner of the box. \throws loft::LogicError before `compute`
+  const Vec3& box_lo() const { return computed(m_lo); }
+  /// The upper corner of the box. \throws loft::LogicError before `compute`
+  const Vec3& box_hi() const { return computed(m_hi); }
+  /// The absolute tolerance used. \throws loft::LogicError before `compute`
+  Scalar tolerance() const { return computed(m_eps); }
+  /// The number of planes. \throws loft::LogicError before `compute`
+  std::size_t num_planes() const { return computed(m_planes).size(); }
   /// Whether plane `k` crosses the interior of the box (planes that do not cut no cell).
-  bool crosses_box(int k) const { return m_crosses.at(std::size_t(k)) != 0; }
+  /// \throws loft::InvalidInput if there is no plane `k`; loft::LogicError before `compute`
+  bool crosses_box(int k) const {
+    if (k < 0 || std::size_t(k) >= computed(m_planes).size())
+      throw InvalidInput(
+          "loft::PlaneArrangement::crosses_box",
+          "no plane " + std::to_string(k) + " (" + std::to_string(m_planes.size()) + " planes)");
+    return m_crosses[std::size_t(k)] != 0;
+  }
 
   /// The cell that contains the point `x` (by its sign vector; a point within the tolerance of
   /// a plane is put on its positive side), or -1 if `x` is outside the box.
+  /// \throws loft::LogicError before `compute`
   int cell_of(const Vec3& x) const {
+    require_computed();
     for (int d = 0; d < 3; ++d)
       if (x(d) < m_lo(d) - m_eps || x(d) > m_hi(d) + m_eps) return -1;
     std::vector<signed char> s(m_planes.size());
@@ -249,8 +267,9 @@ class PlaneArrangement {
   }
 
   /// The cell with the given sign vector (one entry per plane, as `ArrangementCell::signs`),
-  /// or -1 if there is none.
+  /// or -1 if there is none. \throws loft::LogicError before `compute`
   int find_cell(const std::vector<signed char>& signs) const {
+    require_computed();
     auto it = std::lower_bound(m_cells.begin(), m_cells.end(), signs,
                                [](const ArrangementCell<Scalar>& c,
                                   const std::vector<signed char>& v) { return c.signs < v; });
@@ -258,16 +277,21 @@ class PlaneArrangement {
   }
 
   /// The unit normal of a wall pointing to its positive side (outwards for box walls).
+  /// \throws loft::InvalidInput for a wall that does not exist; loft::LogicError before
+  ///         `compute`
   Vec3 wall_normal(int wall) const {
-    if (wall >= 0) return m_planes.at(std::size_t(wall)).n;
+    check_wall(wall);
+    if (wall >= 0) return m_planes[std::size_t(wall)].n;
     const int a = (-1 - wall) / 2, sd = (-1 - wall) % 2;
     Vec3 n = Vec3::Zero();
     n(a) = sd ? Scalar(1) : Scalar(-1);
     return n;
   }
   /// The offset of a wall: `wall_normal(w) · x = wall_offset(w)` on it.
+  /// \throws as `wall_normal`
   Scalar wall_offset(int wall) const {
-    if (wall >= 0) return m_planes.at(std::size_t(wall)).c;
+    check_wall(wall);
+    if (wall >= 0) return m_planes[std::size_t(wall)].c;
     const int a = (-1 - wall) / 2, sd = (-1 - wall) % 2;
     return sd ? m_hi(a) : -m_lo(a);
   }
@@ -285,6 +309,24 @@ class PlaneArrangement {
     std::vector<Polygon> faces;
     std::vector<signed char> signs;
   };
+
+  void require_computed() const {
+    if (m_info == Info::NotComputed)
+      throw LogicError("loft::PlaneArrangement", "compute() has not run");
+  }
+  template <class T>
+  const T& computed(const T& value) const {
+    require_computed();
+    return value;
+  }
+  // walls are planes 0..n-1 and the box walls -1..-6 (known once compute has its input)
+  void check_wall(int wall) const {
+    if (!m_has_input) throw LogicError("loft::PlaneArrangement", "compute() has not run");
+    if (wall < -6 || wall >= int(m_planes.size()))
+      throw InvalidInput("loft::PlaneArrangement", "no wall " + std::to_string(wall) + " (" +
+                                                       std::to_string(m_planes.size()) +
+                                                       " planes and the box walls -1 to -6)");
+  }
 
   Scalar side(std::size_t k, const Vec3& x) const { return m_planes[k].n.dot(x) - m_planes[k].c; }
 
@@ -816,6 +858,7 @@ class PlaneArrangement {
   }
 
   Info m_info = Info::NotComputed;
+  bool m_has_input = false;
   Vec3 m_lo = Vec3::Zero(), m_hi = Vec3::Zero();
   Scalar m_eps = 0;
   std::vector<Plane> m_planes;

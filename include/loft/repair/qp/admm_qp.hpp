@@ -127,6 +127,7 @@ class AdmmQp {
   ///         at the iteration limit
   /// \throws loft::InvalidInput when `qp.check()` fails or `x` has the wrong size
   Info solve(const QpProblem<Scalar>& qp, Eigen::Ref<Vector> x) {
+    m_info = Info::NotComputed;  // until this solve returns
     qp.check();
     const Eigen::Index n = qp.g.size(), m = qp.b.size();
     if (x.size() != n)
@@ -261,24 +262,36 @@ class AdmmQp {
     return set(qp, x, xsol, status);
   }
 
-  /// Status of the last solve (`Info::NotComputed` before the first).
+  /// Status of the last solve (`Info::NotComputed` before the first, or when it threw).
   Info info() const noexcept { return m_info; }
-  /// ADMM iterations of the last solve.
-  int iterations() const noexcept { return m_iterations; }
+  /// ADMM iterations of the last solve. \throws loft::LogicError before a solve
+  int iterations() const { return solved(m_iterations); }
   /// Whether the last solution was polished (then it is accurate to the KKT solve).
-  bool polished() const noexcept { return m_polished; }
-  /// The final \f$\rho\f$ of the last solve.
-  Scalar rho() const noexcept { return m_rho; }
+  /// \throws loft::LogicError before a solve
+  bool polished() const { return solved(m_polished); }
+  /// The final \f$\rho\f$ of the last solve. \throws loft::LogicError before a solve
+  Scalar rho() const { return solved(m_rho); }
   /// Whether the last solve used the sparse linear algebra.
-  bool used_sparse() const noexcept { return m_sparse; }
+  /// \throws loft::LogicError before a solve
+  bool used_sparse() const { return solved(m_sparse); }
   /// Rows with a positive multiplier at the last solution.
-  const std::vector<int>& active_set() const noexcept { return m_active; }
+  /// \throws loft::LogicError before a solve
+  const std::vector<int>& active_set() const { return solved(m_active); }
   /// `m` multipliers \f$\lambda \ge 0\f$ of the last solve (\f$H x + g \approx A^T \lambda\f$).
-  const Vector& multipliers() const noexcept { return m_multipliers; }
+  /// \throws loft::LogicError before a solve
+  const Vector& multipliers() const { return solved(m_multipliers); }
   /// The objective \f$\tfrac12 x^T H x + g^T x\f$ at the returned `x`.
-  Scalar objective() const noexcept { return m_objective; }
+  /// \throws loft::LogicError before a solve
+  Scalar objective() const { return solved(m_objective); }
 
  private:
+  // `value` once a solve returned (docs/concepts.md, section 1)
+  template <class T>
+  const T& solved(const T& value) const {
+    if (m_info == Info::NotComputed) throw LogicError("loft::AdmmQp", "no solve has run");
+    return value;
+  }
+
   // Per-solve linear algebra (kept out of the members so that the solver stays copyable).
   struct Workspace {
     SparseMatrix Hs, As, Ats;
