@@ -162,6 +162,223 @@ inline std::string ply_format_line(PlyFormat f) {
                                                    : "format binary_big_endian 1.0");
 }
 
+/// Reads the lines of a PLY header or ASCII body: strips a trailing `\r` and counts the lines.
+struct PlyLines {
+  std::ifstream& in;
+  std::string line;
+  long lineno = 0;
+  bool next() {
+    if (!std::getline(in, line)) return false;
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  }
+};
+
+/// What the header of a PLY file declares, plus the columns of the vertex properties.
+struct PlyHeader {
+  PlyFormat format = PlyFormat::Ascii;
+  std::vector<PlyElement> elements;
+  const PlyElement* vertex = nullptr;  // into `elements`
+  int ix[3] = {-1, -1, -1};            // properties x y z of the vertex element
+  int in[3] = {-1, -1, -1};            // properties nx ny nz, or -1
+  bool has_normals() const { return in[0] >= 0 && in[1] >= 0 && in[2] >= 0; }
+};
+
+/// Parses a header line `property <type> <name>` or `property list <count> <type> <name>`.
+inline PlyProperty ply_parse_property(const std::vector<std::string>& f, const std::string& file,
+                                      long lineno) {
+  PlyProperty p;
+  if (f.size() == 5 && f[1] == "list") {
+    p.count_type = ply_type(f[2]);
+    p.type = ply_type(f[3]);
+    p.name = f[4];
+    if (p.count_type == PlyType::Invalid || p.count_type == PlyType::Float32 ||
+        p.count_type == PlyType::Float64)
+      throw IoError(file, lineno, "invalid list count type '" + f[2] + "'");
+  } else if (f.size() == 3) {
+    p.type = ply_type(f[1]);
+    p.name = f[2];
+  } else {
+    throw IoError(file, lineno, "malformed property line");
+  }
+  if (p.type == PlyType::Invalid) throw IoError(file, lineno, "unknown property type");
+  return p;
+}
+
+/// Finds the vertex element and its `x y z` / `nx ny nz` properties.
+inline void ply_find_vertex(PlyHeader& h, const std::string& file, long lineno) {
+  for (const auto& e : h.elements)
+    if (e.name == "vertex") h.vertex = &e;
+  if (!h.vertex) throw IoError(file, lineno, "no 'vertex' element");
+  for (std::size_t k = 0; k < h.vertex->properties.size(); ++k) {
+    const auto& n = h.vertex->properties[k].name;
+    const char* names[3] = {"x", "y", "z"};
+    const char* nnames[3] = {"nx", "ny", "nz"};
+    for (int d = 0; d < 3; ++d) {
+      if (n == names[d]) h.ix[d] = static_cast<int>(k);
+      if (n == nnames[d]) h.in[d] = static_cast<int>(k);
+    }
+  }
+  if (h.ix[0] < 0 || h.ix[1] < 0 || h.ix[2] < 0)
+    throw IoError(file, lineno, "the vertex element lacks x, y or z");
+}
+
+/// Reads the header, from the `ply` magic to `end_header`.
+inline PlyHeader ply_read_header(PlyLines& r, const std::string& file) {
+  if (!r.next() || r.line != "ply") throw IoError(file, 1, "not a PLY file (missing 'ply')");
+  PlyHeader h;
+  bool have_format = false, done = false;
+  std::vector<std::string> f;
+  while (r.next()) {
+    split_fields(r.line, f);
+    if (f.empty()) continue;
+    if (f[0] == "comment" || f[0] == "obj_info") continue;
+    if (f[0] == "format") {
+      if (f.size() < 2) throw IoError(file, r.lineno, "incomplete format line");
+      if (f[1] == "ascii")
+        h.format = PlyFormat::Ascii;
+      else if (f[1] == "binary_little_endian")
+        h.format = PlyFormat::BinaryLittleEndian;
+      else if (f[1] == "binary_big_endian")
+        h.format = PlyFormat::BinaryBigEndian;
+      else
+        throw IoError(file, r.lineno, "unknown PLY format '" + f[1] + "'");
+      have_format = true;
+    } else if (f[0] == "element") {
+      if (f.size() != 3) throw IoError(file, r.lineno, "expected 'element <name> <count>'");
+      const long count = parse_count(f[2], file, r.lineno, "element count");
+      if (count > 2000000000L) throw IoError(file, r.lineno, "element count too large");
+      h.elements.push_back({f[1], count, {}});
+    } else if (f[0] == "property") {
+      if (h.elements.empty()) throw IoError(file, r.lineno, "property before any element");
+      h.elements.back().properties.push_back(ply_parse_property(f, file, r.lineno));
+    } else if (f[0] == "end_header") {
+      done = true;
+      break;
+    } else {
+      throw IoError(file, r.lineno, "unexpected header line '" + r.line + "'");
+    }
+  }
+  if (!done) throw IoError(file, r.lineno, "header has no 'end_header'");
+  if (!have_format) throw IoError(file, r.lineno, "header has no 'format' line");
+  ply_find_vertex(h, file, r.lineno);
+  return h;
+}
+
+/// Checks, before anything is allocated, that the body can hold the announced elements (at
+/// least one character and a separator per ASCII value, the fixed sizes in binary).
+inline void ply_check_body_size(std::ifstream& in, const PlyHeader& h, const std::string& file,
+                                long lineno) {
+  const std::streampos body = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streampos end = in.tellg();
+  in.clear();
+  in.seekg(body);
+  if (!(body >= 0 && end >= body)) return;
+  const double left = static_cast<double>(end - body);
+  double need = 0;
+  for (const auto& e : h.elements) {
+    double per = 0;
+    for (const auto& p : e.properties)
+      per += h.format == PlyFormat::Ascii ? 2 : ply_size(p.is_list() ? p.count_type : p.type);
+    need += per * static_cast<double>(e.count);
+  }
+  // small counts are left to the precise "file ends inside element i" errors of the body
+  if (need - 1 > left && need > 65536.0)
+    throw IoError(file, lineno,
+                  "the header announces " + std::to_string(h.vertex->count) +
+                      " vertices (and the other elements) in at least " + format_double(need) +
+                      " bytes but only " + format_double(left) + " bytes follow");
+}
+
+/// The values of one element instance: `scalars[k]` for scalar property k, `lists[k]` for a
+/// list property.
+struct PlyValues {
+  std::vector<double> scalars;
+  std::vector<std::vector<double>> lists;
+};
+
+/// Reads element `i` of `e` from the next non-blank line of an ASCII body.
+inline void ply_read_ascii_element(PlyLines& r, const PlyElement& e, long i,
+                                   const std::string& file, std::vector<std::string>& f,
+                                   PlyValues& out) {
+  do {
+    if (!r.next())
+      throw IoError(file, r.lineno,
+                    "file ends inside element " + e.name + " " + std::to_string(i) + " of " +
+                        std::to_string(e.count));
+    split_fields(r.line, f);
+  } while (f.empty());
+  std::size_t pos = 0;
+  auto take = [&](const std::string& what) {
+    if (pos >= f.size())
+      throw IoError(file, r.lineno, "too few values for " + e.name + " " + std::to_string(i));
+    return parse_double(f[pos++], file, r.lineno, what);
+  };
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    const auto& p = e.properties[k];
+    if (p.is_list()) {
+      const double c = take(p.name + " count");
+      if (c < 0 || c > 1e6 || c != static_cast<double>(static_cast<long>(c)))
+        throw IoError(file, r.lineno, "bad list count for " + p.name);
+      for (long j = 0; j < static_cast<long>(c); ++j) out.lists[k].push_back(take(p.name));
+    } else {
+      out.scalars[k] = take(p.name);
+    }
+  }
+  if (pos != f.size())
+    throw IoError(file, r.lineno, "too many values for " + e.name + " " + std::to_string(i));
+}
+
+/// Reads element `i` of `e` from a binary body; `where` is `file: <element> <i>`.
+inline void ply_read_binary_element(std::istream& in, const PlyElement& e, long i, bool swap,
+                                    const std::string& where, PlyValues& out) {
+  auto read = [&](PlyType t, double& v) {
+    if (!ply_read_binary(in, t, swap, v))
+      throw IoError(where, "truncated binary PLY (element " + std::to_string(i) + " of " +
+                               std::to_string(e.count) + ")");
+  };
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    const auto& p = e.properties[k];
+    double v = 0;
+    if (p.is_list()) {
+      read(p.count_type, v);
+      const long c = static_cast<long>(v);
+      for (long j = 0; j < c; ++j) {
+        read(p.type, v);
+        out.lists[k].push_back(v);
+      }
+    } else {
+      read(p.type, v);
+      if (!std::isfinite(v)) throw IoError(where, p.name + " is not a finite number");
+      out.scalars[k] = v;
+    }
+  }
+}
+
+/// Appends the face lists (`vertex_indices` / `vertex_index`) of one face as a fan of
+/// triangles to `tris`; `at` names the place in the file for errors.
+inline void ply_add_face(const PlyElement& e, const PlyValues& val, long vertices,
+                         const std::string& at, std::vector<int>& tris) {
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    const auto& p = e.properties[k];
+    if (!p.is_list() || (p.name != "vertex_indices" && p.name != "vertex_index")) continue;
+    const auto& L = val.lists[k];
+    if (L.size() < 3) throw IoError(at, "face with fewer than 3 vertices");
+    for (double v : L)
+      if (!(v >= 0) || v >= static_cast<double>(vertices) ||
+          v != static_cast<double>(static_cast<long>(v)))
+        throw IoError(at, "face vertex index " + format_double(v) + " out of range [0, " +
+                              std::to_string(vertices) + ")");
+    for (std::size_t j = 1; j + 1 < L.size(); ++j) {
+      tris.push_back(static_cast<int>(L[0]));
+      tris.push_back(static_cast<int>(L[j]));
+      tris.push_back(static_cast<int>(L[j + 1]));
+    }
+  }
+}
+
 }  // namespace detail
 
 /// Reads the vertices (`x y z`, optional `nx ny nz`) and faces (`vertex_indices` or
@@ -177,198 +394,40 @@ inline std::string ply_format_line(PlyFormat f) {
 inline PlyData read_ply(const std::string& file) {
   using namespace detail;
   std::ifstream in = open_input(file, true);
-  std::string line;
-  long lineno = 0;
-  auto next_line = [&]() -> bool {
-    if (!std::getline(in, line)) return false;
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    return true;
-  };
-  if (!next_line() || line != "ply") throw IoError(file, 1, "not a PLY file (missing 'ply')");
+  PlyLines r{in, {}, 0};
+  const PlyHeader h = ply_read_header(r, file);
+  ply_check_body_size(in, h, file, r.lineno);
   PlyData data;
-  bool have_format = false, done = false;
-  std::vector<PlyElement> elements;
-  std::vector<std::string> f;
-  while (next_line()) {
-    split_fields(line, f);
-    if (f.empty()) continue;
-    if (f[0] == "comment" || f[0] == "obj_info") continue;
-    if (f[0] == "format") {
-      if (f.size() < 2) throw IoError(file, lineno, "incomplete format line");
-      if (f[1] == "ascii")
-        data.format = PlyFormat::Ascii;
-      else if (f[1] == "binary_little_endian")
-        data.format = PlyFormat::BinaryLittleEndian;
-      else if (f[1] == "binary_big_endian")
-        data.format = PlyFormat::BinaryBigEndian;
-      else
-        throw IoError(file, lineno, "unknown PLY format '" + f[1] + "'");
-      have_format = true;
-    } else if (f[0] == "element") {
-      if (f.size() != 3) throw IoError(file, lineno, "expected 'element <name> <count>'");
-      const long count = parse_count(f[2], file, lineno, "element count");
-      if (count > 2000000000L) throw IoError(file, lineno, "element count too large");
-      elements.push_back({f[1], count, {}});
-    } else if (f[0] == "property") {
-      if (elements.empty()) throw IoError(file, lineno, "property before any element");
-      PlyProperty p;
-      if (f.size() == 5 && f[1] == "list") {
-        p.count_type = ply_type(f[2]);
-        p.type = ply_type(f[3]);
-        p.name = f[4];
-        if (p.count_type == PlyType::Invalid || p.count_type == PlyType::Float32 ||
-            p.count_type == PlyType::Float64)
-          throw IoError(file, lineno, "invalid list count type '" + f[2] + "'");
-      } else if (f.size() == 3) {
-        p.type = ply_type(f[1]);
-        p.name = f[2];
-      } else {
-        throw IoError(file, lineno, "malformed property line");
-      }
-      if (p.type == PlyType::Invalid) throw IoError(file, lineno, "unknown property type");
-      elements.back().properties.push_back(p);
-    } else if (f[0] == "end_header") {
-      done = true;
-      break;
-    } else {
-      throw IoError(file, lineno, "unexpected header line '" + line + "'");
-    }
-  }
-  if (!done) throw IoError(file, lineno, "header has no 'end_header'");
-  if (!have_format) throw IoError(file, lineno, "header has no 'format' line");
-
-  const PlyElement* vertex = nullptr;
-  for (const auto& e : elements)
-    if (e.name == "vertex") vertex = &e;
-  if (!vertex) throw IoError(file, lineno, "no 'vertex' element");
-  int ix[3] = {-1, -1, -1}, in_[3] = {-1, -1, -1};
-  for (std::size_t k = 0; k < vertex->properties.size(); ++k) {
-    const auto& n = vertex->properties[k].name;
-    const char* names[3] = {"x", "y", "z"};
-    const char* nnames[3] = {"nx", "ny", "nz"};
-    for (int d = 0; d < 3; ++d) {
-      if (n == names[d]) ix[d] = static_cast<int>(k);
-      if (n == nnames[d]) in_[d] = static_cast<int>(k);
-    }
-  }
-  if (ix[0] < 0 || ix[1] < 0 || ix[2] < 0)
-    throw IoError(file, lineno, "the vertex element lacks x, y or z");
-  const bool has_normals = in_[0] >= 0 && in_[1] >= 0 && in_[2] >= 0;
-  {  // the body must be long enough for the announced elements: check before allocating
-    const std::streampos body = in.tellg();
-    in.seekg(0, std::ios::end);
-    const std::streampos end = in.tellg();
-    in.clear();
-    in.seekg(body);
-    if (body >= 0 && end >= body) {
-      const double left = static_cast<double>(end - body);
-      double need = 0;  // binary: the fixed sizes; ascii: one character and a separator a value
-      for (const auto& e : elements) {
-        double per = 0;
-        for (const auto& p : e.properties)
-          per +=
-              data.format == PlyFormat::Ascii ? 2 : ply_size(p.is_list() ? p.count_type : p.type);
-        need += per * static_cast<double>(e.count);
-      }
-      // small counts are left to the precise "file ends inside element i" errors below
-      if (need - 1 > left && need > 65536.0)
-        throw IoError(file, lineno,
-                      "the header announces " + std::to_string(vertex->count) +
-                          " vertices (and the other elements) in at least " + format_double(need) +
-                          " bytes but only " + format_double(left) + " bytes follow");
-    }
-  }
-  data.vertices.resize(vertex->count, 3);
-  if (has_normals) data.normals.resize(vertex->count, 3);
+  data.format = h.format;
+  data.vertices.resize(h.vertex->count, 3);
+  if (h.has_normals()) data.normals.resize(h.vertex->count, 3);
   std::vector<int> tris;
 
   const bool ascii = data.format == PlyFormat::Ascii;
   const bool swap = (data.format == PlyFormat::BinaryLittleEndian) != host_is_little_endian();
-  std::vector<double> scalars;
-  std::vector<std::vector<double>> lists;
-  for (const auto& e : elements) {
-    const bool is_vertex = &e == vertex;
+  PlyValues val;
+  std::vector<std::string> f;
+  for (const auto& e : h.elements) {
+    const bool is_vertex = &e == h.vertex;
     const bool is_face = e.name == "face";
     if (e.properties.empty() && !ascii) continue;  // no bytes in the body
     for (long i = 0; i < e.count; ++i) {
-      scalars.assign(e.properties.size(), 0.0);
-      lists.assign(e.properties.size(), {});
+      val.scalars.assign(e.properties.size(), 0.0);
+      val.lists.assign(e.properties.size(), {});
       const std::string where = file + ": " + e.name + " " + std::to_string(i);
-      if (ascii) {
-        do {
-          if (!next_line())
-            throw IoError(file, lineno,
-                          "file ends inside element " + e.name + " " + std::to_string(i) + " of " +
-                              std::to_string(e.count));
-          split_fields(line, f);
-        } while (f.empty());
-        std::size_t pos = 0;
-        auto take = [&](const std::string& what) {
-          if (pos >= f.size())
-            throw IoError(file, lineno, "too few values for " + e.name + " " + std::to_string(i));
-          return parse_double(f[pos++], file, lineno, what);
-        };
-        for (std::size_t k = 0; k < e.properties.size(); ++k) {
-          const auto& p = e.properties[k];
-          if (p.is_list()) {
-            const double c = take(p.name + " count");
-            if (c < 0 || c > 1e6 || c != static_cast<double>(static_cast<long>(c)))
-              throw IoError(file, lineno, "bad list count for " + p.name);
-            for (long j = 0; j < static_cast<long>(c); ++j) lists[k].push_back(take(p.name));
-          } else {
-            scalars[k] = take(p.name);
-          }
-        }
-        if (pos != f.size())
-          throw IoError(file, lineno, "too many values for " + e.name + " " + std::to_string(i));
-      } else {
-        for (std::size_t k = 0; k < e.properties.size(); ++k) {
-          const auto& p = e.properties[k];
-          double v = 0;
-          if (p.is_list()) {
-            if (!ply_read_binary(in, p.count_type, swap, v))
-              throw IoError(where, "truncated binary PLY (element " + std::to_string(i) + " of " +
-                                       std::to_string(e.count) + ")");
-            const long c = static_cast<long>(v);
-            for (long j = 0; j < c; ++j) {
-              if (!ply_read_binary(in, p.type, swap, v))
-                throw IoError(where, "truncated binary PLY (element " + std::to_string(i) + " of " +
-                                         std::to_string(e.count) + ")");
-              lists[k].push_back(v);
-            }
-          } else {
-            if (!ply_read_binary(in, p.type, swap, v))
-              throw IoError(where, "truncated binary PLY (element " + std::to_string(i) + " of " +
-                                       std::to_string(e.count) + ")");
-            if (!std::isfinite(v)) throw IoError(where, p.name + " is not a finite number");
-            scalars[k] = v;
-          }
-        }
-      }
+      if (ascii)
+        ply_read_ascii_element(r, e, i, file, f, val);
+      else
+        ply_read_binary_element(in, e, i, swap, where, val);
       if (is_vertex) {
-        for (int d = 0; d < 3; ++d) data.vertices(i, d) = scalars[static_cast<std::size_t>(ix[d])];
-        if (has_normals)
+        for (int d = 0; d < 3; ++d)
+          data.vertices(i, d) = val.scalars[static_cast<std::size_t>(h.ix[d])];
+        if (h.has_normals())
           for (int d = 0; d < 3; ++d)
-            data.normals(i, d) = scalars[static_cast<std::size_t>(in_[d])];
+            data.normals(i, d) = val.scalars[static_cast<std::size_t>(h.in[d])];
       } else if (is_face) {
-        for (std::size_t k = 0; k < e.properties.size(); ++k) {
-          const auto& p = e.properties[k];
-          if (!p.is_list() || (p.name != "vertex_indices" && p.name != "vertex_index")) continue;
-          const auto& L = lists[k];
-          const std::string at = ascii ? file + ":" + std::to_string(lineno) : where;
-          if (L.size() < 3) throw IoError(at, "face with fewer than 3 vertices");
-          for (double v : L)
-            if (!(v >= 0) || v >= static_cast<double>(vertex->count) ||
-                v != static_cast<double>(static_cast<long>(v)))
-              throw IoError(at, "face vertex index " + format_double(v) + " out of range [0, " +
-                                    std::to_string(vertex->count) + ")");
-          for (std::size_t j = 1; j + 1 < L.size(); ++j) {
-            tris.push_back(static_cast<int>(L[0]));
-            tris.push_back(static_cast<int>(L[j]));
-            tris.push_back(static_cast<int>(L[j + 1]));
-          }
-        }
+        ply_add_face(e, val, h.vertex->count, ascii ? file + ":" + std::to_string(r.lineno) : where,
+                     tris);
       }
     }
   }
