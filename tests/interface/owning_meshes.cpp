@@ -37,12 +37,16 @@ Eigen::MatrixXd circle_function(const Eigen::MatrixXd& V, double r) {
   return F;
 }
 
-template <class A, class B>
-void check_same_pl(const A& a, const B& b) {
-  CHECK(a.vertices == b.vertices);
-  CHECK(a.cells == b.cells);
-  CHECK(a.cell_labels == b.cell_labels);
-  CHECK(a.vertex_labels == b.vertex_labels);
+// CHECKs that `a` and `b` agree in each of the `members` (pointers to members of A).
+template <class A, class... M>
+void check_same_members(const A& a, const A& b, M... members) {
+  const auto same = [&](auto m) { CHECK(a.*m == b.*m); };
+  (same(members), ...);
+}
+
+template <class A>
+void check_same_pl(const A& a, const A& b) {
+  check_same_members(a, b, &A::vertices, &A::cells, &A::cell_labels, &A::vertex_labels);
   REQUIRE(a.primal.size() == b.primal.size());
   for (std::size_t q = 0; q < a.primal.size(); ++q) {
     CHECK(a.primal[q].dimension == b.primal[q].dimension);
@@ -51,15 +55,23 @@ void check_same_pl(const A& a, const B& b) {
   }
 }
 
-template <class A, class B>
-void check_same_dual(const A& a, const B& b) {
-  CHECK(a.vertices == b.vertices);
-  CHECK(a.polygon_offsets == b.polygon_offsets);
-  CHECK(a.polygon_vertices == b.polygon_vertices);
-  CHECK(a.polygon_edges == b.polygon_edges);
-  CHECK(a.polygon_labels == b.polygon_labels);
-  CHECK(a.triangles == b.triangles);
-  CHECK(a.triangle_labels == b.triangle_labels);
+template <class A>
+void check_same_dual(const A& a, const A& b) {
+  check_same_members(a, b, &A::vertices, &A::polygon_offsets, &A::polygon_vertices,
+                     &A::polygon_edges, &A::polygon_labels, &A::triangles, &A::triangle_labels);
+}
+
+// The interfaces of `F` at `c` (pl_interface on `pm`, dual_interface on `dm`, two models of the
+// same K-complex) are the same with the complex built once and passed in as without it.
+template <class PMesh, class DMesh, class DerivedC>
+void check_complex_once(const PMesh& pm, const DMesh& dm, const loft::SimplicialComplex& cx,
+                        const Eigen::MatrixXd& F, const Eigen::MatrixBase<DerivedC>& c,
+                        const loft::DualInterfaceParams& o = {}) {
+  const auto once = loft::pl_interface(pm, cx, F, c);
+  REQUIRE(once.cells.rows() > 0);
+  check_same_pl(once, loft::pl_interface(pm, F, c));
+  const Eigen::VectorXi L = loft::labels(F, c);
+  check_same_dual(loft::dual_interface(dm, cx, L, o), loft::dual_interface(dm, L, o));
 }
 
 }  // namespace
@@ -127,16 +139,8 @@ TEST_CASE("pl_interface and dual_interface: a complex built once gives the resul
   SECTION("K = 2, one complex for several functions") {
     const auto pm = grid_plane_mesh();
     const loft::SimplicialComplex cx(pm);
-    for (double r : {0.2, 0.45, 0.7}) {
-      const Eigen::MatrixXd F = circle_function(pm.vertices, r);
-      const Eigen::Vector2d c(0.0, 0.01);
-      const auto once = loft::pl_interface(pm, cx, F, c);
-      const auto each = loft::pl_interface(pm, F, c);
-      REQUIRE(once.cells.rows() > 0);
-      check_same_pl(once, each);
-      const Eigen::VectorXi L = loft::labels(F, c);
-      check_same_dual(loft::dual_interface(pm, cx, L), loft::dual_interface(pm, L));
-    }
+    for (double r : {0.2, 0.45, 0.7})
+      check_complex_once(pm, pm, cx, circle_function(pm.vertices, r), Eigen::Vector2d(0.0, 0.01));
   }
   SECTION("K = 3") {
     // (the mesh and argument types of grid_mesh.cpp and dual_interface.cpp: no new
@@ -147,14 +151,10 @@ TEST_CASE("pl_interface and dual_interface: a complex built once gives the resul
     Eigen::MatrixXd F(g.V.rows(), 2);
     for (Eigen::Index v = 0; v < g.V.rows(); ++v)
       F.row(v) << 0.8 - g.V.row(v).norm(), 0.2 * g.V(v, 0);
-    const auto once = loft::pl_interface(g, cx, F, Eigen::Vector2d::Zero());
-    REQUIRE(once.cells.rows() > 0);
-    check_same_pl(once, loft::pl_interface(g, F, Eigen::Vector2d::Zero()));
     const loft::SimplexMesh<double, 3, 3> m(g.V, g.S);
-    const Eigen::VectorXi L = loft::labels(F, Eigen::Vector2d::Zero());
     loft::DualInterfaceParams o;
     o.triangulate = true;
-    check_same_dual(loft::dual_interface(m, cx, L, o), loft::dual_interface(m, L, o));
+    check_complex_once(g, m, cx, F, Eigen::Vector2d::Zero(), o);
   }
   SECTION("a complex of another mesh is refused") {
     const auto pm = grid_plane_mesh();
