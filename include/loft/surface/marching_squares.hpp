@@ -5,19 +5,52 @@
 #define LOFT_SURFACE_MARCHING_SQUARES_HPP
 
 #include <array>
-#include <chrono>
-#include <string>
+#include <cstddef>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "loft/core/error.hpp"
-#include "loft/surface/detail/lattice_walk.hpp"
+#include "loft/surface/detail/marching_grid.hpp"
 #include "loft/surface/implicit_function.hpp"
 #include "loft/surface/polylines.hpp"
 #include "loft/surface/surface_params.hpp"
 
 namespace loft {
+
+namespace detail {
+/// Chains directed segments between `n` vertices, each vertex with at most one outgoing and one
+/// incoming segment, into polylines: open chains first (from their starts), then closed loops
+/// (first vertex repeated at the end).
+inline std::vector<std::vector<int>> chain_segments(const std::vector<std::array<int, 2>>& segs,
+                                                    std::size_t n) {
+  std::vector<int> next(n, -1), prev(n, -1);
+  for (const auto& sgm : segs) {
+    next[static_cast<std::size_t>(sgm[0])] = sgm[1];
+    prev[static_cast<std::size_t>(sgm[1])] = sgm[0];
+  }
+  std::vector<std::vector<int>> lines;
+  std::vector<char> done(n, 0);
+  auto trace = [&](int start) {
+    std::vector<int> line{start};
+    done[static_cast<std::size_t>(start)] = 1;
+    int v = next[static_cast<std::size_t>(start)];
+    while (v >= 0) {
+      line.push_back(v);
+      if (done[static_cast<std::size_t>(v)]) break;  // closed (v == start)
+      done[static_cast<std::size_t>(v)] = 1;
+      v = next[static_cast<std::size_t>(v)];
+    }
+    if (line.size() >= 2) lines.push_back(std::move(line));
+  };
+  for (std::size_t v = 0; v < n; ++v)  // open chains first, from their starts
+    if (!done[v] && prev[v] < 0 && next[v] >= 0) trace(static_cast<int>(v));
+  for (std::size_t v = 0; v < n; ++v)
+    if (!done[v] && next[v] >= 0) trace(static_cast<int>(v));
+  return lines;
+}
+}  // namespace detail
 
 /// Traces the zero level set \f$f = 0\f$ of a 2D implicit function as polylines.
 ///
@@ -46,89 +79,24 @@ Polylines<typename DerivedS::Scalar> marching_squares(
                 "loft::marching_squares: Function must provide evaluate(const Eigen::Ref<const "
                 "Eigen::Matrix<Scalar, Eigen::Dynamic, 2>>&, Eigen::Ref<Eigen::Matrix<Scalar, "
                 "Eigen::Dynamic, 1>>) const (see loft/surface/implicit_function.hpp)");
-  const std::string where = "loft::marching_squares";
-  params.check();
-  detail::check_seeds<2>(seeds, params, where);
-  const auto t0 = std::chrono::steady_clock::now();
-  SurfaceStats local;
-  SurfaceStats& st = stats ? *stats : local;
-  st = SurfaceStats{};
-  const auto g = detail::make_grid<2, Scalar>(seeds, params, where);
-  detail::LatticeSampler<2, Scalar, Function> S(f, g, params.threads);
-  const auto cells = detail::find_crossed_cells<2, Scalar>(S, g, seeds, params, st);
-  static const auto tris = detail::freudenthal_simplices<2>();
-  detail::EdgeVertices<2, Scalar> ev;
   std::vector<std::array<int, 2>> segs;
-  for (const auto key : cells) {
-    const auto c = detail::lattice_unkey<2>(key);
-    for (const auto& tri : tris) {
-      std::array<detail::LatticePoint<2>, 3> P;
-      std::array<Scalar, 3> v;
-      int in[3], out[3], ni = 0, no = 0;
-      for (int k = 0; k < 3; ++k) {
-        const auto ks = static_cast<std::size_t>(k);
-        P[ks] = detail::corner<2>(c, tri[ks]);
-        v[ks] = S.value(P[ks]);
-        if (v[ks] < 0)
-          in[ni++] = k;
-        else
-          out[no++] = k;
-      }
-      if (ni == 0 || no == 0) continue;
-      const int s = ni == 1 ? in[0] : out[0];
-      const int a = (s + 1) % 3, b = (s + 2) % 3;
-      auto mid = [&](int x, int y) {
-        return Eigen::Vector2d(
-            (P[static_cast<std::size_t>(x)][0] + P[static_cast<std::size_t>(y)][0]) / 2.0,
-            (P[static_cast<std::size_t>(x)][1] + P[static_cast<std::size_t>(y)][1]) / 2.0);
-      };
-      Eigen::Vector2d dir = Eigen::Vector2d::Zero();  // inside -> outside
-      for (int k = 0; k < no; ++k) dir += mid(out[k], out[k]) / no;
-      for (int k = 0; k < ni; ++k) dir -= mid(in[k], in[k]) / ni;
-      std::array<int, 2> e0 = {s, a}, e1 = {s, b};
-      const Eigen::Vector2d d = mid(e1[0], e1[1]) - mid(e0[0], e0[1]);
-      // Inside on the left <=> outside direction on the right: cross(d, dir) < 0.
-      if (d.x() * dir.y() - d.y() * dir.x() > 0) std::swap(e0, e1);
-      const auto id = [&](const std::array<int, 2>& e) {
-        return ev.get(P[static_cast<std::size_t>(e[0])], P[static_cast<std::size_t>(e[1])],
-                      v[static_cast<std::size_t>(e[0])], v[static_cast<std::size_t>(e[1])]);
-      };
-      segs.push_back({id(e0), id(e1)});
-    }
-  }
-  st.cells = cells.size();
-  st.layers = S.batches();
-  st.grid_evaluations = S.evaluations();
-  st.evaluations = S.evaluations();
-  Polylines<Scalar> out;
-  out.vertices =
-      ev.positions(g, f, params.refine_iterations, params.threads, params.progress, st.evaluations);
-  // Chain the segments: each vertex has at most one outgoing and one incoming segment.
-  const std::size_t n = ev.size();
-  std::vector<int> next(n, -1), prev(n, -1);
-  for (const auto& sgm : segs) {
-    next[static_cast<std::size_t>(sgm[0])] = sgm[1];
-    prev[static_cast<std::size_t>(sgm[1])] = sgm[0];
-  }
-  std::vector<char> done(n, 0);
-  auto trace = [&](int start) {
-    std::vector<int> line{start};
-    done[static_cast<std::size_t>(start)] = 1;
-    int v = next[static_cast<std::size_t>(start)];
-    while (v >= 0) {
-      line.push_back(v);
-      if (done[static_cast<std::size_t>(v)]) break;  // closed (v == start)
-      done[static_cast<std::size_t>(v)] = 1;
-      v = next[static_cast<std::size_t>(v)];
-    }
-    if (line.size() >= 2) out.lines.push_back(std::move(line));
+  // One segment per crossed triangle, with the inside on its left.
+  const auto emit = [&](const detail::CrossedSimplex<2, Scalar>& s, const auto& vid) {
+    const int lone = s.ni == 1 ? s.in[0] : s.out[0];
+    const int a = (lone + 1) % 3, b = (lone + 2) % 3;
+    std::array<int, 2> e0 = {lone, a}, e1 = {lone, b};
+    const Eigen::Vector2d d = s.mid(e1[0], e1[1]) - s.mid(e0[0], e0[1]);
+    // Inside on the left <=> outside direction on the right: cross(d, dir) < 0.
+    if (d.x() * s.dir.y() - d.y() * s.dir.x() > 0) std::swap(e0, e1);
+    segs.push_back({vid(e0[0], e0[1]), vid(e1[0], e1[1])});
   };
-  for (std::size_t v = 0; v < n; ++v)  // open chains first, from their starts
-    if (!done[v] && prev[v] < 0 && next[v] >= 0) trace(static_cast<int>(v));
-  for (std::size_t v = 0; v < n; ++v)
-    if (!done[v] && next[v] >= 0) trace(static_cast<int>(v));
-  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return out;
+  const auto finish = [&](Eigen::Matrix<Scalar, Eigen::Dynamic, 2>&& vertices, std::size_t n) {
+    Polylines<Scalar> out;
+    out.vertices = std::move(vertices);
+    out.lines = detail::chain_segments(segs, n);
+    return out;
+  };
+  return detail::march_grid<2>(f, seeds, params, stats, "loft::marching_squares", emit, finish);
 }
 
 }  // namespace loft

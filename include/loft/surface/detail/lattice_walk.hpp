@@ -1,7 +1,7 @@
 /// \file
-/// \brief Internals of marching cubes / squares: the lattice, the cached batched sampler, the
-/// seeded walk over crossed cells, the Freudenthal (Kuhn) split of cells into simplices and the
-/// refinement of edge vertices. Not public API.
+/// \brief Internals of marching cubes / squares (driven by marching_grid.hpp): the lattice, the
+/// cached batched sampler, the seeded walk over crossed cells, the Freudenthal (Kuhn) split of
+/// cells into simplices and the refinement of edge vertices. Not public API.
 #ifndef LOFT_SURFACE_DETAIL_LATTICE_WALK_HPP
 #define LOFT_SURFACE_DETAIL_LATTICE_WALK_HPP
 
@@ -14,6 +14,7 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -134,10 +135,12 @@ LatticeGrid<Dim, Scalar> make_grid(const Eigen::MatrixBase<DerivedS>& seeds,
   return g;
 }
 
-/// Evaluates `f` on batches of points, on `threads` threads.
+/// Evaluates `f` on batches of points, on `threads` threads; throws loft::NumericalError naming
+/// `where` if a value is not finite.
 template <int Dim, class Scalar, class Function>
 void evaluate_batch(const Function& f, const Eigen::Matrix<Scalar, Eigen::Dynamic, Dim>& Q,
-                    Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& values, int threads) {
+                    Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& values, int threads,
+                    const std::string& where) {
   values.resize(Q.rows());
   if (Q.rows() == 0) return;
   if constexpr (has_threaded_evaluate_v<Function, Scalar, Dim>) {
@@ -152,7 +155,7 @@ void evaluate_batch(const Function& f, const Eigen::Matrix<Scalar, Eigen::Dynami
   }
   for (Eigen::Index i = 0; i < values.size(); ++i)
     if (!std::isfinite(static_cast<double>(values(i))))
-      throw NumericalError("loft::marching_cubes",
+      throw NumericalError(where,
                            "the implicit function returned a non-finite value at a grid point");
 }
 
@@ -160,8 +163,10 @@ void evaluate_batch(const Function& f, const Eigen::Matrix<Scalar, Eigen::Dynami
 template <int Dim, class Scalar, class Function>
 class LatticeSampler {
  public:
-  LatticeSampler(const Function& f, const LatticeGrid<Dim, Scalar>& g, int threads)
-      : m_f(f), m_g(g), m_threads(threads) {}
+  /// `where` names the caller in errors.
+  LatticeSampler(const Function& f, const LatticeGrid<Dim, Scalar>& g, int threads,
+                 std::string where)
+      : m_f(f), m_g(g), m_threads(threads), m_where(std::move(where)) {}
 
   /// Makes sure the values at `keys` are known (one batch for the missing ones).
   void ensure(std::vector<std::uint64_t>& keys) {
@@ -175,7 +180,7 @@ class LatticeSampler {
     for (std::size_t i = 0; i < m_missing.size(); ++i)
       m_Q.row(static_cast<Eigen::Index>(i)) =
           m_g.position(lattice_unkey<Dim>(m_missing[i])).transpose();
-    evaluate_batch<Dim, Scalar>(m_f, m_Q, m_vals, m_threads);
+    evaluate_batch<Dim, Scalar>(m_f, m_Q, m_vals, m_threads, m_where);
     m_values.reserve(m_values.size() + m_missing.size());
     for (std::size_t i = 0; i < m_missing.size(); ++i)
       m_values.emplace(m_missing[i], m_vals(static_cast<Eigen::Index>(i)));
@@ -193,6 +198,7 @@ class LatticeSampler {
   const Function& m_f;
   const LatticeGrid<Dim, Scalar>& m_g;
   int m_threads;
+  std::string m_where;
   std::unordered_map<std::uint64_t, Scalar, KeyHash> m_values;
   std::vector<std::uint64_t> m_missing;
   Eigen::Matrix<Scalar, Eigen::Dynamic, Dim> m_Q;
@@ -221,8 +227,6 @@ unsigned inside_mask(const Sampler& s, const LatticePoint<Dim>& c) {
   return m;
 }
 
-/// Finds the cells the surface crosses: by walking from the seeds (FollowSeeds) or by scanning
-/// the box (FullGrid). Returns the crossed cells (keys of their lowest corner).
 /// The `t`-th cell of the `(2r+1)^Dim` block centred on `centre`, written to `c`; true when it
 /// lies on the block's shell (every cell for r = 0), i.e. at Chebyshev distance exactly r.
 template <int Dim>
@@ -255,11 +259,15 @@ void check_seeds(const Eigen::MatrixBase<DerivedS>& seeds, const Params& params,
     throw InvalidInput(where, "FollowSeeds mode needs at least one seed point");
 }
 
+/// Finds the cells the surface crosses: by walking from the seeds (FollowSeeds) or by scanning
+/// the box (FullGrid). Returns the crossed cells (keys of their lowest corner); `where` names
+/// the caller in errors.
 template <int Dim, class Scalar, class Function, class DerivedS>
 std::vector<std::uint64_t> find_crossed_cells(LatticeSampler<Dim, Scalar, Function>& S,
                                               const LatticeGrid<Dim, Scalar>& g,
                                               const Eigen::MatrixBase<DerivedS>& seeds,
-                                              const SurfaceParams<Scalar>& p, SurfaceStats& stats) {
+                                              const SurfaceParams<Scalar>& p, SurfaceStats& stats,
+                                              const std::string& where) {
   constexpr unsigned full = (1u << (1 << Dim)) - 1;
   std::vector<std::uint64_t> crossed, keys;
   if (p.mode == SurfaceMode::FullGrid) {
@@ -302,7 +310,7 @@ std::vector<std::uint64_t> find_crossed_cells(LatticeSampler<Dim, Scalar, Functi
     bool ok = true;
     for (int d = 0; d < Dim; ++d) {
       const double x = static_cast<double>((seeds(i, d) - g.origin(d)) / g.h);
-      if (!std::isfinite(x)) throw InvalidInput("loft::marching_cubes", "seed is not finite");
+      if (!std::isfinite(x)) throw InvalidInput(where, "seed is not finite");
       const double fl = std::floor(x);
       if (fl < -g.margin || fl >= g.cells[static_cast<std::size_t>(d)] + g.margin) ok = false;
       c[static_cast<std::size_t>(d)] = ok ? static_cast<int>(fl) : 0;
@@ -437,12 +445,14 @@ class EdgeVertices {
   /// Linear-interpolation parameter of vertex `i` (clamped away from the lattice points).
   Scalar linear_t(std::size_t i) const { return clamp_t(m_flo[i] / (m_flo[i] - m_fhi[i])); }
 
-  /// Positions after `iterations` Illinois steps (each one batched evaluation).
+  /// Positions after `iterations` Illinois steps (each one batched evaluation); `where` names
+  /// the caller in errors.
   template <class Function>
   Eigen::Matrix<Scalar, Eigen::Dynamic, Dim> positions(const LatticeGrid<Dim, Scalar>& g,
                                                        const Function& f, int iterations,
                                                        int threads, const ProgressCallback& cb,
-                                                       std::size_t& evaluations) const {
+                                                       std::size_t& evaluations,
+                                                       const std::string& where) const {
     const std::size_t n = m_lo.size();
     // Bracket [ta, tb] with values (ya, yb) of opposite signs, plus the previous end (tc, yc):
     // each step is inverse quadratic interpolation through the three points when it lands
@@ -481,7 +491,7 @@ class EdgeVertices {
         const auto r = static_cast<Eigen::Index>(i);
         X.row(r) = A.row(r) + t[i] * (B.row(r) - A.row(r));
       }
-      evaluate_batch<Dim, Scalar>(f, X, v, threads);
+      evaluate_batch<Dim, Scalar>(f, X, v, threads, where);
       evaluations += n;
       for (std::size_t i = 0; i < n; ++i) {
         if (ta[i] == tb[i]) continue;
