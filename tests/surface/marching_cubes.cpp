@@ -126,8 +126,8 @@ TEST_CASE("marching cubes: genus 2 from two tori joined at the origin", "[surfac
   seeds << 2.3, 0, 0;  // one seed: the walk must find the whole connected surface
   loft::SurfaceParams<double> p;
   p.resolution = 60;
-  p.box_min = Eigen::Vector3d(-2.5, -1.5, -0.5);
-  p.box_max = Eigen::Vector3d(2.5, 1.5, 0.5);
+  p.box_min = (Eigen::VectorXd(3) << -2.5, -1.5, -0.5).finished();
+  p.box_max = (Eigen::VectorXd(3) << 2.5, 1.5, 0.5).finished();
   const Mesh m = loft::marching_cubes(f, seeds, p);
   check_clean(m);
   const auto T = loft::mesh_topology(m.vertices, m.faces);
@@ -145,8 +145,8 @@ TEST_CASE("marching cubes: two spheres, seeded and full grid", "[surface]") {
   seeds.row(1) = (b + Eigen::Vector3d(0, 0, 0.5)).transpose();
   loft::SurfaceParams<double> p;
   p.resolution = 40;
-  p.box_min = Eigen::Vector3d(-2, -1, -1);
-  p.box_max = Eigen::Vector3d(2, 1, 1);
+  p.box_min = (Eigen::VectorXd(3) << -2, -1, -1).finished();
+  p.box_max = (Eigen::VectorXd(3) << 2, 1, 1).finished();
   loft::SurfaceStats walk, full;
   const Mesh m = loft::marching_cubes(f, seeds, p, &walk);
   check_clean(m);
