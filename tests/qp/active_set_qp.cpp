@@ -10,11 +10,7 @@ using qptest::Vec;
 
 TEST_CASE("ActiveSetQp: analytic projection onto a half-plane", "[qp]") {
   // min 1/2 |x - c|^2 s.t. x0 + x1 >= 2, c = (0, 0): x = (1, 1), lambda = 1.
-  loft::QpProblem<double> qp;
-  qp.H = Mat::Identity(2, 2);
-  qp.g = Vec::Zero(2);
-  qp.A = Mat::Ones(1, 2);
-  qp.b = Vec::Constant(1, 2.0);
+  const auto qp = qptest::half_plane_qp();
   loft::ActiveSetQp<double> s;
   Vec x = Vec::Zero(2);
   REQUIRE(s.solve(qp, x) == loft::Info::Success);
@@ -92,11 +88,7 @@ TEST_CASE("ActiveSetQp: infeasible constraints are reported", "[qp]") {
   qp.b = Vec::Ones(1);
   CHECK(s.solve(qp, x) == loft::Info::InvalidInput);
   // Three rows whose sum gives 0 >= 1 (infeasible, each pair feasible).
-  qp.A.resize(3, 2);
-  qp.A << 1, 0, 0, 1, -1, -1;
-  qp.b.resize(3);
-  qp.b << 0.5, 0.5, 0.0;
-  CHECK(s.solve(qp, x) == loft::Info::InvalidInput);
+  CHECK(s.solve(qptest::three_rows_infeasible_qp(), x) == loft::Info::InvalidInput);
 }
 
 TEST_CASE("ActiveSetQp: non positive-definite H is a NumericalIssue", "[qp]") {

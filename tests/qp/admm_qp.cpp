@@ -11,11 +11,7 @@ using qptest::Mat;
 using qptest::Vec;
 
 TEST_CASE("AdmmQp: analytic projection onto a half-plane", "[qp]") {
-  loft::QpProblem<double> qp;
-  qp.H = Mat::Identity(2, 2);
-  qp.g = Vec::Zero(2);
-  qp.A = Mat::Ones(1, 2);
-  qp.b = Vec::Constant(1, 2.0);
+  const auto qp = qptest::half_plane_qp();
   loft::AdmmQp<double> s;
   Vec x = Vec::Zero(2);
   REQUIRE(s.solve(qp, x) == loft::Info::Success);
@@ -101,13 +97,7 @@ TEST_CASE("AdmmQp: sparse and dense linear algebra give the same answer", "[qp]"
 }
 
 TEST_CASE("AdmmQp: infeasible constraints are reported", "[qp]") {
-  loft::QpProblem<double> qp;
-  qp.H = Mat::Identity(2, 2);
-  qp.g = Vec::Zero(2);
-  qp.A.resize(3, 2);
-  qp.A << 1, 0, 0, 1, -1, -1;
-  qp.b.resize(3);
-  qp.b << 0.5, 0.5, 0.0;
+  auto qp = qptest::three_rows_infeasible_qp();
   loft::AdmmQp<double> s;
   Vec x = Vec::Zero(2);
   CHECK(s.solve(qp, x) == loft::Info::InvalidInput);
@@ -117,11 +107,8 @@ TEST_CASE("AdmmQp: infeasible constraints are reported", "[qp]") {
 }
 
 TEST_CASE("AdmmQp: non positive-definite H and bad parameters", "[qp]") {
-  loft::QpProblem<double> qp;
-  qp.H = Mat::Identity(2, 2);
+  auto qp = qptest::half_plane_qp();
   qp.H(1, 1) = -2.0;
-  qp.g = Vec::Zero(2);
-  qp.A = Mat::Ones(1, 2);
   qp.b = Vec::Ones(1);
   loft::AdmmQp<double> s;
   Vec x = Vec::Zero(2);

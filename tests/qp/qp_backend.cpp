@@ -51,11 +51,7 @@ TEST_CASE("QpBackend: qp_iterations reads the optional member", "[qp]") {
 }
 
 TEST_CASE("ActiveSetQp<float> solves a small QP", "[qp]") {
-  loft::QpProblem<float> qp;
-  qp.H = Eigen::MatrixXf::Identity(2, 2);
-  qp.g = Eigen::VectorXf::Zero(2);
-  qp.A = Eigen::MatrixXf::Ones(1, 2);
-  qp.b = Eigen::VectorXf::Constant(1, 2.0f);
+  const auto qp = qptest::half_plane_qp<float>();
   loft::ActiveSetQp<float> s;
   Eigen::VectorXf x = Eigen::VectorXf::Zero(2);
   REQUIRE(s.solve(qp, x) == loft::Info::Success);

@@ -42,6 +42,33 @@ inline loft::QpProblem<double> random_qp(int n, int m, unsigned seed, double con
   return qp;
 }
 
+/// min 1/2 |x|^2 s.t. x0 + x1 >= 2 (the origin projected onto a half-plane): x = (1, 1),
+/// lambda = 1, objective 1.
+template <class T = double>
+loft::QpProblem<T> half_plane_qp() {
+  using M = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  using V = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  loft::QpProblem<T> qp;
+  qp.H = M::Identity(2, 2);
+  qp.g = V::Zero(2);
+  qp.A = M::Ones(1, 2);
+  qp.b = V::Constant(1, T(2));
+  return qp;
+}
+
+/// min 1/2 |x|^2 s.t. x0 >= 0.5, x1 >= 0.5, -x0 - x1 >= 0: infeasible (the rows sum to 0 >= 1),
+/// every pair of rows feasible.
+inline loft::QpProblem<double> three_rows_infeasible_qp() {
+  loft::QpProblem<double> qp;
+  qp.H = Mat::Identity(2, 2);
+  qp.g = Vec::Zero(2);
+  qp.A.resize(3, 2);
+  qp.A << 1, 0, 0, 1, -1, -1;
+  qp.b.resize(3);
+  qp.b << 0.5, 0.5, 0.0;
+  return qp;
+}
+
 struct Kkt {
   double stationarity, primal, dual, complementarity;
 };
