@@ -7,13 +7,8 @@
 #include "loft/io/svg.hpp"
 
 namespace {
-std::string error_of(const std::string& path) {
-  try {
-    loft::read_obj(path);
-  } catch (const loft::IoError& e) {
-    return e.what();
-  }
-  return "";
+void read_obj_file(const std::string& path) {
+  loft::read_obj(path);
 }
 std::string slurp(const std::string& p) {
   std::ifstream in(p);
@@ -52,14 +47,11 @@ TEST_CASE("obj: slashes, negative references and malformed records", "[io]") {
   const auto d = loft::read_obj(ok);
   REQUIRE(d.faces.rows() == 1);
   CHECK(d.faces(0, 2) == 2);
-  CHECK(error_of(write_text("num.obj", "v 0 0 0\nv 1 x 0\n")).find("num.obj:2") !=
-        std::string::npos);
-  CHECK(error_of(write_text("nan.obj", "v 0 nan 0\n")).find("finite") != std::string::npos);
-  CHECK(error_of(write_text("cols.obj", "v 0 0\n")).find("cols.obj:1") != std::string::npos);
-  CHECK(error_of(write_text("ref.obj", "v 0 0 0\nf 1 2 3\n")).find("ref.obj:2") !=
-        std::string::npos);
-  CHECK(error_of(write_text("short.obj", "v 0 0 0\nf 1 1\n")).find("fewer than 3") !=
-        std::string::npos);
+  expect_read_error(read_obj_file, "num.obj", "v 0 0 0\nv 1 x 0\n", "num.obj:2");
+  expect_read_error(read_obj_file, "nan.obj", "v 0 nan 0\n", "finite");
+  expect_read_error(read_obj_file, "cols.obj", "v 0 0\n", "cols.obj:1");
+  expect_read_error(read_obj_file, "ref.obj", "v 0 0 0\nf 1 2 3\n", "ref.obj:2");
+  expect_read_error(read_obj_file, "short.obj", "v 0 0 0\nf 1 1\n", "fewer than 3");
 }
 
 TEST_CASE("svg: closed and open polylines, y flipped", "[io]") {
@@ -110,26 +102,22 @@ TEST_CASE("obj: the docs/formats.md table, row by row", "[io][formats]") {
   REQUIRE(q.lines.size() == 1);
   CHECK(q.lines[0] == std::vector<int>{0, 1, 2, 0});
   // rejected, with the message of the table
-  CHECK(error_of(write_text("t_v2.obj", "v 0 0\n"))
-            .find("t_v2.obj:1: expected 'v x y z', found 2 numbers") != std::string::npos);
-  CHECK(error_of(write_text("t_v5.obj", "v 0 0 0 1 2\n")).find("found 5 numbers") !=
-        std::string::npos);
-  CHECK(error_of(write_text("t_x.obj", "v 0 x 0\n"))
-            .find("t_x.obj:1: coordinate 2 'x' is not a number") != std::string::npos);
-  CHECK(error_of(write_text("t_inf.obj", "v 0 0 inf\n"))
-            .find("coordinate 3 'inf' is not a finite number") != std::string::npos);
-  CHECK(error_of(write_text("t_f2.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n"))
-            .find("t_f2.obj:3: face with fewer than 3 vertices") != std::string::npos);
-  CHECK(error_of(write_text("t_l1.obj", "v 0 0 0\nl 1\n"))
-            .find("t_l1.obj:2: line with fewer than 2 vertices") != std::string::npos);
-  CHECK(error_of(write_text("t_ref.obj", "v 0 0 0\nf 1 a 1\n")).find("bad vertex reference 'a'") !=
-        std::string::npos);
+  expect_read_error(read_obj_file, "t_v2.obj", "v 0 0\n",
+                    "t_v2.obj:1: expected 'v x y z', found 2 numbers");
+  expect_read_error(read_obj_file, "t_v5.obj", "v 0 0 0 1 2\n", "found 5 numbers");
+  expect_read_error(read_obj_file, "t_x.obj", "v 0 x 0\n",
+                    "t_x.obj:1: coordinate 2 'x' is not a number");
+  expect_read_error(read_obj_file, "t_inf.obj", "v 0 0 inf\n",
+                    "coordinate 3 'inf' is not a finite number");
+  expect_read_error(read_obj_file, "t_f2.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n",
+                    "t_f2.obj:3: face with fewer than 3 vertices");
+  expect_read_error(read_obj_file, "t_l1.obj", "v 0 0 0\nl 1\n",
+                    "t_l1.obj:2: line with fewer than 2 vertices");
+  expect_read_error(read_obj_file, "t_ref.obj", "v 0 0 0\nf 1 a 1\n", "bad vertex reference 'a'");
   const std::string range = "vertex reference ";
-  CHECK(error_of(write_text("t_r0.obj", "v 0 0 0\nf 1 1 0\n"))
-            .find(range + "0 out of range (1 vertices so far)") != std::string::npos);
-  CHECK(error_of(write_text("t_rf.obj", "v 0 0 0\nf 1 1 2\nv 1 0 0\n"))
-            .find(range + "2 out of range (1 vertices so far)") !=
-        std::string::npos);  // a forward reference
-  CHECK(error_of(write_text("t_rn.obj", "v 0 0 0\nl 1 -2\n")).find(range + "-2 out of range") !=
-        std::string::npos);
+  expect_read_error(read_obj_file, "t_r0.obj", "v 0 0 0\nf 1 1 0\n",
+                    range + "0 out of range (1 vertices so far)");
+  expect_read_error(read_obj_file, "t_rf.obj", "v 0 0 0\nf 1 1 2\nv 1 0 0\n",
+                    range + "2 out of range (1 vertices so far)");  // a forward reference
+  expect_read_error(read_obj_file, "t_rn.obj", "v 0 0 0\nl 1 -2\n", range + "-2 out of range");
 }

@@ -18,13 +18,11 @@ Eigen::MatrixXi tet_faces() {
   F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
   return F;
 }
+void read_ply_file(const std::string& path) {
+  loft::read_ply(path);
+}
 std::string ply_error_of(const std::string& path) {
-  try {
-    loft::read_ply(path);
-  } catch (const loft::IoError& e) {
-    return e.what();
-  }
-  return "";
+  return io_error_of([&] { read_ply_file(path); });
 }
 }  // namespace
 
@@ -111,18 +109,18 @@ TEST_CASE("ply: malformed headers and bodies", "[io]") {
   const std::string head =
       "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
       "property double z\n";
-  CHECK(ply_error_of(write_text("magic.ply", "plx\n")).find("magic.ply:1") != std::string::npos);
-  CHECK(ply_error_of(write_text("noend.ply", head)).find("end_header") != std::string::npos);
-  CHECK(ply_error_of(write_text("fmt.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n"))
-            .find("fmt.ply:2") != std::string::npos);
-  CHECK(ply_error_of(write_text("type.ply",
-                                "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                "property quad x\nend_header\n"))
-            .find("type.ply:4") != std::string::npos);
-  CHECK(ply_error_of(write_text("noxyz.ply",
-                                "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                "property float x\nend_header\n1\n"))
-            .find("x, y or z") != std::string::npos);
+  expect_read_error(read_ply_file, "magic.ply", "plx\n", "magic.ply:1");
+  expect_read_error(read_ply_file, "noend.ply", head, "end_header");
+  expect_read_error(read_ply_file, "fmt.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n",
+                    "fmt.ply:2");
+  expect_read_error(read_ply_file, "type.ply",
+                    "ply\nformat ascii 1.0\nelement vertex 1\n"
+                    "property quad x\nend_header\n",
+                    "type.ply:4");
+  expect_read_error(read_ply_file, "noxyz.ply",
+                    "ply\nformat ascii 1.0\nelement vertex 1\n"
+                    "property float x\nend_header\n1\n",
+                    "x, y or z");
   const std::string e_num =
       ply_error_of(write_text("num.ply", head + "end_header\n0 0 0\n1 zz 0\n"));
   CHECK(e_num.find("num.ply:9") != std::string::npos);
@@ -130,15 +128,13 @@ TEST_CASE("ply: malformed headers and bodies", "[io]") {
       ply_error_of(write_text("nan.ply", head + "end_header\n0 0 0\n1 nan 0\n"));
   CHECK(e_nan.find("nan.ply:9") != std::string::npos);
   CHECK(e_nan.find("finite") != std::string::npos);
-  CHECK(ply_error_of(write_text("short.ply", head + "end_header\n0 0 0\n1 0\n"))
-            .find("short.ply:9") != std::string::npos);
-  CHECK(ply_error_of(write_text("eof.ply", head + "end_header\n0 0 0\n")).find("ends inside") !=
-        std::string::npos);
+  expect_read_error(read_ply_file, "short.ply", head + "end_header\n0 0 0\n1 0\n", "short.ply:9");
+  expect_read_error(read_ply_file, "eof.ply", head + "end_header\n0 0 0\n", "ends inside");
   const std::string face_head = head + "element face 1\nproperty list uchar int vertex_indices\n";
-  CHECK(ply_error_of(write_text("idx.ply", face_head + "end_header\n0 0 0\n1 0 0\n3 0 1 2\n"))
-            .find("out of range") != std::string::npos);
-  CHECK(ply_error_of(write_text("deg.ply", face_head + "end_header\n0 0 0\n1 0 0\n2 0 1\n"))
-            .find("fewer than 3") != std::string::npos);
+  expect_read_error(read_ply_file, "idx.ply", face_head + "end_header\n0 0 0\n1 0 0\n3 0 1 2\n",
+                    "out of range");
+  expect_read_error(read_ply_file, "deg.ply", face_head + "end_header\n0 0 0\n1 0 0\n2 0 1\n",
+                    "fewer than 3");
   // NaN in a binary body names the element.
   const auto p = tmp_path("bnan.ply");
   Eigen::MatrixXd V = tet_vertices();
@@ -201,63 +197,64 @@ TEST_CASE("ply: the docs/formats.md table, row by row", "[io][formats]") {
   CHECK(q.faces.rows() == 2);
 
   // rejected, with the message of the table
-  const auto err = [](const std::string& name, const std::string& text) {
-    return ply_error_of(write_text(name, text));
-  };
   const std::string vhead = "ply\nformat ascii 1.0\nelement vertex 2\n" + xyz;
-  CHECK(err("t_m.ply", "plx\n").find("t_m.ply:1: not a PLY file (missing 'ply')") !=
-        std::string::npos);
-  CHECK(err("t_m2.ply", "ply \nformat ascii 1.0\n").find("missing 'ply'") != std::string::npos);
-  CHECK(err("t_f.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n")
-            .find("t_f.ply:2: unknown PLY format 'binary_middle_endian'") != std::string::npos);
-  CHECK(err("t_nf.ply", "ply\nelement vertex 0\n" + xyz + "end_header\n")
-            .find("header has no 'format' line") != std::string::npos);
-  CHECK(err("t_ne.ply", vhead).find("header has no 'end_header'") != std::string::npos);
-  CHECK(err("t_ty.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n")
-            .find("t_ty.ply:4: unknown property type") != std::string::npos);
-  CHECK(err("t_lc.ply", vhead + "element face 1\nproperty list float int vertex_indices\n")
-            .find("invalid list count type 'float'") != std::string::npos);
-  CHECK(err("t_mp.ply", vhead + "property list uchar int\nend_header\n")
-            .find("malformed property line") != std::string::npos);
-  CHECK(err("t_pb.ply", "ply\nformat ascii 1.0\nproperty float x\n")
-            .find("t_pb.ply:3: property before any element") != std::string::npos);
-  CHECK(err("t_uh.ply", vhead + "elephant 3\nend_header\n")
-            .find("unexpected header line 'elephant 3'") != std::string::npos);
-  CHECK(err("t_nv.ply", "ply\nformat ascii 1.0\nelement point 1\n" + xyz + "end_header\n0 0 0\n")
-            .find("no 'vertex' element") != std::string::npos);
-  CHECK(err("t_nz.ply",
-            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
-            "property float y\nend_header\n0 0\n")
-            .find("the vertex element lacks x, y or z") != std::string::npos);
-  CHECK(err("t_nn.ply", vhead + "end_header\n0 0 0\n0 inf 0\n")
-            .find("t_nn.ply:9: y 'inf' is not a finite number") != std::string::npos);
-  CHECK(err("t_few.ply", vhead + "end_header\n0 0 0\n0 0\n")
-            .find("t_few.ply:9: too few values for vertex 1") != std::string::npos);
-  CHECK(err("t_many.ply", vhead + "end_header\n0 0 0 0\n")
-            .find("t_many.ply:8: too many values for vertex 0") != std::string::npos);
+  expect_read_error(read_ply_file, "t_m.ply", "plx\n", "t_m.ply:1: not a PLY file (missing 'ply')");
+  expect_read_error(read_ply_file, "t_m2.ply", "ply \nformat ascii 1.0\n", "missing 'ply'");
+  expect_read_error(read_ply_file, "t_f.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n",
+                    "t_f.ply:2: unknown PLY format 'binary_middle_endian'");
+  expect_read_error(read_ply_file, "t_nf.ply", "ply\nelement vertex 0\n" + xyz + "end_header\n",
+                    "header has no 'format' line");
+  expect_read_error(read_ply_file, "t_ne.ply", vhead, "header has no 'end_header'");
+  expect_read_error(read_ply_file, "t_ty.ply",
+                    "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n",
+                    "t_ty.ply:4: unknown property type");
+  expect_read_error(read_ply_file, "t_lc.ply",
+                    vhead + "element face 1\nproperty list float int vertex_indices\n",
+                    "invalid list count type 'float'");
+  expect_read_error(read_ply_file, "t_mp.ply", vhead + "property list uchar int\nend_header\n",
+                    "malformed property line");
+  expect_read_error(read_ply_file, "t_pb.ply", "ply\nformat ascii 1.0\nproperty float x\n",
+                    "t_pb.ply:3: property before any element");
+  expect_read_error(read_ply_file, "t_uh.ply", vhead + "elephant 3\nend_header\n",
+                    "unexpected header line 'elephant 3'");
+  expect_read_error(read_ply_file, "t_nv.ply",
+                    "ply\nformat ascii 1.0\nelement point 1\n" + xyz + "end_header\n0 0 0\n",
+                    "no 'vertex' element");
+  expect_read_error(read_ply_file, "t_nz.ply",
+                    "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                    "property float y\nend_header\n0 0\n",
+                    "the vertex element lacks x, y or z");
+  expect_read_error(read_ply_file, "t_nn.ply", vhead + "end_header\n0 0 0\n0 inf 0\n",
+                    "t_nn.ply:9: y 'inf' is not a finite number");
+  expect_read_error(read_ply_file, "t_few.ply", vhead + "end_header\n0 0 0\n0 0\n",
+                    "t_few.ply:9: too few values for vertex 1");
+  expect_read_error(read_ply_file, "t_many.ply", vhead + "end_header\n0 0 0 0\n",
+                    "t_many.ply:8: too many values for vertex 0");
   const std::string fhead = vhead + "element face 1\nproperty list uchar int vertex_indices\n";
-  CHECK(err("t_bl.ply", fhead + "end_header\n0 0 0\n1 0 0\n2.5 0 1\n")
-            .find("bad list count for vertex_indices") != std::string::npos);
-  CHECK(err("t_bl2.ply", fhead + "end_header\n0 0 0\n1 0 0\n2000000 0 1\n")
-            .find("bad list count for vertex_indices") != std::string::npos);
-  CHECK(err("t_f2.ply", fhead + "end_header\n0 0 0\n1 0 0\n2 0 1\n")
-            .find("t_f2.ply:12: face with fewer than 3 vertices") != std::string::npos);
-  CHECK(err("t_fi.ply", fhead + "end_header\n0 0 0\n1 0 0\n3 0 1 7\n")
-            .find("face vertex index 7 out of range [0, 2)") != std::string::npos);
-  CHECK(err("t_fh.ply", fhead + "end_header\n0 0 0\n1 0 0\n3 0 1 0.5\n")
-            .find("face vertex index 0.5 out of range [0, 2)") != std::string::npos);
-  CHECK(err("t_eof.ply", vhead + "end_header\n0 0 0\n")
-            .find("file ends inside element vertex 1 of 2") != std::string::npos);
+  expect_read_error(read_ply_file, "t_bl.ply", fhead + "end_header\n0 0 0\n1 0 0\n2.5 0 1\n",
+                    "bad list count for vertex_indices");
+  expect_read_error(read_ply_file, "t_bl2.ply", fhead + "end_header\n0 0 0\n1 0 0\n2000000 0 1\n",
+                    "bad list count for vertex_indices");
+  expect_read_error(read_ply_file, "t_f2.ply", fhead + "end_header\n0 0 0\n1 0 0\n2 0 1\n",
+                    "t_f2.ply:12: face with fewer than 3 vertices");
+  expect_read_error(read_ply_file, "t_fi.ply", fhead + "end_header\n0 0 0\n1 0 0\n3 0 1 7\n",
+                    "face vertex index 7 out of range [0, 2)");
+  expect_read_error(read_ply_file, "t_fh.ply", fhead + "end_header\n0 0 0\n1 0 0\n3 0 1 0.5\n",
+                    "face vertex index 0.5 out of range [0, 2)");
+  expect_read_error(read_ply_file, "t_eof.ply", vhead + "end_header\n0 0 0\n",
+                    "file ends inside element vertex 1 of 2");
   // hostile counts: 10^12 vertices; 2·10^9 binary vertices in a 4-byte body (before allocating)
-  CHECK(err("t_big.ply",
-            "ply\nformat ascii 1.0\nelement vertex 1000000000000\n" + xyz + "end_header\n0 0 0\n")
-            .find("t_big.ply:3: element count too large") != std::string::npos);
-  CHECK(err("t_body.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n" +
-                              xyz + "end_header\nabcd")
-            .find("the header announces 2000000000 vertices (and the other elements) in at least "
-                  "24000000000 bytes but only 4 bytes follow") != std::string::npos);
-  CHECK(err("t_cut.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2\n" + xyz +
-                             "end_header\n" + std::string(12, '\0'))
-            .find("t_cut.ply: vertex 1: truncated binary PLY (element 1 of 2)") !=
-        std::string::npos);
+  expect_read_error(
+      read_ply_file, "t_big.ply",
+      "ply\nformat ascii 1.0\nelement vertex 1000000000000\n" + xyz + "end_header\n0 0 0\n",
+      "t_big.ply:3: element count too large");
+  expect_read_error(read_ply_file, "t_body.ply",
+                    "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n" + xyz +
+                        "end_header\nabcd",
+                    "the header announces 2000000000 vertices (and the other elements) in at least "
+                    "24000000000 bytes but only 4 bytes follow");
+  expect_read_error(read_ply_file, "t_cut.ply",
+                    "ply\nformat binary_little_endian 1.0\nelement vertex 2\n" + xyz +
+                        "end_header\n" + std::string(12, '\0'),
+                    "t_cut.ply: vertex 1: truncated binary PLY (element 1 of 2)");
 }

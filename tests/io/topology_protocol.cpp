@@ -118,15 +118,11 @@ TEST_CASE("constraint argument: the command-line form", "[io][protocol]") {
 }
 
 namespace {
-// what() of the IoError thrown for `text`, or "" if none is thrown
-std::string protocol_error_text(const std::string& text, int n = -1) {
-  try {
-    protocol_of(text, n);
-  } catch (const loft::IoError& e) {
-    return e.what();
-  }
-  return "";
+// protocol_of for expect_read_error, for data with `n` labels (-1: not known)
+auto read_protocol_of_labels(int n) {
+  return [n](const std::string& text) { protocol_of(text, n); };
 }
+const auto read_protocol = read_protocol_of_labels(-1);
 }  // namespace
 
 // docs/formats.md, "What each reader accepts and rejects": one check per row of the topology
@@ -142,36 +138,26 @@ TEST_CASE("protocol: the docs/formats.md table, row by row", "[io][protocol][for
   CHECK(a.labels[1].genera == std::vector<int>{-1, 0});  // ascending; -1 = any genus
   CHECK(a.find(1) == nullptr);                           // free
   // rejected, with the message of the table
-  CHECK(protocol_error_text("").find("p.txt:1: empty protocol: no label counts") !=
-        std::string::npos);
-  CHECK(protocol_error_text("# only\n1\n0\n").find("empty protocol") != std::string::npos);
-  CHECK(protocol_error_text("1 x\n0\n0\n")
-            .find("p.txt:1: expected an integer component count (entry 2), found 'x'") !=
-        std::string::npos);
-  CHECK(protocol_error_text("1\n0.5\n")
-            .find("p.txt:2: expected an integer genus (entry 1), found '0.5'") !=
-        std::string::npos);
-  CHECK(protocol_error_text("-1 0\n-1\n1\n")
-            .find("p.txt:1: label 1: component count 0 (>= 1, or -1 = free)") != std::string::npos);
-  CHECK(protocol_error_text("-2\n-1\n").find("label 0: component count -2") != std::string::npos);
-  CHECK(protocol_error_text("1\n-2\n").find(
-            "p.txt:2: label 0: genus -2 (entry 1) is below -1 (-1 = any genus)") !=
-        std::string::npos);
-  CHECK(protocol_error_text("1 1\n0\n0\n", 3)
-            .find("p.txt:1: the label counts line has 2 entries but the data has 3 labels") !=
-        std::string::npos);
-  CHECK(protocol_error_text("1 1\n0\n")
-            .find("p.txt:2: the block ends before the genus line of label 1") != std::string::npos);
-  CHECK(protocol_error_text("2\n0\n").find("p.txt:2: label 0: 1 genus entries for a count of 2") !=
-        std::string::npos);
-  CHECK(protocol_error_text("1\n0\n0\n").find("p.txt:3: extra line after the 1 label lines") !=
-        std::string::npos);
-  CHECK(protocol_error_text("-1\n0\n").find(
-            "p.txt:2: label 0: free (count -1 on line 1), so its line must be a single -1") !=
-        std::string::npos);
+  expect_read_error(read_protocol, "", "p.txt:1: empty protocol: no label counts");
+  expect_read_error(read_protocol, "# only\n1\n0\n", "empty protocol");
+  expect_read_error(read_protocol, "1 x\n0\n0\n",
+                    "p.txt:1: expected an integer component count (entry 2), found 'x'");
+  expect_read_error(read_protocol, "1\n0.5\n",
+                    "p.txt:2: expected an integer genus (entry 1), found '0.5'");
+  expect_read_error(read_protocol, "-1 0\n-1\n1\n",
+                    "p.txt:1: label 1: component count 0 (>= 1, or -1 = free)");
+  expect_read_error(read_protocol, "-2\n-1\n", "label 0: component count -2");
+  expect_read_error(read_protocol, "1\n-2\n",
+                    "p.txt:2: label 0: genus -2 (entry 1) is below -1 (-1 = any genus)");
+  expect_read_error(read_protocol_of_labels(3), "1 1\n0\n0\n",
+                    "p.txt:1: the label counts line has 2 entries but the data has 3 labels");
+  expect_read_error(read_protocol, "1 1\n0\n",
+                    "p.txt:2: the block ends before the genus line of label 1");
+  expect_read_error(read_protocol, "2\n0\n", "p.txt:2: label 0: 1 genus entries for a count of 2");
+  expect_read_error(read_protocol, "1\n0\n0\n", "p.txt:3: extra line after the 1 label lines");
+  expect_read_error(read_protocol, "-1\n0\n",
+                    "p.txt:2: label 0: free (count -1 on line 1), so its line must be a single -1");
   // a hostile count (2^31 - 1 surfaces) allocates nothing: the genus line is compared with it
-  CHECK(protocol_error_text("2147483647\n0\n").find("1 genus entries for a count of 2147483647") !=
-        std::string::npos);
-  CHECK(protocol_error_text("2147483648\n0\n").find("expected an integer component count") !=
-        std::string::npos);
+  expect_read_error(read_protocol, "2147483647\n0\n", "1 genus entries for a count of 2147483647");
+  expect_read_error(read_protocol, "2147483648\n0\n", "expected an integer component count");
 }

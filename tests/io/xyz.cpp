@@ -54,13 +54,11 @@ TEST_CASE("xyz: round trip keeps every bit", "[io]") {
   CHECK(back2.normals == N);
 }
 
+static void read_xyz_file(const std::string& path) {
+  loft::read_xyz(path);
+}
 static std::string xyz_error_of(const std::string& path) {
-  try {
-    loft::read_xyz(path);
-  } catch (const loft::IoError& e) {
-    return e.what();
-  }
-  return "";
+  return io_error_of([&] { read_xyz_file(path); });
 }
 
 TEST_CASE("xyz: malformed files name the file and line", "[io]") {
@@ -109,29 +107,20 @@ TEST_CASE("xyz: the docs/formats.md table, row by row", "[io][formats]") {
   CHECK(p4.normals.rows() == 1);
   CHECK(p4.notes.size() == 1);
   // rejected, with the message of the table
-  CHECK(xyz_error_of(write_text("t_five.xyz", "1 2 3\n4 five 6\n"))
-            .find("t_five.xyz:2: column 2 'five' is not a number") != std::string::npos);
-  CHECK(xyz_error_of(write_text("t_glued.xyz", "1 2 3x\n")).find("column 3 '3x' is not a number") !=
-        std::string::npos);
-  CHECK(xyz_error_of(write_text("t_over.xyz", "1 2 1e999\n"))
-            .find("t_over.xyz:1: column 3 '1e999' is not a finite number") != std::string::npos);
-  CHECK(xyz_error_of(write_text("t_nan.xyz", "nan 2 3\n"))
-            .find("column 1 'nan' is not a finite number") != std::string::npos);
-  CHECK(xyz_error_of(write_text("t_inf.xyz", "1 -inf 3\n"))
-            .find("column 2 '-inf' is not a finite number") != std::string::npos);
-  CHECK(xyz_error_of(write_text("t_cols.xyz", "1 2 3\n4 5\n"))
-            .find("t_cols.xyz:2: expected 3 columns as on the first data line, found 2") !=
-        std::string::npos);
+  expect_read_error(read_xyz_file, "t_five.xyz", "1 2 3\n4 five 6\n",
+                    "t_five.xyz:2: column 2 'five' is not a number");
+  expect_read_error(read_xyz_file, "t_glued.xyz", "1 2 3x\n", "column 3 '3x' is not a number");
+  expect_read_error(read_xyz_file, "t_over.xyz", "1 2 1e999\n",
+                    "t_over.xyz:1: column 3 '1e999' is not a finite number");
+  expect_read_error(read_xyz_file, "t_nan.xyz", "nan 2 3\n",
+                    "column 1 'nan' is not a finite number");
+  expect_read_error(read_xyz_file, "t_inf.xyz", "1 -inf 3\n",
+                    "column 2 '-inf' is not a finite number");
+  expect_read_error(read_xyz_file, "t_cols.xyz", "1 2 3\n4 5\n",
+                    "t_cols.xyz:2: expected 3 columns as on the first data line, found 2");
   loft::XyzReadParams d3;
   d3.dimension = 3;
-  std::string msg;
-  try {
-    loft::read_xyz(write_text("t_dim.xyz", "1 2\n"), d3);
-  } catch (const loft::IoError& e) {
-    msg = e.what();
-  }
-  CHECK(msg.find("t_dim.xyz:1: expected 3 or 6 columns for dimension 3, found 2") !=
-        std::string::npos);
-  CHECK(xyz_error_of(write_text("t_none.xyz", "# only a comment\n\n")).find("no points found") !=
-        std::string::npos);
+  expect_read_error([&](const std::string& path) { loft::read_xyz(path, d3); }, "t_dim.xyz",
+                    "1 2\n", "t_dim.xyz:1: expected 3 or 6 columns for dimension 3, found 2");
+  expect_read_error(read_xyz_file, "t_none.xyz", "# only a comment\n\n", "no points found");
 }
