@@ -3,44 +3,18 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/contour_texts.hpp"
 #include "loft/io/contour.hpp"
 
 namespace {
-const char* kMinimal = R"(2
-0 0 1 0
-4 4
-0 0 0
-1 0 0
-1 1 0
-0 1 0
-0 1 1 0
-1 2 1 0
-2 3 1 0
-3 0 1 0
-1 0 0 -0.5
-4 4
-0.5 0 -0.5
-0.5 1 -0.5
-0.5 1 0.5
-0.5 0 0.5
-0 1 1 0
-1 2 1 0
-2 3 1 0
-3 0 1 0
-)";
+const std::string kMinimal = contour_text::two_squares();
 
 loft::CurveNetwork<double> parse(const std::string& s, std::vector<bool>* flipped = nullptr) {
-  std::istringstream in(s);
-  return loft::read_contour<double>(in, "test.contour", flipped);
+  return contour_text::read(s, "test.contour", flipped);
 }
 
 std::string error_of(const std::string& s) {
-  try {
-    parse(s);
-  } catch (const loft::Error& e) {
-    return e.what();
-  }
-  return "";
+  return contour_text::error_of(s, "test.contour");
 }
 }  // namespace
 

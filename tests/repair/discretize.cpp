@@ -10,35 +10,11 @@
 #include "loft/repair/discretize_planes.hpp"
 #include "loft/repair/native_triangulation.hpp"
 
+#include "../support/contour_texts.hpp"
 #include "grid_fixture.hpp"
 
-namespace {
-const char* kTwoSquares = R"(2
-0 0 1 0
-4 4
-0 0 0
-1 0 0
-1 1 0
-0 1 0
-0 1 1 0
-1 2 1 0
-2 3 1 0
-3 0 1 0
-1 0 0 -0.5
-4 4
-0.5 0.2 -0.5
-0.5 1.2 -0.5
-0.5 1.2 0.5
-0.5 0.2 0.5
-0 1 1 0
-1 2 1 0
-2 3 1 0
-3 0 1 0
-)";
-}  // namespace
-
 TEST_CASE("discretize: two planes share their intersection line", "[repair][discretize]") {
-  std::istringstream in(kTwoSquares);
+  std::istringstream in(contour_text::two_squares_shifted());
   const auto net = loft::read_contour<double>(in, "two.contour");
   loft::DiscretizationParams<double> p;
   p.step = 0.05;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/contour_texts.hpp"
 #include "loft/io/contour.hpp"
 #include "loft/sections/consistency.hpp"
 #include "loft/sections/section_input.hpp"
@@ -15,17 +16,7 @@
 using sections_test::append_polygon;
 using sections_test::square_x;
 using sections_test::square_z;
-
-namespace {
-// the formats note's example: the unit square on z = 0 and the square y in [y0, y0 + 1],
-// z in [-0.5, 0.5] on x = 0.5; they meet on the line x = 0.5, z = 0
-loft::CurveNetwork<double> two_squares(double y0) {
-  loft::CurveNetwork<double> net;
-  net.planes.push_back(square_z(0, 1, 0, 1, 0));
-  net.planes.push_back(square_x(0.5, y0, y0 + 1, -0.5, 0.5));
-  return net;
-}
-}  // namespace
+using sections_test::two_squares;
 
 TEST_CASE("plane_label_at: nested squares give the analytic labels", "[sections][input]") {
   // label 1 ring between |x|,|y| = 1 and 2, label 2 core inside |x|,|y| < 1, label 0 outside
@@ -204,50 +195,16 @@ TEST_CASE("section_consistency: shipped inputs", "[sections][consistency][data]"
 }
 
 namespace {
-// the formats note's two squares (n.x + d = 0 convention) between an empty plane without
-// vertices (2 z - 0.5 = 0, i.e. z = 0.25) and an empty plane with vertices on x = 0.8
-const char* kSquaresAndEmptyPlanes = R"(4
-0 0 2 -0.5
-0 0
-0 0 1 0
-4 4
-0 0 0
-1 0 0
-1 1 0
-0 1 0
-0 1 1 0
-1 2 1 0
-2 3 1 0
-3 0 1 0
-1 0 0 -0.5
-4 4
-0.5 0 -0.5
-0.5 1 -0.5
-0.5 1 0.5
-0.5 0 0.5
-0 1 1 0
-1 2 1 0
-2 3 1 0
-3 0 1 0
-2 0 0 -9
-2 0
-0.8 0 0
-0.8 1 0
-)";
+// the formats note's two squares between two empty planes (one without vertices)
+const std::string kSquaresAndEmptyPlanes = contour_text::two_squares_and_empty_planes();
 
 loft::CurveNetwork<double> parse_contour_text(const std::string& s,
                                               std::vector<bool>* f = nullptr) {
-  std::istringstream in(s);
-  return loft::read_contour<double>(in, "t.contour", f);
+  return contour_text::read(s, "t.contour", f);
 }
 
 std::string contour_error(const std::string& s) {
-  try {
-    parse_contour_text(s);
-  } catch (const loft::Error& e) {
-    return e.what();
-  }
-  return "";
+  return contour_text::error_of(s, "t.contour");
 }
 
 std::string replace_once(std::string s, const std::string& a, const std::string& b) {
