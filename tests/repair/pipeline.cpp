@@ -818,25 +818,20 @@ TEST_CASE("repair: step and area relative to the input's size", "[repair][pipeli
 // the lines.
 TEST_CASE("repair: shipped Bermano data at the default parameters",
           "[repair][pipeline][data][.slow]") {
-  const auto input = loft_test::shipped_network("Bermano");
-  if (!input) return;
-  const auto& net = *input;
-  const auto p = loft::with_relative_sizes(loft::RepairParams<double>{}, net);
+  const auto shipped = loft_test::repaired_shipped("Bermano", loft_test::ShippedSizes::Relative,
+                                                   loft::NativeTriangulator{0.125});
+  if (!shipped) return;
+  auto& [net, p, repair] = *shipped;
   CHECK(p.step == Approx(0.01 * loft_test::network_diagonal(net)));
-  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair(
-      loft::NativeTriangulator{0.125});
-  repair.compute(net, p);
   CHECK(repair.stats().inconsistent_before > 0);
   loft_test::check_repaired(repair);
 }
 
 TEST_CASE("repair: shipped Bermano data", "[repair][pipeline][data]") {
-  const auto input = loft_test::shipped_network("Bermano");
-  if (!input) return;
-  const auto& net = *input;
-  const auto p = loft_test::published_params("Bermano");
-  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair(loft::NativeTriangulator{0.0});
-  repair.compute(net, p);
+  const auto shipped = loft_test::repaired_shipped("Bermano", loft_test::ShippedSizes::Published,
+                                                   loft::NativeTriangulator{0.0});
+  if (!shipped) return;
+  auto& [net, p, repair] = *shipped;
   const auto& s = repair.stats();
   CHECK(s.inconsistent_before > 0);
   for (std::size_t k = 0; k < net.planes.size(); ++k) {

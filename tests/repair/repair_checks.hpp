@@ -6,12 +6,16 @@
 
 #include <catch2/catch.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "grid_fixture.hpp"
 #include "line_agreement.hpp"
 #include "loft/io/contour.hpp"
+#include "loft/repair/curve_network_repair.hpp"
+#include "loft/repair/native_triangulation.hpp"
 
 namespace loft_test {
 
@@ -25,6 +29,36 @@ inline std::optional<loft::CurveNetwork<double>> shipped_network(const std::stri
     return std::nullopt;
   }
   return loft::read_contour<double>(file);
+}
+
+// The sizes of a shipped input's repair: the formats note's (`published_params`), or loft-repair's
+// defaults (step and area relative to the input's size, the default lambda).
+enum class ShippedSizes { Published, Relative };
+
+// A shipped input, the parameters of its repair and the repair by the native triangulator, kept
+// together (the later steps of a repair take the input and the parameters again).
+struct ShippedRepair {
+  ShippedRepair(loft::CurveNetwork<double> input, const loft::RepairParams<double>& p,
+                loft::NativeTriangulator triangulator)
+      : net(std::move(input)), params(p), repair(triangulator) {}
+  loft::CurveNetwork<double> net;
+  loft::RepairParams<double> params;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
+};
+
+// The shipped input `name` repaired at `sizes` by `triangulator`; when the input is absent a
+// warning and nullptr (the caller returns, the test is skipped visibly).
+inline std::unique_ptr<ShippedRepair> repaired_shipped(
+    const std::string& name, ShippedSizes sizes,
+    loft::NativeTriangulator triangulator = loft::NativeTriangulator()) {
+  auto input = shipped_network(name);
+  if (!input) return nullptr;
+  const auto p = sizes == ShippedSizes::Published
+                     ? published_params(name)
+                     : loft::with_relative_sizes(loft::RepairParams<double>{}, *input);
+  auto r = std::make_unique<ShippedRepair>(std::move(*input), p, triangulator);
+  r->repair.compute(r->net, r->params);
+  return r;
 }
 
 // Both measurements of `check_agrees_on_lines`, for further checks and reports.

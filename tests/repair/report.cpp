@@ -644,12 +644,9 @@ TEST_CASE("topology sites: an inconsistency fixed without a topology change",
 }
 
 TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data]") {
-  const auto input = loft_test::shipped_network("newliver");
-  if (!input) return;
-  const auto& net = *input;
-  const auto p = loft_test::published_params("newliver");
-  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
-  repair.compute(net, p);
+  const auto shipped = loft_test::repaired_shipped("newliver", loft_test::ShippedSizes::Published);
+  if (!shipped) return;
+  auto& [net, p, repair] = *shipped;
   REQUIRE(repair.stats().inconsistent_after == 0);
   const auto report = loft::repair_report(net, repair.result(), repair.stats().labels);
   // issue 14: the input disagrees on 9.7 % of its labelled line length, the output nowhere (a
@@ -734,12 +731,9 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
 // the sanitizer build, hence [.slow]: Release only, tests/repair/CMakeLists.txt)
 TEST_CASE("topology sites: shipped newliver without its unforced topology changes",
           "[repair][report][sites][data][.slow]") {
-  const auto input = loft_test::shipped_network("newliver");
-  if (!input) return;
-  const auto& net = *input;
-  const auto p = loft_test::published_params("newliver");
-  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
-  repair.compute(net, p);
+  const auto shipped = loft_test::repaired_shipped("newliver", loft_test::ShippedSizes::Published);
+  if (!shipped) return;
+  auto& [net, p, repair] = *shipped;
   const auto kept = loft::keep_unforced_topology(repair, net, p);
   WARN("newliver keep_unforced_topology: "
        << kept.rounds << " rounds, " << kept.kept_sites << " sites, " << kept.fixed.size()
@@ -773,12 +767,9 @@ TEST_CASE("topology sites: shipped newliver without its unforced topology change
 // does not force it (TopologySiteParams::keep_witness).
 TEST_CASE("topology sites: shipped newliver, the tool's default run keeps its topology",
           "[repair][report][sites][data][.slow]") {
-  const auto input = loft_test::shipped_network("newliver");
-  if (!input) return;
-  const auto& net = *input;
-  const auto p = loft::with_relative_sizes(loft::RepairParams<double>{}, net);
-  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
-  repair.compute(net, p);
+  const auto shipped = loft_test::repaired_shipped("newliver", loft_test::ShippedSizes::Relative);
+  if (!shipped) return;
+  auto& [net, p, repair] = *shipped;
   const auto plain = loft::repair_report(net, repair.result(), repair.stats().labels);
   const auto kept = loft::keep_unforced_topology(repair, net, p);
   const auto after = loft::repair_report(net, repair.result(), repair.stats().labels);
