@@ -311,10 +311,7 @@ TEST_CASE("PlaneArrangement: ids depend on the planes, not on their order",
 
 TEST_CASE("PlaneArrangement: arcs on faces", "[sections][arrangement]") {
   SECTION("two orthogonal squares: one open arc per face, ends on the shared line") {
-    loft::CurveNetwork<double> net;
-    net.planes.push_back(sections_test::square_z(0, 1, 0, 1, 0));
-    net.planes.push_back(sections_test::square_x(0.5, 0, 1, -0.5, 0.5));
-    const auto in = loft::validate_sections_input(net);
+    const auto in = loft::validate_sections_input(sections_test::two_squares());
     Arr a;
     a.compute(in);
     check_invariants(a);
@@ -335,18 +332,8 @@ TEST_CASE("PlaneArrangement: arcs on faces", "[sections][arrangement]") {
     }
   }
   SECTION("a closed loop and junctions inside one face") {
-    // rectangle [0, 2] x [0, 1] split at x = 1 into labels 1 | 2, and a label-1 square far away
-    loft::CurvePlane<double> p;
-    p.normal = V3::UnitZ();
-    p.vertices.resize(6, 3);
-    p.vertices << 0, 0, 0, 1, 0, 0, 2, 0, 0, 2, 1, 0, 1, 1, 0, 0, 1, 0;
-    p.edges.resize(7, 2);
-    p.edges << 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 0, 1, 4;
-    p.labels.resize(7, 2);
-    p.labels << 1, 0, 2, 0, 2, 0, 2, 0, 1, 0, 1, 0, 1, 2;
-    sections_test::append_polygon(p, sections_test::square_z(3, 4, 0, 1, 0, 1));
     loft::CurveNetwork<double> net;
-    net.planes.push_back(p);
+    net.planes.push_back(sections_test::split_rectangle_and_square());
     const auto in = loft::validate_sections_input(net);
     Arr a;
     a.compute(in);

@@ -20,31 +20,8 @@
 
 namespace {
 
-struct CellCase {
-  loft::SectionInput<double> in;
-  loft::PlaneArrangement<double> arr;
-  loft::SectionMeshing<double> meshing;
-  loft::FrontierNetwork net;
-  std::vector<loft::CellField> fields;
-};
-
-// `unit_box`: the arrangement in [0, 1]^3 instead of the padded box
-CellCase cell_case(const loft::CurveNetwork<double>& net, int resolution, int threads = 0,
-                   bool unit_box = false) {
-  CellCase c;
-  c.in = loft::validate_sections_input(net);
-  if (unit_box)
-    c.arr.compute(c.in.network.planes, Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  else
-    c.arr.compute(c.in);
-  loft::NativeMesherParams<double> p;
-  p.resolution = resolution;
-  c.meshing = loft::mesh_and_check(c.arr, c.in, loft::NativeMesher<double>(p), 2);
-  if (!unit_box) REQUIRE(c.meshing.ok());  // curves beyond the unit box differ from its section
-  c.net = loft::frontier_network(c.arr, c.meshing.mesh);
-  c.fields = loft::cell_fields(c.arr, c.meshing.mesh, c.net, {}, threads);
-  return c;
-}
+using candidates_test::cell_case;
+using candidates_test::CellCase;
 
 // The field invariants: one-hot fixed rows, 0 < f < 1 at free vertices of multi-label cells,
 // rows summing to 1, and the graph Laplacian (recomputed from the tets) zero at free vertices.
@@ -689,13 +666,16 @@ TEST_CASE("candidate file: the docs/formats.md table, row by row", "[sections][c
     std::istringstream in(text);
     return loft::read_cell_candidates(in, "c.cand");
   };
-  const auto error = [&](const std::string& text) -> std::string {
+  // reading `text` throws a loft::IoError whose message contains `message`
+  const auto expect_read_error = [&](const std::string& text, const std::string& message) {
+    INFO(text);
+    std::string what;
     try {
       read(text);
     } catch (const loft::IoError& e) {
-      return e.what();
+      what = e.what();
     }
-    return "";
+    CHECK_THAT(what, Catch::Matchers::Contains(message));
   };
   const auto check_good = [](const std::vector<loft::CellCandidates>& cells) {
     REQUIRE(cells.size() == 1);
@@ -724,67 +704,48 @@ TEST_CASE("candidate file: the docs/formats.md table, row by row", "[sections][c
     REQUIRE(pos != std::string::npos);
     return t.replace(pos, from.size(), to);
   };
-  using Catch::Matchers::Contains;
-  CHECK_THAT(error(with("patch 1 1 0", "ptach 1 1 0")),
-             Contains("c.cand:8: expected 'patch', found 'ptach'"));
-  CHECK_THAT(error(good.substr(0, good.size() - 4)),
-             Contains("c.cand:11: unexpected end of file, expected 'end'"));
-  CHECK_THAT(error(with("cells 1", "cells 1 x")),
-             Contains("c.cand:2: unexpected 'x' at the end of the line"));
-  CHECK_THAT(error(with("loft-cell-candidates 1", "loft-cell-candidates 2")),
-             Contains("c.cand:1: unsupported version (1 expected)"));
-  CHECK_THAT(error(with("0.5 0 offset", "nan 0 offset")),
-             Contains("c.cand:6: bad number 'nan' (score)"));
-  CHECK_THAT(error(with("0.25 -1e-3", "0.25 1e999")), Contains("bad number '1e999' (offset)"));
-  CHECK_THAT(error(with("cells 1", "cells -1")),
-             Contains("c.cand:2: cell count -1 out of range [0, 1073741824]"));
-  CHECK_THAT(error(with("labels 2 0 3", "labels 0")),
-             Contains("label count 0 out of range [1, 65536]"));
-  CHECK_THAT(error(with("loop 1 3 5", "loop 2 3 5")),
-             Contains("c.cand:5: loop label 2 out of range [0, 1]"));
-  CHECK_THAT(error(with("candidate 0 ", "candidate 1 ")), Contains("rank 1 out of range [0, 0]"));
-  CHECK_THAT(error(with("labels 2 0 3", "labels 2 3 0")),
-             Contains("c.cand:3: labels are not ascending"));
-  CHECK_THAT(error(with("patch 1 1 1", "patch 1 1 0")),
-             Contains("c.cand:10: loop 0 is not a loop of label 1"));
-  CHECK_THAT(error(with("closed 2 0 1", "closed 2 1 0")),
-             Contains("c.cand:9: closed genera are not ascending"));
-  CHECK_THAT(error(with("closed 2 0 1", "open 2 0 1")),
-             Contains("expected 'closed' or the end of the line, found 'open'"));
+  expect_read_error(with("patch 1 1 0", "ptach 1 1 0"),
+                    "c.cand:8: expected 'patch', found 'ptach'");
+  expect_read_error(good.substr(0, good.size() - 4),
+                    "c.cand:11: unexpected end of file, expected 'end'");
+  expect_read_error(with("cells 1", "cells 1 x"),
+                    "c.cand:2: unexpected 'x' at the end of the line");
+  expect_read_error(with("loft-cell-candidates 1", "loft-cell-candidates 2"),
+                    "c.cand:1: unsupported version (1 expected)");
+  expect_read_error(with("0.5 0 offset", "nan 0 offset"), "c.cand:6: bad number 'nan' (score)");
+  expect_read_error(with("0.25 -1e-3", "0.25 1e999"), "bad number '1e999' (offset)");
+  expect_read_error(with("cells 1", "cells -1"),
+                    "c.cand:2: cell count -1 out of range [0, 1073741824]");
+  expect_read_error(with("labels 2 0 3", "labels 0"), "label count 0 out of range [1, 65536]");
+  expect_read_error(with("loop 1 3 5", "loop 2 3 5"), "c.cand:5: loop label 2 out of range [0, 1]");
+  expect_read_error(with("candidate 0 ", "candidate 1 "), "rank 1 out of range [0, 0]");
+  expect_read_error(with("labels 2 0 3", "labels 2 3 0"), "c.cand:3: labels are not ascending");
+  expect_read_error(with("patch 1 1 1", "patch 1 1 0"),
+                    "c.cand:10: loop 0 is not a loop of label 1");
+  expect_read_error(with("closed 2 0 1", "closed 2 1 0"),
+                    "c.cand:9: closed genera are not ascending");
+  expect_read_error(with("closed 2 0 1", "open 2 0 1"),
+                    "expected 'closed' or the end of the line, found 'open'");
   {  // patch loops ascending: a second loop of label 0 listed before the first
     std::string t = with("loop 1 3 5 6 7", "loop 0 3 5 6 7\nloop 1 1 8");
     t.replace(t.find("loops 2"), 7, "loops 3");
     t.replace(t.find("patch 1 1 0"), 11, "patch 1 2 1 0");
     t.replace(t.find("patch 1 1 1"), 11, "patch 1 1 2");
-    CHECK_THAT(error(t), Contains("patch loops are not ascending"));
+    expect_read_error(t, "patch loops are not ascending");
   }
   // hostile counts allocate nothing: every announced item needs its own line
-  CHECK_THAT(error("loft-cell-candidates 1\ncells 1073741824\nend\n"),
-             Contains("c.cand:3: expected 'cell', found 'end'"));
-  CHECK_THAT(error("loft-cell-candidates 1\ncells 1073741824\n"),
-             Contains("unexpected end of file, expected 'cell'"));
-  CHECK_THAT(error(with("loops 2 candidates 1", "loops 2 candidates 1073741824")),
-             Contains("c.cand:11: expected 'candidate', found 'end'"));
-  CHECK_THAT(error(with("loop 0 3 0 1 2", "loop 0 1073741824 0 1 2")),
-             Contains("c.cand:4: expected an integer (segment)"));
+  expect_read_error("loft-cell-candidates 1\ncells 1073741824\nend\n",
+                    "c.cand:3: expected 'cell', found 'end'");
+  expect_read_error("loft-cell-candidates 1\ncells 1073741824\n",
+                    "unexpected end of file, expected 'cell'");
+  expect_read_error(with("loops 2 candidates 1", "loops 2 candidates 1073741824"),
+                    "c.cand:11: expected 'candidate', found 'end'");
+  expect_read_error(with("loop 0 3 0 1 2", "loop 0 1073741824 0 1 2"),
+                    "c.cand:4: expected an integer (segment)");
 }
 
 // ---------------------------------------------------------------------------------------------
 // The shipped inputs
-
-namespace {
-// Multitopo's candidate counts per cell for liver (first line: the cell count), or empty.
-std::vector<int> published_liver_counts() {
-  std::ifstream f(std::string(LOFT_SHARED_DIR) +
-                  "/data/anchor-xsec/Viewer/TestData/liver/suf/Cell2NTopo_vec.txt");
-  std::vector<int> v;
-  int n = 0, x = 0;
-  if (!(f >> n)) return v;
-  while (f >> x) v.push_back(x);
-  if (int(v.size()) != n) v.clear();
-  return v;
-}
-}  // namespace
 
 // The whole mesh labelled by one candidate per cell (`picks` per cell, -1 for single-label
 // cells): every cell's labelling written into the SectionMesh's vertices (boundary vertices are
@@ -892,7 +853,7 @@ void mug_selection(bool assembled) {
 
 void liver_selection(bool assembled) {
   const std::string file = sections_test::multitopo_contour("liver");
-  const auto published = published_liver_counts();
+  const auto published = sections_test::published_liver_counts();
   const std::string protocol = multitopo_protocol("liver");
   if (file.empty() || published.empty() || protocol.empty()) {
     WARN(

@@ -1,7 +1,10 @@
 // Synthetic cross-section inputs with known per-cell answers for the part-2 tests (frontier,
-// fields, loops, candidates): disks and annuli on planes z = const, built by code.
+// fields, loops, candidates): disks and annuli on planes z = const, built by code; and the steps
+// of part 2 before the candidates, run on a network.
 #ifndef LOFT_TESTS_SECTIONS_CANDIDATES_FIXTURE_HPP
 #define LOFT_TESTS_SECTIONS_CANDIDATES_FIXTURE_HPP
+
+#include <catch2/catch.hpp>
 
 #include <cmath>
 #include <vector>
@@ -9,6 +12,9 @@
 #include <Eigen/Core>
 
 #include "loft/curves/curve_network.hpp"
+#include "loft/sections/cell_field.hpp"
+#include "loft/sections/frontier.hpp"
+#include "loft/sections/mesh_labels.hpp"
 #include "sections_fixture.hpp"
 
 namespace candidates_test {
@@ -84,6 +90,45 @@ inline loft::CurveNetwork<double> torus_sections(const std::vector<double>& heig
     net.planes.push_back(p);
   }
   return net;
+}
+
+// A network checked, its arrangement (`unit_box`: in [0, 1]^3 instead of the padded box) and its
+// native meshing at `resolution` (mesh_and_check, 2 threads).
+struct Meshed {
+  loft::SectionInput<double> in;
+  loft::PlaneArrangement<double> arr;
+  loft::SectionMeshing<double> meshing;
+};
+
+inline Meshed meshed(const loft::CurveNetwork<double>& net, int resolution, bool unit_box = false) {
+  Meshed c;
+  c.in = loft::validate_sections_input(net);
+  if (unit_box)
+    c.arr.compute(c.in.network.planes, Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
+  else
+    c.arr.compute(c.in);
+  loft::NativeMesherParams<double> p;
+  p.resolution = resolution;
+  c.meshing = loft::mesh_and_check(c.arr, c.in, loft::NativeMesher<double>(p), 2);
+  return c;
+}
+
+// `meshed` and then the frontier network and the cell fields (`threads`) of the mesh; the
+// meshing must pass its check unless `unit_box` (curves beyond the unit box differ from its
+// section).
+struct CellCase : Meshed {
+  loft::FrontierNetwork net;
+  std::vector<loft::CellField> fields;
+};
+
+inline CellCase cell_case(const loft::CurveNetwork<double>& net, int resolution, int threads = 0,
+                          bool unit_box = false) {
+  CellCase c;
+  static_cast<Meshed&>(c) = meshed(net, resolution, unit_box);
+  if (!unit_box) REQUIRE(c.meshing.ok());
+  c.net = loft::frontier_network(c.arr, c.meshing.mesh);
+  c.fields = loft::cell_fields(c.arr, c.meshing.mesh, c.net, {}, threads);
+  return c;
 }
 
 }  // namespace candidates_test

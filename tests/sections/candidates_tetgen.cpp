@@ -24,19 +24,6 @@
 
 namespace {
 
-// Multitopo's candidate counts per cell for liver (its first number is the cell count), or
-// empty when the file is absent.
-std::vector<int> tg_published_counts() {
-  std::ifstream f(std::string(LOFT_SHARED_DIR) +
-                  "/data/anchor-xsec/Viewer/TestData/liver/suf/Cell2NTopo_vec.txt");
-  std::vector<int> v;
-  int n = 0, x = 0;
-  if (!(f >> n)) return v;
-  while (f >> x) v.push_back(x);
-  if (int(v.size()) != n) v.clear();
-  return v;
-}
-
 // The published program's curve-vertex rule (docs/sections.md; its `-m 0`, the default of its
 // code, takes the max, `-m 1` the min): each plane triangle gets the label of its region (point
 // location at its centroid: the curves are mesh edges of the TetGen mesh, so no triangle
@@ -126,7 +113,7 @@ int tg_l1(const std::vector<int>& a, const std::vector<int>& b) {
 // The liver TetGen mesh (defaults; TetGen falls back without the crossing points) relabelled
 // by the published rule, with the published counts sorted; false when the data is absent.
 bool tg_liver(sections_test::ShippedMeshing& s, std::vector<int>& theirs) {
-  theirs = tg_published_counts();
+  theirs = sections_test::published_liver_counts();
   if (theirs.empty()) {
     WARN("skipped: Cell2NTopo_vec.txt not found under ../shared");
     return false;

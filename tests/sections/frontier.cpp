@@ -17,21 +17,7 @@
 
 namespace {
 
-struct FrontierCase {
-  loft::SectionInput<double> in;
-  loft::PlaneArrangement<double> arr;
-  loft::SectionMeshing<double> meshing;
-};
-
-FrontierCase frontier_case(const loft::CurveNetwork<double>& net, int resolution) {
-  FrontierCase c;
-  c.in = loft::validate_sections_input(net);
-  c.arr.compute(c.in);
-  loft::NativeMesherParams<double> p;
-  p.resolution = resolution;
-  c.meshing = loft::mesh_and_check(c.arr, c.in, loft::NativeMesher<double>(p), 2);
-  return c;
-}
+using candidates_test::meshed;
 
 // The invariants of a frontier network; with `match_arcs`, per face the segments have the
 // arcs' label pairs (as multisets) and as many are closed.
@@ -122,7 +108,7 @@ TEST_CASE("frontier_network: synthetic inputs match the arcs", "[sections][front
     loft::CurveNetwork<double> net;
     net.planes.push_back(sections_test::square_z(0.2, 0.8, 0.2, 0.8, 0.5));
     net.planes.push_back(sections_test::square_x(0.5, 0.2, 0.8, 0.2, 0.8));
-    const auto c = frontier_case(net, 12);
+    const auto c = meshed(net, 12);
     REQUIRE(c.meshing.ok());
     const auto fn = loft::frontier_network(c.arr, c.meshing.mesh);
     check_frontier(c.arr, c.meshing.mesh, fn, true);
@@ -136,7 +122,7 @@ TEST_CASE("frontier_network: synthetic inputs match the arcs", "[sections][front
     loft::CurveNetwork<double> net;
     net.planes.push_back(candidates_test::disk_z(0.5, 0.5, 0.3, 0.5));
     net.planes.push_back(candidates_test::disk_z(0.5, 0.5, 0.3, 0.6));
-    const auto c = frontier_case(net, 12);
+    const auto c = meshed(net, 12);
     REQUIRE(c.meshing.ok());
     const auto fn = loft::frontier_network(c.arr, c.meshing.mesh);
     check_frontier(c.arr, c.meshing.mesh, fn, true);
@@ -144,18 +130,9 @@ TEST_CASE("frontier_network: synthetic inputs match the arcs", "[sections][front
     CHECK(fn.points.empty());
   }
   SECTION("three labels with junctions and a closed loop") {
-    loft::CurvePlane<double> p;
-    p.normal = Eigen::Vector3d::UnitZ();
-    p.vertices.resize(6, 3);
-    p.vertices << 0, 0, 0, 1, 0, 0, 2, 0, 0, 2, 1, 0, 1, 1, 0, 0, 1, 0;
-    p.edges.resize(7, 2);
-    p.edges << 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 0, 1, 4;
-    p.labels.resize(7, 2);
-    p.labels << 1, 0, 2, 0, 2, 0, 2, 0, 1, 0, 1, 0, 1, 2;
-    sections_test::append_polygon(p, sections_test::square_z(3, 4, 0, 1, 0, 1));
     loft::CurveNetwork<double> net;
-    net.planes.push_back(p);
-    const auto c = frontier_case(net, 24);
+    net.planes.push_back(sections_test::split_rectangle_and_square());
+    const auto c = meshed(net, 24);
     REQUIRE(c.meshing.ok());
     const auto fn = loft::frontier_network(c.arr, c.meshing.mesh);
     check_frontier(c.arr, c.meshing.mesh, fn, true);
@@ -166,7 +143,7 @@ TEST_CASE("frontier_network: synthetic inputs match the arcs", "[sections][front
   SECTION("nested disks (figure 2.2) and a torus") {
     for (const auto& net :
          {candidates_test::nested_disks(), candidates_test::torus_sections({0.44, 0.56})}) {
-      const auto c = frontier_case(net, 16);
+      const auto c = meshed(net, 16);
       REQUIRE(c.meshing.ok());
       const auto fn = loft::frontier_network(c.arr, c.meshing.mesh);
       check_frontier(c.arr, c.meshing.mesh, fn, true);
@@ -181,15 +158,10 @@ void check_shipped_frontier(const std::string& name) {
     WARN("skipped: " << name << ".contour not found under ../shared");
     return;
   }
-  const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
-  loft::PlaneArrangement<double> arr;
-  arr.compute(in);
-  loft::NativeMesherParams<double> p;
-  p.resolution = 32;
-  const auto r = loft::mesh_and_check(arr, in, loft::NativeMesher<double>(p), 2);
-  REQUIRE(r.ok());
-  const auto fn = loft::frontier_network(arr, r.mesh);
-  check_frontier(arr, r.mesh, fn, true);
+  const auto c = meshed(loft::read_contour<double>(file), 32);
+  REQUIRE(c.meshing.ok());
+  const auto fn = loft::frontier_network(c.arr, c.meshing.mesh);
+  check_frontier(c.arr, c.meshing.mesh, fn, true);
 }
 }  // namespace
 

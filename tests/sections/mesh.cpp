@@ -22,15 +22,22 @@ using Arr = loft::PlaneArrangement<double>;
 using sections_test::check_mesh;
 using sections_test::tet_volume;
 
+namespace {
+// The native mesher at `resolution` (its other parameters the defaults).
+loft::NativeMesher<double> native_mesher(int resolution) {
+  loft::NativeMesherParams<double> p;
+  p.resolution = resolution;
+  return loft::NativeMesher<double>(p);
+}
+}  // namespace
+
 TEST_CASE("NativeMesher: planes on lattice planes need no cut", "[sections][mesh]") {
   Arr a;
   a.compute(
       {sections_test::bare_plane(V3::UnitX(), 0.5), sections_test::bare_plane(V3::UnitY(), 0.5),
        sections_test::bare_plane(V3::UnitZ(), 0.5)},
       V3::Zero(), V3::Ones());
-  loft::NativeMesherParams<double> p;
-  p.resolution = 4;
-  const auto m = loft::NativeMesher<double>(p)(a);
+  const auto m = native_mesher(4)(a);
   CHECK(m.num_vertices() == 125);
   CHECK(m.num_tets() == 6 * 64);
   CHECK(m.plane_triangles.rows() == 3 * 32);
@@ -48,27 +55,20 @@ TEST_CASE("NativeMesher: oblique planes are cut conformingly", "[sections][mesh]
                sections_test::bare_plane(V3(1, 1, 1), 1.5),
                sections_test::bare_plane(V3(1, -1, 0), 0)},  // through the lattice diagonal x = y
               V3::Zero(), V3(1, 0.8, 1.2));
-    loft::NativeMesherParams<double> p;
-    p.resolution = res;
-    const auto m = loft::NativeMesher<double>(p)(a);
+    const auto m = native_mesher(res)(a);
     check_mesh(a, m);
     // deterministic
-    const auto again = loft::NativeMesher<double>(p)(a);
+    const auto again = native_mesher(res)(a);
     CHECK(again.T == m.T);
     CHECK(again.V == m.V);
   }
 }
 
 TEST_CASE("label_section_mesh and section_plane_check: two squares", "[sections][mesh]") {
-  loft::CurveNetwork<double> net;
-  net.planes.push_back(sections_test::square_z(0, 1, 0, 1, 0));
-  net.planes.push_back(sections_test::square_x(0.5, 0, 1, -0.5, 0.5));
-  const auto in = loft::validate_sections_input(net);
+  const auto in = loft::validate_sections_input(sections_test::two_squares());
   Arr a;
   a.compute(in);
-  loft::NativeMesherParams<double> p;
-  p.resolution = 10;
-  auto m = loft::NativeMesher<double>(p)(a);
+  auto m = native_mesher(10)(a);
   check_mesh(a, m);
   loft::label_section_mesh(m, in);
   CHECK(m.label_conflicts == 0);
@@ -108,9 +108,7 @@ TEST_CASE("section_plane_check: a region thinner than the lattice fails, named",
   const auto in = loft::validate_sections_input(net);
   Arr a;
   a.compute(in);
-  loft::NativeMesherParams<double> p;
-  p.resolution = 8;
-  auto m = loft::NativeMesher<double>(p)(a);
+  auto m = native_mesher(8)(a);
   loft::label_section_mesh(m, in);
   const auto chk = loft::section_plane_check(m, in);
   REQUIRE(chk.size() == 2);
@@ -124,15 +122,10 @@ TEST_CASE("section_plane_check: a region thinner than the lattice fails, named",
 
 TEST_CASE("NativeMesher: refinement near the curves stays conforming and is local",
           "[sections][mesh]") {
-  loft::CurveNetwork<double> net;
-  net.planes.push_back(sections_test::square_z(0, 1, 0, 1, 0));
-  net.planes.push_back(sections_test::square_x(0.5, 0, 1, -0.5, 0.5));
-  const auto in = loft::validate_sections_input(net);
+  const auto in = loft::validate_sections_input(sections_test::two_squares());
   Arr a;
   a.compute(in);
-  loft::NativeMesherParams<double> p;
-  p.resolution = 4;
-  const loft::NativeMesher<double> mesher(p);
+  const auto mesher = native_mesher(4);
   const auto coarse = mesher(a);
   const auto fine = mesher.mesh(a, {0, 1}, 16);
   const auto only0 = mesher.mesh(a, {0}, 16);
@@ -179,9 +172,7 @@ TEST_CASE("mesh_and_check: local refinement where the per-plane check fails", "[
   const auto in = loft::validate_sections_input(net);
   Arr a;
   a.compute(in);
-  loft::NativeMesherParams<double> p;
-  p.resolution = 8;
-  const loft::NativeMesher<double> mesher(p);
+  const auto mesher = native_mesher(8);
   const auto none = loft::mesh_and_check(a, in, mesher, 0);
   CHECK(!none.ok());
   CHECK(none.rounds == 0);
@@ -225,9 +216,7 @@ TEST_CASE("NativeMesher: shipped mug conforms", "[sections][mesh][data]") {
   const auto in = loft::validate_sections_input(loft::read_contour<double>(file));
   Arr a;
   a.compute(in);
-  loft::NativeMesherParams<double> p;
-  p.resolution = 12;
-  auto m = loft::NativeMesher<double>(p)(a);
+  auto m = native_mesher(12)(a);
   check_mesh(a, m);
   loft::label_section_mesh(m, in);
   // the same labels on several threads

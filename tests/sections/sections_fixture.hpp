@@ -65,6 +65,31 @@ inline loft::CurvePlane<double> square_y(double y0, double z0, double z1, double
                        {{x0, y0, z0}, {x0, y0, z1}, {x1, y0, z1}, {x1, y0, z0}}, inside);
 }
 
+// The formats note's example: the unit square on z = 0 and the square y in [y0, y0 + 1],
+// z in [-0.5, 0.5] on x = 0.5; they meet on the line x = 0.5, z = 0.
+inline loft::CurveNetwork<double> two_squares(double y0 = 0) {
+  loft::CurveNetwork<double> net;
+  net.planes.push_back(square_z(0, 1, 0, 1, 0));
+  net.planes.push_back(square_x(0.5, y0, y0 + 1, -0.5, 0.5));
+  return net;
+}
+
+// The plane z = 0 with the rectangle [0, 2] x [0, 1] split at x = 1 into labels 1 | 2 (two
+// junctions where the split meets the rectangle) and a label-1 square [3, 4] x [0, 1] far away
+// (a closed loop).
+inline loft::CurvePlane<double> split_rectangle_and_square() {
+  loft::CurvePlane<double> p;
+  p.normal = Eigen::Vector3d::UnitZ();
+  p.vertices.resize(6, 3);
+  p.vertices << 0, 0, 0, 1, 0, 0, 2, 0, 0, 2, 1, 0, 1, 1, 0, 0, 1, 0;
+  p.edges.resize(7, 2);
+  p.edges << 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 0, 1, 4;
+  p.labels.resize(7, 2);
+  p.labels << 1, 0, 2, 0, 2, 0, 2, 0, 1, 0, 1, 0, 1, 2;
+  append_polygon(p, square_z(3, 4, 0, 1, 0, 1));
+  return p;
+}
+
 // A plane {n . x = offset} without curves, normalised.
 inline loft::CurvePlane<double> bare_plane(const Eigen::Vector3d& n, double offset) {
   loft::CurvePlane<double> p;
@@ -88,6 +113,19 @@ inline std::string eg2018_contour(const std::string& name) {
                            "/" + name + ".contour";
   std::ifstream probe(file);
   return probe ? file : std::string();
+}
+
+// Multitopo's candidate counts per cell for liver (its first number is the cell count), or empty
+// when the file is absent (Viewer/TestData/liver/suf/Cell2NTopo_vec.txt).
+inline std::vector<int> published_liver_counts() {
+  std::ifstream f(std::string(LOFT_SHARED_DIR) +
+                  "/data/anchor-xsec/Viewer/TestData/liver/suf/Cell2NTopo_vec.txt");
+  std::vector<int> v;
+  int n = 0, x = 0;
+  if (!(f >> n)) return v;
+  while (f >> x) v.push_back(x);
+  if (int(v.size()) != n) v.clear();
+  return v;
 }
 
 }  // namespace sections_test

@@ -859,15 +859,10 @@ TEST_CASE("selection: inconsistent input, pins and constraints are rejected by n
 TEST_CASE("selection: the cut torus of part 2 constrained to genus 1 and to genus 0",
           "[sections][selection]") {
   // the whole pipeline on a torus cut by three planes (as the part-2 gluing test)
-  const auto in = loft::validate_sections_input(candidates_test::torus_sections({0.42, 0.5, 0.58}));
-  loft::PlaneArrangement<double> arr;
-  arr.compute(in);
-  loft::NativeMesherParams<double> mp;
-  mp.resolution = 20;
-  const auto meshing = loft::mesh_and_check(arr, in, loft::NativeMesher<double>(mp), 2);
-  REQUIRE(meshing.ok());
-  const auto net = loft::frontier_network(arr, meshing.mesh);
-  const auto fields = loft::cell_fields(arr, meshing.mesh, net);
+  const auto torus =
+      candidates_test::cell_case(candidates_test::torus_sections({0.42, 0.5, 0.58}), 20);
+  const auto& net = torus.net;
+  const auto& fields = torus.fields;
   const auto cells = loft::enumerate_cells(fields, net, loft::CandidateParams{});
   loft::CandidateSelection sel(net, cells);
   const auto g1 = sel.solve(constrain("1=1"));
@@ -902,10 +897,10 @@ TEST_CASE("selection: the cut torus of part 2 constrained to genus 1 and to genu
   CHECK(g0.score == Approx(best0).epsilon(1e-12));
 }
 
-TEST_CASE("selection: a pinch point (two wedge cycles) joins the surfaces that touch there",
-          "[sections][selection]") {
-  // two cells sharing four segments between labels 0 and 1: loops [s0 p->q, s1 q->p] and
-  // [s2 p->r, s3 r->p] on both sides; the two loops touch at p only (not a manifold there)
+namespace {
+// The frontier of the pinch-point cases, no cells yet: the points p, q, r and the segments
+// s0 p->q, s1 q->p, s2 p->r, s3 r->p between labels 0 and 1.
+Instance pinch_instance() {
   Instance in;
   in.net.points.resize(3);  // p, q, r
   const int ends[4][2] = {{0, 1}, {1, 0}, {0, 2}, {2, 0}};
@@ -916,6 +911,15 @@ TEST_CASE("selection: a pinch point (two wedge cycles) joins the surfaces that t
     s.end = e[1];
     in.net.segments.push_back(s);
   }
+  return in;
+}
+}  // namespace
+
+TEST_CASE("selection: a pinch point (two wedge cycles) joins the surfaces that touch there",
+          "[sections][selection]") {
+  // two cells sharing four segments between labels 0 and 1: loops [s0 p->q, s1 q->p] and
+  // [s2 p->r, s3 r->p] on both sides; the two loops touch at p only (not a manifold there)
+  Instance in = pinch_instance();
   for (int c = 0; c < 2; ++c) {
     loft::CellCandidates cc;
     cc.cell = c;
@@ -951,16 +955,7 @@ TEST_CASE("selection: a pinch point that stays on the front after its first cycl
   // cells 0, 1 share [s0 p->q, s1 q->p]; cells 2, 3 share [s2 p->r, s3 r->p]: two spheres that
   // touch at p only. Once cells 0 and 1 are in the known volume, p is a front anchor of its own
   // (one wedge cycle complete, the other missing) that must join the second sphere.
-  Instance in;
-  in.net.points.resize(3);
-  const int ends[4][2] = {{0, 1}, {1, 0}, {0, 2}, {2, 0}};
-  for (const auto& e : ends) {
-    loft::FrontierSegment s;
-    s.labels = {{0, 1}};
-    s.start = e[0];
-    s.end = e[1];
-    in.net.segments.push_back(s);
-  }
+  Instance in = pinch_instance();
   for (int c = 0; c < 4; ++c) {
     loft::CellCandidates cc;
     cc.cell = c;
