@@ -1,5 +1,8 @@
 // tool_test_support.hpp: what the tests of the command-line tools share (not installed).
 //
+// - `check`: counts (`failures`) and prints a failed check; a tool test exits 1 after any.
+// - `read_all`, `lines`: a file's contents, a text's line count.
+// - `run`: runs a tool with stdout discarded and returns its exit code and stderr.
 // - `run_capture`: runs a tool with stdout and stderr redirected to files (not a terminal) and
 //   returns its exit code and both outputs.
 // - `run_on_tty`: runs a tool with its stderr on a pseudo-terminal, to test that progress is
@@ -13,11 +16,56 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 namespace loft_tool_test {
+
+/// The number of failed checks so far.
+inline int failures = 0;
+
+/// A check of a tool test: when `ok` is false, counts a failure and prints `what`.
+inline void check(bool ok, const std::string& what) {
+  if (!ok) {
+    ++failures;
+    std::cerr << "FAILED: " << what << "\n";
+  }
+}
+
+/// The contents of `file` ("" when it cannot be read).
+inline std::string read_all(const std::string& file) {
+  std::ifstream f(file, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// The number of lines of `s` (its newlines).
+inline int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+/// The result of `run`.
+struct Run {
+  int code = -1;    ///< the exit code (-1: killed by a signal)
+  std::string err;  ///< what the tool wrote to stderr
+};
+
+/// Runs `"tool" args` through the shell (`args` quoted by the caller) with stdout discarded and
+/// stderr redirected to a file in `dir`, and returns the exit code and stderr.
+inline Run run(const std::string& tool, const std::string& dir, const std::string& args) {
+  const std::string err = dir + "/stderr.txt";
+  const std::string cmd = "\"" + tool + "\" " + args + " > /dev/null 2> \"" + err + "\"";
+  const int st = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.err = read_all(err);
+  return r;
+}
 
 /// The result of `run_capture`.
 struct Captured {
@@ -33,16 +81,10 @@ inline Captured run_capture(const std::string& tool, const std::string& dir,
   const std::string out = dir + "/capture_stdout.txt", err = dir + "/capture_stderr.txt";
   const std::string cmd = "\"" + tool + "\" " + args + " > \"" + out + "\" 2> \"" + err + "\"";
   const int st = std::system(cmd.c_str());
-  auto read = [](const std::string& file) {
-    std::ifstream f(file, std::ios::binary);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  };
   Captured r;
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.out = read(out);
-  r.err = read(err);
+  r.out = read_all(out);
+  r.err = read_all(err);
   return r;
 }
 
