@@ -15,6 +15,7 @@
 #include "loft/topology/enumerate_topologies.hpp"
 #include "loft/topology/label_topology.hpp"
 #include "loft/topology/link.hpp"
+#include "untracked_topology.hpp"
 
 namespace {
 using Key = std::tuple<int, int, int, int>;  // genus, boundary loops, holes, euler
@@ -68,7 +69,11 @@ void check_random_flips(const loft::SimplicialComplex& cx, Eigen::VectorXi L, in
     bool ok[2];
     for (int side = 0; side < 2; ++side) {
       const int i = side == 0 ? a : b;
-      ok[side] = inc.update(L.data(), v, a, b, i, topo.labels[static_cast<std::size_t>(i)], budget);
+      auto& comps_i = topo.labels[static_cast<std::size_t>(i)];
+      // K = 3: the untracked oracle; K = 2: the library's region update.
+      ok[side] = cx.simplex_dimension() == 3
+                     ? oracle::untracked_update(inc, L.data(), v, a, b, i, comps_i, budget)
+                     : inc.update(L.data(), v, a, b, i, comps_i, budget);
       REQUIRE(L(v) == a);  // restored
       // With an unbounded budget, a full flood of the components at v always succeeds.
       std::vector<loft::TopologyComponent> comps;
@@ -144,6 +149,9 @@ std::vector<std::pair<int, int>> fresh_node_comps(const loft::SimplicialComplex&
 void check_tracked_flips(const loft::SimplicialComplex& cx, Eigen::VectorXi L, int n, int flips,
                          std::mt19937& rng, loft::detail::IncrementalStats& stats) {
   loft::detail::IncrementalTopology inc(cx);
+  loft::detail::IncrementalTopology inc_oracle(cx);  // the untracked oracle's own state
+  loft::LabelTopology oracle_topo = loft::label_topology(cx, L, n);
+  int oracle_agreed = 0;
   loft::detail::SingleLabelScratch sc;
   sc.init(cx);
   auto rebuild = [&](int i) {
@@ -168,19 +176,37 @@ void check_tracked_flips(const loft::SimplicialComplex& cx, Eigen::VectorXi L, i
     const int a = L(v);
     if (a == b) continue;
     const int budget = rng() % 5 == 0 ? 8 : 1 << 30;
-    bool critical[2], ok[2] = {true, true};
+    bool critical[2], ok[2] = {true, true}, oracle_ok[2] = {false, false};
     for (int side = 0; side < 2; ++side) {
       const int i = side == 0 ? a : b;
       critical[side] = loft::is_topological_event(cx, v, L, i);
-      if (critical[side]) ok[side] = inc.track_update(L.data(), v, a, b, i, budget);
+      if (critical[side]) {
+        ok[side] = inc.track_update(L.data(), v, a, b, i, budget);
+        oracle_ok[side] =
+            oracle::untracked_update(inc_oracle, L.data(), v, a, b, i,
+                                     oracle_topo.labels[static_cast<std::size_t>(i)], budget);
+      }
       REQUIRE(L(v) == a);
     }
     L(v) = b;
+    const auto fresh = loft::label_topology(cx, L, n);
+    for (int side = 0; side < 2; ++side) {
+      const int i = side == 0 ? a : b;
+      auto& oi = oracle_topo.labels[static_cast<std::size_t>(i)];
+      if (critical[side] && !oracle_ok[side]) oi = fresh.labels[static_cast<std::size_t>(i)];
+      // Both updates succeeded: the tracked components equal the oracle's.
+      if (critical[side] && oracle_ok[side] && ok[side]) {
+        std::vector<loft::TopologyComponent> mine;
+        inc.tracked.labels[static_cast<std::size_t>(i)].sorted(mine);
+        REQUIRE(keys(mine) == keys(oi));
+        ++oracle_agreed;
+      }
+    }
     for (int side = 0; side < 2; ++side)
       if (!critical[side] && ok[side]) ok[side] = inc.track_assign(L.data(), v, side == 0 ? a : b);
     for (int side = 0; side < 2; ++side)
       if (!ok[side]) rebuild(side == 0 ? a : b);
-    const auto fresh = loft::label_topology(cx, L, n);
+    REQUIRE(oracle_topo == fresh);
     for (int i = 0; i < n; ++i) {
       std::vector<loft::TopologyComponent> mine;
       inc.tracked.labels[static_cast<std::size_t>(i)].sorted(mine);
@@ -199,6 +225,7 @@ void check_tracked_flips(const loft::SimplicialComplex& cx, Eigen::VectorXi L, i
     }
   }
   CHECK(checked_ids > 0);
+  CHECK(oracle_agreed > 0);
   stats.local += inc.stats.local;
   stats.flooded += inc.stats.flooded;
   stats.overflow += inc.stats.overflow;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "loft/core/detail/union_find.hpp"
+#include "loft/core/error.hpp"
 #include "loft/core/simplicial_complex.hpp"
 #include "loft/topology/detail/single_label_topology.hpp"
 #include "loft/topology/label_topology.hpp"
@@ -61,113 +62,27 @@ struct IncrementalStats {
 ///
 /// When vertex v flips from label a to label b, only the surface (K = 3) or region (K = 2)
 /// components of a and b that meet the star of v can change; every other component keeps its
-/// cells. `update` replaces them, for a label `i` whose side of the flip is critical:
+/// cells. For a label `i` whose side of the flip is critical:
 ///
-/// - **local** (K = 3, v interior): if the marching-tetrahedra pieces of label i inside the star
-///   of v form one connected piece both before and after the flip, the component C through the
-///   star neither splits nor merges (every part of C outside the star reaches the star through a
-///   link face, whose surface segment and tetrahedron polygon exist on both sides), and its
-///   boundary curves lie on boundary faces, none of which contains the interior vertex v. So
-///   only \f$\chi(C)\f$ changes, by \f$\Delta(\#V - \#E + \#F)\f$ of the cells on the edges,
-///   faces and tetrahedra that contain v. C is identified when all components of label i have
-///   the same (χ, boundary loops) — always when the label has one component.
-/// - **flood**: otherwise the components meeting the star (those through an edge at v that
-///   separates label i: every piece of i in the star has one) are flooded before and after the
-///   flip and swapped; a flood that exceeds `budget` surface vertices gives up and returns false
-///   (the caller re-analyses the label from scratch).
+/// - **K = 2** (`update`): the region components of i through the star of v are flooded before
+///   and after the flip and swapped in the label's sorted list (matched by their invariants); a
+///   flood that exceeds `budget` vertices gives up and returns false (the caller re-analyses the
+///   label from scratch).
+/// - **K = 3, tracked** (`track_rebuild`, `track_update`, `track_assign`): every surface vertex
+///   of every label carries the identity of its component, so the components meeting the star
+///   before the flip are known by name. After the flip the components through the star are
+///   flooded side by side (`flood_open`) until at most one still grows; the finished ones are
+///   new, and the one left open U' is the union U of the old ones minus the finished plus the
+///   change in the star (`open_component`): its cells outside the finished components change
+///   only on the edges, faces and tetrahedra that contain v (`star_cells`), and its boundary
+///   curves only through v (`loops_delta`). So \f$\chi(U') = \chi(U) - \sum\chi(\text{finished})
+///   + \Delta(\#V - \#E + \#F)\f$ of the star, and likewise for the curves.
+///
+/// The floods count their cells with the rules of `single_label_topology.hpp` (the one count of
+/// the per-label topology) and finish them the same way.
 class IncrementalTopology {
  public:
   IncrementalStats stats;  ///< what the updates did
-
-  /// Allocates the stamps for `cx`.
-  explicit IncrementalTopology(const SimplicialComplex& cx)
-      : m_cx(&cx),
-        m_edge_stamp(static_cast<std::size_t>(cx.num_edges()), 0),
-        m_edge_local(static_cast<std::size_t>(cx.num_edges()), -1),
-        m_tet_stamp(static_cast<std::size_t>(cx.num_simplices()), 0),
-        m_face_stamp(static_cast<std::size_t>(cx.simplex_dimension() == 3 ? cx.num_faces() : 0), 0),
-        m_vertex_stamp(static_cast<std::size_t>(cx.num_vertices()), 0),
-        m_nb(cx) {
-    if (cx.simplex_dimension() == 3) build_boundary_faces();
-  }
-
-  /// Updates `comps` (the sorted components of label `i` for the labelling `L` with `L[v] ==
-  /// old_label`) to the labelling with `L[v] == new_label`. `L` is restored on return (it is
-  /// modified temporarily). \return false if the update could not be decided within `budget`
-  /// (or the open component could not be identified); `comps` is then unchanged but stale.
-  bool update(int* L, int v, int old_label, int new_label, int i,
-              std::vector<TopologyComponent>& comps, int budget) {
-    return update_open(L, v, old_label, new_label, i, comps, budget);
-  }
-
- private:
-  bool update_open(int* L, int v, int old_label, int new_label, int i,
-                   std::vector<TopologyComponent>& comps, int budget) {
-    std::vector<TopologyComponent>& gone = m_gone;
-    std::vector<TopologyComponent>& born = m_born;
-    L[v] = old_label;
-    bool open_before = false, open_after = false;
-    const bool ok_before = flood_open(L, v, i, budget, gone, open_before);
-    L[v] = new_label;
-    const bool ok_after = ok_before && flood_open(L, v, i, budget, born, open_after);
-    LocalStar after, before;
-    if (ok_after && (open_before || open_after)) local_star(L, v, i, after);
-    L[v] = old_label;
-    if (ok_after && (open_before || open_after)) local_star(L, v, i, before);
-    if (!ok_after) {
-      ++stats.over_budget;
-      return fail();
-    }
-    // Remove the finished components of the old state (matched by signature; the stored counts
-    // may be stale, the invariants are not).
-    m_rest = comps;
-    for (const auto& g : gone) {
-      auto it = std::find_if(m_rest.begin(), m_rest.end(), [&](const TopologyComponent& c) {
-        return c.genus == g.genus && c.boundary_loops == g.boundary_loops && c.holes == g.holes &&
-               c.euler == g.euler;
-      });
-      if (it == m_rest.end()) return fail();  // cannot happen when comps matched L
-      m_rest.erase(it);
-    }
-    if (open_before || open_after) {
-      // One large component U (before) / U' (after) was not flooded to its end. Its cells
-      // outside the finished components change only inside the star of v, so
-      // chi(U') = chi(U) + sum chi(finished before) - sum chi(finished after) + local delta,
-      // and likewise for the cell counts and the boundary curves (those through v traced).
-      int dloops = 0;
-      if (!loops_delta(L, v, old_label, new_label, i, dloops)) {
-        ++stats.at_boundary;
-        return fail();
-      }
-      TopologyComponent u;
-      if (open_before) {
-        bool same = !m_rest.empty();
-        for (const auto& c : m_rest)
-          same = same && c.euler == m_rest[0].euler && c.boundary_loops == m_rest[0].boundary_loops;
-        if (!same) {  // U is not identified by its invariants
-          ++stats.ambiguous;
-          return fail();
-        }
-        u = m_rest[0];
-        m_rest.erase(m_rest.begin());
-      }
-      if (!accumulate_open(u, before, after, dloops, open_after)) return fail();
-      if (open_after) m_rest.push_back(u);
-      ++stats.local;
-    } else {
-      ++stats.flooded;
-    }
-    m_rest.insert(m_rest.end(), born.begin(), born.end());
-    std::sort(m_rest.begin(), m_rest.end());
-    comps.swap(m_rest);
-    return true;
-  }
-
- public:
-  // ---------------------------------------------------------------------------------------
-  // Tracked mode (K = 3): every surface vertex of every label carries the identity of its
-  // component, so the one large component an update leaves open is known by name, whatever the
-  // other components of the label look like.
 
   /// Per label, the components by identity (slots; `alive[id]` marks the used ones).
   struct TrackedLabel {
@@ -234,11 +149,56 @@ class IncrementalTopology {
     std::vector<int> node_comp;        ///< per surface vertex: its component's id in its label
   };
 
-  /// The tracked state; `track_build` fills it.
+  /// The tracked state (K = 3); `track_rebuild` fills it.
   TrackedState tracked;
 
-  /// Surface vertex of label `i` on edge `e` (one endpoint of `e` carries `i`, the other not).
-  int node(const int* L, int e, int i) const { return 2 * e + (L[m_cx->edge(e)[0]] == i ? 0 : 1); }
+  /// Cells of a label's marching-tetrahedra surface that contain a vertex v (K = 3).
+  struct StarCells {
+    int nodes = 0;     ///< surface vertices on the edges at v
+    int segments = 0;  ///< segments on the faces at v
+    int pieces = 0;    ///< polygons in the tetrahedra at v
+  };
+
+  /// Allocates the stamps for `cx`.
+  explicit IncrementalTopology(const SimplicialComplex& cx)
+      : m_cx(&cx),
+        m_edge_stamp(static_cast<std::size_t>(cx.num_edges()), 0),
+        m_edge_local(static_cast<std::size_t>(cx.num_edges()), -1),
+        m_tet_stamp(static_cast<std::size_t>(cx.num_simplices()), 0),
+        m_face_stamp(static_cast<std::size_t>(cx.simplex_dimension() == 3 ? cx.num_faces() : 0), 0),
+        m_vertex_stamp(static_cast<std::size_t>(cx.num_vertices()), 0),
+        m_nb(cx) {
+    if (cx.simplex_dimension() == 3) build_boundary_faces();
+  }
+
+  /// K = 2: updates `comps` (the sorted region components of label `i` for the labelling `L`
+  /// with `L[v] == old_label`) to the labelling with `L[v] == new_label`. `L` is restored on
+  /// return (it is modified temporarily). \return false if a flood exceeded `budget` vertices;
+  /// `comps` is then unchanged but stale. \throws loft::LogicError for K = 3 (tracked mode).
+  bool update(int* L, int v, int old_label, int new_label, int i,
+              std::vector<TopologyComponent>& comps, int budget) {
+    if (m_cx->simplex_dimension() != 2)
+      throw LogicError("IncrementalTopology::update", "K = 3 uses the tracked updates");
+    L[v] = old_label;
+    const bool ok_before = flood2(L, v, i, budget, m_gone);
+    L[v] = new_label;
+    const bool ok_after = ok_before && flood2(L, v, i, budget, m_born);
+    L[v] = old_label;
+    if (!ok_after) {
+      ++stats.over_budget;
+      return fail();
+    }
+    if (!remove_matching(comps, m_gone, m_rest))
+      return fail();  // cannot happen when comps matched L
+    ++stats.flooded;
+    m_rest.insert(m_rest.end(), m_born.begin(), m_born.end());
+    std::sort(m_rest.begin(), m_rest.end());
+    comps.swap(m_rest);
+    return true;
+  }
+
+  /// Surface vertex of label `i` on edge `e` (`surface_node`).
+  int node(const int* L, int e, int i) const { return surface_node(*m_cx, L, e, i); }
 
   /// Rebuilds the tracked components of label `i` of the labelling `L` from scratch;
   /// `border` lists the vertices of label `i` with a neighbour of another label.
@@ -290,19 +250,17 @@ class IncrementalTopology {
     bool open_after = false;
     L[v] = new_label;
     // A lone growing group needs no identification here (the old components are named), so
-    // the flood stops as soon as at most one group grows.
-    m_min_open = 0;
-    const bool ok = flood_open(L, v, i, budget, m_born, open_after);
-    m_min_open = 64;
+    // the flood stops as soon as at most one group grows (min_open 0).
+    const bool ok = flood_open(L, v, i, budget, 0, m_born, open_after);
     m_anodes.clear();
     m_acomp.clear();
-    LocalStar after, before;
+    StarCells after, before;
     if (ok) {
       for (std::size_t x = 0; x < m_nodes.size(); ++x) {
         m_anodes.push_back(node(L, m_nodes[x], i));
         m_acomp.push_back(m_local_comp[x]);
       }
-      if (open_after) local_star(L, v, i, after);
+      if (open_after) star_cells(L, v, i, after);
     }
     L[v] = old_label;
     if (!ok) {
@@ -311,22 +269,16 @@ class IncrementalTopology {
     }
     int u_id = -1;
     if (open_after) {
-      local_star(L, v, i, before);
+      star_cells(L, v, i, before);
       int dloops = 0;
       if (!loops_delta(L, v, old_label, new_label, i, dloops)) {
         ++stats.at_boundary;
         return fail();
       }
+      m_gone.clear();  // U: the old components through the star, by name
+      for (int id : m_gone_id) m_gone.push_back(T.slots[static_cast<std::size_t>(id)]);
       TopologyComponent u;
-      for (int id : m_gone_id) {
-        const TopologyComponent& g = T.slots[static_cast<std::size_t>(id)];
-        u.vertices += g.vertices;
-        u.edges += g.edges;
-        u.faces += g.faces;
-        u.boundary_loops += g.boundary_loops;
-      }
-      m_gone.clear();  // the old components are already in u
-      if (!accumulate_open(u, before, after, dloops, true)) return fail();
+      if (!open_component(u, m_gone, m_born, before, after, dloops, true)) return fail();
       ++stats.local;
       if (m_gone_id.empty()) {
         u_id = T.add(u);
@@ -394,40 +346,35 @@ class IncrementalTopology {
   bool flood(const int* L, int v, int i, int budget, std::vector<TopologyComponent>& out) {
     bool open = false;
     out.clear();
-    return m_cx->simplex_dimension() == 3 ? flood3(L, v, i, budget, out, open, false)
+    return m_cx->simplex_dimension() == 3 ? flood3(L, v, i, budget, -1, out, open)
                                           : flood2(L, v, i, budget, out);
   }
 
   /// As `flood`, but for K = 3 the components are flooded side by side and the flood stops when
-  /// at most one of them is still growing: `open` then says that one component (large, all the
-  /// unfinished pieces joined) was left out of `out`. \return false if two or more were still
-  /// growing after `budget` surface vertices.
-  bool flood_open(const int* L, int v, int i, int budget, std::vector<TopologyComponent>& out,
-                  bool& open) {
+  /// at most one of them is still growing and has at least `min(budget, min_open)` surface
+  /// vertices visited: `open` then says that one component (large, all the unfinished pieces
+  /// joined) was left out of `out`. With `min_open` = 0 the flood stops as soon as at most one
+  /// component grows (the tracked updates, which know the open component by name); a larger
+  /// `min_open` floods a lone small component to its end, so that it is known exactly (for an
+  /// update that must identify the open component by its invariants). \return false if two or
+  /// more were still growing after `budget` surface vertices.
+  /// \throws loft::InvalidInput if `min_open` < 0
+  bool flood_open(const int* L, int v, int i, int budget, int min_open,
+                  std::vector<TopologyComponent>& out, bool& open) {
+    if (min_open < 0)
+      throw InvalidInput("IncrementalTopology::flood_open",
+                         "min_open is " + std::to_string(min_open) + ", must be >= 0");
     out.clear();
     open = false;
-    return m_cx->simplex_dimension() == 3 ? flood3(L, v, i, budget, out, open, true)
+    return m_cx->simplex_dimension() == 3 ? flood3(L, v, i, budget, min_open, out, open)
                                           : flood2(L, v, i, budget, out);
   }
 
- private:
-  struct LocalStar {
-    int nodes = 0, segments = 0, pieces = 0, components = 0;
-  };
-
-  // Cells of label i's marching-tetrahedra surface that contain v (nodes on edges at v,
-  // segments on faces at v, polygons in tets at v) and the connected pieces in the star.
-  void local_star(const int* L, int v, int i, LocalStar& out) {
+  /// K = 3: the cells of label `i`'s marching-tetrahedra surface that contain `v` (surface
+  /// vertices on edges at v, segments on faces at v, polygons in tetrahedra at v).
+  void star_cells(const int* L, int v, int i, StarCells& out) {
     const SimplicialComplex& cx = *m_cx;
     const int st = ++m_stamp;
-    m_parent.reset(0);
-    auto local = [&](int e) {
-      if (m_edge_stamp[static_cast<std::size_t>(e)] != st) {
-        m_edge_stamp[static_cast<std::size_t>(e)] = st;
-        m_edge_local[static_cast<std::size_t>(e)] = m_parent.add();
-      }
-      return m_edge_local[static_cast<std::size_t>(e)];
-    };
     const auto star = cx.star(v);
     for (const int* p = star.first; p != star.second; ++p) {
       const int s = *p;
@@ -440,51 +387,59 @@ class IncrementalTopology {
       }
       if (cnt == 0 || cnt == 4) continue;
       ++out.pieces;
-      int first = -1;
       for (int le = 0; le < 6; ++le) {
         const auto ab = SimplicialComplex::local_edge(3, le);
-        if (in[ab[0]] == in[ab[1]]) continue;
+        if (in[ab[0]] == in[ab[1]] || (ab[0] != lv && ab[1] != lv)) continue;
         const int e = cx.simplex_edge(s, le);
-        const bool at_v = ab[0] == lv || ab[1] == lv;
-        const bool fresh = m_edge_stamp[static_cast<std::size_t>(e)] != st;
-        const int id = local(e);
-        if (fresh && at_v) ++out.nodes;
-        if (first < 0)
-          first = id;
-        else
-          unite(first, id);
+        if (m_edge_stamp[static_cast<std::size_t>(e)] == st) continue;
+        m_edge_stamp[static_cast<std::size_t>(e)] = st;
+        ++out.nodes;
       }
       // Faces at v (the three faces of s other than the one opposite v): one segment each when
-      // mixed; each interior face is seen from its two tetrahedra, count it on the one with the
-      // smaller index among those in the star (the face stamp dedupes).
+      // mixed; an interior face is seen from its two tetrahedra (the face stamp dedupes).
       for (int k = 0; k < 4; ++k) {
         if (k == lv) continue;
         const int f = cx.simplex_face(s, k);
         if (m_face_stamp[static_cast<std::size_t>(f)] == st) continue;
         m_face_stamp[static_cast<std::size_t>(f)] = st;
-        int c = 0;
-        for (int j = 0; j < 4; ++j)
-          if (j != k) c += in[j];
-        if (c == 1 || c == 2) ++out.segments;
+        int e0, e1;
+        if (face_segment(cx, s, k, in, e0, e1)) ++out.segments;
       }
     }
-    int roots = 0;
-    for (std::size_t x = 0; x < m_parent.size(); ++x)
-      if (find(static_cast<int>(x)) == static_cast<int>(x)) ++roots;
-    out.components = roots;
   }
 
-  // The open component after the flip (see the class comment): `u` holds U (zero if none)
-  // and receives U'; `loops_delta` is the change in the number of boundary curves through v.
-  bool accumulate_open(TopologyComponent& u, const LocalStar& before, const LocalStar& after,
-                       int loops_delta, bool open_after) const {
-    for (const auto& g : m_gone) {
+  /// K = 3: the change in the number of boundary curves of label `i` through `v` when `v`
+  /// flips from `old_label` to `new_label` (0 for an interior v), tracing the curves through
+  /// the boundary edges at v. `L[v] == old_label` on entry and on return. \return false if not
+  /// countable (the boundary of the complex is not a 2-manifold).
+  bool loops_delta(int* L, int v, int old_label, int new_label, int i, int& delta) {
+    delta = 0;
+    if (!m_cx->is_boundary_vertex(v)) return true;
+    if (!m_bface_ok) return false;
+    ++stats.at_boundary_traced;
+    const int before = loops_at(L, v, i);
+    L[v] = new_label;
+    const int after = loops_at(L, v, i);
+    L[v] = old_label;
+    delta = after - before;
+    return true;
+  }
+
+  /// K = 3, the open component after a flip (see the class comment): `u` holds U (zero if the
+  /// flip opened a new one) and receives U' = U + `gone` − `born` + (`after` − `before`), the
+  /// boundary curves changed by `loops_delta`; `gone` are the finished components through the
+  /// star before the flip that U does not already contain, `born` those after. \return false
+  /// if `open_after` and U' is not a surface (negative or odd 2g, or negative curves).
+  static bool open_component(TopologyComponent& u, const std::vector<TopologyComponent>& gone,
+                             const std::vector<TopologyComponent>& born, const StarCells& before,
+                             const StarCells& after, int loops_delta, bool open_after) {
+    for (const auto& g : gone) {
       u.vertices += g.vertices;
       u.edges += g.edges;
       u.faces += g.faces;
       u.boundary_loops += g.boundary_loops;
     }
-    for (const auto& g : m_born) {
+    for (const auto& g : born) {
       u.vertices -= g.vertices;
       u.edges -= g.edges;
       u.faces -= g.faces;
@@ -502,6 +457,25 @@ class IncrementalTopology {
     return true;
   }
 
+  /// `rest` = `comps` without one component of the same invariants (genus, boundary loops,
+  /// holes, χ) for each of `gone` (the stored cell counts may be stale, the invariants are
+  /// not). \return false if one of `gone` has no match.
+  static bool remove_matching(const std::vector<TopologyComponent>& comps,
+                              const std::vector<TopologyComponent>& gone,
+                              std::vector<TopologyComponent>& rest) {
+    rest = comps;
+    for (const auto& g : gone) {
+      auto it = std::find_if(rest.begin(), rest.end(), [&](const TopologyComponent& c) {
+        return c.genus == g.genus && c.boundary_loops == g.boundary_loops && c.holes == g.holes &&
+               c.euler == g.euler;
+      });
+      if (it == rest.end()) return false;
+      rest.erase(it);
+    }
+    return true;
+  }
+
+ private:
   // For each boundary edge, the two boundary faces through it, each as the two other edges
   // (the one at the edge's first vertex, then the one at its second); m_bface_ok is false
   // when the boundary of the complex is not a 2-manifold (an edge not on exactly 2 faces).
@@ -571,64 +545,43 @@ class IncrementalTopology {
     return loops;
   }
 
-  // Change in the number of boundary curves of label i through v when v flips (0 for an
-  // interior v). L[v] == old_label on entry and on return. \return false if not countable.
-  bool loops_delta(int* L, int v, int old_label, int new_label, int i, int& delta) {
-    delta = 0;
-    if (!m_cx->is_boundary_vertex(v)) return true;
-    if (!m_bface_ok) return false;
-    ++stats.at_boundary_traced;
-    const int before = loops_at(L, v, i);
-    L[v] = new_label;
-    const int after = loops_at(L, v, i);
-    L[v] = old_label;
-    delta = after - before;
-    return true;
-  }
-
   bool fail() {
     ++stats.overflow;
     return false;
   }
 
-  // Side-by-side flood of the surface components of label i through the star of v. Nodes are
-  // the edges separating i; group g grows from one start node; groups that meet are joined.
-  bool flood3(const int* L, int v, int i, int budget, std::vector<TopologyComponent>& out,
-              bool& open, bool allow_open) {
+  // flood3: the joined group of group g (union-find with path halving over m_gparent).
+  int group_root(int g) {
+    while (m_gparent[static_cast<std::size_t>(g)] != g) {
+      m_gparent[static_cast<std::size_t>(g)] =
+          m_gparent[static_cast<std::size_t>(m_gparent[static_cast<std::size_t>(g)])];
+      g = m_gparent[static_cast<std::size_t>(g)];
+    }
+    return g;
+  }
+
+  // flood3: group g reaches the surface vertex on edge e (a new local node queued for g, or the
+  // groups are joined if another group reached it first).
+  void add_node(int e, int g) {
+    const int st = m_flood_stamp;
+    if (m_edge_stamp[static_cast<std::size_t>(e)] == st) {
+      const int a = group_root(
+                    m_owner[static_cast<std::size_t>(m_edge_local[static_cast<std::size_t>(e)])]),
+                b = group_root(g);
+      if (a != b) m_gparent[static_cast<std::size_t>(a)] = b;
+      return;
+    }
+    m_edge_stamp[static_cast<std::size_t>(e)] = st;
+    m_edge_local[static_cast<std::size_t>(e)] = m_parent.add();
+    m_boundary.push_back(0);
+    m_owner.push_back(g);
+    m_nodes.push_back(e);
+    m_gqueue[static_cast<std::size_t>(g)].push_back(e);
+  }
+
+  // flood3: one group per surface vertex of label i on an edge at v.
+  void seed_groups(const int* L, int v, int i) {
     const SimplicialComplex& cx = *m_cx;
-    const int st = ++m_stamp;
-    m_parent.reset(0);   // boundary union-find over local node ids
-    m_boundary.clear();  // per local node: on a boundary face
-    m_owner.clear();     // per local node: group
-    m_nodes.clear();     // per local node: edge id
-    m_gparent.clear();
-    m_gqueue.clear();
-    m_ghead.clear();
-    m_tet_owner.clear();
-    m_face_owner.clear();
-    auto groot = [&](int g) {
-      while (m_gparent[static_cast<std::size_t>(g)] != g) {
-        m_gparent[static_cast<std::size_t>(g)] =
-            m_gparent[static_cast<std::size_t>(m_gparent[static_cast<std::size_t>(g)])];
-        g = m_gparent[static_cast<std::size_t>(g)];
-      }
-      return g;
-    };
-    auto add_node = [&](int e, int g) {
-      if (m_edge_stamp[static_cast<std::size_t>(e)] == st) {
-        const int a = groot(
-                      m_owner[static_cast<std::size_t>(m_edge_local[static_cast<std::size_t>(e)])]),
-                  b = groot(g);
-        if (a != b) m_gparent[static_cast<std::size_t>(a)] = b;
-        return;
-      }
-      m_edge_stamp[static_cast<std::size_t>(e)] = st;
-      m_edge_local[static_cast<std::size_t>(e)] = m_parent.add();
-      m_boundary.push_back(0);
-      m_owner.push_back(g);
-      m_nodes.push_back(e);
-      m_gqueue[static_cast<std::size_t>(g)].push_back(e);
-    };
     const bool vin = L[v] == i;
     const auto star = cx.star(v);
     for (const int* p = star.first; p != star.second; ++p) {
@@ -639,7 +592,7 @@ class IncrementalTopology {
         const int u = cx.vertex(*p, k);
         if (u == v || (L[u] == i) == vin) continue;
         const int e = cx.simplex_edge(*p, SimplicialComplex::local_edge_index3(lv, k));
-        if (m_edge_stamp[static_cast<std::size_t>(e)] == st) continue;
+        if (m_edge_stamp[static_cast<std::size_t>(e)] == m_flood_stamp) continue;
         const int g = static_cast<int>(m_gparent.size());
         m_gparent.push_back(g);
         if (m_gqueue.size() <= static_cast<std::size_t>(g)) m_gqueue.resize(g + 1);
@@ -648,85 +601,54 @@ class IncrementalTopology {
         add_node(e, g);
       }
     }
-    const int groups = static_cast<int>(m_gparent.size());
-    if (m_gqueue.size() < static_cast<std::size_t>(groups)) m_gqueue.resize(groups);
-    auto expand = [&](int e, int g) {
-      const int a = cx.edge(e)[0], b = cx.edge(e)[1];
-      const auto sa = cx.star(a);
-      for (const int* p = sa.first; p != sa.second; ++p) {
-        const int s = *p;
-        int la = -1, lb = -1;
-        for (int k = 0; k < 4; ++k) {
-          if (cx.vertex(s, k) == a) la = k;
-          if (cx.vertex(s, k) == b) lb = k;
-        }
-        if (lb < 0) continue;
-        if (m_tet_stamp[static_cast<std::size_t>(s)] != st) {
-          m_tet_stamp[static_cast<std::size_t>(s)] = st;
-          m_tet_owner.push_back(g);
-        }
-        for (int k = 0; k < 4; ++k) {
-          if (k == la || k == lb) continue;
-          const int f = cx.simplex_face(s, k);
-          if (m_face_stamp[static_cast<std::size_t>(f)] == st) continue;
-          m_face_stamp[static_cast<std::size_t>(f)] = st;
-          m_face_owner.push_back(g);
-          int m = 0;
-          for (int j = 0; j < 4; ++j)
-            if (j != k && j != la && j != lb) m = j;
-          // m matches exactly one of a, b (which differ): the other separating edge joins m to
-          // the one it differs from.
-          const bool m_in = L[cx.vertex(s, m)] == i;
-          const int other = (L[a] == i) != m_in ? la : lb;
-          const int e2 = cx.simplex_edge(s, SimplicialComplex::local_edge_index3(m, other));
-          add_node(e2, g);
-          if (cx.face_simplex_count(f) == 1) {
-            const int x = m_edge_local[static_cast<std::size_t>(e)],
-                      y = m_edge_local[static_cast<std::size_t>(e2)];
-            m_boundary[static_cast<std::size_t>(x)] = 1;
-            m_boundary[static_cast<std::size_t>(y)] = 1;
-            unite(x, y);
-          }
-        }
+  }
+
+  // flood3: group g expands its node on edge e = (a, b): the polygons of the tets around e and
+  // the segments of their faces through e (`segment_other_edge`), each cell owned by the group
+  // that reaches it first; a segment on a boundary face joins its two nodes' boundary curve.
+  void expand(const int* L, int i, int e, int g) {
+    const SimplicialComplex& cx = *m_cx;
+    const int st = m_flood_stamp;
+    const int a = cx.edge(e)[0], b = cx.edge(e)[1];
+    const auto sa = cx.star(a);
+    for (const int* p = sa.first; p != sa.second; ++p) {
+      const int s = *p;
+      int la = -1, lb = -1;
+      for (int k = 0; k < 4; ++k) {
+        if (cx.vertex(s, k) == a) la = k;
+        if (cx.vertex(s, k) == b) lb = k;
       }
-    };
-    // Rounds: every group with work expands one node, until at most one joined group grows.
-    m_active.assign(static_cast<std::size_t>(groups), 0);
-    for (;;) {
-      std::fill(m_active.begin(), m_active.end(), 0);
-      int active = 0;
-      for (int g = 0; g < groups; ++g)
-        if (m_ghead[static_cast<std::size_t>(g)] <
-            static_cast<int>(m_gqueue[static_cast<std::size_t>(g)].size())) {
-          char& a = m_active[static_cast<std::size_t>(groot(g))];
-          if (!a) ++active;
-          a = 1;
-        }
-      const int visited = static_cast<int>(m_nodes.size());
-      // A lone growing component is flooded on while it is small (then it is known exactly and
-      // needs no identification), else left open.
-      if (active == 0 || (allow_open && active == 1 && visited >= std::min(budget, m_min_open))) {
-        open = active == 1;
-        break;
+      if (lb < 0) continue;
+      if (m_tet_stamp[static_cast<std::size_t>(s)] != st) {
+        m_tet_stamp[static_cast<std::size_t>(s)] = st;
+        m_tet_owner.push_back(g);
       }
-      if (visited > budget) return false;
-      for (int g = 0; g < groups; ++g) {
-        auto& q = m_gqueue[static_cast<std::size_t>(g)];
-        int& h = m_ghead[static_cast<std::size_t>(g)];
-        if (h < static_cast<int>(q.size())) expand(q[static_cast<std::size_t>(h++)], g);
+      for (int k = 0; k < 4; ++k) {
+        if (k == la || k == lb) continue;
+        const int f = cx.simplex_face(s, k);
+        if (m_face_stamp[static_cast<std::size_t>(f)] == st) continue;
+        m_face_stamp[static_cast<std::size_t>(f)] = st;
+        m_face_owner.push_back(g);
+        const int e2 = segment_other_edge(cx, L, i, s, la, lb, k);
+        add_node(e2, g);
+        if (cx.face_simplex_count(f) == 1) {
+          const int x = m_edge_local[static_cast<std::size_t>(e)],
+                    y = m_edge_local[static_cast<std::size_t>(e2)];
+          m_boundary[static_cast<std::size_t>(x)] = 1;
+          m_boundary[static_cast<std::size_t>(y)] = 1;
+          m_parent.unite(x, y);
+        }
       }
     }
-    // Tally the finished (inactive) joined groups.
-    m_gcomp.assign(static_cast<std::size_t>(groups), -1);
+  }
+
+  // flood3: the finished (inactive) joined groups as components in `out`, and per local node
+  // its component in `out` (m_local_comp, -1 in the open one).
+  void tally_finished(std::vector<TopologyComponent>& out) {
+    m_gtally.reset(m_gparent.size());
     auto comp_of = [&](int g) -> TopologyComponent* {
-      const int r = groot(g);
-      if (m_active[static_cast<std::size_t>(r)]) return nullptr;
-      int& c = m_gcomp[static_cast<std::size_t>(r)];
-      if (c < 0) {
-        c = static_cast<int>(out.size());
-        out.emplace_back();
-      }
-      return &out[static_cast<std::size_t>(c)];
+      const int r = group_root(g);
+      return m_active[static_cast<std::size_t>(r)] ? nullptr : &m_gtally.at(r, out);
     };
     m_local_comp.resize(m_nodes.size());
     for (std::size_t x = 0; x < m_nodes.size(); ++x) {
@@ -734,22 +656,68 @@ class IncrementalTopology {
       if (auto* c = comp_of(m_owner[x])) {
         m_local_comp[x] = static_cast<int>(c - out.data());
         ++c->vertices;
-        if (m_boundary[x] && find(static_cast<int>(x)) == static_cast<int>(x)) ++c->boundary_loops;
       }
     }
+    count_boundary_loops(m_parent, m_boundary,
+                         [&](int x) { return comp_of(m_owner[static_cast<std::size_t>(x)]); });
     for (int g : m_face_owner)
       if (auto* c = comp_of(g)) ++c->edges;
     for (int g : m_tet_owner)
       if (auto* c = comp_of(g)) ++c->faces;
-    for (auto& c : out) {
-      c.euler = c.vertices - c.edges + c.faces;
-      c.genus = (2 - c.euler - c.boundary_loops) / 2;
+    for (auto& c : out) finish_surface_component(c);
+  }
+
+  // Side-by-side flood of the surface components of label i through the star of v. Nodes are
+  // the edges separating i; group g grows from one start node; groups that meet are joined.
+  // Rounds: every group with work expands one node, until no group grows, or (min_open >= 0)
+  // one joined group grows and min(budget, min_open) nodes were visited: that one is left open.
+  bool flood3(const int* L, int v, int i, int budget, int min_open,
+              std::vector<TopologyComponent>& out, bool& open) {
+    m_flood_stamp = ++m_stamp;
+    m_parent.reset(0);   // boundary union-find over local node ids
+    m_boundary.clear();  // per local node: on a boundary face
+    m_owner.clear();     // per local node: group
+    m_nodes.clear();     // per local node: edge id
+    m_gparent.clear();
+    m_gqueue.clear();
+    m_ghead.clear();
+    m_tet_owner.clear();
+    m_face_owner.clear();
+    seed_groups(L, v, i);
+    const int groups = static_cast<int>(m_gparent.size());
+    if (m_gqueue.size() < static_cast<std::size_t>(groups)) m_gqueue.resize(groups);
+    m_active.assign(static_cast<std::size_t>(groups), 0);
+    for (;;) {
+      std::fill(m_active.begin(), m_active.end(), 0);
+      int active = 0;
+      for (int g = 0; g < groups; ++g)
+        if (m_ghead[static_cast<std::size_t>(g)] <
+            static_cast<int>(m_gqueue[static_cast<std::size_t>(g)].size())) {
+          char& a = m_active[static_cast<std::size_t>(group_root(g))];
+          if (!a) ++active;
+          a = 1;
+        }
+      const int visited = static_cast<int>(m_nodes.size());
+      if (active == 0 || (min_open >= 0 && active == 1 && visited >= std::min(budget, min_open))) {
+        open = active == 1;
+        break;
+      }
+      if (visited > budget) return false;
+      for (int g = 0; g < groups; ++g) {
+        auto& q = m_gqueue[static_cast<std::size_t>(g)];
+        int& h = m_ghead[static_cast<std::size_t>(g)];
+        if (h < static_cast<int>(q.size())) expand(L, i, q[static_cast<std::size_t>(h++)], g);
+      }
     }
+    tally_finished(out);
     return true;
   }
 
+  // K = 2: the region components of label i containing v or a vertex of its star, by BFS
+  // (cells by `region_cells_at`). \return false after more than `budget` vertices.
   bool flood2(const int* L, int v, int i, int budget, std::vector<TopologyComponent>& out) {
     const SimplicialComplex& cx = *m_cx;
+    out.clear();
     const int st = ++m_stamp;
     int visited = 0;
     std::vector<int>& starts = m_starts;
@@ -767,68 +735,38 @@ class IncrementalTopology {
       m_queue.clear();
       m_queue.push_back(u0);
       m_vertex_stamp[static_cast<std::size_t>(u0)] = st;
-      int twice_edges = 0;
       for (std::size_t q = 0; q < m_queue.size(); ++q) {
         if (++visited > budget) return false;
-        const int u = m_queue[q];
         ++comp.vertices;
-        const auto su = cx.star(u);
-        for (const int* p = su.first; p != su.second; ++p) {
-          const int s = *p;
-          int mine = 0, minv = u;
-          for (int k = 0; k < 3; ++k) {
-            const int x = cx.vertex(s, k);
-            mine += L[x] == i;
-            minv = std::min(minv, x);
+        comp.faces += region_cells_at(cx, L, m_queue[q], i, m_edge_stamp, st, [&](int, int w) {
+          ++comp.edges;
+          if (m_vertex_stamp[static_cast<std::size_t>(w)] != st) {
+            m_vertex_stamp[static_cast<std::size_t>(w)] = st;
+            m_queue.push_back(w);
           }
-          if (mine == 3 && minv == u) ++comp.faces;
-          for (int l = 0; l < 3; ++l) {
-            const int e = cx.simplex_edge(s, l);
-            const int a = cx.edge(e)[0], b = cx.edge(e)[1];
-            if (a != u && b != u) continue;
-            const int w = a == u ? b : a;
-            if (L[w] != i) continue;
-            // Each edge at u is seen from one or two triangles: count it once per endpoint.
-            if (m_edge_stamp[static_cast<std::size_t>(e)] != st) {
-              m_edge_stamp[static_cast<std::size_t>(e)] = st;
-              m_edge_local[static_cast<std::size_t>(e)] = 0;
-            }
-            if (m_edge_local[static_cast<std::size_t>(e)] & (a == u ? 1 : 2)) continue;
-            m_edge_local[static_cast<std::size_t>(e)] |= a == u ? 1 : 2;
-            ++twice_edges;
-            if (m_vertex_stamp[static_cast<std::size_t>(w)] != st) {
-              m_vertex_stamp[static_cast<std::size_t>(w)] = st;
-              m_queue.push_back(w);
-            }
-          }
-        }
+        });
       }
-      comp.edges = twice_edges / 2;
-      comp.euler = comp.vertices - comp.edges + comp.faces;
-      comp.holes = 1 - comp.euler;
-      comp.boundary_loops = comp.holes + 1;
+      finish_region_component(comp);
       out.push_back(comp);
     }
     return true;
   }
 
-  int find(int x) { return m_parent.find(x); }
-  void unite(int a, int b) { m_parent.unite(a, b); }
-
   const SimplicialComplex* m_cx;
   std::vector<int> m_edge_stamp, m_edge_local, m_tet_stamp, m_face_stamp, m_vertex_stamp;
   int m_stamp = 0;
-  UnionFind m_parent;  // region / boundary union-find over local node ids
+  int m_flood_stamp = 0;  // flood3: the stamp of the current flood
+  UnionFind m_parent;     // flood3: boundary union-find over local node ids
   std::vector<int> m_queue, m_starts, m_owner, m_nodes, m_gparent, m_ghead, m_tet_owner,
-      m_face_owner, m_gcomp, m_local_comp, m_anodes, m_acomp, m_gone_id, m_born_id;
+      m_face_owner, m_local_comp, m_anodes, m_acomp, m_gone_id, m_born_id;
   std::vector<std::vector<int>> m_gqueue;
   std::vector<char> m_active;
+  ComponentTally m_gtally;  // flood3: finished joined groups -> components
   std::vector<TopologyComponent> m_gone, m_born, m_rest;
   std::vector<char> m_boundary;
   std::vector<int> m_bnext;
   bool m_bface_ok = false;
   VertexNeighbours m_nb;
-  int m_min_open = 64;  // flood3: a lone group is flooded on until it has this many vertices
 };
 
 }  // namespace detail
