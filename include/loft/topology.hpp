@@ -11,5 +11,6 @@
 #include "loft/topology/loop_topologies.hpp"
 #include "loft/topology/ray_sampling.hpp"
 #include "loft/topology/simplicial_complex.hpp"
+#include "loft/topology/topology_component.hpp"
 
 #endif  // LOFT_TOPOLOGY_HPP

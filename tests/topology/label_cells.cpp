@@ -286,30 +286,42 @@ int check_labelling(const loft::SimplicialComplex& cx, const Eigen::VectorXi& L,
   }
   return checked;
 }
+// 12 random labellings (uniform and blocky, 2 to 4 labels) of the complex of `mesh`, checked by
+// check_labelling; counts the region components with holes into `with_holes`.
+template <class Mesh>
+int check_trials(const Mesh& mesh, const Eigen::MatrixXd& V, double p, std::mt19937& rng,
+                 int& with_holes) {
+  const loft::SimplicialComplex cx(mesh);
+  int checked = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 2 + trial % 3;
+    const Eigen::VectorXi L =
+        trial % 2 ? random_labels(cx.num_vertices(), n, rng) : blocky_labels(V, n, p, rng);
+    checked += check_labelling(cx, L, n, true, rng);
+    for (const auto& comps : loft::label_topology(cx, L, n).labels)
+      for (const auto& c : comps) with_holes += c.holes > 0;
+  }
+  return checked;
+}
 }  // namespace one_count
 
-using one_count::blocky_labels;
 using one_count::check_labelling;
+using one_count::check_trials;
 using one_count::random_labels;
 
 TEST_CASE("one count K=3: random labellings of small grids equal the brute-force surfaces",
           "[topology]") {
   std::mt19937 rng(31);
-  int checked = 0;
+  int checked = 0, with_holes = 0;
   for (const auto& dims :
        {std::array<int, 3>{2, 2, 2}, std::array<int, 3>{3, 2, 4}, std::array<int, 3>{4, 4, 4}}) {
     auto g = loft::grid_tetrahedralization<double>(
         dims[0], dims[1], dims[2], Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 1));
     loft::SimplexMesh<double, 3, 3> mesh(g.V, g.S);
-    const loft::SimplicialComplex cx(mesh);
-    for (int trial = 0; trial < 12; ++trial) {
-      const int n = 2 + trial % 3;
-      const Eigen::VectorXi L =
-          trial % 2 ? random_labels(cx.num_vertices(), n, rng) : blocky_labels(g.V, n, 0.15, rng);
-      checked += check_labelling(cx, L, n, true, rng);
-    }
+    checked += check_trials(mesh, g.V, 0.15, rng, with_holes);
   }
   CHECK(checked > 100);
+  CHECK(with_holes == 0);  // holes are a K = 2 count
 }
 
 TEST_CASE("one count K=3: a box with random tetrahedra removed (irregular boundary)",
@@ -354,15 +366,7 @@ TEST_CASE("one count K=2: random labellings of small grids equal the brute-force
     auto g = loft::grid_triangulation<double>(dims[0], dims[1], Eigen::Vector2d(-1, -1),
                                               Eigen::Vector2d(1, 1));
     loft::SimplexMesh<double, 2, 2> mesh(g.V, g.S);
-    const loft::SimplicialComplex cx(mesh);
-    for (int trial = 0; trial < 12; ++trial) {
-      const int n = 2 + trial % 3;
-      const Eigen::VectorXi L =
-          trial % 2 ? random_labels(cx.num_vertices(), n, rng) : blocky_labels(g.V, n, 0.2, rng);
-      checked += check_labelling(cx, L, n, true, rng);
-      for (const auto& comps : loft::label_topology(cx, L, n).labels)
-        for (const auto& c : comps) with_holes += c.holes > 0;
-    }
+    checked += check_trials(mesh, g.V, 0.2, rng, with_holes);
   }
   CHECK(checked > 100);
   CHECK(with_holes > 0);  // the brute force saw regions with holes
