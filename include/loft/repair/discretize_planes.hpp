@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "loft/core/detail/triangle_matrix_mesh_traits.hpp"
 #include "loft/core/error.hpp"
 #include "loft/core/mesh_traits.hpp"
 #include "loft/core/progress.hpp"
@@ -90,31 +91,13 @@ struct PlaneMesh {
 };
 
 /// `mesh_traits` for `PlaneMesh`: the plane's triangulation in its 2D frame (`vertices`,
-/// `triangles`), so a plane mesh can be passed to any algorithm that takes a mesh (for example
-/// `loft::pl_interface`, `loft::flood_labels`, `loft::SimplicialComplex`) without wrapping it in a
-/// `SimplexMesh`. Unlike `SimplexMesh`, nothing is checked (`discretize_planes` made it).
+/// `triangles`; coordinate 0 is along `axis_u`, 1 along `axis_v`), so a plane mesh can be
+/// passed to any algorithm that takes a mesh (for example `loft::pl_interface`,
+/// `loft::flood_labels`, `loft::SimplicialComplex`) without wrapping it in a `SimplexMesh`.
+/// Unlike `SimplexMesh`, nothing is checked (`discretize_planes` made it).
 template <class Scalar_>
-struct mesh_traits<PlaneMesh<Scalar_>> {
-  using Mesh = PlaneMesh<Scalar_>;             ///< the modelled type
-  using Scalar = Scalar_;                      ///< coordinate type
-  using Index = int;                           ///< index type
-  static constexpr int dimension = 2;          ///< ambient dimension (the frame of the plane)
-  static constexpr int simplex_dimension = 2;  ///< triangles
-  /// Always 2.
-  static int ambient_dimension(const Mesh&) noexcept { return 2; }
-  /// `#V`.
-  static Index num_vertices(const Mesh& m) noexcept {
-    return static_cast<Index>(m.vertices.rows());
-  }
-  /// `#F`.
-  static Index num_simplices(const Mesh& m) noexcept {
-    return static_cast<Index>(m.triangles.rows());
-  }
-  /// Vertex `k` (0..2) of triangle `s`.
-  static Index simplex_vertex(const Mesh& m, Index s, int k) noexcept { return m.triangles(s, k); }
-  /// Frame coordinate `d` (0: along `axis_u`, 1: along `axis_v`) of vertex `v`.
-  static Scalar coordinate(const Mesh& m, Index v, int d) noexcept { return m.vertices(v, d); }
-};
+struct mesh_traits<PlaneMesh<Scalar_>>
+    : detail::triangle_matrix_mesh_traits<PlaneMesh<Scalar_>, Scalar_> {};
 
 /// An intersection line between two planes, with its shared vertices in order.
 struct IntersectionLine {
@@ -272,6 +255,580 @@ std::vector<Eigen::Matrix<Scalar, 2, 1>> plane_box_polygon(const PlaneMesh<Scala
   return uniq;
 }
 
+/// A geometric intersection line `p0 + t d`, `t` in `[t0, t1]` (`d` a unit vector). Three or
+/// more planes through one line share one geometric line, sampled once.
+template <class Scalar>
+struct DiscLine {
+  Eigen::Matrix<Scalar, 3, 1> p0, d;  // the point nearest the domain's centre, the direction
+  Scalar t0, t1;                      // the parameters of the line's ends in the domain
+};
+
+/// Points along a geometric line: (parameter `t`, shared point id), sorted by `t`.
+template <class Scalar>
+using DiscLinePoints = std::vector<std::pair<Scalar, int>>;
+
+/// The state that the stages of `discretize_planes` share: the candidate shared points, the
+/// geometric lines and their points, and the curves as the triangulation sees them.
+template <class Scalar>
+struct DiscWork {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, 3>> cv;  // per plane: curve vertices (snapped)
+  std::vector<std::vector<int>> vshared;  // per plane, per curve vertex: its point id, or -1
+  std::vector<std::vector<DiscLinePoints<Scalar>>> esplit;  // per plane, per curve edge: (s, id)
+  std::vector<Vec3> gpts;                                   // the candidate shared points (by id)
+  std::vector<DiscLine<Scalar>> geoms;                      // the geometric lines
+  std::vector<DiscLinePoints<Scalar>> line_pts;             // per geometric line: its points
+  std::vector<int> group_of;  // per entry of `Discretization::lines`: its geometric line
+  std::vector<std::vector<int>> group_planes;  // per geometric line: the planes through it
+  std::vector<std::vector<int>> plane_lines;   // per plane: the geometric lines through it
+
+  /// The id of the first point within `1e3 tol` of `x`; `x` is added if there is none.
+  int find_or_add(const Vec3& x, Scalar tol) {
+    for (std::size_t i = 0; i < gpts.size(); ++i)
+      if ((gpts[i] - x).norm() <= 1e3 * tol) return static_cast<int>(i);
+    gpts.push_back(x);
+    return static_cast<int>(gpts.size() - 1);
+  }
+};
+
+/// Sets the frame of every plane mesh of `out` and the working copies of the curves in `w`
+/// (not yet snapped, no shared vertex, no split edge).
+template <class Scalar>
+void init_disc_planes(const CurveNetwork<Scalar>& net, const DiscDomain<Scalar>& dom,
+                      Discretization<Scalar>& out, DiscWork<Scalar>& w) {
+  const std::size_t np = net.planes.size();
+  out.planes.resize(np);
+  w.cv.resize(np);
+  w.vshared.resize(np);
+  w.esplit.resize(np);
+  for (std::size_t a = 0; a < np; ++a) {
+    const auto& p = net.planes[a];
+    set_plane_frame(out.planes[a], p.normal, p.offset, dom.center);
+    w.cv[a] = p.vertices;
+    w.vshared[a].assign(std::size_t(p.vertices.rows()), -1);
+    w.esplit[a].resize(std::size_t(p.edges.rows()));
+  }
+}
+
+/// The intersection lines of all plane pairs inside the domain: one entry of `out.lines` per
+/// pair, grouped into geometric lines (`w.geoms`, `w.group_of`, `w.group_planes`), and per plane
+/// the geometric lines through it (`w.plane_lines`).
+template <class Scalar>
+void find_intersection_lines(const CurveNetwork<Scalar>& net, const DiscDomain<Scalar>& dom,
+                             Discretization<Scalar>& out, DiscWork<Scalar>& w) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  const int np = static_cast<int>(net.planes.size());
+  const Scalar tol = dom.tol;
+  for (int a = 0; a < np; ++a)
+    for (int b = a + 1; b < np; ++b) {
+      const auto& pa = net.planes[std::size_t(a)];
+      const auto& pb = net.planes[std::size_t(b)];
+      Vec3 p0, d;
+      Scalar t0 = 0, t1 = 0;
+      if (!plane_pair_line(out.planes[std::size_t(a)].normal, pa.offset,
+                           out.planes[std::size_t(b)].normal, pb.offset, dom, p0, d, t0, t1))
+        continue;
+      IntersectionLine line;
+      line.plane_a = a;
+      line.plane_b = b;
+      // three or more planes through one line: the pairs share one geometric line, sampled once
+      int grp = -1;
+      for (std::size_t k = 0; k < w.geoms.size() && grp < 0; ++k) {
+        const Vec3 r = p0 - w.geoms[k].p0;
+        if (w.geoms[k].d.cross(d).norm() <= Scalar(1e-9) &&
+            (r - r.dot(w.geoms[k].d) * w.geoms[k].d).norm() <= 1e3 * tol)
+          grp = int(k);
+      }
+      if (grp < 0) {
+        grp = int(w.geoms.size());
+        w.geoms.push_back({p0, d, t0, t1});
+        w.group_planes.emplace_back();
+      }
+      auto& gp = w.group_planes[std::size_t(grp)];
+      for (int q : {a, b})
+        if (std::find(gp.begin(), gp.end(), q) == gp.end()) gp.push_back(q);
+      out.lines.push_back(line);
+      w.group_of.push_back(grp);
+    }
+  w.plane_lines.assign(std::size_t(np), {});
+  for (std::size_t l = 0; l < w.geoms.size(); ++l)
+    for (int q : w.group_planes[l]) w.plane_lines[std::size_t(q)].push_back(int(l));
+}
+
+/// The fixed points of geometric line `grp`: its two ends and its crossings with the planes
+/// not through it (points common to three planes), as candidates of priority 3.
+template <class Scalar>
+std::vector<DiscCand<Scalar>> line_fixed_points(const CurveNetwork<Scalar>& net,
+                                                const std::vector<PlaneMesh<Scalar>>& planes,
+                                                std::size_t grp, Scalar tol, DiscWork<Scalar>& w) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  const Vec3 p0 = w.geoms[grp].p0, d = w.geoms[grp].d;
+  const Scalar t0 = w.geoms[grp].t0, t1 = w.geoms[grp].t1;
+  const std::vector<int>& through = w.group_planes[grp];
+  std::vector<DiscCand<Scalar>> hard;
+  hard.push_back({t0, 3, w.find_or_add(p0 + t0 * d, tol), -1, -1, -1, 0});
+  hard.push_back({t1, 3, w.find_or_add(p0 + t1 * d, tol), -1, -1, -1, 0});
+  for (int c = 0; c < int(planes.size()); ++c) {
+    if (std::find(through.begin(), through.end(), c) != through.end()) continue;
+    const Vec3 nc = planes[std::size_t(c)].normal;
+    const Scalar den = nc.dot(d);
+    if (std::abs(den) < Scalar(1e-6)) continue;
+    const Scalar t = (net.planes[std::size_t(c)].offset - nc.dot(p0)) / den;
+    if (t <= t0 || t >= t1) continue;
+    hard.push_back({t, 3, w.find_or_add(p0 + t * d, tol), -1, -1, -1, 0});
+  }
+  return hard;
+}
+
+/// The points where the curves of the planes through geometric line `grp` meet it, as
+/// candidates of priority 2: curve vertices within `snapd` of the line and crossings of the
+/// other curve edges.
+template <class Scalar>
+std::vector<DiscCand<Scalar>> line_curve_points(const CurveNetwork<Scalar>& net,
+                                                const std::vector<PlaneMesh<Scalar>>& planes,
+                                                std::size_t grp, Scalar snapd,
+                                                const DiscWork<Scalar>& w) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  const Vec3 p0 = w.geoms[grp].p0, d = w.geoms[grp].d;
+  const std::vector<int>& through = w.group_planes[grp];
+  std::vector<DiscCand<Scalar>> soft;
+  for (std::size_t side = 0; side < through.size(); ++side) {
+    const int q = through[side];               // plane of the curves
+    const int o = through[side == 0 ? 1 : 0];  // another plane through the line
+    const auto& pq = net.planes[std::size_t(q)];
+    const Vec3 no = planes[std::size_t(o)].normal;
+    const Scalar off = net.planes[std::size_t(o)].offset;
+    std::vector<Scalar> sd(std::size_t(pq.vertices.rows()));
+    for (Eigen::Index i = 0; i < pq.vertices.rows(); ++i) {
+      const Vec3 x = pq.vertices.row(i).transpose();
+      sd[std::size_t(i)] = no.dot(x) - off;
+      if (std::abs(sd[std::size_t(i)]) <= snapd)
+        soft.push_back({d.dot(x - p0), 2, -1, q, int(i), -1, 0});
+    }
+    for (Eigen::Index e = 0; e < pq.edges.rows(); ++e) {
+      const int i = pq.edges(e, 0), j = pq.edges(e, 1);
+      const Scalar si = sd[std::size_t(i)], sj = sd[std::size_t(j)];
+      if (std::abs(si) <= snapd || std::abs(sj) <= snapd) continue;
+      if ((si < 0) == (sj < 0)) continue;
+      const Scalar s = si / (si - sj);
+      const Vec3 x = (1 - s) * pq.vertices.row(i).transpose() + s * pq.vertices.row(j).transpose();
+      soft.push_back({d.dot(x - p0), 2, -1, q, -1, int(e), s});
+    }
+  }
+  return soft;
+}
+
+/// Merges the candidates of geometric line `grp`: the fixed points first, then each curve point
+/// in order of `t` joins the nearest kept point within `max(snapd, 1e3 tol)` or becomes a new
+/// shared point; the curve vertex or edge it came from records its point (`w.vshared`,
+/// `w.esplit`). \return the kept points (unsorted)
+template <class Scalar>
+DiscLinePoints<Scalar> merge_line_points(const std::vector<DiscCand<Scalar>>& hard,
+                                         std::vector<DiscCand<Scalar>> soft, std::size_t grp,
+                                         Scalar snapd, Scalar tol, DiscWork<Scalar>& w) {
+  const auto& g = w.geoms[grp];
+  DiscLinePoints<Scalar> kept;
+  for (const auto& h : hard) {
+    bool dup = false;
+    for (const auto& k : kept) dup = dup || k.second == h.shared;
+    if (!dup) kept.push_back({h.t, h.shared});
+  }
+  std::sort(soft.begin(), soft.end(), [](const auto& x, const auto& y) { return x.t < y.t; });
+  for (const auto& s : soft) {
+    if (s.t < g.t0 - snapd || s.t > g.t1 + snapd) continue;
+    int best = -1;
+    Scalar bd = std::numeric_limits<Scalar>::max();
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const Scalar dd = std::abs(kept[k].first - s.t);
+      if (dd < bd) {
+        bd = dd;
+        best = int(k);
+      }
+    }
+    int gid;
+    if (best >= 0 && bd <= std::max(snapd, 1e3 * tol)) {
+      gid = kept[std::size_t(best)].second;
+    } else {
+      gid = static_cast<int>(w.gpts.size());
+      w.gpts.push_back(g.p0 + s.t * g.d);
+      kept.push_back({s.t, gid});
+    }
+    if (s.vertex >= 0) {
+      auto& vs = w.vshared[std::size_t(s.plane)][std::size_t(s.vertex)];
+      if (vs < 0) vs = gid;
+    } else {
+      w.esplit[std::size_t(s.plane)][std::size_t(s.edge)].push_back({s.s, gid});
+    }
+  }
+  return kept;
+}
+
+/// The points of geometric line `grp`: the kept points and uniform samples between consecutive
+/// ones, at most `step` apart (new shared points), sorted along the line.
+template <class Scalar>
+DiscLinePoints<Scalar> densify_line(DiscLinePoints<Scalar> kept, std::size_t grp, Scalar step,
+                                    DiscWork<Scalar>& w) {
+  const auto& g = w.geoms[grp];
+  std::sort(kept.begin(), kept.end());
+  DiscLinePoints<Scalar> dense;
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    dense.push_back(kept[k]);
+    if (k + 1 == kept.size()) break;
+    const Scalar ta = kept[k].first, tb = kept[k + 1].first;
+    const int nseg = static_cast<int>(std::ceil((tb - ta) / step - Scalar(1e-9)));
+    for (int j = 1; j < nseg; ++j) {
+      const Scalar t = ta + (tb - ta) * Scalar(j) / Scalar(nseg);
+      w.gpts.push_back(g.p0 + t * g.d);
+      dense.push_back({t, static_cast<int>(w.gpts.size() - 1)});
+    }
+  }
+  std::sort(dense.begin(), dense.end());
+  return dense;
+}
+
+/// Samples every geometric line (`w.line_pts`): fixed points, curve points, uniform samples;
+/// then moves the curve vertices that became shared onto their points (`w.cv`).
+template <class Scalar>
+void sample_lines(const CurveNetwork<Scalar>& net, const std::vector<PlaneMesh<Scalar>>& planes,
+                  Scalar step, Scalar snapd, Scalar tol, DiscWork<Scalar>& w) {
+  for (std::size_t grp = 0; grp < w.geoms.size(); ++grp) {
+    const auto hard = line_fixed_points(net, planes, grp, tol, w);
+    auto soft = line_curve_points(net, planes, grp, snapd, w);
+    auto kept = merge_line_points(hard, std::move(soft), grp, snapd, tol, w);
+    w.line_pts.push_back(densify_line(std::move(kept), grp, step, w));
+  }
+  for (std::size_t a = 0; a < w.vshared.size(); ++a)
+    for (std::size_t i = 0; i < w.vshared[a].size(); ++i)
+      if (w.vshared[a][i] >= 0)
+        w.cv[a].row(Eigen::Index(i)) = w.gpts[std::size_t(w.vshared[a][i])].transpose();
+}
+
+/// The input of the triangulator for one plane, in the plane's frame, and the curve segments
+/// it contains.
+template <class Scalar>
+struct DiscPlaneInput {
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  std::vector<Vec2> P;                       // the points
+  std::vector<int> P_gid;                    // per point: its shared point id, or -1
+  std::map<int, int> gid_local;              // shared point id -> point
+  std::vector<std::pair<int, int>> segs;     // the constrained segments
+  std::vector<Vec2> seg_a, seg_b;            // the curve segments (after splitting)
+  std::vector<std::pair<int, int>> seg_lab;  // their (left, right) labels
+
+  /// The point of shared point `gid` (added, projected into the frame of `m`, if new).
+  int add_gid(int gid, const PlaneMesh<Scalar>& m,
+              const std::vector<Eigen::Matrix<Scalar, 3, 1>>& gpts) {
+    auto it = gid_local.find(gid);
+    if (it != gid_local.end()) return it->second;
+    const int id = int(P.size());
+    P.push_back(m.to_plane(gpts[std::size_t(gid)]));
+    P_gid.push_back(gid);
+    gid_local[gid] = id;
+    return id;
+  }
+};
+
+/// Adds the boundary of plane `a` to `in`: the polygon `poly` (plane ∩ box) with the end points
+/// of the plane's lines inserted on its edges, as a closed ring of segments.
+template <class Scalar>
+void add_boundary_ring(const std::vector<Eigen::Matrix<Scalar, 2, 1>>& poly,
+                       const PlaneMesh<Scalar>& m, int a, const DiscWork<Scalar>& w,
+                       DiscPlaneInput<Scalar>& in) {
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  std::vector<DiscLinePoints<Scalar>> on_edge(poly.size());
+  for (int l : w.plane_lines[std::size_t(a)])
+    for (int end = 0; end < 2; ++end) {
+      const auto& lp = w.line_pts[std::size_t(l)];
+      const int gid = end == 0 ? lp.front().second : lp.back().second;
+      const Vec2 x = m.to_plane(w.gpts[std::size_t(gid)]);
+      std::size_t best = 0;
+      Scalar bd = std::numeric_limits<Scalar>::max(), bs = 0;
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        Scalar s;
+        const Scalar dd = seg_dist2(x, poly[k], poly[(k + 1) % poly.size()], &s);
+        if (dd < bd) {
+          bd = dd;
+          best = k;
+          bs = s;
+        }
+      }
+      on_edge[best].push_back({bs, in.add_gid(gid, m, w.gpts)});
+    }
+  std::vector<int> ring;
+  for (std::size_t k = 0; k < poly.size(); ++k) {
+    ring.push_back(int(in.P.size()));
+    in.P.push_back(poly[k]);
+    in.P_gid.push_back(-1);
+    auto& oe = on_edge[k];
+    std::sort(oe.begin(), oe.end());
+    for (const auto& x : oe) ring.push_back(x.second);
+  }
+  for (std::size_t k = 0; k < ring.size(); ++k)
+    in.segs.push_back({ring[k], ring[(k + 1) % ring.size()]});
+}
+
+/// The triangulator's input for plane `a` (its frame `m`, its domain polygon `poly`): the
+/// boundary ring, the points of its lines as chains of segments, and its curves (shared
+/// vertices and edge splits from the lines, the other vertices as snapped).
+template <class Scalar>
+DiscPlaneInput<Scalar> plane_constraints(const CurvePlane<Scalar>& pc,
+                                         const std::vector<Eigen::Matrix<Scalar, 2, 1>>& poly,
+                                         const PlaneMesh<Scalar>& m, int a,
+                                         const DiscWork<Scalar>& w) {
+  DiscPlaneInput<Scalar> in;
+  add_boundary_ring(poly, m, a, w, in);
+  // lines
+  for (int l : w.plane_lines[std::size_t(a)]) {
+    int prev = -1;
+    for (const auto& x : w.line_pts[std::size_t(l)]) {
+      const int id = in.add_gid(x.second, m, w.gpts);
+      if (prev >= 0 && prev != id) in.segs.push_back({prev, id});
+      prev = id;
+    }
+  }
+  // curves
+  std::vector<int> cv_local(std::size_t(pc.vertices.rows()));
+  for (Eigen::Index i = 0; i < pc.vertices.rows(); ++i) {
+    const int g = w.vshared[std::size_t(a)][std::size_t(i)];
+    if (g >= 0) {
+      cv_local[std::size_t(i)] = in.add_gid(g, m, w.gpts);
+    } else {
+      cv_local[std::size_t(i)] = int(in.P.size());
+      in.P.push_back(m.to_plane(w.cv[std::size_t(a)].row(i).transpose()));
+      in.P_gid.push_back(-1);
+    }
+  }
+  for (Eigen::Index e = 0; e < pc.edges.rows(); ++e) {
+    auto sp = w.esplit[std::size_t(a)][std::size_t(e)];
+    std::sort(sp.begin(), sp.end());
+    int prev = cv_local[std::size_t(pc.edges(e, 0))];
+    std::vector<int> chain{prev};
+    for (const auto& x : sp) chain.push_back(in.add_gid(x.second, m, w.gpts));
+    chain.push_back(cv_local[std::size_t(pc.edges(e, 1))]);
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+      if (chain[k] == chain[k + 1]) continue;
+      in.segs.push_back({chain[k], chain[k + 1]});
+      in.seg_a.push_back(in.P[std::size_t(chain[k])]);
+      in.seg_b.push_back(in.P[std::size_t(chain[k + 1])]);
+      in.seg_lab.push_back({pc.labels(e, 0), pc.labels(e, 1)});
+    }
+  }
+  return in;
+}
+
+/// The triangles of `tri` without slivers: points of one intersection line are collinear in
+/// space but only up to rounding in the plane frame, which can leave triangles of area ~1e-17
+/// between them (kept: twice the area above `1e-8` times the longest squared edge).
+template <class Scalar>
+Eigen::Matrix<int, Eigen::Dynamic, 3> non_sliver_triangles(const PlanarTriangulation<Scalar>& tri) {
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  std::vector<int> keep;
+  for (Eigen::Index t = 0; t < tri.triangles.rows(); ++t) {
+    const Vec2 a = tri.vertices.row(tri.triangles(t, 0)).transpose();
+    const Vec2 b = tri.vertices.row(tri.triangles(t, 1)).transpose();
+    const Vec2 c = tri.vertices.row(tri.triangles(t, 2)).transpose();
+    const Scalar area2 = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    const Scalar e2 =
+        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    if (area2 > Scalar(1e-8) * e2) keep.push_back(int(t));
+  }
+  Eigen::Matrix<int, Eigen::Dynamic, 3> T(Eigen::Index(keep.size()), 3);
+  for (std::size_t k = 0; k < keep.size(); ++k) T.row(Eigen::Index(k)) = tri.triangles.row(keep[k]);
+  return T;
+}
+
+/// The Steiner points that the triangulator put on the lines of plane `m` (vertices of `tri`
+/// that are not input points, within `100 tol` of a line): appends (t, vertex) to `added` of the
+/// first such line. \return whether any was found
+template <class Scalar>
+bool line_steiner_points(const PlaneMesh<Scalar>& m, const PlanarTriangulation<Scalar>& tri,
+                         const std::vector<char>& is_input, const std::vector<int>& lines,
+                         const std::vector<DiscLine<Scalar>>& geoms, Scalar tol,
+                         std::vector<DiscLinePoints<Scalar>>& added) {
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  bool any = false;
+  for (Eigen::Index v = 0; v < tri.vertices.rows(); ++v) {
+    if (is_input[std::size_t(v)]) continue;
+    const Vec2 x = tri.vertices.row(v).transpose();
+    for (int l : lines) {
+      const auto& g = geoms[std::size_t(l)];
+      const Vec2 q0 = m.to_plane(g.p0 + g.t0 * g.d), q1 = m.to_plane(g.p0 + g.t1 * g.d);
+      Scalar s;
+      if (seg_dist2(x, q0, q1, &s) <= Scalar(1e4) * tol * tol) {
+        const Scalar t = g.t0 + s * (g.t1 - g.t0);
+        added[std::size_t(l)].push_back({t, int(v)});
+        any = true;
+        break;
+      }
+    }
+  }
+  return any;
+}
+
+/// The curve edges of plane mesh `m` (`curve_edges`, `curve_labels`): the constrained edges of
+/// `tri` that lie on a curve segment of `in`, with the segment's labels turned to the edge's
+/// direction.
+template <class Scalar>
+void set_curve_edges(const PlanarTriangulation<Scalar>& tri, const DiscPlaneInput<Scalar>& in,
+                     Scalar tol, PlaneMesh<Scalar>& m) {
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  std::vector<int> ce;
+  std::vector<int> cl;
+  const auto& sa = in.seg_a;
+  const auto& sb = in.seg_b;
+  for (Eigen::Index c = 0; c < tri.constrained_edges.rows(); ++c) {
+    const int u = tri.constrained_edges(c, 0), w = tri.constrained_edges(c, 1);
+    const Vec2 xu = tri.vertices.row(u).transpose(), xw = tri.vertices.row(w).transpose();
+    const Vec2 mid = (xu + xw) / 2;
+    const Scalar lim = std::max(Scalar(1e-10) * (xw - xu).squaredNorm(), Scalar(1e2) * tol * tol);
+    for (std::size_t s = 0; s < sa.size(); ++s) {
+      if (mid(0) < std::min(sa[s](0), sb[s](0)) - 1e3 * tol ||
+          mid(0) > std::max(sa[s](0), sb[s](0)) + 1e3 * tol ||
+          mid(1) < std::min(sa[s](1), sb[s](1)) - 1e3 * tol ||
+          mid(1) > std::max(sa[s](1), sb[s](1)) + 1e3 * tol)
+        continue;
+      if (seg_dist2(mid, sa[s], sb[s]) > lim) continue;
+      if (seg_dist2(xu, sa[s], sb[s]) > lim || seg_dist2(xw, sa[s], sb[s]) > lim) continue;
+      const bool same = (xw - xu).dot(sb[s] - sa[s]) > 0;
+      ce.push_back(u);
+      ce.push_back(w);
+      cl.push_back(same ? in.seg_lab[s].first : in.seg_lab[s].second);
+      cl.push_back(same ? in.seg_lab[s].second : in.seg_lab[s].first);
+      break;
+    }
+  }
+  m.curve_edges.resize(Eigen::Index(ce.size() / 2), 2);
+  m.curve_labels.resize(Eigen::Index(ce.size() / 2), 2);
+  for (std::size_t k = 0; k < ce.size() / 2; ++k) {
+    m.curve_edges(Eigen::Index(k), 0) = ce[2 * k];
+    m.curve_edges(Eigen::Index(k), 1) = ce[2 * k + 1];
+    m.curve_labels(Eigen::Index(k), 0) = cl[2 * k];
+    m.curve_labels(Eigen::Index(k), 1) = cl[2 * k + 1];
+  }
+}
+
+/// Triangulates plane `a` (mesh `m`) with its current line points: the constrained
+/// triangulation without slivers, the shared ids of its input vertices, and its curve edges.
+/// With `added`, the Steiner points on its lines are appended there (`line_steiner_points`).
+/// \return whether any Steiner point was appended
+template <class Scalar, class Triangulator>
+bool triangulate_disc_plane(const CurveNetwork<Scalar>& net, const DiscDomain<Scalar>& dom,
+                            Scalar max_area, const Triangulator& triangulate, int a,
+                            const DiscWork<Scalar>& w, PlaneMesh<Scalar>& m,
+                            std::vector<DiscLinePoints<Scalar>>* added) {
+  const auto& pc = net.planes[std::size_t(a)];
+  const DiscPlaneInput<Scalar> in =
+      plane_constraints(pc, plane_box_polygon(m, pc.offset, dom), m, a, w);
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 2> PM(Eigen::Index(in.P.size()), 2);
+  for (std::size_t i = 0; i < in.P.size(); ++i) PM.row(Eigen::Index(i)) = in.P[i].transpose();
+  Eigen::Matrix<int, Eigen::Dynamic, 2> SM(Eigen::Index(in.segs.size()), 2);
+  for (std::size_t s = 0; s < in.segs.size(); ++s) {
+    SM(Eigen::Index(s), 0) = in.segs[s].first;
+    SM(Eigen::Index(s), 1) = in.segs[s].second;
+  }
+  PlanarTriangulation<Scalar> tri = triangulate(PM, SM, max_area);
+  m.vertices = tri.vertices;
+  m.triangles = non_sliver_triangles(tri);
+  m.shared.assign(std::size_t(tri.vertices.rows()), -1);
+  std::vector<char> is_input(std::size_t(tri.vertices.rows()), 0);
+  for (std::size_t i = 0; i < in.P.size(); ++i) {
+    const int v = tri.input_vertex[i];
+    is_input[std::size_t(v)] = 1;
+    if (in.P_gid[i] >= 0) m.shared[std::size_t(v)] = in.P_gid[i];
+  }
+  const bool any = added && line_steiner_points(m, tri, is_input, w.plane_lines[std::size_t(a)],
+                                                w.geoms, dom.tol, *added);
+  set_curve_edges(tri, in, dom.tol, m);
+  return any;
+}
+
+/// Adds the Steiner points found in a sharing round (`added`, per geometric line) to the points
+/// of their lines, except those within `1e3 tol` of a point already there, and marks the planes
+/// through a line that got new points as `dirty`.
+template <class Scalar>
+void add_line_steiner_points(const std::vector<DiscLinePoints<Scalar>>& added, Scalar tol,
+                             DiscWork<Scalar>& w, std::vector<int>& dirty) {
+  for (std::size_t l = 0; l < w.geoms.size(); ++l) {
+    if (added[l].empty()) continue;
+    const auto& g = w.geoms[l];
+    for (const auto& x : added[l]) {
+      bool dup = false;
+      for (const auto& k : w.line_pts[l]) dup = dup || std::abs(k.first - x.first) <= 1e3 * tol;
+      if (dup) continue;
+      w.gpts.push_back(g.p0 + x.first * g.d);
+      w.line_pts[l].push_back({x.first, int(w.gpts.size() - 1)});
+    }
+    std::sort(w.line_pts[l].begin(), w.line_pts[l].end());
+    for (int q : w.group_planes[l]) dirty[std::size_t(q)] = 1;
+  }
+}
+
+/// The number of vertices of the plane meshes that lie on one of their lines (within `100 tol`)
+/// without being shared.
+template <class Scalar>
+int count_unshared_line_points(const std::vector<PlaneMesh<Scalar>>& planes,
+                               const DiscWork<Scalar>& w, Scalar tol) {
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  int n = 0;
+  for (std::size_t a = 0; a < planes.size(); ++a) {
+    const auto& m = planes[a];
+    for (Eigen::Index v = 0; v < m.vertices.rows(); ++v) {
+      if (m.shared[std::size_t(v)] >= 0) continue;
+      const Vec2 x = m.vertices.row(v).transpose();
+      for (int l : w.plane_lines[a]) {
+        const auto& g = w.geoms[std::size_t(l)];
+        if (seg_dist2(x, m.to_plane(g.p0 + g.t0 * g.d), m.to_plane(g.p0 + g.t1 * g.d)) <=
+            Scalar(1e4) * tol * tol) {
+          ++n;
+          break;
+        }
+      }
+    }
+  }
+  return n;
+}
+
+/// Keeps the shared points held by at least two planes: fills `out.points`, `out.holders`,
+/// `out.point_lines` and the points of every line of `out.lines`, and renumbers the `shared`
+/// ids of the plane meshes (-1 for the others).
+template <class Scalar>
+void compact_shared_points(const DiscWork<Scalar>& w, Discretization<Scalar>& out) {
+  const auto& gpts = w.gpts;
+  std::vector<std::vector<std::pair<int, int>>> holders(gpts.size());
+  for (std::size_t a = 0; a < out.planes.size(); ++a) {
+    const auto& m = out.planes[a];
+    for (std::size_t v = 0; v < m.shared.size(); ++v)
+      if (m.shared[v] >= 0) holders[std::size_t(m.shared[v])].push_back({int(a), int(v)});
+  }
+  std::vector<int> remap(gpts.size(), -1);
+  int nI = 0;
+  for (std::size_t g = 0; g < gpts.size(); ++g) {
+    std::set<int> planes;
+    for (const auto& h : holders[g]) planes.insert(h.first);
+    if (planes.size() >= 2) remap[g] = nI++;
+  }
+  out.points.resize(nI, 3);
+  out.holders.assign(std::size_t(nI), {});
+  for (std::size_t g = 0; g < gpts.size(); ++g)
+    if (remap[g] >= 0) {
+      out.points.row(remap[g]) = gpts[g].transpose();
+      out.holders[std::size_t(remap[g])] = holders[g];
+    }
+  for (auto& m : out.planes)
+    for (auto& s : m.shared)
+      if (s >= 0) s = remap[std::size_t(s)];
+  out.point_lines.assign(std::size_t(nI), {});
+  for (std::size_t l = 0; l < out.lines.size(); ++l) {
+    for (const auto& x : w.line_pts[std::size_t(w.group_of[l])]) {
+      const int g = remap[std::size_t(x.second)];
+      if (g < 0) continue;
+      if (!out.lines[l].points.empty() && out.lines[l].points.back() == g) continue;
+      out.lines[l].points.push_back(g);
+      out.point_lines[std::size_t(g)].push_back(int(l));
+    }
+  }
+}
+
 }  // namespace detail
 
 /// Triangulates each plane of `net` (dissertation 3.3.1, "Discretization").
@@ -293,448 +850,37 @@ template <class Scalar, class Triangulator>
 Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
                                          const DiscretizationParams<Scalar>& params,
                                          const Triangulator& triangulate) {
-  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
-  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
   params.check();
   const int np = static_cast<int>(net.planes.size());
   if (np == 0) throw InvalidInput("loft::discretize_planes", "the network has no planes");
   const auto dom = detail::discretization_domain(net, params.margin);
-  const Vec3& center = dom.center;
-  const Scalar tol = dom.tol;
   const Scalar snapd = params.snap * params.step;
 
   Discretization<Scalar> out;
-  out.planes.resize(static_cast<std::size_t>(np));
-  // working copies of the curves (vertices may be snapped)
-  std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, 3>> cv(static_cast<std::size_t>(np));
-  std::vector<std::vector<int>> vshared(static_cast<std::size_t>(np));
-  std::vector<std::vector<std::vector<std::pair<Scalar, int>>>> esplit(
-      static_cast<std::size_t>(np));
-  for (int a = 0; a < np; ++a) {
-    const auto& p = net.planes[std::size_t(a)];
-    detail::set_plane_frame(out.planes[std::size_t(a)], p.normal, p.offset, center);
-    cv[std::size_t(a)] = p.vertices;
-    vshared[std::size_t(a)].assign(std::size_t(p.vertices.rows()), -1);
-    esplit[std::size_t(a)].resize(std::size_t(p.edges.rows()));
-  }
-  std::vector<Vec3> gpts;
-  auto find_or_add = [&](const Vec3& x) {
-    for (std::size_t i = 0; i < gpts.size(); ++i)
-      if ((gpts[i] - x).norm() <= 1e3 * tol) return static_cast<int>(i);
-    gpts.push_back(x);
-    return static_cast<int>(gpts.size() - 1);
-  };
-  struct LineGeom {
-    Vec3 p0, d;
-    Scalar t0, t1;
-  };
-  std::vector<LineGeom> geoms;
-  std::vector<std::vector<std::pair<Scalar, int>>> line_pts;  // per geometric line: (t, gid)
-  std::vector<int> group_of;                   // per entry of out.lines: its geometric line
-  std::vector<std::vector<int>> group_planes;  // per geometric line: the planes through it
-  for (int a = 0; a < np; ++a)
-    for (int b = a + 1; b < np; ++b) {
-      const auto& pa = net.planes[std::size_t(a)];
-      const auto& pb = net.planes[std::size_t(b)];
-      Vec3 p0, d;
-      Scalar t0 = 0, t1 = 0;
-      if (!detail::plane_pair_line(out.planes[std::size_t(a)].normal, pa.offset,
-                                   out.planes[std::size_t(b)].normal, pb.offset, dom, p0, d, t0,
-                                   t1))
-        continue;
-      IntersectionLine line;
-      line.plane_a = a;
-      line.plane_b = b;
-      // three or more planes through one line: the pairs share one geometric line, sampled once
-      int grp = -1;
-      for (std::size_t k = 0; k < geoms.size() && grp < 0; ++k) {
-        const Vec3 r = p0 - geoms[k].p0;
-        if (geoms[k].d.cross(d).norm() <= Scalar(1e-9) &&
-            (r - r.dot(geoms[k].d) * geoms[k].d).norm() <= 1e3 * tol)
-          grp = int(k);
-      }
-      if (grp < 0) {
-        grp = int(geoms.size());
-        geoms.push_back({p0, d, t0, t1});
-        group_planes.emplace_back();
-      }
-      for (int q : {a, b})
-        if (std::find(group_planes[std::size_t(grp)].begin(), group_planes[std::size_t(grp)].end(),
-                      q) == group_planes[std::size_t(grp)].end())
-          group_planes[std::size_t(grp)].push_back(q);
-      out.lines.push_back(line);
-      group_of.push_back(grp);
-    }
-  // the points of each geometric line, shared by every plane through it
-  for (std::size_t grp = 0; grp < geoms.size(); ++grp) {
-    {
-      const Vec3 p0 = geoms[grp].p0, d = geoms[grp].d;
-      const Scalar t0 = geoms[grp].t0, t1 = geoms[grp].t1;
-      const std::vector<int>& through = group_planes[grp];
-      auto on_line = [&](int c) {
-        return std::find(through.begin(), through.end(), c) != through.end();
-      };
-      std::vector<detail::DiscCand<Scalar>> hard, soft;
-      hard.push_back({t0, 3, find_or_add(p0 + t0 * d), -1, -1, -1, 0});
-      hard.push_back({t1, 3, find_or_add(p0 + t1 * d), -1, -1, -1, 0});
-      for (int c = 0; c < np; ++c) {
-        if (on_line(c)) continue;
-        const Vec3 nc = out.planes[std::size_t(c)].normal;
-        const Scalar den = nc.dot(d);
-        if (std::abs(den) < Scalar(1e-6)) continue;
-        const Scalar t = (net.planes[std::size_t(c)].offset - nc.dot(p0)) / den;
-        if (t <= t0 || t >= t1) continue;
-        hard.push_back({t, 3, find_or_add(p0 + t * d), -1, -1, -1, 0});
-      }
-      for (std::size_t side = 0; side < through.size(); ++side) {
-        const int q = through[side];               // plane of the curves
-        const int o = through[side == 0 ? 1 : 0];  // another plane through the line
-        const auto& pq = net.planes[std::size_t(q)];
-        const Vec3 no = out.planes[std::size_t(o)].normal;
-        const Scalar off = net.planes[std::size_t(o)].offset;
-        std::vector<Scalar> sd(std::size_t(pq.vertices.rows()));
-        for (Eigen::Index i = 0; i < pq.vertices.rows(); ++i) {
-          const Vec3 x = pq.vertices.row(i).transpose();
-          sd[std::size_t(i)] = no.dot(x) - off;
-          if (std::abs(sd[std::size_t(i)]) <= snapd)
-            soft.push_back({d.dot(x - p0), 2, -1, q, int(i), -1, 0});
-        }
-        for (Eigen::Index e = 0; e < pq.edges.rows(); ++e) {
-          const int i = pq.edges(e, 0), j = pq.edges(e, 1);
-          const Scalar si = sd[std::size_t(i)], sj = sd[std::size_t(j)];
-          if (std::abs(si) <= snapd || std::abs(sj) <= snapd) continue;
-          if ((si < 0) == (sj < 0)) continue;
-          const Scalar s = si / (si - sj);
-          const Vec3 x =
-              (1 - s) * pq.vertices.row(i).transpose() + s * pq.vertices.row(j).transpose();
-          soft.push_back({d.dot(x - p0), 2, -1, q, -1, int(e), s});
-        }
-      }
-      // merge: hard points first, then curve points
-      std::vector<std::pair<Scalar, int>> kept;
-      for (const auto& h : hard) {
-        bool dup = false;
-        for (const auto& k : kept) dup = dup || k.second == h.shared;
-        if (!dup) kept.push_back({h.t, h.shared});
-      }
-      std::sort(soft.begin(), soft.end(), [](const auto& x, const auto& y) { return x.t < y.t; });
-      for (const auto& s : soft) {
-        if (s.t < t0 - snapd || s.t > t1 + snapd) continue;
-        int best = -1;
-        Scalar bd = std::numeric_limits<Scalar>::max();
-        for (std::size_t k = 0; k < kept.size(); ++k) {
-          const Scalar dd = std::abs(kept[k].first - s.t);
-          if (dd < bd) {
-            bd = dd;
-            best = int(k);
-          }
-        }
-        int gid;
-        if (best >= 0 && bd <= std::max(snapd, 1e3 * tol)) {
-          gid = kept[std::size_t(best)].second;
-        } else {
-          gid = static_cast<int>(gpts.size());
-          gpts.push_back(p0 + s.t * d);
-          kept.push_back({s.t, gid});
-        }
-        if (s.vertex >= 0) {
-          auto& vs = vshared[std::size_t(s.plane)][std::size_t(s.vertex)];
-          if (vs < 0) vs = gid;
-        } else {
-          esplit[std::size_t(s.plane)][std::size_t(s.edge)].push_back({s.s, gid});
-        }
-      }
-      // uniform samples between consecutive kept points, at most `step` apart
-      std::sort(kept.begin(), kept.end());
-      {
-        std::vector<std::pair<Scalar, int>> dense;
-        for (std::size_t k = 0; k < kept.size(); ++k) {
-          dense.push_back(kept[k]);
-          if (k + 1 == kept.size()) break;
-          const Scalar ta = kept[k].first, tb = kept[k + 1].first;
-          const int nseg = static_cast<int>(std::ceil((tb - ta) / params.step - Scalar(1e-9)));
-          for (int j = 1; j < nseg; ++j) {
-            const Scalar t = ta + (tb - ta) * Scalar(j) / Scalar(nseg);
-            gpts.push_back(p0 + t * d);
-            dense.push_back({t, static_cast<int>(gpts.size() - 1)});
-          }
-        }
-        kept.swap(dense);
-      }
-      std::sort(kept.begin(), kept.end());
-      line_pts.push_back(kept);
-    }
-  }
-  // snap curve vertices that became shared
-  for (int a = 0; a < np; ++a)
-    for (std::size_t i = 0; i < vshared[std::size_t(a)].size(); ++i)
-      if (vshared[std::size_t(a)][i] >= 0)
-        cv[std::size_t(a)].row(Eigen::Index(i)) =
-            gpts[std::size_t(vshared[std::size_t(a)][i])].transpose();
-
-  // plane polygons (plane ∩ box), counter-clockwise in the frame
-  auto plane_polygon = [&](int a) {
-    return detail::plane_box_polygon(out.planes[std::size_t(a)], net.planes[std::size_t(a)].offset,
-                                     dom);
-  };
-
-  // per plane, the geometric lines through it (indices into geoms and line_pts)
-  std::vector<std::vector<int>> plane_lines(static_cast<std::size_t>(np));
-  for (std::size_t l = 0; l < geoms.size(); ++l)
-    for (int q : group_planes[l]) plane_lines[std::size_t(q)].push_back(int(l));
-  // curve segments per plane (after splitting), in the frame, with labels
+  detail::DiscWork<Scalar> w;
+  detail::init_disc_planes(net, dom, out, w);
+  detail::find_intersection_lines(net, dom, out, w);
+  detail::sample_lines(net, out.planes, params.step, snapd, dom.tol, w);
+  // triangulate the planes; the Steiner points that the triangulator put on a line become
+  // points of the line, and the planes through it are triangulated again (`share_rounds` times)
   std::vector<int> dirty(static_cast<std::size_t>(np), 1);
-  std::vector<std::vector<Vec2>> seg_a(static_cast<std::size_t>(np)),
-      seg_b(static_cast<std::size_t>(np));
-  std::vector<std::vector<std::pair<int, int>>> seg_lab(static_cast<std::size_t>(np));
   for (int round = 0; round <= params.share_rounds; ++round) {
-    std::vector<std::vector<std::pair<Scalar, int>>> added(geoms.size());
+    std::vector<detail::DiscLinePoints<Scalar>> added(w.geoms.size());
     bool any = false;
     for (int a = 0; a < np; ++a) {
       if (!dirty[std::size_t(a)]) continue;
       dirty[std::size_t(a)] = 0;
       report_progress(params.progress, "repair.discretize", double(a) / np);
-      auto& m = out.planes[std::size_t(a)];
-      const auto& pc = net.planes[std::size_t(a)];
-      std::vector<Vec2> P;
-      std::vector<int> P_gid;
-      std::map<int, int> gid_local;
-      std::vector<std::pair<int, int>> segs;
-      auto add_gid = [&](int gid) {
-        auto it = gid_local.find(gid);
-        if (it != gid_local.end()) return it->second;
-        const int id = int(P.size());
-        P.push_back(m.to_plane(gpts[std::size_t(gid)]));
-        P_gid.push_back(gid);
-        gid_local[gid] = id;
-        return id;
-      };
-      // boundary polygon with line end points inserted
-      const auto poly = plane_polygon(a);
-      std::vector<std::vector<std::pair<Scalar, int>>> on_edge(poly.size());
-      for (int l : plane_lines[std::size_t(a)])
-        for (int end = 0; end < 2; ++end) {
-          const auto& lp = line_pts[std::size_t(l)];
-          const int gid = end == 0 ? lp.front().second : lp.back().second;
-          const Vec2 x = m.to_plane(gpts[std::size_t(gid)]);
-          std::size_t best = 0;
-          Scalar bd = std::numeric_limits<Scalar>::max(), bs = 0;
-          for (std::size_t k = 0; k < poly.size(); ++k) {
-            Scalar s;
-            const Scalar dd = detail::seg_dist2(x, poly[k], poly[(k + 1) % poly.size()], &s);
-            if (dd < bd) {
-              bd = dd;
-              best = k;
-              bs = s;
-            }
-          }
-          on_edge[best].push_back({bs, add_gid(gid)});
-        }
-      std::vector<int> ring;
-      for (std::size_t k = 0; k < poly.size(); ++k) {
-        ring.push_back(int(P.size()));
-        P.push_back(poly[k]);
-        P_gid.push_back(-1);
-        auto& oe = on_edge[k];
-        std::sort(oe.begin(), oe.end());
-        for (const auto& x : oe) ring.push_back(x.second);
-      }
-      for (std::size_t k = 0; k < ring.size(); ++k)
-        segs.push_back({ring[k], ring[(k + 1) % ring.size()]});
-      // lines
-      for (int l : plane_lines[std::size_t(a)]) {
-        auto& lp = line_pts[std::size_t(l)];
-        int prev = -1;
-        for (const auto& x : lp) {
-          const int id = add_gid(x.second);
-          if (prev >= 0 && prev != id) segs.push_back({prev, id});
-          prev = id;
-        }
-      }
-      // curves
-      std::vector<int> cv_local(std::size_t(pc.vertices.rows()));
-      for (Eigen::Index i = 0; i < pc.vertices.rows(); ++i) {
-        const int g = vshared[std::size_t(a)][std::size_t(i)];
-        if (g >= 0) {
-          cv_local[std::size_t(i)] = add_gid(g);
-        } else {
-          cv_local[std::size_t(i)] = int(P.size());
-          P.push_back(m.to_plane(cv[std::size_t(a)].row(i).transpose()));
-          P_gid.push_back(-1);
-        }
-      }
-      seg_a[std::size_t(a)].clear();
-      seg_b[std::size_t(a)].clear();
-      seg_lab[std::size_t(a)].clear();
-      for (Eigen::Index e = 0; e < pc.edges.rows(); ++e) {
-        auto sp = esplit[std::size_t(a)][std::size_t(e)];
-        std::sort(sp.begin(), sp.end());
-        int prev = cv_local[std::size_t(pc.edges(e, 0))];
-        std::vector<int> chain{prev};
-        for (const auto& x : sp) chain.push_back(add_gid(x.second));
-        chain.push_back(cv_local[std::size_t(pc.edges(e, 1))]);
-        for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
-          if (chain[k] == chain[k + 1]) continue;
-          segs.push_back({chain[k], chain[k + 1]});
-          seg_a[std::size_t(a)].push_back(P[std::size_t(chain[k])]);
-          seg_b[std::size_t(a)].push_back(P[std::size_t(chain[k + 1])]);
-          seg_lab[std::size_t(a)].push_back({pc.labels(e, 0), pc.labels(e, 1)});
-        }
-      }
-      Eigen::Matrix<Scalar, Eigen::Dynamic, 2> PM(Eigen::Index(P.size()), 2);
-      for (std::size_t i = 0; i < P.size(); ++i) PM.row(Eigen::Index(i)) = P[i].transpose();
-      Eigen::Matrix<int, Eigen::Dynamic, 2> SM(Eigen::Index(segs.size()), 2);
-      for (std::size_t s = 0; s < segs.size(); ++s) {
-        SM(Eigen::Index(s), 0) = segs[s].first;
-        SM(Eigen::Index(s), 1) = segs[s].second;
-      }
-      PlanarTriangulation<Scalar> tri = triangulate(PM, SM, params.max_area);
-      m.vertices = tri.vertices;
-      {
-        // drop slivers: points of one intersection line are collinear in space but only up to
-        // rounding in the plane frame, which can leave triangles of area ~1e-17 between them
-        std::vector<int> keep;
-        for (Eigen::Index t = 0; t < tri.triangles.rows(); ++t) {
-          const Vec2 a = tri.vertices.row(tri.triangles(t, 0)).transpose();
-          const Vec2 b = tri.vertices.row(tri.triangles(t, 1)).transpose();
-          const Vec2 c = tri.vertices.row(tri.triangles(t, 2)).transpose();
-          const Scalar area2 = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-          const Scalar e2 =
-              std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-          if (area2 > Scalar(1e-8) * e2) keep.push_back(int(t));
-        }
-        m.triangles.resize(Eigen::Index(keep.size()), 3);
-        for (std::size_t k = 0; k < keep.size(); ++k)
-          m.triangles.row(Eigen::Index(k)) = tri.triangles.row(keep[k]);
-      }
-      m.shared.assign(std::size_t(tri.vertices.rows()), -1);
-      std::vector<char> is_input(std::size_t(tri.vertices.rows()), 0);
-      for (std::size_t i = 0; i < P.size(); ++i) {
-        const int v = tri.input_vertex[i];
-        is_input[std::size_t(v)] = 1;
-        if (P_gid[i] >= 0) m.shared[std::size_t(v)] = P_gid[i];
-      }
-      // Steiner points on lines: share them
-      for (Eigen::Index v = 0; v < tri.vertices.rows(); ++v) {
-        if (is_input[std::size_t(v)]) continue;
-        const Vec2 x = tri.vertices.row(v).transpose();
-        for (int l : plane_lines[std::size_t(a)]) {
-          const auto& g = geoms[std::size_t(l)];
-          const Vec2 q0 = m.to_plane(g.p0 + g.t0 * g.d), q1 = m.to_plane(g.p0 + g.t1 * g.d);
-          Scalar s;
-          if (detail::seg_dist2(x, q0, q1, &s) <= Scalar(1e4) * tol * tol) {
-            const Scalar t = g.t0 + s * (g.t1 - g.t0);
-            if (round < params.share_rounds) {
-              added[std::size_t(l)].push_back({t, int(v)});
-              any = true;
-            }
-            break;
-          }
-        }
-      }
-      // curve edges of the mesh: constrained edges on curve segments
-      std::vector<int> ce;
-      std::vector<int> cl;
-      const auto& sa = seg_a[std::size_t(a)];
-      const auto& sb = seg_b[std::size_t(a)];
-      for (Eigen::Index c = 0; c < tri.constrained_edges.rows(); ++c) {
-        const int u = tri.constrained_edges(c, 0), w = tri.constrained_edges(c, 1);
-        const Vec2 xu = tri.vertices.row(u).transpose(), xw = tri.vertices.row(w).transpose();
-        const Vec2 mid = (xu + xw) / 2;
-        const Scalar lim =
-            std::max(Scalar(1e-10) * (xw - xu).squaredNorm(), Scalar(1e2) * tol * tol);
-        for (std::size_t s = 0; s < sa.size(); ++s) {
-          if (mid(0) < std::min(sa[s](0), sb[s](0)) - 1e3 * tol ||
-              mid(0) > std::max(sa[s](0), sb[s](0)) + 1e3 * tol ||
-              mid(1) < std::min(sa[s](1), sb[s](1)) - 1e3 * tol ||
-              mid(1) > std::max(sa[s](1), sb[s](1)) + 1e3 * tol)
-            continue;
-          if (detail::seg_dist2(mid, sa[s], sb[s]) > lim) continue;
-          if (detail::seg_dist2(xu, sa[s], sb[s]) > lim ||
-              detail::seg_dist2(xw, sa[s], sb[s]) > lim)
-            continue;
-          const bool same = (xw - xu).dot(sb[s] - sa[s]) > 0;
-          ce.push_back(u);
-          ce.push_back(w);
-          cl.push_back(same ? seg_lab[std::size_t(a)][s].first : seg_lab[std::size_t(a)][s].second);
-          cl.push_back(same ? seg_lab[std::size_t(a)][s].second : seg_lab[std::size_t(a)][s].first);
-          break;
-        }
-      }
-      m.curve_edges.resize(Eigen::Index(ce.size() / 2), 2);
-      m.curve_labels.resize(Eigen::Index(ce.size() / 2), 2);
-      for (std::size_t k = 0; k < ce.size() / 2; ++k) {
-        m.curve_edges(Eigen::Index(k), 0) = ce[2 * k];
-        m.curve_edges(Eigen::Index(k), 1) = ce[2 * k + 1];
-        m.curve_labels(Eigen::Index(k), 0) = cl[2 * k];
-        m.curve_labels(Eigen::Index(k), 1) = cl[2 * k + 1];
-      }
+      const bool found = detail::triangulate_disc_plane(
+          net, dom, params.max_area, triangulate, a, w, out.planes[std::size_t(a)],
+          round < params.share_rounds ? &added : nullptr);
+      any = any || found;
     }
     if (!any) break;
-    for (std::size_t l = 0; l < geoms.size(); ++l) {
-      if (added[l].empty()) continue;
-      const auto& g = geoms[l];
-      for (const auto& x : added[l]) {
-        bool dup = false;
-        for (const auto& k : line_pts[l]) dup = dup || std::abs(k.first - x.first) <= 1e3 * tol;
-        if (dup) continue;
-        gpts.push_back(g.p0 + x.first * g.d);
-        line_pts[l].push_back({x.first, int(gpts.size() - 1)});
-      }
-      std::sort(line_pts[l].begin(), line_pts[l].end());
-      for (int q : group_planes[l]) dirty[std::size_t(q)] = 1;
-    }
+    detail::add_line_steiner_points(added, dom.tol, w, dirty);
   }
-  // Steiner points that remained unshared on lines
-  for (int a = 0; a < np; ++a) {
-    const auto& m = out.planes[std::size_t(a)];
-    for (Eigen::Index v = 0; v < m.vertices.rows(); ++v) {
-      if (m.shared[std::size_t(v)] >= 0) continue;
-      const Vec2 x = m.vertices.row(v).transpose();
-      for (int l : plane_lines[std::size_t(a)]) {
-        const auto& g = geoms[std::size_t(l)];
-        if (detail::seg_dist2(x, m.to_plane(g.p0 + g.t0 * g.d), m.to_plane(g.p0 + g.t1 * g.d)) <=
-            Scalar(1e4) * tol * tol) {
-          ++out.unshared_line_points;
-          break;
-        }
-      }
-    }
-  }
-  // compact the shared points to those used by at least two planes
-  std::vector<std::vector<std::pair<int, int>>> holders(gpts.size());
-  for (int a = 0; a < np; ++a) {
-    const auto& m = out.planes[std::size_t(a)];
-    for (std::size_t v = 0; v < m.shared.size(); ++v)
-      if (m.shared[v] >= 0) holders[std::size_t(m.shared[v])].push_back({a, int(v)});
-  }
-  std::vector<int> remap(gpts.size(), -1);
-  int nI = 0;
-  for (std::size_t g = 0; g < gpts.size(); ++g) {
-    std::set<int> planes;
-    for (const auto& h : holders[g]) planes.insert(h.first);
-    if (planes.size() >= 2) remap[g] = nI++;
-  }
-  out.points.resize(nI, 3);
-  out.holders.assign(std::size_t(nI), {});
-  for (std::size_t g = 0; g < gpts.size(); ++g)
-    if (remap[g] >= 0) {
-      out.points.row(remap[g]) = gpts[g].transpose();
-      out.holders[std::size_t(remap[g])] = holders[g];
-    }
-  for (auto& m : out.planes)
-    for (auto& s : m.shared)
-      if (s >= 0) s = remap[std::size_t(s)];
-  out.point_lines.assign(std::size_t(nI), {});
-  for (std::size_t l = 0; l < out.lines.size(); ++l) {
-    for (const auto& x : line_pts[std::size_t(group_of[l])]) {
-      const int g = remap[std::size_t(x.second)];
-      if (g < 0) continue;
-      if (!out.lines[l].points.empty() && out.lines[l].points.back() == g) continue;
-      out.lines[l].points.push_back(g);
-      out.point_lines[std::size_t(g)].push_back(int(l));
-    }
-  }
+  out.unshared_line_points = detail::count_unshared_line_points(out.planes, w, dom.tol);
+  detail::compact_shared_points(w, out);
   report_progress(params.progress, "repair.discretize", 1.0);
   return out;
 }

@@ -614,6 +614,436 @@ inline std::uint64_t hilbert_index(std::uint32_t x, std::uint32_t y, int order) 
   return d;
 }
 
+/// Delaunay refinement of a constrained triangulation (Ruppert's algorithm with the safeguards
+/// of the file documentation): the state of one refinement run of `loft::NativeTriangulator`.
+/// Subsegments (constrained edges, hull edges included) waiting to be checked for encroachment
+/// are in `segq`, triangles waiting to be checked for size and shape in `triq`.
+class CdtRefiner {
+ public:
+  /// Refinement of `mesh` to the area bound `area` (<= 0: none) and the shape bound `bound`
+  /// (0: none), with at most `steiner` new points (<= 0: the default budget);
+  /// `diag` is the diagonal of the input's bounding box.
+  CdtRefiner(CdtMesh& mesh, double bound, long steiner, double area, double diag)
+      : m(mesh),
+        shape_bound(bound),
+        max_area(area),
+        max_steiner(steiner),
+        size_on(area > 0),
+        angle_on(bound > 0),
+        tiny(1e-9 * diag),
+        size2(area > 0 ? 4.0 * area / std::sqrt(3.0) : 0.0) {}
+
+  /// Runs the refinement: encroached subsegments first, then bad triangles, until none is left
+  /// or the budget of new points is spent.
+  void run() {
+    if (!size_on && !angle_on) return;
+    const double hull_area = constrain_hull();
+    budget = max_steiner;
+    if (budget <= 0) {
+      double b = 100.0 * double(m.P.size()) + 10000.0;
+      if (size_on) b += 16.0 * hull_area / max_area;
+      budget = long(std::min(b, 5e7));
+    }
+    inserted = 0;
+    m.frozen_hull = true;
+    for (int t = 0; t < int(m.tv.size()); ++t) m.touched.push_back(t);
+    collect();
+    mark_of.assign(m.tv.size(), 0);
+    stamp = 0;
+    process_segments();
+    while (!triq.empty() && inserted < budget) {
+      const int t = triq.back();
+      triq.pop_back();
+      if (m.ghost(t) || !bad(t)) continue;
+      refine_triangle(t);
+    }
+  }
+
+ private:
+  using M = CdtMesh;
+  CdtMesh& m;
+  const double shape_bound, max_area;
+  const long max_steiner;
+  const bool size_on, angle_on;
+  const double tiny;   // 1e-9 of the diagonal: shorter edges are left alone
+  const double size2;  // squared edge bound of the size criterion
+  long budget = 0, inserted = 0;
+  std::vector<std::pair<int, int>> segq;  // subsegments to check, as vertex pairs
+  std::vector<int> triq;                  // triangles to check
+  std::vector<int> cavity, mark_of;       // the cavity of a circumcentre, marked with `stamp`
+  int stamp = 0;
+
+  /// Marks the hull edges as constrained (they are segments for refinement). \return the area
+  /// of the triangulation
+  double constrain_hull() {
+    double hull_area = 0;
+    for (int t = 0; t < int(m.tv.size()); ++t) {
+      if (m.ghost(t)) continue;
+      const auto& v = m.tv[std::size_t(t)];
+      const auto &a = m.P[std::size_t(v[0])], &b = m.P[std::size_t(v[1])],
+                 &c = m.P[std::size_t(v[2])];
+      hull_area += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+      for (int i = 0; i < 3; ++i)
+        if (m.ghost(m.tn[std::size_t(t)][std::size_t(i)]))
+          m.set_flag(
+              t, i,
+              static_cast<unsigned char>(m.tc[std::size_t(t)][std::size_t(i)] | M::kConstrained));
+    }
+    return hull_area;
+  }
+
+  /// Squared distance of vertices `a` and `b`.
+  double len2(int a, int b) const {
+    const double dx = m.P[std::size_t(a)][0] - m.P[std::size_t(b)][0];
+    const double dy = m.P[std::size_t(a)][1] - m.P[std::size_t(b)][1];
+    return dx * dx + dy * dy;
+  }
+
+  /// Point `c` strictly inside the diametral circle of vertices `a`, `b`.
+  bool encroaches(const double* c, int a, int b) const {
+    const auto &pa = m.P[std::size_t(a)], &pb = m.P[std::size_t(b)];
+    return (pa[0] - c[0]) * (pb[0] - c[0]) + (pa[1] - c[1]) * (pb[1] - c[1]) < 0;
+  }
+
+  /// The subsegment on edge `i` of `t` (not shorter than `2 tiny`) is encroached by the apex
+  /// of `t` or of its neighbour.
+  bool seg_encroached(int t, int i) const {
+    const int a = m.tv[std::size_t(t)][std::size_t(M::nx(i))];
+    const int b = m.tv[std::size_t(t)][std::size_t(M::pv(i))];
+    if (len2(a, b) < 4 * tiny * tiny) return false;
+    const int r = m.tv[std::size_t(t)][std::size_t(i)];
+    if (r >= 0 && encroaches(m.P[std::size_t(r)].data(), a, b)) return true;
+    const int u = m.tn[std::size_t(t)][std::size_t(i)];
+    const int s = m.tv[std::size_t(u)][std::size_t(m.back(t, i))];
+    return s >= 0 && encroaches(m.P[std::size_t(s)].data(), a, b);
+  }
+
+  /// A subsegment (edge `i` of `t`) encroached by a vertex that lies on it up to rounding
+  /// (nearly collinear input, or split points of two nearly overlapping segments) is split at
+  /// that vertex: midpoint splits would only approach the vertex, down to the rounding level.
+  /// \return whether it was split
+  bool snap_split(int t, int i) {
+    const int a = m.tv[std::size_t(t)][std::size_t(M::nx(i))];
+    const int b = m.tv[std::size_t(t)][std::size_t(M::pv(i))];
+    const int u = m.tn[std::size_t(t)][std::size_t(i)];
+    const int r = m.tv[std::size_t(t)][std::size_t(i)];
+    const int s = m.tv[std::size_t(u)][std::size_t(m.back(t, i))];
+    const int w = (r >= 0 && m.near_segment(a, b, r))   ? r
+                  : (s >= 0 && m.near_segment(a, b, s)) ? s
+                                                        : -1;
+    if (w < 0) return false;
+    const unsigned char f = m.tc[std::size_t(t)][std::size_t(i)];
+    m.set_flag(t, i, 0);
+    m.mark(a, w, f);
+    m.mark(w, b, f);
+    m.vinput[std::size_t(w)] = 1;  // now on two segments (or an input point on one)
+    int t2, i2;
+    if (m.find_edge(a, b, t2, i2)) m.make_delaunay({{t2, i2}});
+    for (int x : {a, w, b}) m.touch(m.vt[std::size_t(x)]);
+    return true;
+  }
+
+  /// Queues the triangles changed since the last call and their constrained edges.
+  void collect() {
+    for (int t : m.touched) {
+      if (m.ghost(t)) continue;
+      triq.push_back(t);
+      for (int i = 0; i < 3; ++i)
+        if (m.tc[std::size_t(t)][std::size_t(i)] & M::kConstrained)
+          segq.push_back({m.tv[std::size_t(t)][std::size_t(M::nx(i))],
+                          m.tv[std::size_t(t)][std::size_t(M::pv(i))]});
+    }
+    m.touched.clear();
+  }
+
+  /// Where the subsegment `a`-`b` (length `L`) is split, at parameter `s` from `a`: its
+  /// midpoint, or, next to an input vertex, on the concentric shell (a power-of-two distance)
+  /// around it. For a hull edge (`z < 0`), the point is moved inside one ulp at a time when the
+  /// rounded point lies outside. \return false if it cannot be split (the point is outside the
+  /// hull or at an end)
+  bool split_point(int a, int b, int z, double L, std::array<double, 2>& x) const {
+    double s = 0.5;
+    const bool ia = m.vinput[std::size_t(a)] != 0, ib = m.vinput[std::size_t(b)] != 0;
+    if (ia != ib) {  // concentric shells around the input vertex
+      const double d = std::exp2(std::round(std::log2(L / 2)));
+      s = ia ? d / L : 1 - d / L;
+    }
+    const auto &pa = m.P[std::size_t(a)], &pb = m.P[std::size_t(b)];
+    x = {pa[0] + s * (pb[0] - pa[0]), pa[1] + s * (pb[1] - pa[1])};
+    if (z < 0) {
+      // a hull edge: keep the hull convex by moving x inside (one ulp at a time) when the
+      // rounded point lies outside
+      const double inx = -(pb[1] - pa[1]), iny = pb[0] - pa[0];  // inward normal
+      for (int k = 0; k < 64 && m.orient_p(a, b, x.data()) < 0; ++k) {
+        x[0] = std::nextafter(x[0], inx > 0 ? HUGE_VAL : (inx < 0 ? -HUGE_VAL : x[0]));
+        x[1] = std::nextafter(x[1], iny > 0 ? HUGE_VAL : (iny < 0 ? -HUGE_VAL : x[1]));
+      }
+      if (m.orient_p(a, b, x.data()) < 0) return false;
+    }
+    return !((x[0] == pa[0] && x[1] == pa[1]) || (x[0] == pb[0] && x[1] == pb[1]));
+  }
+
+  /// Inserts the split point `x` of the subsegment on edge `i` of `t` (ends `a`, `b`, flags
+  /// `f`; `w` and `z` the apexes of `t` and of its neighbour): in place, splitting the edge, when
+  /// the four new triangles are valid (x on `a`-`b` up to rounding, after moving it towards the
+  /// valid side one ulp at a time); otherwise as a free point, recovering the two halves.
+  /// \return false if it cannot be inserted (a hull edge not split in place, or `x` outside)
+  bool insert_split_point(int t, int i, int a, int b, int w, int z, unsigned char f,
+                          std::array<double, 2> x) {
+    const auto &pa = m.P[std::size_t(a)], &pb = m.P[std::size_t(b)];
+    auto w_side = [&] { return m.orient_p(w, a, x.data()) > 0 && m.orient2d_x(w, x, b) > 0; };
+    auto z_side = [&] {
+      return z < 0 || (m.orient_p(z, b, x.data()) > 0 && m.orient2d_x(z, x, a) > 0);
+    };
+    // when the triangle on one side is a sliver (a vertex within rounding of a-b, e.g. a line
+    // sampled along the domain boundary), the rounded x can fall outside it: move x towards
+    // the other side, one ulp at a time, until both pairs of new triangles are valid
+    for (int k = 0; k < 64; ++k) {
+      const bool ws = w_side(), zs = z_side();
+      if (ws == zs) break;
+      const double nx0 = ws ? -(pb[1] - pa[1]) : pb[1] - pa[1];  // towards the valid side
+      const double ny0 = ws ? pb[0] - pa[0] : -(pb[0] - pa[0]);
+      x[0] = std::nextafter(x[0], nx0 > 0 ? HUGE_VAL : (nx0 < 0 ? -HUGE_VAL : x[0]));
+      x[1] = std::nextafter(x[1], ny0 > 0 ? HUGE_VAL : (ny0 < 0 ? -HUGE_VAL : x[1]));
+    }
+    const bool in_place = w_side() && z_side();
+    if (in_place) {
+      std::vector<std::pair<int, int>> stack;
+      const int id = int(m.P.size());
+      m.P.push_back(x);
+      m.vinput.push_back(0);
+      m.par.push_back({-1, -1});
+      m.vt.push_back(t);
+      m.split_edge(t, i, id, stack);
+      // x may lie off a-b by rounding, so the edges at x are checked too (Lawson's flips
+      // from any triangulation reach the constrained Delaunay one)
+      std::vector<std::pair<int, int>> all;
+      for (const auto& e : stack)
+        for (int k = 0; k < 3; ++k) all.push_back({e.first, k});
+      m.make_delaunay(std::move(all));
+    } else {
+      if (z < 0) return false;  // a hull edge is only split in place (the hull stays convex)
+      int lt, le;               // nor is any point inserted outside the hull during refinement
+      if (m.locate(x.data(), t, lt, le) == M::kOutside) return false;
+      m.unconstrain(t, i);
+      const int id = m.insert_point(x, m.vt[std::size_t(a)], false);
+      if (id != a) m.insert_segment(a, id, f);
+      if (id != b) m.insert_segment(id, b, f);
+    }
+    return true;
+  }
+
+  /// Splits the subsegment `a`-`b` (`split_point`, `insert_split_point`); a new vertex records
+  /// the input segment it lies on (`par`). \return whether it was split
+  bool split_segment(int a, int b) {
+    int t, i;
+    if (!m.find_edge(a, b, t, i)) return false;
+    const unsigned char f = m.tc[std::size_t(t)][std::size_t(i)];
+    if (!(f & M::kConstrained)) return false;
+    const double L = std::sqrt(len2(a, b));
+    if (L < 2 * tiny) return false;
+    const bool ia = m.vinput[std::size_t(a)] != 0, ib = m.vinput[std::size_t(b)] != 0;
+    const std::size_t before = m.P.size();
+    const int w = m.tv[std::size_t(t)][std::size_t(i)];
+    const int u = m.tn[std::size_t(t)][std::size_t(i)];
+    const int z = m.tv[std::size_t(u)][std::size_t(m.back(t, i))];
+    std::array<double, 2> x;
+    if (!split_point(a, b, z, L, x)) return false;
+    if (!insert_split_point(t, i, a, b, w, z, f, x)) return false;
+    if (m.P.size() > before)
+      m.par.back() = (ia && ib) ? std::array<int, 2>{a, b}
+                                : (ia ? m.par[std::size_t(b)] : m.par[std::size_t(a)]);
+    ++inserted;
+    return true;
+  }
+
+  /// Splits the queued subsegments that are encroached, until none is left or the budget is
+  /// spent.
+  void process_segments() {
+    while (!segq.empty() && inserted < budget) {
+      const auto [a, b] = segq.back();
+      segq.pop_back();
+      int t, i;
+      if (!m.find_edge(a, b, t, i)) continue;
+      if (!(m.tc[std::size_t(t)][std::size_t(i)] & M::kConstrained)) continue;
+      if (!seg_encroached(t, i)) continue;
+      if (snap_split(t, i) || split_segment(a, b)) collect();
+    }
+  }
+
+  /// Triangle `t` (vertices `v`) lies inside the wedge of a small input angle: every vertex is
+  /// the apex o or a split point of one of two segments from o that meet at less than 60° (no
+  /// refinement can help).
+  bool in_small_input_wedge(const std::array<int, 3>& v) const {
+    for (int c = 0; c < 3; ++c) {
+      const auto& pc = m.par[std::size_t(v[c])];
+      if (m.vinput[std::size_t(v[c])] || pc[0] < 0) continue;
+      for (int o : {pc[0], pc[1]}) {
+        std::array<int, 2> s1 = pc, s2 = {-1, -1};
+        bool all = true;
+        for (int d = 0; d < 3 && all; ++d) {
+          const int x = v[d];
+          if (x == o) continue;
+          const auto& px2 = m.par[std::size_t(x)];
+          if (m.vinput[std::size_t(x)] || px2[0] < 0 || (px2[0] != o && px2[1] != o)) {
+            all = false;
+            break;
+          }
+          if (px2 != s1) s2 = px2;
+        }
+        if (!all || s2[0] < 0) continue;
+        const int e1 = s1[0] == o ? s1[1] : s1[0], e2 = s2[0] == o ? s2[1] : s2[0];
+        const auto &po = m.P[std::size_t(o)], &p1 = m.P[std::size_t(e1)],
+                   &p2 = m.P[std::size_t(e2)];
+        const double ux = p1[0] - po[0], uy = p1[1] - po[1], wx = p2[0] - po[0], wy = p2[1] - po[1];
+        const double dot = ux * wx + uy * wy;
+        if (dot > 0 && dot * dot > 0.25 * (ux * ux + uy * uy) * (wx * wx + wy * wy)) return true;
+      }
+    }
+    return false;
+  }
+
+  /// Triangle `t` is too large (longest squared edge above `size2`) or too skinny
+  /// (`sin² θ_min < shape_bound`), except for the safeguards: a shortest edge below `tiny`, a
+  /// smallest angle between two constrained edges, a triangle in a small input angle's wedge.
+  bool bad(int t) const {
+    const auto& v = m.tv[std::size_t(t)];
+    const double l[3] = {len2(v[1], v[2]), len2(v[2], v[0]), len2(v[0], v[1])};
+    const double lmax = std::max({l[0], l[1], l[2]});
+    if (size_on && lmax > size2) return true;
+    if (!angle_on) return false;
+    int k = 0;  // smallest angle is opposite the shortest edge
+    if (l[1] < l[k]) k = 1;
+    if (l[2] < l[k]) k = 2;
+    if (l[k] < tiny * tiny) return false;
+    const auto &a = m.P[std::size_t(v[0])], &b = m.P[std::size_t(v[1])],
+               &c = m.P[std::size_t(v[2])];
+    const double A2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    // sin² θ_min = (2A)² / (product of the two longer squared edges)
+    const double l1 = l[M::nx(k)], l2 = l[M::pv(k)];
+    if (A2 * A2 >= shape_bound * l1 * l2) return false;
+    // small input angle: the smallest angle, opposite the shortest edge k, is at vertex v[k];
+    // both its edges (nx(k) and pv(k)) are constrained
+    if ((m.tc[std::size_t(t)][std::size_t(M::nx(k))] & M::kConstrained) &&
+        (m.tc[std::size_t(t)][std::size_t(M::pv(k))] & M::kConstrained))
+      return false;
+    return !in_small_input_wedge(v);
+  }
+
+  /// Walks from the centroid `g` of triangle `t` toward `cc`, stopping at constrained edges.
+  /// \return the triangle containing `cc` (`reached`), or -1 with the constrained edge that
+  /// blocks the walk in `blocked_t`, `blocked_i` (both -1 if the walk left the domain)
+  int walk_to(int t, const double* g, const std::array<double, 2>& cc, int& blocked_t,
+              int& blocked_i) const {
+    int cur = t;
+    blocked_t = blocked_i = -1;
+    for (std::size_t step = 0; step < m.tv.size() + 16; ++step) {
+      int exit_i = -1;
+      for (int i = 0; i < 3; ++i) {
+        const int p = m.tv[std::size_t(cur)][std::size_t(M::nx(i))];
+        const int q = m.tv[std::size_t(cur)][std::size_t(M::pv(i))];
+        if (m.orient_p(p, q, cc.data()) >= 0) continue;
+        // the segment g->cc crosses the line of p-q; it leaves through p-q when p and q are
+        // on different sides of it
+        const int sp = orient2d(g, cc.data(), m.P[std::size_t(p)].data());
+        const int sq = orient2d(g, cc.data(), m.P[std::size_t(q)].data());
+        if (sp <= 0 && sq >= 0) {
+          exit_i = i;
+          break;
+        }
+        if (exit_i < 0) exit_i = i;
+      }
+      if (exit_i < 0) return cur;
+      if (m.tc[std::size_t(cur)][std::size_t(exit_i)] & M::kConstrained) {
+        blocked_t = cur;
+        blocked_i = exit_i;
+        return -1;
+      }
+      cur = m.tn[std::size_t(cur)][std::size_t(exit_i)];
+      if (m.ghost(cur)) return -1;
+    }
+    return -1;
+  }
+
+  /// The subsegments on the boundary of the cavity of `cc` (the triangles from `cur` whose
+  /// circumcircle contains it, across unconstrained edges) that `cc` encroaches.
+  std::vector<std::pair<int, int>> cavity_encroached(int cur, const std::array<double, 2>& cc) {
+    if (mark_of.size() < m.tv.size()) mark_of.resize(m.tv.size(), 0);
+    ++stamp;
+    cavity.assign(1, cur);
+    mark_of[std::size_t(cur)] = stamp;
+    std::vector<std::pair<int, int>> enc;
+    for (std::size_t h = 0; h < cavity.size(); ++h) {
+      const int x = cavity[h];
+      for (int i = 0; i < 3; ++i) {
+        const int y = m.tn[std::size_t(x)][std::size_t(i)];
+        const int p = m.tv[std::size_t(x)][std::size_t(M::nx(i))];
+        const int q = m.tv[std::size_t(x)][std::size_t(M::pv(i))];
+        if (m.tc[std::size_t(x)][std::size_t(i)] & M::kConstrained) {
+          if (encroaches(cc.data(), p, q)) enc.push_back({p, q});
+          continue;
+        }
+        if (m.ghost(y) || mark_of[std::size_t(y)] == stamp) continue;
+        const auto& w = m.tv[std::size_t(y)];
+        if (incircle(m.P[std::size_t(w[0])].data(), m.P[std::size_t(w[1])].data(),
+                     m.P[std::size_t(w[2])].data(), cc.data()) > 0) {
+          mark_of[std::size_t(y)] = stamp;
+          cavity.push_back(y);
+        }
+      }
+    }
+    return enc;
+  }
+
+  /// Refines the bad triangle `t`: inserts its circumcentre, unless the walk there is blocked
+  /// by a subsegment that it encroaches or it encroaches subsegments of its cavity, which are
+  /// split instead (and `t` is checked again).
+  void refine_triangle(int t) {
+    const auto v = m.tv[std::size_t(t)];
+    const auto &a = m.P[std::size_t(v[0])], &b = m.P[std::size_t(v[1])],
+               &c = m.P[std::size_t(v[2])];
+    // circumcentre relative to a
+    const double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
+    const double den = 2 * (bx * cy - by * cx);
+    if (!(den != 0)) return;
+    const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+    std::array<double, 2> cc = {a[0] + (cy * b2 - by * c2) / den, a[1] + (bx * c2 - cx * b2) / den};
+    if (!std::isfinite(cc[0]) || !std::isfinite(cc[1])) return;
+    const double g[2] = {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3};
+    int blocked_t, blocked_i;
+    const int cur = walk_to(t, g, cc, blocked_t, blocked_i);
+    if (blocked_t >= 0) {
+      const int p = m.tv[std::size_t(blocked_t)][std::size_t(M::nx(blocked_i))];
+      const int q = m.tv[std::size_t(blocked_t)][std::size_t(M::pv(blocked_i))];
+      if (encroaches(cc.data(), p, q) && split_segment(p, q)) {
+        collect();
+        process_segments();
+        triq.push_back(t);
+      }
+      return;
+    }
+    if (cur < 0) return;
+    const auto enc = cavity_encroached(cur, cc);
+    if (!enc.empty()) {
+      bool any = false;
+      for (const auto& [p, q] : enc)
+        if (split_segment(p, q)) {
+          any = true;
+          collect();
+        }
+      process_segments();
+      if (any) triq.push_back(t);
+      return;
+    }
+    const std::size_t before = m.P.size();
+    m.insert_point(cc, cur, false);
+    if (m.P.size() == before) return;  // coincides with a vertex
+    ++inserted;
+    collect();
+    process_segments();
+  }
+};
+
 }  // namespace detail
 
 /// Triangulator policy in loft's own code: constrained Delaunay triangulation of a planar
@@ -745,7 +1175,7 @@ struct NativeTriangulator {
     // segments
     for (const auto& s : segs)
       m.insert_segment(s.first, s.second, detail::CdtMesh::kConstrained | detail::CdtMesh::kInput);
-    refine(m, double(max_area), diag);
+    detail::CdtRefiner(m, shape_bound, max_steiner, double(max_area), diag).run();
     write_output(m, out);
     return out;
   }
@@ -803,342 +1233,6 @@ struct NativeTriangulator {
     for (std::size_t c = 0; c < ce.size() / 2; ++c) {
       out.constrained_edges(Eigen::Index(c), 0) = ce[2 * c];
       out.constrained_edges(Eigen::Index(c), 1) = ce[2 * c + 1];
-    }
-  }
-
-  void refine(detail::CdtMesh& m, double max_area, double diag) const {
-    using M = detail::CdtMesh;
-    const bool size_on = max_area > 0;
-    const bool angle_on = shape_bound > 0;
-    if (!size_on && !angle_on) return;
-    const double tiny = 1e-9 * diag;
-    const double size2 = size_on ? 4.0 * max_area / std::sqrt(3.0) : 0.0;  // squared edge bound
-    // hull edges are segments for refinement
-    double hull_area = 0;
-    for (int t = 0; t < int(m.tv.size()); ++t) {
-      if (m.ghost(t)) continue;
-      const auto& v = m.tv[std::size_t(t)];
-      const auto &a = m.P[std::size_t(v[0])], &b = m.P[std::size_t(v[1])],
-                 &c = m.P[std::size_t(v[2])];
-      hull_area += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-      for (int i = 0; i < 3; ++i)
-        if (m.ghost(m.tn[std::size_t(t)][std::size_t(i)]))
-          m.set_flag(
-              t, i,
-              static_cast<unsigned char>(m.tc[std::size_t(t)][std::size_t(i)] | M::kConstrained));
-    }
-    long budget = max_steiner;
-    if (budget <= 0) {
-      double b = 100.0 * double(m.P.size()) + 10000.0;
-      if (size_on) b += 16.0 * hull_area / max_area;
-      budget = long(std::min(b, 5e7));
-    }
-    long inserted = 0;
-    m.frozen_hull = true;
-    auto len2 = [&](int a, int b) {
-      const double dx = m.P[std::size_t(a)][0] - m.P[std::size_t(b)][0];
-      const double dy = m.P[std::size_t(a)][1] - m.P[std::size_t(b)][1];
-      return dx * dx + dy * dy;
-    };
-    // vertex c strictly inside the diametral circle of a-b
-    auto encroaches = [&](const double* c, int a, int b) {
-      const auto &pa = m.P[std::size_t(a)], &pb = m.P[std::size_t(b)];
-      return (pa[0] - c[0]) * (pb[0] - c[0]) + (pa[1] - c[1]) * (pb[1] - c[1]) < 0;
-    };
-    auto seg_encroached = [&](int t, int i) {
-      const int a = m.tv[std::size_t(t)][std::size_t(M::nx(i))];
-      const int b = m.tv[std::size_t(t)][std::size_t(M::pv(i))];
-      if (len2(a, b) < 4 * tiny * tiny) return false;
-      const int r = m.tv[std::size_t(t)][std::size_t(i)];
-      if (r >= 0 && encroaches(m.P[std::size_t(r)].data(), a, b)) return true;
-      const int u = m.tn[std::size_t(t)][std::size_t(i)];
-      const int s = m.tv[std::size_t(u)][std::size_t(m.back(t, i))];
-      return s >= 0 && encroaches(m.P[std::size_t(s)].data(), a, b);
-    };
-    // a subsegment encroached by a vertex that lies on it up to rounding (nearly collinear
-    // input, or split points of two nearly overlapping segments) is split at that vertex:
-    // midpoint splits would only approach the vertex, down to the rounding level
-    auto snap_split = [&](int t, int i) {
-      const int a = m.tv[std::size_t(t)][std::size_t(M::nx(i))];
-      const int b = m.tv[std::size_t(t)][std::size_t(M::pv(i))];
-      const int u = m.tn[std::size_t(t)][std::size_t(i)];
-      const int r = m.tv[std::size_t(t)][std::size_t(i)];
-      const int s = m.tv[std::size_t(u)][std::size_t(m.back(t, i))];
-      const int w = (r >= 0 && m.near_segment(a, b, r))   ? r
-                    : (s >= 0 && m.near_segment(a, b, s)) ? s
-                                                          : -1;
-      if (w < 0) return false;
-      const unsigned char f = m.tc[std::size_t(t)][std::size_t(i)];
-      m.set_flag(t, i, 0);
-      m.mark(a, w, f);
-      m.mark(w, b, f);
-      m.vinput[std::size_t(w)] = 1;  // now on two segments (or an input point on one)
-      int t2, i2;
-      if (m.find_edge(a, b, t2, i2)) m.make_delaunay({{t2, i2}});
-      for (int x : {a, w, b}) m.touch(m.vt[std::size_t(x)]);
-      return true;
-    };
-    std::vector<std::pair<int, int>> segq;  // subsegments to check, as vertex pairs
-    std::vector<int> triq;
-    auto collect = [&]() {
-      for (int t : m.touched) {
-        if (m.ghost(t)) continue;
-        triq.push_back(t);
-        for (int i = 0; i < 3; ++i)
-          if (m.tc[std::size_t(t)][std::size_t(i)] & M::kConstrained)
-            segq.push_back({m.tv[std::size_t(t)][std::size_t(M::nx(i))],
-                            m.tv[std::size_t(t)][std::size_t(M::pv(i))]});
-      }
-      m.touched.clear();
-    };
-    for (int t = 0; t < int(m.tv.size()); ++t) m.touched.push_back(t);
-    collect();
-    // split the subsegment a-b
-    auto split_segment = [&](int a, int b) {
-      int t, i;
-      if (!m.find_edge(a, b, t, i)) return false;
-      const unsigned char f = m.tc[std::size_t(t)][std::size_t(i)];
-      if (!(f & M::kConstrained)) return false;
-      const double L = std::sqrt(len2(a, b));
-      if (L < 2 * tiny) return false;
-      double s = 0.5;
-      const bool ia = m.vinput[std::size_t(a)] != 0, ib = m.vinput[std::size_t(b)] != 0;
-      const std::size_t before = m.P.size();
-      if (ia != ib) {  // concentric shells around the input vertex
-        const double d = std::exp2(std::round(std::log2(L / 2)));
-        s = ia ? d / L : 1 - d / L;
-      }
-      const auto &pa = m.P[std::size_t(a)], &pb = m.P[std::size_t(b)];
-      std::array<double, 2> x = {pa[0] + s * (pb[0] - pa[0]), pa[1] + s * (pb[1] - pa[1])};
-      const int w = m.tv[std::size_t(t)][std::size_t(i)];
-      const int u = m.tn[std::size_t(t)][std::size_t(i)];
-      const int z = m.tv[std::size_t(u)][std::size_t(m.back(t, i))];
-      if (z < 0) {
-        // a hull edge: keep the hull convex by moving x inside (one ulp at a time) when the
-        // rounded point lies outside
-        const double inx = -(pb[1] - pa[1]), iny = pb[0] - pa[0];  // inward normal
-        for (int k = 0; k < 64 && m.orient_p(a, b, x.data()) < 0; ++k) {
-          x[0] = std::nextafter(x[0], inx > 0 ? HUGE_VAL : (inx < 0 ? -HUGE_VAL : x[0]));
-          x[1] = std::nextafter(x[1], iny > 0 ? HUGE_VAL : (iny < 0 ? -HUGE_VAL : x[1]));
-        }
-        if (m.orient_p(a, b, x.data()) < 0) return false;
-      }
-      if ((x[0] == pa[0] && x[1] == pa[1]) || (x[0] == pb[0] && x[1] == pb[1])) return false;
-      // split the edge in place when the four new triangles are valid (x lies on a-b up to
-      // rounding); otherwise insert x as a free point and recover the two halves
-      auto w_side = [&] { return m.orient_p(w, a, x.data()) > 0 && m.orient2d_x(w, x, b) > 0; };
-      auto z_side = [&] {
-        return z < 0 || (m.orient_p(z, b, x.data()) > 0 && m.orient2d_x(z, x, a) > 0);
-      };
-      // when the triangle on one side is a sliver (a vertex within rounding of a-b, e.g. a line
-      // sampled along the domain boundary), the rounded x can fall outside it: move x towards
-      // the other side, one ulp at a time, until both pairs of new triangles are valid
-      for (int k = 0; k < 64; ++k) {
-        const bool ws = w_side(), zs = z_side();
-        if (ws == zs) break;
-        const double nx0 = ws ? -(pb[1] - pa[1]) : pb[1] - pa[1];  // towards the valid side
-        const double ny0 = ws ? pb[0] - pa[0] : -(pb[0] - pa[0]);
-        x[0] = std::nextafter(x[0], nx0 > 0 ? HUGE_VAL : (nx0 < 0 ? -HUGE_VAL : x[0]));
-        x[1] = std::nextafter(x[1], ny0 > 0 ? HUGE_VAL : (ny0 < 0 ? -HUGE_VAL : x[1]));
-      }
-      const bool in_place = w_side() && z_side();
-      if (in_place) {
-        std::vector<std::pair<int, int>> stack;
-        const int id = int(m.P.size());
-        m.P.push_back(x);
-        m.vinput.push_back(0);
-        m.par.push_back({-1, -1});
-        m.vt.push_back(t);
-        m.split_edge(t, i, id, stack);
-        // x may lie off a-b by rounding, so the edges at x are checked too (Lawson's flips
-        // from any triangulation reach the constrained Delaunay one)
-        std::vector<std::pair<int, int>> all;
-        for (const auto& e : stack)
-          for (int k = 0; k < 3; ++k) all.push_back({e.first, k});
-        m.make_delaunay(std::move(all));
-      } else {
-        if (z < 0) return false;  // a hull edge is only split in place (the hull stays convex)
-        int lt, le;               // nor is any point inserted outside the hull during refinement
-        if (m.locate(x.data(), t, lt, le) == M::kOutside) return false;
-        m.unconstrain(t, i);
-        const int id = m.insert_point(x, m.vt[std::size_t(a)], false);
-        if (id != a) m.insert_segment(a, id, f);
-        if (id != b) m.insert_segment(id, b, f);
-      }
-      if (m.P.size() > before)
-        m.par.back() = (ia && ib) ? std::array<int, 2>{a, b}
-                                  : (ia ? m.par[std::size_t(b)] : m.par[std::size_t(a)]);
-      ++inserted;
-      return true;
-    };
-    auto process_segments = [&]() {
-      while (!segq.empty() && inserted < budget) {
-        const auto [a, b] = segq.back();
-        segq.pop_back();
-        int t, i;
-        if (!m.find_edge(a, b, t, i)) continue;
-        if (!(m.tc[std::size_t(t)][std::size_t(i)] & M::kConstrained)) continue;
-        if (!seg_encroached(t, i)) continue;
-        if (snap_split(t, i) || split_segment(a, b)) collect();
-      }
-    };
-    auto bad = [&](int t) {
-      const auto& v = m.tv[std::size_t(t)];
-      const double l[3] = {len2(v[1], v[2]), len2(v[2], v[0]), len2(v[0], v[1])};
-      const double lmax = std::max({l[0], l[1], l[2]});
-      if (size_on && lmax > size2) return true;
-      if (!angle_on) return false;
-      int k = 0;  // smallest angle is opposite the shortest edge
-      if (l[1] < l[k]) k = 1;
-      if (l[2] < l[k]) k = 2;
-      if (l[k] < tiny * tiny) return false;
-      const auto &a = m.P[std::size_t(v[0])], &b = m.P[std::size_t(v[1])],
-                 &c = m.P[std::size_t(v[2])];
-      const double A2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-      // sin² θ_min = (2A)² / (product of the two longer squared edges)
-      const double l1 = l[M::nx(k)], l2 = l[M::pv(k)];
-      if (A2 * A2 >= shape_bound * l1 * l2) return false;
-      // small input angle: both edges at the smallest angle's vertex are constrained. The
-      // smallest angle is at one end of the shortest edge... it is opposite the shortest edge
-      // k, at vertex v[k]; its edges are nx(k) and pv(k).
-      if ((m.tc[std::size_t(t)][std::size_t(M::nx(k))] & M::kConstrained) &&
-          (m.tc[std::size_t(t)][std::size_t(M::pv(k))] & M::kConstrained))
-        return false;
-      // inside the wedge of a small input angle: every vertex is the apex o or a split point
-      // of one of two segments from o that meet at less than 60° (no refinement can help)
-      for (int c = 0; c < 3; ++c) {
-        const auto& pc = m.par[std::size_t(v[c])];
-        if (m.vinput[std::size_t(v[c])] || pc[0] < 0) continue;
-        for (int o : {pc[0], pc[1]}) {
-          std::array<int, 2> s1 = pc, s2 = {-1, -1};
-          bool all = true;
-          for (int d = 0; d < 3 && all; ++d) {
-            const int x = v[d];
-            if (x == o) continue;
-            const auto& px2 = m.par[std::size_t(x)];
-            if (m.vinput[std::size_t(x)] || px2[0] < 0 || (px2[0] != o && px2[1] != o)) {
-              all = false;
-              break;
-            }
-            if (px2 != s1) s2 = px2;
-          }
-          if (!all || s2[0] < 0) continue;
-          const int e1 = s1[0] == o ? s1[1] : s1[0], e2 = s2[0] == o ? s2[1] : s2[0];
-          const auto &po = m.P[std::size_t(o)], &p1 = m.P[std::size_t(e1)],
-                     &p2 = m.P[std::size_t(e2)];
-          const double ux = p1[0] - po[0], uy = p1[1] - po[1], wx = p2[0] - po[0],
-                       wy = p2[1] - po[1];
-          const double dot = ux * wx + uy * wy;
-          if (dot > 0 && dot * dot > 0.25 * (ux * ux + uy * uy) * (wx * wx + wy * wy)) return false;
-        }
-      }
-      return true;
-    };
-    std::vector<int> cavity, seen_mark;
-    std::vector<int> mark_of(m.tv.size(), 0);
-    int stamp = 0;
-    process_segments();
-    while (!triq.empty() && inserted < budget) {
-      const int t = triq.back();
-      triq.pop_back();
-      if (m.ghost(t) || !bad(t)) continue;
-      const auto v = m.tv[std::size_t(t)];
-      const auto &a = m.P[std::size_t(v[0])], &b = m.P[std::size_t(v[1])],
-                 &c = m.P[std::size_t(v[2])];
-      // circumcentre relative to a
-      const double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
-      const double den = 2 * (bx * cy - by * cx);
-      if (!(den != 0)) continue;
-      const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
-      std::array<double, 2> cc = {a[0] + (cy * b2 - by * c2) / den,
-                                  a[1] + (bx * c2 - cx * b2) / den};
-      if (!std::isfinite(cc[0]) || !std::isfinite(cc[1])) continue;
-      // walk from the centroid of t toward cc, stopping at constrained edges
-      const double g[2] = {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3};
-      int cur = t, blocked_t = -1, blocked_i = -1;
-      bool reached = false;
-      for (std::size_t step = 0; step < m.tv.size() + 16; ++step) {
-        int exit_i = -1;
-        for (int i = 0; i < 3; ++i) {
-          const int p = m.tv[std::size_t(cur)][std::size_t(M::nx(i))];
-          const int q = m.tv[std::size_t(cur)][std::size_t(M::pv(i))];
-          if (m.orient_p(p, q, cc.data()) >= 0) continue;
-          // the segment g->cc crosses the line of p-q; it leaves through p-q when p and q are
-          // on different sides of it
-          const int sp = orient2d(g, cc.data(), m.P[std::size_t(p)].data());
-          const int sq = orient2d(g, cc.data(), m.P[std::size_t(q)].data());
-          if (sp <= 0 && sq >= 0) {
-            exit_i = i;
-            break;
-          }
-          if (exit_i < 0) exit_i = i;
-        }
-        if (exit_i < 0) {
-          reached = true;
-          break;
-        }
-        if (m.tc[std::size_t(cur)][std::size_t(exit_i)] & M::kConstrained) {
-          blocked_t = cur;
-          blocked_i = exit_i;
-          break;
-        }
-        cur = m.tn[std::size_t(cur)][std::size_t(exit_i)];
-        if (m.ghost(cur)) break;
-      }
-      if (blocked_t >= 0) {
-        const int p = m.tv[std::size_t(blocked_t)][std::size_t(M::nx(blocked_i))];
-        const int q = m.tv[std::size_t(blocked_t)][std::size_t(M::pv(blocked_i))];
-        if (encroaches(cc.data(), p, q) && split_segment(p, q)) {
-          collect();
-          process_segments();
-          triq.push_back(t);
-        }
-        continue;
-      }
-      if (!reached) continue;
-      // cavity of cc: triangles whose circumcircle contains it, across unconstrained edges;
-      // split the subsegments on its boundary that cc encroaches instead of inserting it
-      if (mark_of.size() < m.tv.size()) mark_of.resize(m.tv.size(), 0);
-      ++stamp;
-      cavity.assign(1, cur);
-      mark_of[std::size_t(cur)] = stamp;
-      std::vector<std::pair<int, int>> enc;
-      for (std::size_t h = 0; h < cavity.size(); ++h) {
-        const int x = cavity[h];
-        for (int i = 0; i < 3; ++i) {
-          const int y = m.tn[std::size_t(x)][std::size_t(i)];
-          const int p = m.tv[std::size_t(x)][std::size_t(M::nx(i))];
-          const int q = m.tv[std::size_t(x)][std::size_t(M::pv(i))];
-          if (m.tc[std::size_t(x)][std::size_t(i)] & M::kConstrained) {
-            if (encroaches(cc.data(), p, q)) enc.push_back({p, q});
-            continue;
-          }
-          if (m.ghost(y) || mark_of[std::size_t(y)] == stamp) continue;
-          const auto& w = m.tv[std::size_t(y)];
-          if (incircle(m.P[std::size_t(w[0])].data(), m.P[std::size_t(w[1])].data(),
-                       m.P[std::size_t(w[2])].data(), cc.data()) > 0) {
-            mark_of[std::size_t(y)] = stamp;
-            cavity.push_back(y);
-          }
-        }
-      }
-      if (!enc.empty()) {
-        bool any = false;
-        for (const auto& [p, q] : enc)
-          if (split_segment(p, q)) {
-            any = true;
-            collect();
-          }
-        process_segments();
-        if (any) triq.push_back(t);
-        continue;
-      }
-      const std::size_t before = m.P.size();
-      m.insert_point(cc, cur, false);
-      if (m.P.size() == before) continue;  // coincides with a vertex
-      ++inserted;
-      collect();
-      process_segments();
     }
   }
 };

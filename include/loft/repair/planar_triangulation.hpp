@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include "loft/core/detail/triangle_matrix_mesh_traits.hpp"
 #include "loft/core/mesh_traits.hpp"
 
 namespace loft {
@@ -37,30 +38,12 @@ struct PlanarTriangulation {
 
 /// `mesh_traits` for `PlanarTriangulation`: a triangulation can be passed to any algorithm that
 /// takes a mesh (for example `loft::SimplicialComplex`, `loft::flood_labels`), without wrapping
-/// it in a `SimplexMesh`. Unlike `SimplexMesh`, nothing is checked: a triangulator's result is
-/// trusted to have finite coordinates and in-range indices.
+/// it in a `SimplexMesh`: `vertices` give the coordinates (dimension 2), `triangles` the
+/// simplices. Unlike `SimplexMesh`, nothing is checked: a triangulator's result is trusted to
+/// have finite coordinates and in-range indices.
 template <class Scalar_>
-struct mesh_traits<PlanarTriangulation<Scalar_>> {
-  using Mesh = PlanarTriangulation<Scalar_>;   ///< the modelled type
-  using Scalar = Scalar_;                      ///< coordinate type
-  using Index = int;                           ///< index type
-  static constexpr int dimension = 2;          ///< ambient dimension
-  static constexpr int simplex_dimension = 2;  ///< triangles
-  /// Always 2.
-  static int ambient_dimension(const Mesh&) noexcept { return 2; }
-  /// `#V`.
-  static Index num_vertices(const Mesh& m) noexcept {
-    return static_cast<Index>(m.vertices.rows());
-  }
-  /// `#F`.
-  static Index num_simplices(const Mesh& m) noexcept {
-    return static_cast<Index>(m.triangles.rows());
-  }
-  /// Vertex `k` (0..2) of triangle `s`.
-  static Index simplex_vertex(const Mesh& m, Index s, int k) noexcept { return m.triangles(s, k); }
-  /// Coordinate `d` (0 or 1) of vertex `v`.
-  static Scalar coordinate(const Mesh& m, Index v, int d) noexcept { return m.vertices(v, d); }
-};
+struct mesh_traits<PlanarTriangulation<Scalar_>>
+    : detail::triangle_matrix_mesh_traits<PlanarTriangulation<Scalar_>, Scalar_> {};
 
 }  // namespace loft
 
