@@ -416,6 +416,94 @@ class CandidateSelection {
   };
   Front compute_front(int l, const std::vector<char>& done) const;
 
+  // ---- solve: the dynamic program over the cells of the constrained labels ---------------
+  // The step table of one option of one cell for one constrained label.
+  struct LabelStep {
+    int groups = 0;
+    std::vector<int> chi;                 // per group
+    std::vector<std::vector<int>> touch;  // per group: old anchors
+    std::vector<int> src;                 // per new anchor: old anchor (>= 0) or -1 - group
+    std::vector<int> closed;              // χ of the candidate's closed components (2 − 2g)
+  };
+  // A state's part of one label; the key per label: n_open, comp per anchor, chi per open
+  // comp, n_closed, closed chi (sorted)
+  struct Part {
+    int n_open = 0;
+    std::vector<int> comp, chi, closed;
+  };
+  // The states after one step: key, best score, the state and the option it came from.
+  struct Layer {
+    std::vector<std::vector<int>> keys;
+    std::vector<double> score;
+    std::vector<int> parent, option;
+  };
+  // What one `solve` call prepares before the dynamic program runs.
+  struct SolvePlan {
+    std::vector<const LabelConstraint*> cons;  // the constrained labels, ascending
+    int nc = 0;                                // their number
+    int ncell = 0;                             // the number of cells
+    std::vector<int> pin;                      // per cell position: the pinned rank, or -1
+    std::vector<int> slot_of;                  // per label: its index in cons, or -1
+    std::vector<int> dp_cells;  // the cells with a constrained label (the dynamic program's)
+    int n = 0;                  // their number
+    std::vector<int> picks;     // per cell: the pick outside the dynamic program, else -1
+    std::vector<std::vector<int>> options_of;  // per dp cell: the ranks it may take
+    std::vector<int> order;                    // the growth order (indices into dp_cells)
+    std::vector<std::vector<Front>> fronts;    // per step 0..n, per constrained label
+    std::vector<std::vector<char>> later;      // per step, per constrained label: in a later cell
+    std::vector<std::vector<std::vector<LabelStep>>> table;  // per step, option, label
+  };
+  // Buffers of the transitions of one dynamic-program run.
+  struct StepScratch {
+    Dsu d{0};
+    std::vector<int> sum, newid;
+  };
+
+  // The constrained labels of `constraints`, checked, ascending by label.
+  std::vector<const LabelConstraint*> solve_constraints(
+      const TopologyConstraints& constraints) const;
+  // The pinned rank per cell position (-1: none), checked.
+  std::vector<int> solve_pins(const std::vector<CellPin>& pins) const;
+  // The cell ids in `res`, the best (or pinned) pick of every cell without a constrained label
+  // in `plan.picks`, the cells with one in `plan.dp_cells`.
+  void split_cells(SolvePlan& plan, SelectionResult& res) const;
+  // The ranks dp cell i may take: the best-scoring of the candidates equal on the constrained
+  // labels' patches (or the pinned one).
+  std::vector<int> dp_options(const SolvePlan& plan, int i) const;
+  // The growth order (indices into dp_cells): greedy fewest front segments, from every start
+  // (up to 64 cells), the smallest largest front.
+  std::vector<int> growth_order(const SolvePlan& plan) const;
+  // The fronts of the constrained labels after every step, and which labels occur later.
+  void plan_fronts(SolvePlan& plan, SelectionResult& res) const;
+  // The step tables of every step, option and constrained label.
+  void step_tables(SolvePlan& plan) const;
+  // The step tables of step k for constrained label si (`done`: the cells before step k).
+  void label_steps(SolvePlan& plan, int k, int si, const std::vector<char>& done) const;
+  // The per-label parts of a state key after step k.
+  static void decode(const SolvePlan& plan, const std::vector<int>& key, int k,
+                     std::vector<Part>& parts);
+  // Lower bound of the distance (D > 0) or feasibility (D == 0) of a label part after step k.
+  bool part_ok(const SolvePlan& plan, const Part& p, int k, int si, int D, int& lb) const;
+  // The key after option j of step k from a state with `parts`; false if pruned.
+  bool transition(const SolvePlan& plan, const std::vector<Part>& parts, int k, std::size_t j,
+                  int D, StepScratch& s, std::vector<int>& key) const;
+  // Keeps the best-scoring `max_states` states of a layer (in their order).
+  static void truncate_layer(Layer& next, std::size_t max_states);
+  // One run of the dynamic program with distance bound D (0: the constraints met).
+  void run_dp(const SolvePlan& plan, int D, std::size_t max_states, std::vector<Layer>& layers,
+              SelectionResult& res) const;
+  // The picks of final state st (the picks outside the dynamic program included).
+  static std::vector<int> trace(const SolvePlan& plan, const std::vector<Layer>& layers, int st);
+  // The constrained labels' surfaces of a final key, and their total distance.
+  static std::vector<LabelSurfaces> final_labels(const SolvePlan& plan, const std::vector<int>& key,
+                                                 int& dist);
+  // Doubling distance bounds until some topology is reached: `res.closest`, and its best picks.
+  void search_closest(const SolvePlan& plan, const SelectionParams& options,
+                      std::vector<Layer>& layers, SelectionResult& res,
+                      std::vector<int>& picks) const;
+  // The remaining picks (best or pinned), the score, fallback cells, topology and distance.
+  void finish(const SolvePlan& plan, std::vector<int> picks, SelectionResult& res) const;
+
   std::vector<CellCandidates> m_cells;
   std::vector<std::array<int, 2>> m_seg_labels;
   std::vector<std::array<int, 2>> m_seg_ends;
@@ -693,9 +781,8 @@ struct SelectionKeyHash {
 };
 }  // namespace detail
 
-inline SelectionResult CandidateSelection::solve(const TopologyConstraints& constraints,
-                                                 const std::vector<CellPin>& pins,
-                                                 const SelectionParams& options) const {
+inline std::vector<const LabelConstraint*> CandidateSelection::solve_constraints(
+    const TopologyConstraints& constraints) const {
   const std::string where = "CandidateSelection::solve";
   if (constraints.num_labels >= 0 && constraints.num_labels != m_num_labels)
     throw InvalidInput(where, "the constraints are for " + std::to_string(constraints.num_labels) +
@@ -721,9 +808,12 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
     if (cons[i]->label == cons[i - 1]->label)
       throw InvalidInput(where,
                          "label " + std::to_string(cons[i]->label) + " is constrained twice");
-  const int nc = static_cast<int>(cons.size());
-  const int ncell = static_cast<int>(m_cells.size());
-  std::vector<int> pin(std::size_t(ncell), -1);
+  return cons;
+}
+
+inline std::vector<int> CandidateSelection::solve_pins(const std::vector<CellPin>& pins) const {
+  const std::string where = "CandidateSelection::solve";
+  std::vector<int> pin(m_cells.size(), -1);
   for (const CellPin& p : pins) {
     const int c = position(p.cell);
     if (c < 0)
@@ -740,557 +830,558 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
       throw InvalidInput(where, "cell " + std::to_string(p.cell) + " is pinned twice");
     pin[std::size_t(c)] = p.rank;
   }
+  return pin;
+}
 
-  SelectionResult res;
+inline void CandidateSelection::split_cells(SolvePlan& plan, SelectionResult& res) const {
+  const int ncell = plan.ncell;
   res.cells.resize(static_cast<std::size_t>(ncell));
-  std::vector<int> picks(std::size_t(ncell), -1);
+  plan.picks.assign(std::size_t(ncell), -1);
   // cells outside the dynamic program: best (or pinned) candidate
-  std::vector<int> slot_of(std::size_t(m_num_labels), -1);
-  for (int i = 0; i < nc; ++i) slot_of[std::size_t(cons[std::size_t(i)]->label)] = i;
-  std::vector<int> dp_cells;
+  plan.slot_of.assign(std::size_t(m_num_labels), -1);
+  for (int i = 0; i < plan.nc; ++i) plan.slot_of[std::size_t(plan.cons[std::size_t(i)]->label)] = i;
   for (int c = 0; c < ncell; ++c) {
     const CellCandidates& cc = m_cells[std::size_t(c)];
     res.cells[std::size_t(c)] = cc.cell;
     if (cc.single_label()) continue;
     bool constrained = false;
-    for (int l : cc.labels) constrained |= slot_of[std::size_t(l)] >= 0;
+    for (int l : cc.labels) constrained |= plan.slot_of[std::size_t(l)] >= 0;
     if (constrained) {
-      dp_cells.push_back(c);
+      plan.dp_cells.push_back(c);
       continue;
     }
-    if (pin[std::size_t(c)] >= 0) {
-      picks[std::size_t(c)] = pin[std::size_t(c)];
+    if (plan.pin[std::size_t(c)] >= 0) {
+      plan.picks[std::size_t(c)] = plan.pin[std::size_t(c)];
     } else {
       int best = 0;
       for (int r = 1; r < static_cast<int>(cc.candidates.size()); ++r)
         if (cc.candidates[std::size_t(r)].score > cc.candidates[std::size_t(best)].score) best = r;
-      picks[std::size_t(c)] = best;
+      plan.picks[std::size_t(c)] = best;
     }
   }
-  const int n = static_cast<int>(dp_cells.size());
+  plan.n = static_cast<int>(plan.dp_cells.size());
+}
 
-  // options per dp cell: candidates distinct on the constrained labels' patches, best of each
-  std::vector<std::vector<int>> options_of(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const int c = dp_cells[std::size_t(i)];
-    const CellCandidates& cc = m_cells[std::size_t(c)];
-    if (pin[std::size_t(c)] >= 0) {
-      options_of[std::size_t(i)] = std::vector<int>(1, pin[std::size_t(c)]);
-      continue;
-    }
-    std::vector<std::pair<std::vector<int>, int>> keyed;
-    for (int r = 0; r < static_cast<int>(cc.candidates.size()); ++r) {
-      std::vector<int> key;
-      for (int k = 0; k < cc.num_labels(); ++k) {
-        if (slot_of[std::size_t(cc.labels[std::size_t(k)])] < 0) continue;
-        std::vector<std::vector<int>> ps;
-        for (const CandidatePatch& p : cc.candidates[std::size_t(r)].patches[std::size_t(k)]) {
-          std::vector<int> e = p.loops;
-          std::sort(e.begin(), e.end());
-          e.push_back(p.euler);
-          ps.push_back(std::move(e));
-        }
-        std::sort(ps.begin(), ps.end());
-        key.push_back(-1000000 - k);
-        for (auto& e : ps) {
-          key.insert(key.end(), e.begin(), e.end());
-          key.push_back(-2000000);
-        }
-        const auto& cl = cc.candidates[std::size_t(r)].closed_of(k);
-        key.push_back(-3000000);
-        key.insert(key.end(), cl.begin(), cl.end());
+inline std::vector<int> CandidateSelection::dp_options(const SolvePlan& plan, int i) const {
+  const int c = plan.dp_cells[std::size_t(i)];
+  const CellCandidates& cc = m_cells[std::size_t(c)];
+  if (plan.pin[std::size_t(c)] >= 0) return std::vector<int>(1, plan.pin[std::size_t(c)]);
+  std::vector<std::pair<std::vector<int>, int>> keyed;
+  for (int r = 0; r < static_cast<int>(cc.candidates.size()); ++r) {
+    std::vector<int> key;
+    for (int k = 0; k < cc.num_labels(); ++k) {
+      if (plan.slot_of[std::size_t(cc.labels[std::size_t(k)])] < 0) continue;
+      std::vector<std::vector<int>> ps;
+      for (const CandidatePatch& p : cc.candidates[std::size_t(r)].patches[std::size_t(k)]) {
+        std::vector<int> e = p.loops;
+        std::sort(e.begin(), e.end());
+        e.push_back(p.euler);
+        ps.push_back(std::move(e));
       }
-      keyed.emplace_back(std::move(key), r);
+      std::sort(ps.begin(), ps.end());
+      key.push_back(-1000000 - k);
+      for (auto& e : ps) {
+        key.insert(key.end(), e.begin(), e.end());
+        key.push_back(-2000000);
+      }
+      const auto& cl = cc.candidates[std::size_t(r)].closed_of(k);
+      key.push_back(-3000000);
+      key.insert(key.end(), cl.begin(), cl.end());
     }
-    std::vector<char> used(keyed.size(), 0);
-    for (std::size_t a = 0; a < keyed.size(); ++a) {
-      if (used[a]) continue;
-      int best = keyed[a].second;
-      for (std::size_t b = a + 1; b < keyed.size(); ++b)
-        if (!used[b] && keyed[b].first == keyed[a].first) {
-          used[b] = 1;
-          if (cc.candidates[std::size_t(keyed[b].second)].score >
-              cc.candidates[std::size_t(best)].score)
-            best = keyed[b].second;
-        }
-      options_of[std::size_t(i)].push_back(best);
-    }
+    keyed.emplace_back(std::move(key), r);
   }
+  std::vector<int> out;
+  std::vector<char> used(keyed.size(), 0);
+  for (std::size_t a = 0; a < keyed.size(); ++a) {
+    if (used[a]) continue;
+    int best = keyed[a].second;
+    for (std::size_t b = a + 1; b < keyed.size(); ++b)
+      if (!used[b] && keyed[b].first == keyed[a].first) {
+        used[b] = 1;
+        if (cc.candidates[std::size_t(keyed[b].second)].score >
+            cc.candidates[std::size_t(best)].score)
+          best = keyed[b].second;
+      }
+    out.push_back(best);
+  }
+  return out;
+}
 
-  // growth order: greedy fewest front segments, from every start (up to 64 cells)
+inline std::vector<int> CandidateSelection::growth_order(const SolvePlan& plan) const {
+  const int n = plan.n;
   std::vector<int> order;  // indices into dp_cells
-  {
-    std::vector<int> dp_index(std::size_t(ncell), -1);
-    for (int i = 0; i < n; ++i) dp_index[std::size_t(dp_cells[std::size_t(i)])] = i;
-    std::vector<std::vector<std::pair<int, int>>> nbr(
-        static_cast<std::size_t>(n));  // (dp index, shared)
-    std::vector<int> total(std::size_t(n), 0);
-    for (int si = 0; si < nc; ++si) {
-      const LabelInc& inc = m_inc[std::size_t(cons[std::size_t(si)]->label)];
-      for (std::size_t s = 0; s < inc.segs.size(); ++s) {
-        const int a = dp_index[std::size_t(inc.seg_cells[s][0])];
-        const int b = dp_index[std::size_t(inc.seg_cells[s][1])];
-        if (a < 0 || b < 0) continue;
-        ++total[std::size_t(a)];
-        ++total[std::size_t(b)];
-        nbr[std::size_t(a)].emplace_back(b, 1);
-        nbr[std::size_t(b)].emplace_back(a, 1);
-      }
-    }
-    std::vector<int> starts;
-    if (n <= 64) {
-      for (int i = 0; i < n; ++i) starts.push_back(i);
-    } else if (n > 0) {
-      starts.push_back(
-          static_cast<int>(std::min_element(total.begin(), total.end()) - total.begin()));
-    }
-    long best_max = -1, best_sum = -1;
-    for (int s0 : starts) {
-      std::vector<int> shared(std::size_t(n), 0), ord;
-      std::vector<char> in(std::size_t(n), 0);
-      long front = 0, fmax = 0, fsum = 0;
-      int next = s0;
-      while (true) {
-        in[std::size_t(next)] = 1;
-        ord.push_back(next);
-        front += total[std::size_t(next)] - 2 * shared[std::size_t(next)];
-        fmax = std::max(fmax, front);
-        fsum += front;
-        for (const auto& e : nbr[std::size_t(next)]) shared[std::size_t(e.first)] += e.second;
-        if (static_cast<int>(ord.size()) == n) break;
-        next = -1;
-        long bd = 0;
-        for (int i = 0; i < n; ++i) {
-          if (in[std::size_t(i)]) continue;
-          const long dlt = total[std::size_t(i)] - 2L * shared[std::size_t(i)];
-          if (next < 0 || dlt < bd ||
-              (dlt == bd && shared[std::size_t(i)] > shared[std::size_t(next)])) {
-            next = i;
-            bd = dlt;
-          }
-        }
-      }
-      if (best_max < 0 || fmax < best_max || (fmax == best_max && fsum < best_sum)) {
-        best_max = fmax;
-        best_sum = fsum;
-        order = ord;
-      }
+  std::vector<int> dp_index(std::size_t(plan.ncell), -1);
+  for (int i = 0; i < n; ++i) dp_index[std::size_t(plan.dp_cells[std::size_t(i)])] = i;
+  std::vector<std::vector<std::pair<int, int>>> nbr(
+      static_cast<std::size_t>(n));  // (dp index, shared)
+  std::vector<int> total(std::size_t(n), 0);
+  for (int si = 0; si < plan.nc; ++si) {
+    const LabelInc& inc = m_inc[std::size_t(plan.cons[std::size_t(si)]->label)];
+    for (std::size_t s = 0; s < inc.segs.size(); ++s) {
+      const int a = dp_index[std::size_t(inc.seg_cells[s][0])];
+      const int b = dp_index[std::size_t(inc.seg_cells[s][1])];
+      if (a < 0 || b < 0) continue;
+      ++total[std::size_t(a)];
+      ++total[std::size_t(b)];
+      nbr[std::size_t(a)].emplace_back(b, 1);
+      nbr[std::size_t(b)].emplace_back(a, 1);
     }
   }
-  for (int i : order) res.order.push_back(m_cells[std::size_t(dp_cells[std::size_t(i)])].cell);
-
-  // fronts after each step, per constrained label
-  std::vector<std::vector<Front>> fronts(std::size_t(n + 1), std::vector<Front>(std::size_t(nc)));
-  {
-    std::vector<char> done(std::size_t(ncell), 0);
-    for (int k = 0; k <= n; ++k) {
-      if (k > 0) done[std::size_t(dp_cells[std::size_t(order[std::size_t(k - 1)])])] = 1;
-      std::size_t anchors = 0;
-      for (int si = 0; si < nc; ++si) {
-        fronts[std::size_t(k)][std::size_t(si)] = compute_front(cons[std::size_t(si)]->label, done);
-        anchors += std::size_t(fronts[std::size_t(k)][std::size_t(si)].num_anchors);
+  std::vector<int> starts;
+  if (n <= 64) {
+    for (int i = 0; i < n; ++i) starts.push_back(i);
+  } else if (n > 0) {
+    starts.push_back(
+        static_cast<int>(std::min_element(total.begin(), total.end()) - total.begin()));
+  }
+  long best_max = -1, best_sum = -1;
+  for (int s0 : starts) {
+    std::vector<int> shared(std::size_t(n), 0), ord;
+    std::vector<char> in(std::size_t(n), 0);
+    long front = 0, fmax = 0, fsum = 0;
+    int next = s0;
+    while (true) {
+      in[std::size_t(next)] = 1;
+      ord.push_back(next);
+      front += total[std::size_t(next)] - 2 * shared[std::size_t(next)];
+      fmax = std::max(fmax, front);
+      fsum += front;
+      for (const auto& e : nbr[std::size_t(next)]) shared[std::size_t(e.first)] += e.second;
+      if (static_cast<int>(ord.size()) == n) break;
+      next = -1;
+      long bd = 0;
+      for (int i = 0; i < n; ++i) {
+        if (in[std::size_t(i)]) continue;
+        const long dlt = total[std::size_t(i)] - 2L * shared[std::size_t(i)];
+        if (next < 0 || dlt < bd ||
+            (dlt == bd && shared[std::size_t(i)] > shared[std::size_t(next)])) {
+          next = i;
+          bd = dlt;
+        }
       }
-      res.dp_front_max = std::max(res.dp_front_max, anchors);
     }
+    if (best_max < 0 || fmax < best_max || (fmax == best_max && fsum < best_sum)) {
+      best_max = fmax;
+      best_sum = fsum;
+      order = ord;
+    }
+  }
+  return order;
+}
+
+inline void CandidateSelection::plan_fronts(SolvePlan& plan, SelectionResult& res) const {
+  const int n = plan.n, nc = plan.nc;
+  // fronts after each step, per constrained label
+  plan.fronts.assign(std::size_t(n + 1), std::vector<Front>(std::size_t(nc)));
+  std::vector<char> done(std::size_t(plan.ncell), 0);
+  for (int k = 0; k <= n; ++k) {
+    if (k > 0) done[std::size_t(plan.dp_cells[std::size_t(plan.order[std::size_t(k - 1)])])] = 1;
+    std::size_t anchors = 0;
+    for (int si = 0; si < nc; ++si) {
+      plan.fronts[std::size_t(k)][std::size_t(si)] =
+          compute_front(plan.cons[std::size_t(si)]->label, done);
+      anchors += std::size_t(plan.fronts[std::size_t(k)][std::size_t(si)].num_anchors);
+    }
+    res.dp_front_max = std::max(res.dp_front_max, anchors);
   }
   // whether a constrained label occurs in a cell after step k
-  std::vector<std::vector<char>> later(std::size_t(n + 1), std::vector<char>(std::size_t(nc), 0));
+  plan.later.assign(std::size_t(n + 1), std::vector<char>(std::size_t(nc), 0));
   for (int k = n - 1; k >= 0; --k) {
-    later[std::size_t(k)] = later[std::size_t(k + 1)];
-    const CellCandidates& cc = m_cells[std::size_t(dp_cells[std::size_t(order[std::size_t(k)])])];
+    plan.later[std::size_t(k)] = plan.later[std::size_t(k + 1)];
+    const CellCandidates& cc =
+        m_cells[std::size_t(plan.dp_cells[std::size_t(plan.order[std::size_t(k)])])];
     for (int l : cc.labels)
-      if (slot_of[std::size_t(l)] >= 0)
-        later[std::size_t(k)][std::size_t(slot_of[std::size_t(l)])] = 1;
+      if (plan.slot_of[std::size_t(l)] >= 0)
+        plan.later[std::size_t(k)][std::size_t(plan.slot_of[std::size_t(l)])] = 1;
   }
+}
 
-  // step tables: per step, option, constrained label
-  struct LabelStep {
-    int groups = 0;
-    std::vector<int> chi;                 // per group
-    std::vector<std::vector<int>> touch;  // per group: old anchors
-    std::vector<int> src;                 // per new anchor: old anchor (>= 0) or -1 - group
-    std::vector<int> closed;              // χ of the candidate's closed components (2 − 2g)
-  };
-  std::vector<std::vector<std::vector<LabelStep>>> table(static_cast<std::size_t>(n));
-  {
-    std::vector<char> done(std::size_t(ncell), 0);
-    std::vector<int> lp, eu;
-    for (int k = 0; k < n; ++k) {
-      const int c = dp_cells[std::size_t(order[std::size_t(k)])];
-      const CellCandidates& cc = m_cells[std::size_t(c)];
-      const auto& opts = options_of[std::size_t(order[std::size_t(k)])];
-      table[std::size_t(k)].assign(opts.size(), std::vector<LabelStep>(std::size_t(nc)));
-      for (int si = 0; si < nc; ++si) {
-        const int l = cons[std::size_t(si)]->label;
-        const LabelInc& inc = m_inc[std::size_t(l)];
-        const Front& f0 = fronts[std::size_t(k)][std::size_t(si)];
-        const Front& f1 = fronts[std::size_t(k + 1)][std::size_t(si)];
-        const int nl = static_cast<int>(cc.loops.size());
-        // per loop of l: touched old anchors, new open segments, new points
-        std::vector<std::vector<int>> touch(static_cast<std::size_t>(nl));
-        std::vector<int> newsegs(std::size_t(nl), 0);
-        std::vector<std::vector<int>> newpt_loops(inc.points.size());
-        std::vector<int> newpts;
-        for (int li = 0; li < nl; ++li) {
-          const LoopInfo& info = m_cell_loops[std::size_t(c)][std::size_t(li)];
-          if (info.label != l) continue;
-          for (int s : info.segs) {
-            const auto& sc = inc.seg_cells[std::size_t(s)];
-            const int other = sc[0] == c ? sc[1] : sc[0];
-            if (done[std::size_t(other)])
-              touch[std::size_t(li)].push_back(f0.seg_anchor[std::size_t(s)]);
-            else if (!inc.seg_closed[std::size_t(s)])
-              ++newsegs[std::size_t(li)];
-          }
-          for (int p : info.pts) {
-            if (f0.point_in[std::size_t(p)]) {
-              touch[std::size_t(li)].push_back(f0.point_anchor[std::size_t(p)]);
-            } else {
-              if (newpt_loops[std::size_t(p)].empty()) newpts.push_back(p);
-              newpt_loops[std::size_t(p)].push_back(li);
-            }
-          }
-        }
-        // sources of the new anchors: a loop of c (-1 - loop) or an old anchor
-        std::vector<int> src_loop(static_cast<std::size_t>(f1.num_anchors));
-        for (int a = 0; a < f1.num_anchors; ++a) {
-          if (a < f1.num_loops) {
-            const int s = f1.rep_seg[std::size_t(a)];
-            const auto& sc = inc.seg_cells[std::size_t(s)];
-            if (sc[0] == c || sc[1] == c)
-              src_loop[std::size_t(a)] = -1 - inc.seg_loops[std::size_t(s)][sc[0] == c ? 0 : 1];
-            else
-              src_loop[std::size_t(a)] = f0.seg_anchor[std::size_t(s)];
-          } else {
-            const int p = f1.rep_point[std::size_t(a - f1.num_loops)];
-            int from = -1;
-            for (int li = 0; li < nl && from < 0; ++li) {
-              const LoopInfo& info = m_cell_loops[std::size_t(c)][std::size_t(li)];
-              if (info.label == l &&
-                  std::find(info.pts.begin(), info.pts.end(), p) != info.pts.end())
-                from = li;
-            }
-            src_loop[std::size_t(a)] = from >= 0 ? -1 - from : f0.point_anchor[std::size_t(p)];
-          }
-        }
-        for (std::size_t j = 0; j < opts.size(); ++j) {
-          LabelStep& ls = table[std::size_t(k)][j][std::size_t(si)];
-          patch_of_loops(c, opts[j], l, lp, eu);
-          for (int g : cc.candidates[std::size_t(opts[j])].closed_of(cc.local_label(l)))
-            ls.closed.push_back(2 - 2 * g);
-          const int np = static_cast<int>(eu.size());
-          Dsu d(np);
-          for (int p : newpts) {
-            const auto& ll = newpt_loops[std::size_t(p)];
-            for (std::size_t t = 1; t < ll.size(); ++t)
-              d.unite_to_smaller(lp[std::size_t(ll[0])], lp[std::size_t(ll[t])]);
-          }
-          std::vector<int> gid(std::size_t(np), -1);
-          for (int q = 0; q < np; ++q)
-            if (d.find(q) == q) gid[std::size_t(q)] = ls.groups++;
-          ls.chi.assign(std::size_t(ls.groups), 0);
-          ls.touch.assign(std::size_t(ls.groups), {});
-          for (int q = 0; q < np; ++q)
-            ls.chi[std::size_t(gid[std::size_t(d.find(q))])] += eu[std::size_t(q)];
-          for (int li = 0; li < nl; ++li) {
-            if (lp[std::size_t(li)] < 0) continue;
-            const int g = gid[std::size_t(d.find(lp[std::size_t(li)]))];
-            ls.chi[std::size_t(g)] -= newsegs[std::size_t(li)];
-            auto& t = ls.touch[std::size_t(g)];
-            t.insert(t.end(), touch[std::size_t(li)].begin(), touch[std::size_t(li)].end());
-          }
-          for (int p : newpts)
-            ++ls.chi[std::size_t(
-                gid[std::size_t(d.find(lp[std::size_t(newpt_loops[std::size_t(p)][0])]))])];
-          for (auto& t : ls.touch) {
-            std::sort(t.begin(), t.end());
-            t.erase(std::unique(t.begin(), t.end()), t.end());
-          }
-          ls.src.resize(src_loop.size());
-          for (std::size_t a = 0; a < src_loop.size(); ++a) {
-            const int sl = src_loop[a];
-            ls.src[a] = sl >= 0 ? sl : -1 - gid[std::size_t(d.find(lp[std::size_t(-1 - sl)]))];
-          }
-        }
+inline void CandidateSelection::step_tables(SolvePlan& plan) const {
+  plan.table.assign(static_cast<std::size_t>(plan.n), {});
+  std::vector<char> done(std::size_t(plan.ncell), 0);
+  for (int k = 0; k < plan.n; ++k) {
+    const int c = plan.dp_cells[std::size_t(plan.order[std::size_t(k)])];
+    const auto& opts = plan.options_of[std::size_t(plan.order[std::size_t(k)])];
+    plan.table[std::size_t(k)].assign(opts.size(), std::vector<LabelStep>(std::size_t(plan.nc)));
+    for (int si = 0; si < plan.nc; ++si) label_steps(plan, k, si, done);
+    done[std::size_t(c)] = 1;
+  }
+}
+
+inline void CandidateSelection::label_steps(SolvePlan& plan, int k, int si,
+                                            const std::vector<char>& done) const {
+  const int c = plan.dp_cells[std::size_t(plan.order[std::size_t(k)])];
+  const CellCandidates& cc = m_cells[std::size_t(c)];
+  const auto& opts = plan.options_of[std::size_t(plan.order[std::size_t(k)])];
+  std::vector<int> lp, eu;
+  const int l = plan.cons[std::size_t(si)]->label;
+  const LabelInc& inc = m_inc[std::size_t(l)];
+  const Front& f0 = plan.fronts[std::size_t(k)][std::size_t(si)];
+  const Front& f1 = plan.fronts[std::size_t(k + 1)][std::size_t(si)];
+  const int nl = static_cast<int>(cc.loops.size());
+  // per loop of l: touched old anchors, new open segments, new points
+  std::vector<std::vector<int>> touch(static_cast<std::size_t>(nl));
+  std::vector<int> newsegs(std::size_t(nl), 0);
+  std::vector<std::vector<int>> newpt_loops(inc.points.size());
+  std::vector<int> newpts;
+  for (int li = 0; li < nl; ++li) {
+    const LoopInfo& info = m_cell_loops[std::size_t(c)][std::size_t(li)];
+    if (info.label != l) continue;
+    for (int s : info.segs) {
+      const auto& sc = inc.seg_cells[std::size_t(s)];
+      const int other = sc[0] == c ? sc[1] : sc[0];
+      if (done[std::size_t(other)])
+        touch[std::size_t(li)].push_back(f0.seg_anchor[std::size_t(s)]);
+      else if (!inc.seg_closed[std::size_t(s)])
+        ++newsegs[std::size_t(li)];
+    }
+    for (int p : info.pts) {
+      if (f0.point_in[std::size_t(p)]) {
+        touch[std::size_t(li)].push_back(f0.point_anchor[std::size_t(p)]);
+      } else {
+        if (newpt_loops[std::size_t(p)].empty()) newpts.push_back(p);
+        newpt_loops[std::size_t(p)].push_back(li);
       }
-      done[std::size_t(c)] = 1;
     }
   }
-
-  // ---- the dynamic program ------------------------------------------------------------
-  // key per label: n_open, comp per anchor, chi per open comp, n_closed, closed chi (sorted)
-  struct Part {
-    int n_open = 0;
-    std::vector<int> comp, chi, closed;
-  };
-  const auto decode = [&](const std::vector<int>& key, int k, std::vector<Part>& parts) {
-    parts.resize(static_cast<std::size_t>(nc));
-    std::size_t at = 0;
-    for (int si = 0; si < nc; ++si) {
-      Part& p = parts[std::size_t(si)];
-      p.n_open = key[at++];
-      const int na = fronts[std::size_t(k)][std::size_t(si)].num_anchors;
-      p.comp.assign(key.begin() + long(at), key.begin() + long(at) + na);
-      at += std::size_t(na);
-      p.chi.assign(key.begin() + long(at), key.begin() + long(at) + p.n_open);
-      at += std::size_t(p.n_open);
-      const int ncl = key[at++];
-      p.closed.assign(key.begin() + long(at), key.begin() + long(at) + ncl);
-      at += std::size_t(ncl);
-    }
-  };
-  // lower bound of the distance (D > 0) or feasibility (D == 0) of a label part after step k
-  const auto part_ok = [&](const Part& p, int k, int si, int D, int& lb) {
-    const LabelConstraint& c = *cons[std::size_t(si)];
-    const Front& f = fronts[std::size_t(k)][std::size_t(si)];
-    const bool manifold = m_inc[std::size_t(c.label)].manifold;
-    std::vector<int> gopen(std::size_t(p.n_open), 0);
-    if (manifold) {
-      std::vector<int> b(std::size_t(p.n_open), 0);
-      for (int a = 0; a < f.num_loops; ++a) ++b[std::size_t(p.comp[std::size_t(a)])];
-      for (int i = 0; i < p.n_open; ++i)
-        gopen[std::size_t(i)] = std::max(0, (2 - p.chi[std::size_t(i)] - b[std::size_t(i)]) / 2);
-    }
-    const bool more = p.n_open > 0 || later[std::size_t(k)][std::size_t(si)];
-    if (D == 0) {
-      std::vector<int> fixed;
-      int any = 0;
-      for (int g : c.genera) {
-        if (g == kAnyGenus)
-          ++any;
-        else
-          fixed.push_back(g);
-      }
-      for (int x : p.closed) {
-        const int g = genus_of(x);
-        auto it = std::find(fixed.begin(), fixed.end(), g);
-        if (it != fixed.end())
-          fixed.erase(it);
-        else if (any > 0)
-          --any;
-        else
-          return false;
-      }
-      const int rem = static_cast<int>(fixed.size()) + any;
-      if (!more) return rem == 0;
-      if (rem == 0) return false;
-      if (any == 0 && p.n_open > 0) {
-        const int mx = *std::max_element(fixed.begin(), fixed.end());
-        const int sum = std::accumulate(fixed.begin(), fixed.end(), 0);
-        int gs = 0;
-        for (int g : gopen) {
-          if (g > mx) return false;
-          gs += g;
-        }
-        if (gs > sum) return false;
-      }
-      return true;
-    }
-    std::vector<Elem> el;
-    for (int x : p.closed) el.push_back({genus_of(x), false});
-    if (more) {
-      int gm = 0;
-      for (int g : gopen) gm = std::max(gm, g);
-      el.push_back({gm, true});
-      lb += match_cost(el, c.genera, true);
+  // sources of the new anchors: a loop of c (-1 - loop) or an old anchor
+  std::vector<int> src_loop(static_cast<std::size_t>(f1.num_anchors));
+  for (int a = 0; a < f1.num_anchors; ++a) {
+    if (a < f1.num_loops) {
+      const int s = f1.rep_seg[std::size_t(a)];
+      const auto& sc = inc.seg_cells[std::size_t(s)];
+      if (sc[0] == c || sc[1] == c)
+        src_loop[std::size_t(a)] = -1 - inc.seg_loops[std::size_t(s)][sc[0] == c ? 0 : 1];
+      else
+        src_loop[std::size_t(a)] = f0.seg_anchor[std::size_t(s)];
     } else {
-      lb += match_cost(el, c.genera, false);
-    }
-    return lb <= D;
-  };
-
-  struct Layer {
-    std::vector<std::vector<int>> keys;
-    std::vector<double> score;
-    std::vector<int> parent, option;
-  };
-  const auto run = [&](int D, std::vector<Layer>& layers) {
-    layers.assign(std::size_t(n + 1), Layer{});
-    std::vector<int> k0;
-    for (int si = 0; si < nc; ++si) {
-      k0.push_back(0);  // no open component; the empty front has no anchor
-      k0.push_back(0);  // no closed component
-    }
-    layers[0].keys.push_back(k0);
-    layers[0].score.push_back(0);
-    layers[0].parent.push_back(-1);
-    layers[0].option.push_back(-1);
-    std::vector<Part> parts;
-    Dsu d(0);
-    std::vector<int> sum, newid;
-    for (int k = 0; k < n; ++k) {
-      const int c = dp_cells[std::size_t(order[std::size_t(k)])];
-      const auto& opts = options_of[std::size_t(order[std::size_t(k)])];
-      Layer& prev = layers[std::size_t(k)];
-      Layer& next = layers[std::size_t(k + 1)];
-      std::unordered_map<std::vector<int>, int, detail::SelectionKeyHash> index;
-      for (std::size_t st = 0; st < prev.keys.size(); ++st) {
-        decode(prev.keys[st], k, parts);
-        for (std::size_t j = 0; j < opts.size(); ++j) {
-          std::vector<int> key;
-          int lb = 0;
-          bool ok = true;
-          Part np;
-          for (int si = 0; si < nc && ok; ++si) {
-            const Part& p = parts[std::size_t(si)];
-            const LabelStep& ls = table[std::size_t(k)][j][std::size_t(si)];
-            const int nn = p.n_open + ls.groups;
-            d.reset(nn);
-            for (int g = 0; g < ls.groups; ++g)
-              for (int a : ls.touch[std::size_t(g)])
-                d.unite_to_smaller(p.n_open + g, p.comp[std::size_t(a)]);
-            sum.assign(std::size_t(nn), 0);
-            for (int i = 0; i < p.n_open; ++i) sum[std::size_t(d.find(i))] += p.chi[std::size_t(i)];
-            for (int g = 0; g < ls.groups; ++g)
-              sum[std::size_t(d.find(p.n_open + g))] += ls.chi[std::size_t(g)];
-            newid.assign(std::size_t(nn), -1);
-            np.n_open = 0;
-            np.comp.resize(ls.src.size());
-            np.chi.clear();
-            for (std::size_t a = 0; a < ls.src.size(); ++a) {
-              const int s = ls.src[a];
-              const int node = s >= 0 ? p.comp[std::size_t(s)] : p.n_open + (-1 - s);
-              const int r = d.find(node);
-              if (newid[std::size_t(r)] < 0) {
-                newid[std::size_t(r)] = np.n_open++;
-                np.chi.push_back(sum[std::size_t(r)]);
-              }
-              np.comp[a] = newid[std::size_t(r)];
-            }
-            np.closed = p.closed;
-            np.closed.insert(np.closed.end(), ls.closed.begin(), ls.closed.end());
-            for (int i = 0; i < nn; ++i)
-              if (d.find(i) == i && newid[std::size_t(i)] < 0)
-                np.closed.push_back(sum[std::size_t(i)]);
-            std::sort(np.closed.begin(), np.closed.end());
-            ok = part_ok(np, k + 1, si, D, lb);
-            key.push_back(np.n_open);
-            key.insert(key.end(), np.comp.begin(), np.comp.end());
-            key.insert(key.end(), np.chi.begin(), np.chi.end());
-            key.push_back(static_cast<int>(np.closed.size()));
-            key.insert(key.end(), np.closed.begin(), np.closed.end());
-          }
-          if (!ok) continue;
-          const double sc =
-              prev.score[st] + m_cells[std::size_t(c)].candidates[std::size_t(opts[j])].score;
-          ++res.dp_states_total;
-          auto it = index.find(key);
-          if (it == index.end()) {
-            index.emplace(key, static_cast<int>(next.keys.size()));
-            next.keys.push_back(std::move(key));
-            next.score.push_back(sc);
-            next.parent.push_back(static_cast<int>(st));
-            next.option.push_back(static_cast<int>(j));
-          } else if (sc > next.score[std::size_t(it->second)]) {
-            next.score[std::size_t(it->second)] = sc;
-            next.parent[std::size_t(it->second)] = static_cast<int>(st);
-            next.option[std::size_t(it->second)] = static_cast<int>(j);
-          }
-        }
+      const int p = f1.rep_point[std::size_t(a - f1.num_loops)];
+      int from = -1;
+      for (int li = 0; li < nl && from < 0; ++li) {
+        const LoopInfo& info = m_cell_loops[std::size_t(c)][std::size_t(li)];
+        if (info.label == l && std::find(info.pts.begin(), info.pts.end(), p) != info.pts.end())
+          from = li;
       }
-      if (options.max_states > 0 && next.keys.size() > options.max_states) {
-        std::vector<std::size_t> idx(next.keys.size());
-        std::iota(idx.begin(), idx.end(), std::size_t(0));
-        std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
-          return next.score[a] > next.score[b];
-        });
-        idx.resize(options.max_states);
-        std::sort(idx.begin(), idx.end());
-        Layer t;
-        for (std::size_t i : idx) {
-          t.keys.push_back(std::move(next.keys[i]));
-          t.score.push_back(next.score[i]);
-          t.parent.push_back(next.parent[i]);
-          t.option.push_back(next.option[i]);
-        }
-        next = std::move(t);
-        res.truncated = true;
-      }
-      res.dp_states_max = std::max(res.dp_states_max, next.keys.size());
+      src_loop[std::size_t(a)] = from >= 0 ? -1 - from : f0.point_anchor[std::size_t(p)];
     }
-    ++res.dp_rounds;
-  };
-  const auto trace = [&](const std::vector<Layer>& layers, int st) {
-    std::vector<int> pk = picks;
-    for (int k = n; k > 0; --k) {
-      const Layer& L = layers[std::size_t(k)];
-      const int i = order[std::size_t(k - 1)];
-      pk[std::size_t(dp_cells[std::size_t(i)])] =
-          options_of[std::size_t(i)][std::size_t(L.option[std::size_t(st)])];
-      st = L.parent[std::size_t(st)];
-    }
-    return pk;
-  };
-  const auto final_labels = [&](const std::vector<int>& key, int& dist) {
-    std::vector<Part> parts;
-    decode(key, n, parts);
-    std::vector<LabelSurfaces> out;
-    dist = 0;
-    for (int si = 0; si < nc; ++si) {
-      std::vector<std::pair<int, int>> gc;
-      for (int x : parts[std::size_t(si)].closed) gc.emplace_back(genus_of(x), x);
-      std::sort(gc.begin(), gc.end());
-      LabelSurfaces ls;
-      ls.label = cons[std::size_t(si)]->label;
-      for (const auto& e : gc) {
-        ls.genera.push_back(e.first);
-        ls.euler.push_back(e.second);
-      }
-      dist += distance(ls.genera, *cons[std::size_t(si)]);
-      out.push_back(std::move(ls));
-    }
-    return out;
-  };
-
-  std::vector<Layer> layers;
-  run(0, layers);
-  int best = -1;
-  for (std::size_t st = 0; st < layers[std::size_t(n)].keys.size(); ++st) {
-    int dist = 0;
-    final_labels(layers[std::size_t(n)].keys[st], dist);
-    if (dist == 0 && (best < 0 || layers[std::size_t(n)].score[st] >
-                                      layers[std::size_t(n)].score[std::size_t(best)]))
-      best = static_cast<int>(st);
   }
-  if (best >= 0) {
-    picks = trace(layers, best);
-    res.constraints_met = true;
+  for (std::size_t j = 0; j < opts.size(); ++j) {
+    LabelStep& ls = plan.table[std::size_t(k)][j][std::size_t(si)];
+    patch_of_loops(c, opts[j], l, lp, eu);
+    for (int g : cc.candidates[std::size_t(opts[j])].closed_of(cc.local_label(l)))
+      ls.closed.push_back(2 - 2 * g);
+    const int np = static_cast<int>(eu.size());
+    Dsu d(np);
+    for (int p : newpts) {
+      const auto& ll = newpt_loops[std::size_t(p)];
+      for (std::size_t t = 1; t < ll.size(); ++t)
+        d.unite_to_smaller(lp[std::size_t(ll[0])], lp[std::size_t(ll[t])]);
+    }
+    std::vector<int> gid(std::size_t(np), -1);
+    for (int q = 0; q < np; ++q)
+      if (d.find(q) == q) gid[std::size_t(q)] = ls.groups++;
+    ls.chi.assign(std::size_t(ls.groups), 0);
+    ls.touch.assign(std::size_t(ls.groups), {});
+    for (int q = 0; q < np; ++q)
+      ls.chi[std::size_t(gid[std::size_t(d.find(q))])] += eu[std::size_t(q)];
+    for (int li = 0; li < nl; ++li) {
+      if (lp[std::size_t(li)] < 0) continue;
+      const int g = gid[std::size_t(d.find(lp[std::size_t(li)]))];
+      ls.chi[std::size_t(g)] -= newsegs[std::size_t(li)];
+      auto& t = ls.touch[std::size_t(g)];
+      t.insert(t.end(), touch[std::size_t(li)].begin(), touch[std::size_t(li)].end());
+    }
+    for (int p : newpts)
+      ++ls.chi[std::size_t(
+          gid[std::size_t(d.find(lp[std::size_t(newpt_loops[std::size_t(p)][0])]))])];
+    for (auto& t : ls.touch) {
+      std::sort(t.begin(), t.end());
+      t.erase(std::unique(t.begin(), t.end()), t.end());
+    }
+    ls.src.resize(src_loop.size());
+    for (std::size_t a = 0; a < src_loop.size(); ++a) {
+      const int sl = src_loop[a];
+      ls.src[a] = sl >= 0 ? sl : -1 - gid[std::size_t(d.find(lp[std::size_t(-1 - sl)]))];
+    }
+  }
+}
+
+inline void CandidateSelection::decode(const SolvePlan& plan, const std::vector<int>& key, int k,
+                                       std::vector<Part>& parts) {
+  parts.resize(static_cast<std::size_t>(plan.nc));
+  std::size_t at = 0;
+  for (int si = 0; si < plan.nc; ++si) {
+    Part& p = parts[std::size_t(si)];
+    p.n_open = key[at++];
+    const int na = plan.fronts[std::size_t(k)][std::size_t(si)].num_anchors;
+    p.comp.assign(key.begin() + long(at), key.begin() + long(at) + na);
+    at += std::size_t(na);
+    p.chi.assign(key.begin() + long(at), key.begin() + long(at) + p.n_open);
+    at += std::size_t(p.n_open);
+    const int ncl = key[at++];
+    p.closed.assign(key.begin() + long(at), key.begin() + long(at) + ncl);
+    at += std::size_t(ncl);
+  }
+}
+
+inline bool CandidateSelection::part_ok(const SolvePlan& plan, const Part& p, int k, int si, int D,
+                                        int& lb) const {
+  const LabelConstraint& c = *plan.cons[std::size_t(si)];
+  const Front& f = plan.fronts[std::size_t(k)][std::size_t(si)];
+  const bool manifold = m_inc[std::size_t(c.label)].manifold;
+  std::vector<int> gopen(std::size_t(p.n_open), 0);
+  if (manifold) {
+    std::vector<int> b(std::size_t(p.n_open), 0);
+    for (int a = 0; a < f.num_loops; ++a) ++b[std::size_t(p.comp[std::size_t(a)])];
+    for (int i = 0; i < p.n_open; ++i)
+      gopen[std::size_t(i)] = std::max(0, (2 - p.chi[std::size_t(i)] - b[std::size_t(i)]) / 2);
+  }
+  const bool more = p.n_open > 0 || plan.later[std::size_t(k)][std::size_t(si)];
+  if (D == 0) {
+    std::vector<int> fixed;
+    int any = 0;
+    for (int g : c.genera) {
+      if (g == kAnyGenus)
+        ++any;
+      else
+        fixed.push_back(g);
+    }
+    for (int x : p.closed) {
+      const int g = genus_of(x);
+      auto it = std::find(fixed.begin(), fixed.end(), g);
+      if (it != fixed.end())
+        fixed.erase(it);
+      else if (any > 0)
+        --any;
+      else
+        return false;
+    }
+    const int rem = static_cast<int>(fixed.size()) + any;
+    if (!more) return rem == 0;
+    if (rem == 0) return false;
+    if (any == 0 && p.n_open > 0) {
+      const int mx = *std::max_element(fixed.begin(), fixed.end());
+      const int sum = std::accumulate(fixed.begin(), fixed.end(), 0);
+      int gs = 0;
+      for (int g : gopen) {
+        if (g > mx) return false;
+        gs += g;
+      }
+      if (gs > sum) return false;
+    }
+    return true;
+  }
+  std::vector<Elem> el;
+  for (int x : p.closed) el.push_back({genus_of(x), false});
+  if (more) {
+    int gm = 0;
+    for (int g : gopen) gm = std::max(gm, g);
+    el.push_back({gm, true});
+    lb += match_cost(el, c.genera, true);
   } else {
-    for (int D = 1; D <= std::max(1, options.max_distance); D *= 2) {
-      run(D, layers);
-      std::vector<std::pair<int, std::size_t>> fin;  // (distance, state)
-      for (std::size_t st = 0; st < layers[std::size_t(n)].keys.size(); ++st) {
-        int dist = 0;
-        final_labels(layers[std::size_t(n)].keys[st], dist);
-        if (dist <= D) fin.emplace_back(dist, st);
-      }
-      if (fin.empty()) {
-        if (D >= options.max_distance) break;
-        continue;
-      }
-      const Layer& last = layers[std::size_t(n)];
-      std::stable_sort(fin.begin(), fin.end(), [&](const auto& a, const auto& b) {
-        return a.first != b.first ? a.first < b.first : last.score[a.second] > last.score[b.second];
-      });
-      for (std::size_t i = 0; i < fin.size() && static_cast<int>(i) < options.max_closest; ++i) {
-        ClosestTopology ct;
-        ct.labels = final_labels(last.keys[fin[i].second], ct.distance);
-        ct.picks = trace(layers, static_cast<int>(fin[i].second));
-        ct.score = 0;
-        for (int c = 0; c < ncell; ++c)
-          if (ct.picks[std::size_t(c)] >= 0)
-            ct.score +=
-                m_cells[std::size_t(c)].candidates[std::size_t(ct.picks[std::size_t(c)])].score;
-        res.closest.push_back(std::move(ct));
-      }
-      picks = res.closest.front().picks;
-      break;
-    }
+    lb += match_cost(el, c.genera, false);
   }
-  for (int i = 0; i < n; ++i) {  // nothing found within max_distance: the best (or pinned) ones
-    const int c = dp_cells[std::size_t(i)];
+  return lb <= D;
+}
+
+inline bool CandidateSelection::transition(const SolvePlan& plan, const std::vector<Part>& parts,
+                                           int k, std::size_t j, int D, StepScratch& s,
+                                           std::vector<int>& key) const {
+  Dsu& d = s.d;
+  std::vector<int>& sum = s.sum;
+  std::vector<int>& newid = s.newid;
+  int lb = 0;
+  bool ok = true;
+  Part np;
+  for (int si = 0; si < plan.nc && ok; ++si) {
+    const Part& p = parts[std::size_t(si)];
+    const LabelStep& ls = plan.table[std::size_t(k)][j][std::size_t(si)];
+    const int nn = p.n_open + ls.groups;
+    d.reset(nn);
+    for (int g = 0; g < ls.groups; ++g)
+      for (int a : ls.touch[std::size_t(g)])
+        d.unite_to_smaller(p.n_open + g, p.comp[std::size_t(a)]);
+    sum.assign(std::size_t(nn), 0);
+    for (int i = 0; i < p.n_open; ++i) sum[std::size_t(d.find(i))] += p.chi[std::size_t(i)];
+    for (int g = 0; g < ls.groups; ++g)
+      sum[std::size_t(d.find(p.n_open + g))] += ls.chi[std::size_t(g)];
+    newid.assign(std::size_t(nn), -1);
+    np.n_open = 0;
+    np.comp.resize(ls.src.size());
+    np.chi.clear();
+    for (std::size_t a = 0; a < ls.src.size(); ++a) {
+      const int sa = ls.src[a];
+      const int node = sa >= 0 ? p.comp[std::size_t(sa)] : p.n_open + (-1 - sa);
+      const int r = d.find(node);
+      if (newid[std::size_t(r)] < 0) {
+        newid[std::size_t(r)] = np.n_open++;
+        np.chi.push_back(sum[std::size_t(r)]);
+      }
+      np.comp[a] = newid[std::size_t(r)];
+    }
+    np.closed = p.closed;
+    np.closed.insert(np.closed.end(), ls.closed.begin(), ls.closed.end());
+    for (int i = 0; i < nn; ++i)
+      if (d.find(i) == i && newid[std::size_t(i)] < 0) np.closed.push_back(sum[std::size_t(i)]);
+    std::sort(np.closed.begin(), np.closed.end());
+    ok = part_ok(plan, np, k + 1, si, D, lb);
+    key.push_back(np.n_open);
+    key.insert(key.end(), np.comp.begin(), np.comp.end());
+    key.insert(key.end(), np.chi.begin(), np.chi.end());
+    key.push_back(static_cast<int>(np.closed.size()));
+    key.insert(key.end(), np.closed.begin(), np.closed.end());
+  }
+  return ok;
+}
+
+inline void CandidateSelection::truncate_layer(Layer& next, std::size_t max_states) {
+  std::vector<std::size_t> idx(next.keys.size());
+  std::iota(idx.begin(), idx.end(), std::size_t(0));
+  std::stable_sort(idx.begin(), idx.end(),
+                   [&](std::size_t a, std::size_t b) { return next.score[a] > next.score[b]; });
+  idx.resize(max_states);
+  std::sort(idx.begin(), idx.end());
+  Layer t;
+  for (std::size_t i : idx) {
+    t.keys.push_back(std::move(next.keys[i]));
+    t.score.push_back(next.score[i]);
+    t.parent.push_back(next.parent[i]);
+    t.option.push_back(next.option[i]);
+  }
+  next = std::move(t);
+}
+
+inline void CandidateSelection::run_dp(const SolvePlan& plan, int D, std::size_t max_states,
+                                       std::vector<Layer>& layers, SelectionResult& res) const {
+  const int n = plan.n;
+  layers.assign(std::size_t(n + 1), Layer{});
+  std::vector<int> k0;
+  for (int si = 0; si < plan.nc; ++si) {
+    k0.push_back(0);  // no open component; the empty front has no anchor
+    k0.push_back(0);  // no closed component
+  }
+  layers[0].keys.push_back(k0);
+  layers[0].score.push_back(0);
+  layers[0].parent.push_back(-1);
+  layers[0].option.push_back(-1);
+  std::vector<Part> parts;
+  StepScratch scratch;
+  for (int k = 0; k < n; ++k) {
+    const int c = plan.dp_cells[std::size_t(plan.order[std::size_t(k)])];
+    const auto& opts = plan.options_of[std::size_t(plan.order[std::size_t(k)])];
+    Layer& prev = layers[std::size_t(k)];
+    Layer& next = layers[std::size_t(k + 1)];
+    std::unordered_map<std::vector<int>, int, detail::SelectionKeyHash> index;
+    for (std::size_t st = 0; st < prev.keys.size(); ++st) {
+      decode(plan, prev.keys[st], k, parts);
+      for (std::size_t j = 0; j < opts.size(); ++j) {
+        std::vector<int> key;
+        if (!transition(plan, parts, k, j, D, scratch, key)) continue;
+        const double sc =
+            prev.score[st] + m_cells[std::size_t(c)].candidates[std::size_t(opts[j])].score;
+        ++res.dp_states_total;
+        auto it = index.find(key);
+        if (it == index.end()) {
+          index.emplace(key, static_cast<int>(next.keys.size()));
+          next.keys.push_back(std::move(key));
+          next.score.push_back(sc);
+          next.parent.push_back(static_cast<int>(st));
+          next.option.push_back(static_cast<int>(j));
+        } else if (sc > next.score[std::size_t(it->second)]) {
+          next.score[std::size_t(it->second)] = sc;
+          next.parent[std::size_t(it->second)] = static_cast<int>(st);
+          next.option[std::size_t(it->second)] = static_cast<int>(j);
+        }
+      }
+    }
+    if (max_states > 0 && next.keys.size() > max_states) {
+      truncate_layer(next, max_states);
+      res.truncated = true;
+    }
+    res.dp_states_max = std::max(res.dp_states_max, next.keys.size());
+  }
+  ++res.dp_rounds;
+}
+
+inline std::vector<int> CandidateSelection::trace(const SolvePlan& plan,
+                                                  const std::vector<Layer>& layers, int st) {
+  std::vector<int> pk = plan.picks;
+  for (int k = plan.n; k > 0; --k) {
+    const Layer& L = layers[std::size_t(k)];
+    const int i = plan.order[std::size_t(k - 1)];
+    pk[std::size_t(plan.dp_cells[std::size_t(i)])] =
+        plan.options_of[std::size_t(i)][std::size_t(L.option[std::size_t(st)])];
+    st = L.parent[std::size_t(st)];
+  }
+  return pk;
+}
+
+inline std::vector<LabelSurfaces> CandidateSelection::final_labels(const SolvePlan& plan,
+                                                                   const std::vector<int>& key,
+                                                                   int& dist) {
+  std::vector<Part> parts;
+  decode(plan, key, plan.n, parts);
+  std::vector<LabelSurfaces> out;
+  dist = 0;
+  for (int si = 0; si < plan.nc; ++si) {
+    std::vector<std::pair<int, int>> gc;
+    for (int x : parts[std::size_t(si)].closed) gc.emplace_back(genus_of(x), x);
+    std::sort(gc.begin(), gc.end());
+    LabelSurfaces ls;
+    ls.label = plan.cons[std::size_t(si)]->label;
+    for (const auto& e : gc) {
+      ls.genera.push_back(e.first);
+      ls.euler.push_back(e.second);
+    }
+    dist += distance(ls.genera, *plan.cons[std::size_t(si)]);
+    out.push_back(std::move(ls));
+  }
+  return out;
+}
+
+inline void CandidateSelection::search_closest(const SolvePlan& plan,
+                                               const SelectionParams& options,
+                                               std::vector<Layer>& layers, SelectionResult& res,
+                                               std::vector<int>& picks) const {
+  const int n = plan.n;
+  for (int D = 1; D <= std::max(1, options.max_distance); D *= 2) {
+    run_dp(plan, D, options.max_states, layers, res);
+    std::vector<std::pair<int, std::size_t>> fin;  // (distance, state)
+    for (std::size_t st = 0; st < layers[std::size_t(n)].keys.size(); ++st) {
+      int dist = 0;
+      final_labels(plan, layers[std::size_t(n)].keys[st], dist);
+      if (dist <= D) fin.emplace_back(dist, st);
+    }
+    if (fin.empty()) {
+      if (D >= options.max_distance) break;
+      continue;
+    }
+    const Layer& last = layers[std::size_t(n)];
+    std::stable_sort(fin.begin(), fin.end(), [&](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first < b.first : last.score[a.second] > last.score[b.second];
+    });
+    for (std::size_t i = 0; i < fin.size() && static_cast<int>(i) < options.max_closest; ++i) {
+      ClosestTopology ct;
+      ct.labels = final_labels(plan, last.keys[fin[i].second], ct.distance);
+      ct.picks = trace(plan, layers, static_cast<int>(fin[i].second));
+      ct.score = 0;
+      for (int c = 0; c < plan.ncell; ++c)
+        if (ct.picks[std::size_t(c)] >= 0)
+          ct.score +=
+              m_cells[std::size_t(c)].candidates[std::size_t(ct.picks[std::size_t(c)])].score;
+      res.closest.push_back(std::move(ct));
+    }
+    picks = res.closest.front().picks;
+    break;
+  }
+}
+
+inline void CandidateSelection::finish(const SolvePlan& plan, std::vector<int> picks,
+                                       SelectionResult& res) const {
+  for (int i = 0; i < plan.n; ++i) {  // nothing found within max_distance: the best (or pinned)
+    const int c = plan.dp_cells[std::size_t(i)];
     if (picks[std::size_t(c)] >= 0) continue;
-    const auto& opts = options_of[std::size_t(i)];
+    const auto& opts = plan.options_of[std::size_t(i)];
     int b = opts[0];
     for (int r : opts)
       if (m_cells[std::size_t(c)].candidates[std::size_t(r)].score >
@@ -1300,7 +1391,7 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
   }
   res.picks = picks;
   res.score = 0;
-  for (int c = 0; c < ncell; ++c) {
+  for (int c = 0; c < plan.ncell; ++c) {
     if (picks[std::size_t(c)] < 0) continue;
     const CellCandidate& cand =
         m_cells[std::size_t(c)].candidates[std::size_t(picks[std::size_t(c)])];
@@ -1309,10 +1400,52 @@ inline SelectionResult CandidateSelection::solve(const TopologyConstraints& cons
   }
   res.labels = topology(picks);
   res.distance = 0;
-  for (const LabelConstraint* c : cons)
+  for (const LabelConstraint* c : plan.cons)
     res.distance += distance(res.labels[std::size_t(c->label)].genera, *c);
   if (res.constraints_met && res.distance != 0)
-    throw LogicError(where, "internal: the dynamic program's topology differs from the picks'");
+    throw LogicError("CandidateSelection::solve",
+                     "internal: the dynamic program's topology differs from the picks'");
+}
+
+inline SelectionResult CandidateSelection::solve(const TopologyConstraints& constraints,
+                                                 const std::vector<CellPin>& pins,
+                                                 const SelectionParams& options) const {
+  SolvePlan plan;
+  plan.cons = solve_constraints(constraints);
+  plan.nc = static_cast<int>(plan.cons.size());
+  plan.ncell = static_cast<int>(m_cells.size());
+  plan.pin = solve_pins(pins);
+  SelectionResult res;
+  split_cells(plan, res);
+  const int n = plan.n;
+  // options per dp cell: candidates distinct on the constrained labels' patches, best of each
+  plan.options_of.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) plan.options_of[std::size_t(i)] = dp_options(plan, i);
+  plan.order = growth_order(plan);
+  for (int i : plan.order)
+    res.order.push_back(m_cells[std::size_t(plan.dp_cells[std::size_t(i)])].cell);
+  plan_fronts(plan, res);
+  step_tables(plan);
+
+  // the dynamic program: the best state meeting the constraints, else the closest ones
+  std::vector<Layer> layers;
+  run_dp(plan, 0, options.max_states, layers, res);
+  int best = -1;
+  for (std::size_t st = 0; st < layers[std::size_t(n)].keys.size(); ++st) {
+    int dist = 0;
+    final_labels(plan, layers[std::size_t(n)].keys[st], dist);
+    if (dist == 0 && (best < 0 || layers[std::size_t(n)].score[st] >
+                                      layers[std::size_t(n)].score[std::size_t(best)]))
+      best = static_cast<int>(st);
+  }
+  std::vector<int> picks = plan.picks;
+  if (best >= 0) {
+    picks = trace(plan, layers, best);
+    res.constraints_met = true;
+  } else {
+    search_closest(plan, options, layers, res, picks);
+  }
+  finish(plan, std::move(picks), res);
   return res;
 }
 
