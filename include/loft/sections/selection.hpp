@@ -403,6 +403,15 @@ class CandidateSelection {
   using Dsu = ::loft::detail::UnionFind;
 
   void build();
+  // Adds loop li of cell position c to its label's incidence (segments, points, wedges);
+  // seg_local and pt_local: the local segment and point ids per label.
+  void add_loop(std::size_t c, std::size_t li, std::vector<std::vector<int>>& seg_local,
+                std::vector<std::vector<int>>& pt_local);
+  // The direction of every segment of an open loop along it (1: from start to end).
+  std::vector<char> loop_directions(const CellLoop& loop, const std::string& w) const;
+  // Checks label l's incidence (two cells per segment, two wedges per germ) and finds the
+  // wedge cycles around its points.
+  void build_cycles(int l);
 
   // ---- front of a label for a set of processed cells -------------------------------------
   struct Front {
@@ -536,168 +545,177 @@ inline void CandidateSelection::build() {
   std::vector<std::vector<int>> seg_local(static_cast<std::size_t>(m_num_labels));
   std::vector<std::vector<int>> pt_local(static_cast<std::size_t>(m_num_labels));
   m_cell_loops.assign(m_cells.size(), {});
-  const int ns = static_cast<int>(m_seg_labels.size());
   for (std::size_t c = 0; c < m_cells.size(); ++c) {
     const CellCandidates& cc = m_cells[c];
     check_candidates(cc);
     m_cell_loops[c].resize(cc.loops.size());
-    for (std::size_t li = 0; li < cc.loops.size(); ++li) {
-      const CellLoop& loop = cc.loops[li];
-      const std::string w =
-          where + ": cell " + std::to_string(cc.cell) + " loop " + std::to_string(li);
-      if (loop.label < 0 || loop.label >= cc.num_labels())
-        throw InvalidInput(w, "local label " + std::to_string(loop.label) + " out of range");
-      if (loop.segments.empty()) throw InvalidInput(w, "no segments");
-      const int l = cc.labels[std::size_t(loop.label)];
-      LabelInc& inc = m_inc[std::size_t(l)];
-      auto& sl = seg_local[std::size_t(l)];
-      auto& pl = pt_local[std::size_t(l)];
-      if (sl.empty()) sl.assign(std::size_t(ns), -1);
-      if (pl.empty()) pl.assign(std::size_t(m_num_points), -1);
-      LoopInfo& info = m_cell_loops[c][li];
-      info.label = l;
-      const int m = static_cast<int>(loop.segments.size());
-      for (int s : loop.segments) {
-        if (s < 0 || s >= ns)
-          throw InvalidInput(w, "segment " + std::to_string(s) + " does not exist");
-        if (m_seg_labels[std::size_t(s)][0] != l && m_seg_labels[std::size_t(s)][1] != l)
-          throw InvalidInput(
-              w, "segment " + std::to_string(s) + " does not carry label " + std::to_string(l));
-        if (m_seg_closed[std::size_t(s)] && m != 1)
-          throw InvalidInput(w,
-                             "closed segment " + std::to_string(s) + " must be a loop of its own");
-      }
-      // local segments and their cells
-      for (int s : loop.segments) {
-        int& ls = sl[std::size_t(s)];
-        if (ls < 0) {
-          ls = static_cast<int>(inc.segs.size());
-          inc.segs.push_back(s);
-          inc.seg_cells.push_back({{-1, -1}});
-          inc.seg_loops.push_back({{-1, -1}});
-          inc.seg_closed.push_back(m_seg_closed[std::size_t(s)]);
-        }
-        auto& sc = inc.seg_cells[std::size_t(ls)];
-        auto& slp = inc.seg_loops[std::size_t(ls)];
-        if (sc[0] == static_cast<int>(c) || sc[1] == static_cast<int>(c))
-          throw InvalidInput(w, "segment " + std::to_string(s) +
-                                    " is twice in the loops of label " + std::to_string(l) +
-                                    " of this cell");
-        if (sc[1] >= 0)
-          throw InvalidInput(w, "segment " + std::to_string(s) + " is in loops of label " +
-                                    std::to_string(l) + " of more than two cells");
-        const int slot = sc[0] < 0 ? 0 : 1;
-        sc[std::size_t(slot)] = static_cast<int>(c);
-        slp[std::size_t(slot)] = static_cast<int>(li);
-        info.segs.push_back(ls);
-      }
-      if (m_seg_closed[std::size_t(loop.segments[0])]) continue;
-      // traversal: direction per segment, junction points, wedges
-      const auto try_dir = [&](bool first_fwd, std::vector<char>& fwd) {
-        fwd.assign(std::size_t(m), 0);
-        fwd[0] = first_fwd;
-        const auto exit_pt = [&](int i) {
-          const auto& e = m_seg_ends[std::size_t(loop.segments[std::size_t(i)])];
-          return fwd[std::size_t(i)] ? e[1] : e[0];
-        };
-        const auto entry_pt = [&](int i) {
-          const auto& e = m_seg_ends[std::size_t(loop.segments[std::size_t(i)])];
-          return fwd[std::size_t(i)] ? e[0] : e[1];
-        };
-        for (int i = 1; i < m; ++i) {
-          const int p = exit_pt(i - 1);
-          const auto& e = m_seg_ends[std::size_t(loop.segments[std::size_t(i)])];
-          if (e[0] == p)
-            fwd[std::size_t(i)] = 1;
-          else if (e[1] == p)
-            fwd[std::size_t(i)] = 0;
-          else
-            return false;
-        }
-        return exit_pt(m - 1) == entry_pt(0);
-      };
-      std::vector<char> fwd;
-      if (!try_dir(true, fwd) && !try_dir(false, fwd))
-        throw InvalidInput(w, "consecutive segments do not share end points (not a closed loop)");
-      for (int i = 0; i < m; ++i) {
-        const int j = (i + 1) % m;
-        const int si = loop.segments[std::size_t(i)], sj = loop.segments[std::size_t(j)];
-        const int p =
-            fwd[std::size_t(i)] ? m_seg_ends[std::size_t(si)][1] : m_seg_ends[std::size_t(si)][0];
-        int& lp = pl[std::size_t(p)];
-        if (lp < 0) {
-          lp = static_cast<int>(inc.points.size());
-          inc.points.push_back(p);
-          inc.point_wedges.emplace_back();
-        }
-        Wedge wdg;
-        wdg.cell = static_cast<int>(c);
-        wdg.loop = static_cast<int>(li);
-        wdg.g0 = 2 * sl[std::size_t(si)] + (fwd[std::size_t(i)] ? 1 : 0);
-        wdg.g1 = 2 * sl[std::size_t(sj)] + (fwd[std::size_t(j)] ? 0 : 1);
-        inc.point_wedges[std::size_t(lp)].push_back(static_cast<int>(inc.wedges.size()));
-        inc.wedges.push_back(wdg);
-        if (std::find(info.pts.begin(), info.pts.end(), lp) == info.pts.end())
-          info.pts.push_back(lp);
-      }
-    }
+    for (std::size_t li = 0; li < cc.loops.size(); ++li) add_loop(c, li, seg_local, pt_local);
   }
   // every segment in exactly two cells; germs in exactly two wedges; cycles per point
-  for (int l = 0; l < m_num_labels; ++l) {
-    LabelInc& inc = m_inc[std::size_t(l)];
-    for (std::size_t s = 0; s < inc.segs.size(); ++s)
-      if (inc.seg_cells[s][1] < 0)
-        throw InvalidInput(where + ": segment " + std::to_string(inc.segs[s]),
-                           "in the loops of label " + std::to_string(l) + " of cell " +
-                               std::to_string(m_cells[std::size_t(inc.seg_cells[s][0])].cell) +
-                               " only (a segment lies between two cells)");
-    std::vector<std::array<int, 2>> germ_w(2 * inc.segs.size(), {{-1, -1}});
-    for (std::size_t wi = 0; wi < inc.wedges.size(); ++wi)
-      for (int g : {inc.wedges[wi].g0, inc.wedges[wi].g1}) {
-        auto& gw = germ_w[std::size_t(g)];
-        if (gw[1] >= 0)
-          throw InvalidInput(
-              where + ": segment " + std::to_string(inc.segs[std::size_t(g >> 1)]),
-              "an end is passed by more than two loops of label " + std::to_string(l));
-        gw[gw[0] < 0 ? 0 : 1] = static_cast<int>(wi);
-      }
-    inc.cycle_germs.assign(inc.points.size(), {});
-    inc.cycle_wedges.assign(inc.points.size(), {});
-    std::vector<char> visited(germ_w.size(), 0);
-    for (std::size_t p = 0; p < inc.points.size(); ++p) {
-      for (int w0 : inc.point_wedges[p]) {
-        const int gstart = inc.wedges[std::size_t(w0)].g0;
-        if (visited[std::size_t(gstart)]) continue;
-        std::vector<int> gs, ws;
-        int g = gstart, w = w0;
-        while (true) {
-          visited[std::size_t(g)] = 1;
-          gs.push_back(g);
-          ws.push_back(w);
-          const Wedge& wd = inc.wedges[std::size_t(w)];
-          const int g2 = wd.g0 == g ? wd.g1 : wd.g0;
-          if (g2 == gstart) break;
-          const auto& gw = germ_w[std::size_t(g2)];
-          if (gw[1] < 0)
-            throw InvalidInput(
-                where + ": segment " + std::to_string(inc.segs[std::size_t(g2 >> 1)]),
-                "an end is passed by only one loop of label " + std::to_string(l));
-          w = gw[0] == w ? gw[1] : gw[0];
-          g = g2;
-          if (visited[std::size_t(g)])
-            throw InvalidInput(where + ": point " + std::to_string(inc.points[p]),
-                               "inconsistent loops of label " + std::to_string(l));
-        }
-        inc.cycle_germs[p].push_back(std::move(gs));
-        inc.cycle_wedges[p].push_back(std::move(ws));
-      }
-      if (inc.cycle_germs[p].size() > 1) inc.manifold = false;
-    }
-    for (std::size_t g = 0; g < germ_w.size(); ++g)
-      if (!inc.seg_closed[g >> 1] && !visited[g])
-        throw InvalidInput(where + ": segment " + std::to_string(inc.segs[g >> 1]),
-                           "an end is not passed by the loops of label " + std::to_string(l));
+  for (int l = 0; l < m_num_labels; ++l) build_cycles(l);
+}
+
+inline void CandidateSelection::add_loop(std::size_t c, std::size_t li,
+                                         std::vector<std::vector<int>>& seg_local,
+                                         std::vector<std::vector<int>>& pt_local) {
+  const std::string where = "CandidateSelection";
+  const int ns = static_cast<int>(m_seg_labels.size());
+  const CellCandidates& cc = m_cells[c];
+  const CellLoop& loop = cc.loops[li];
+  const std::string w = where + ": cell " + std::to_string(cc.cell) + " loop " + std::to_string(li);
+  if (loop.label < 0 || loop.label >= cc.num_labels())
+    throw InvalidInput(w, "local label " + std::to_string(loop.label) + " out of range");
+  if (loop.segments.empty()) throw InvalidInput(w, "no segments");
+  const int l = cc.labels[std::size_t(loop.label)];
+  LabelInc& inc = m_inc[std::size_t(l)];
+  auto& sl = seg_local[std::size_t(l)];
+  auto& pl = pt_local[std::size_t(l)];
+  if (sl.empty()) sl.assign(std::size_t(ns), -1);
+  if (pl.empty()) pl.assign(std::size_t(m_num_points), -1);
+  LoopInfo& info = m_cell_loops[c][li];
+  info.label = l;
+  const int m = static_cast<int>(loop.segments.size());
+  for (int s : loop.segments) {
+    if (s < 0 || s >= ns) throw InvalidInput(w, "segment " + std::to_string(s) + " does not exist");
+    if (m_seg_labels[std::size_t(s)][0] != l && m_seg_labels[std::size_t(s)][1] != l)
+      throw InvalidInput(
+          w, "segment " + std::to_string(s) + " does not carry label " + std::to_string(l));
+    if (m_seg_closed[std::size_t(s)] && m != 1)
+      throw InvalidInput(w, "closed segment " + std::to_string(s) + " must be a loop of its own");
   }
+  // local segments and their cells
+  for (int s : loop.segments) {
+    int& ls = sl[std::size_t(s)];
+    if (ls < 0) {
+      ls = static_cast<int>(inc.segs.size());
+      inc.segs.push_back(s);
+      inc.seg_cells.push_back({{-1, -1}});
+      inc.seg_loops.push_back({{-1, -1}});
+      inc.seg_closed.push_back(m_seg_closed[std::size_t(s)]);
+    }
+    auto& sc = inc.seg_cells[std::size_t(ls)];
+    auto& slp = inc.seg_loops[std::size_t(ls)];
+    if (sc[0] == static_cast<int>(c) || sc[1] == static_cast<int>(c))
+      throw InvalidInput(w, "segment " + std::to_string(s) + " is twice in the loops of label " +
+                                std::to_string(l) + " of this cell");
+    if (sc[1] >= 0)
+      throw InvalidInput(w, "segment " + std::to_string(s) + " is in loops of label " +
+                                std::to_string(l) + " of more than two cells");
+    const int slot = sc[0] < 0 ? 0 : 1;
+    sc[std::size_t(slot)] = static_cast<int>(c);
+    slp[std::size_t(slot)] = static_cast<int>(li);
+    info.segs.push_back(ls);
+  }
+  if (m_seg_closed[std::size_t(loop.segments[0])]) return;
+  // junction points and wedges along the loop
+  const std::vector<char> fwd = loop_directions(loop, w);
+  for (int i = 0; i < m; ++i) {
+    const int j = (i + 1) % m;
+    const int si = loop.segments[std::size_t(i)], sj = loop.segments[std::size_t(j)];
+    const int p =
+        fwd[std::size_t(i)] ? m_seg_ends[std::size_t(si)][1] : m_seg_ends[std::size_t(si)][0];
+    int& lp = pl[std::size_t(p)];
+    if (lp < 0) {
+      lp = static_cast<int>(inc.points.size());
+      inc.points.push_back(p);
+      inc.point_wedges.emplace_back();
+    }
+    Wedge wdg;
+    wdg.cell = static_cast<int>(c);
+    wdg.loop = static_cast<int>(li);
+    wdg.g0 = 2 * sl[std::size_t(si)] + (fwd[std::size_t(i)] ? 1 : 0);
+    wdg.g1 = 2 * sl[std::size_t(sj)] + (fwd[std::size_t(j)] ? 0 : 1);
+    inc.point_wedges[std::size_t(lp)].push_back(static_cast<int>(inc.wedges.size()));
+    inc.wedges.push_back(wdg);
+    if (std::find(info.pts.begin(), info.pts.end(), lp) == info.pts.end()) info.pts.push_back(lp);
+  }
+}
+
+inline std::vector<char> CandidateSelection::loop_directions(const CellLoop& loop,
+                                                             const std::string& w) const {
+  const int m = static_cast<int>(loop.segments.size());
+  const auto try_dir = [&](bool first_fwd, std::vector<char>& fwd) {
+    fwd.assign(std::size_t(m), 0);
+    fwd[0] = first_fwd;
+    const auto exit_pt = [&](int i) {
+      const auto& e = m_seg_ends[std::size_t(loop.segments[std::size_t(i)])];
+      return fwd[std::size_t(i)] ? e[1] : e[0];
+    };
+    const auto entry_pt = [&](int i) {
+      const auto& e = m_seg_ends[std::size_t(loop.segments[std::size_t(i)])];
+      return fwd[std::size_t(i)] ? e[0] : e[1];
+    };
+    for (int i = 1; i < m; ++i) {
+      const int p = exit_pt(i - 1);
+      const auto& e = m_seg_ends[std::size_t(loop.segments[std::size_t(i)])];
+      if (e[0] == p)
+        fwd[std::size_t(i)] = 1;
+      else if (e[1] == p)
+        fwd[std::size_t(i)] = 0;
+      else
+        return false;
+    }
+    return exit_pt(m - 1) == entry_pt(0);
+  };
+  std::vector<char> fwd;
+  if (!try_dir(true, fwd) && !try_dir(false, fwd))
+    throw InvalidInput(w, "consecutive segments do not share end points (not a closed loop)");
+  return fwd;
+}
+
+inline void CandidateSelection::build_cycles(int l) {
+  const std::string where = "CandidateSelection";
+  LabelInc& inc = m_inc[std::size_t(l)];
+  for (std::size_t s = 0; s < inc.segs.size(); ++s)
+    if (inc.seg_cells[s][1] < 0)
+      throw InvalidInput(where + ": segment " + std::to_string(inc.segs[s]),
+                         "in the loops of label " + std::to_string(l) + " of cell " +
+                             std::to_string(m_cells[std::size_t(inc.seg_cells[s][0])].cell) +
+                             " only (a segment lies between two cells)");
+  std::vector<std::array<int, 2>> germ_w(2 * inc.segs.size(), {{-1, -1}});
+  for (std::size_t wi = 0; wi < inc.wedges.size(); ++wi)
+    for (int g : {inc.wedges[wi].g0, inc.wedges[wi].g1}) {
+      auto& gw = germ_w[std::size_t(g)];
+      if (gw[1] >= 0)
+        throw InvalidInput(where + ": segment " + std::to_string(inc.segs[std::size_t(g >> 1)]),
+                           "an end is passed by more than two loops of label " + std::to_string(l));
+      gw[gw[0] < 0 ? 0 : 1] = static_cast<int>(wi);
+    }
+  inc.cycle_germs.assign(inc.points.size(), {});
+  inc.cycle_wedges.assign(inc.points.size(), {});
+  std::vector<char> visited(germ_w.size(), 0);
+  for (std::size_t p = 0; p < inc.points.size(); ++p) {
+    for (int w0 : inc.point_wedges[p]) {
+      const int gstart = inc.wedges[std::size_t(w0)].g0;
+      if (visited[std::size_t(gstart)]) continue;
+      std::vector<int> gs, ws;
+      int g = gstart, w = w0;
+      while (true) {
+        visited[std::size_t(g)] = 1;
+        gs.push_back(g);
+        ws.push_back(w);
+        const Wedge& wd = inc.wedges[std::size_t(w)];
+        const int g2 = wd.g0 == g ? wd.g1 : wd.g0;
+        if (g2 == gstart) break;
+        const auto& gw = germ_w[std::size_t(g2)];
+        if (gw[1] < 0)
+          throw InvalidInput(where + ": segment " + std::to_string(inc.segs[std::size_t(g2 >> 1)]),
+                             "an end is passed by only one loop of label " + std::to_string(l));
+        w = gw[0] == w ? gw[1] : gw[0];
+        g = g2;
+        if (visited[std::size_t(g)])
+          throw InvalidInput(where + ": point " + std::to_string(inc.points[p]),
+                             "inconsistent loops of label " + std::to_string(l));
+      }
+      inc.cycle_germs[p].push_back(std::move(gs));
+      inc.cycle_wedges[p].push_back(std::move(ws));
+    }
+    if (inc.cycle_germs[p].size() > 1) inc.manifold = false;
+  }
+  for (std::size_t g = 0; g < germ_w.size(); ++g)
+    if (!inc.seg_closed[g >> 1] && !visited[g])
+      throw InvalidInput(where + ": segment " + std::to_string(inc.segs[g >> 1]),
+                         "an end is not passed by the loops of label " + std::to_string(l));
 }
 
 inline CandidateSelection::Front CandidateSelection::compute_front(
