@@ -437,7 +437,20 @@ class PlaneArrangement {
     return wall_normal(wall).dot(x) - wall_offset(wall);
   }
 
+  // The complex of the cells from their polygons: vertices, faces, edges and cells.
   void build_complex() {
+    std::vector<std::vector<std::vector<int>>> ids = polygon_vertex_ids();
+    vertex_walls();
+    insert_t_junctions(ids);
+    const std::vector<std::vector<int>> cell_faces = build_faces(ids);
+    build_edges();
+    build_cells(cell_faces);
+    m_polys.clear();
+  }
+
+  // The vertex ids of every cell polygon's corners (per cell, per face), the vertices merged
+  // within the tolerance and numbered in lexicographic order of their positions.
+  std::vector<std::vector<std::vector<int>>> polygon_vertex_ids() {
     const std::size_t nc = m_polys.size();
     // vertices
     std::vector<std::vector<std::vector<int>>> ids(nc);
@@ -467,6 +480,11 @@ class PlaneArrangement {
     for (auto& cell : ids)
       for (auto& f : cell)
         for (int& v : f) v = rank[std::size_t(v)];
+    return ids;
+  }
+
+  // The walls (planes that cross the box, box walls) through every vertex, ascending.
+  void vertex_walls() {
     // walls through each vertex
     std::vector<int> walls;
     for (std::size_t k = 0; k < m_planes.size(); ++k)
@@ -477,6 +495,12 @@ class PlaneArrangement {
         if (std::abs(wall_distance(w, v.position)) <= m_eps) v.walls.push_back(w);
       std::sort(v.walls.begin(), v.walls.end());
     }
+  }
+
+  // T-junctions: a vertex lying inside a polygon edge is inserted into it (ids per cell, face).
+  void insert_t_junctions(std::vector<std::vector<std::vector<int>>>& ids) const {
+    const std::size_t nc = m_polys.size();
+    const std::size_t nv = m_vertices.size();
     // T-junctions: a vertex lying inside a polygon edge is inserted into it
     for (std::size_t c = 0; c < nc; ++c)
       for (std::size_t fi = 0; fi < ids[c].size(); ++fi) {
@@ -504,6 +528,12 @@ class PlaneArrangement {
         }
         f.swap(out);
       }
+  }
+
+  // The faces (one per wall and vertex set, both cells' sides), in a stable order, and the
+  // faces of every cell.
+  std::vector<std::vector<int>> build_faces(const std::vector<std::vector<std::vector<int>>>& ids) {
+    const std::size_t nc = m_polys.size();
     // faces by (wall, vertex set)
     std::map<std::pair<int, std::vector<int>>, int> face_of;
     std::vector<ArrangementFace> faces;
@@ -560,6 +590,11 @@ class PlaneArrangement {
       if (af.negative_cell >= 0) cell_faces[std::size_t(af.negative_cell)].push_back(int(f));
       if (af.positive_cell >= 0) cell_faces[std::size_t(af.positive_cell)].push_back(int(f));
     }
+    return cell_faces;
+  }
+
+  // The edges of the faces, with their walls and faces.
+  void build_edges() {
     // edges
     std::map<std::pair<int, int>, int> edge_of;
     for (std::size_t f = 0; f < m_faces.size(); ++f) {
@@ -598,6 +633,11 @@ class PlaneArrangement {
       }
     }
     for (auto& e : m_edges) std::sort(e.faces.begin(), e.faces.end());
+  }
+
+  // The cells: signs, faces, vertices, neighbours, centroid, room and volume.
+  void build_cells(const std::vector<std::vector<int>>& cell_faces) {
+    const std::size_t nc = m_polys.size();
     // cells
     m_cells.resize(nc);
     for (std::size_t c = 0; c < nc; ++c) {
@@ -638,7 +678,6 @@ class PlaneArrangement {
         cell.volume += std::abs(n.dot(area)) / 2 * dist / 3;
       }
     }
-    m_polys.clear();
   }
 
   // --- arcs -------------------------------------------------------------------------------
@@ -650,52 +689,50 @@ class PlaneArrangement {
     }
   }
 
-  void face_arcs(int f, const CurvePlane<Scalar>& p) {
+  // A curve edge clipped to a face: its part between the parameters t0 < t1.
+  struct Piece {
+    int edge;
+    Scalar t0, t1;
+  };
+
+  // The signed distance of q inside edge i of a counter-clockwise polygon.
+  static Scalar polygon_inside_dist(const std::vector<Vec2>& poly, std::size_t i, const Vec2& q) {
     auto cross2 = [](const Vec2& a, const Vec2& b) { return a(0) * b(1) - a(1) * b(0); };
-    ArrangementFace& af = m_faces[std::size_t(f)];
-    const PlaneFrame<Scalar> fr(m_planes[std::size_t(af.wall)].n);
-    const Vec3 pn = m_planes[std::size_t(af.wall)].n;
-    const Scalar pc_offset = m_planes[std::size_t(af.wall)].c;
-    const std::size_t m = af.vertices.size();
-    std::vector<Vec2> poly(m);
-    for (std::size_t i = 0; i < m; ++i)
-      poly[i] = fr.project(m_vertices[std::size_t(af.vertices[i])].position);
-    // signed distance of a point inside the (counter-clockwise) polygon's edge i
-    auto inside_dist = [&](std::size_t i, const Vec2& q) {
-      const Vec2 a = poly[i], b = poly[(i + 1) % m];
-      return cross2(b - a, q - a) / (b - a).norm();
-    };
-    auto boundary_dist = [&](const Vec2& q, std::size_t* edge) {
-      Scalar best = std::numeric_limits<Scalar>::max();
-      for (std::size_t i = 0; i < m; ++i) {
-        const Vec2 a = poly[i], ab = poly[(i + 1) % m] - a;
-        const Scalar t = std::clamp((q - a).dot(ab) / ab.squaredNorm(), Scalar(0), Scalar(1));
-        const Scalar d = (a + t * ab - q).norm();
-        if (d < best) best = d, *edge = i;
-      }
-      return best;
-    };
-    const Eigen::Index ne = p.edges.rows(), nvc = p.vertices.rows();
-    std::vector<Vec2> q(static_cast<std::size_t>(nvc));
-    for (Eigen::Index i = 0; i < nvc; ++i)
-      q[std::size_t(i)] = fr.project(p.vertices.row(i).transpose());
-    std::vector<int> degree(static_cast<std::size_t>(nvc), 0);
-    for (Eigen::Index e = 0; e < ne; ++e)
-      ++degree[std::size_t(p.edges(e, 0))], ++degree[std::size_t(p.edges(e, 1))];
+    const std::size_t m = poly.size();
+    const Vec2 a = poly[i], b = poly[(i + 1) % m];
+    return cross2(b - a, q - a) / (b - a).norm();
+  }
+
+  // The distance of q to the boundary of a polygon; its nearest edge in *edge.
+  static Scalar polygon_boundary_dist(const std::vector<Vec2>& poly, const Vec2& q,
+                                      std::size_t* edge) {
+    const std::size_t m = poly.size();
+    Scalar best = std::numeric_limits<Scalar>::max();
+    for (std::size_t i = 0; i < m; ++i) {
+      const Vec2 a = poly[i], ab = poly[(i + 1) % m] - a;
+      const Scalar t = std::clamp((q - a).dot(ab) / ab.squaredNorm(), Scalar(0), Scalar(1));
+      const Scalar d = (a + t * ab - q).norm();
+      if (d < best) best = d, *edge = i;
+    }
+    return best;
+  }
+
+  // The pieces of the curve edges of p inside a face (its polygon poly and the curve vertices
+  // q in the plane frame); piece_of: per curve edge, its piece or -1.
+  std::vector<Piece> clip_pieces(const std::vector<Vec2>& poly, const CurvePlane<Scalar>& p,
+                                 const std::vector<Vec2>& q, std::vector<int>& piece_of) const {
     // clip every curve edge to the face
-    struct Piece {
-      int edge;
-      Scalar t0, t1;
-    };
+    const std::size_t m = poly.size();
+    const Eigen::Index ne = p.edges.rows();
     std::vector<Piece> pieces;
-    std::vector<int> piece_of(static_cast<std::size_t>(ne), -1);
+    piece_of.assign(static_cast<std::size_t>(ne), -1);
     for (Eigen::Index e = 0; e < ne; ++e) {
       const Vec2 a = q[std::size_t(p.edges(e, 0))], b = q[std::size_t(p.edges(e, 1))];
       Scalar t0 = 0, t1 = 1;
       bool empty = false;
       for (std::size_t i = 0; i < m && !empty; ++i) {
         // points within the tolerance outside count as inside; crossings are exact
-        const Scalar da = inside_dist(i, a), db = inside_dist(i, b);
+        const Scalar da = polygon_inside_dist(poly, i, a), db = polygon_inside_dist(poly, i, b);
         if (da < -m_eps && db < -m_eps)
           empty = true;
         else if (da < -m_eps)
@@ -707,17 +744,39 @@ class PlaneArrangement {
       // a piece along the boundary belongs to the face on its left
       const Vec2 mid = a + ((t0 + t1) / 2) * (b - a);
       std::size_t be = 0;
-      if (boundary_dist(mid, &be) <= m_eps) {
+      if (polygon_boundary_dist(poly, mid, &be) <= m_eps) {
         const Vec2 dir = (b - a).normalized();
         const Vec2 left(-dir(1), dir(0));
         const Vec2 probe = mid + 100 * m_eps * left;
         bool in = true;
-        for (std::size_t i = 0; i < m; ++i) in &= inside_dist(i, probe) > 0;
+        for (std::size_t i = 0; i < m; ++i) in &= polygon_inside_dist(poly, i, probe) > 0;
         if (!in) continue;
       }
       piece_of[std::size_t(e)] = int(pieces.size());
       pieces.push_back({int(e), t0, t1});
     }
+    return pieces;
+  }
+
+  // The arcs of the curve p in face f (appended to `m_arcs` and the face's `arcs`).
+  void face_arcs(int f, const CurvePlane<Scalar>& p) {
+    ArrangementFace& af = m_faces[std::size_t(f)];
+    const PlaneFrame<Scalar> fr(m_planes[std::size_t(af.wall)].n);
+    const Vec3 pn = m_planes[std::size_t(af.wall)].n;
+    const Scalar pc_offset = m_planes[std::size_t(af.wall)].c;
+    const std::size_t m = af.vertices.size();
+    std::vector<Vec2> poly(m);
+    for (std::size_t i = 0; i < m; ++i)
+      poly[i] = fr.project(m_vertices[std::size_t(af.vertices[i])].position);
+    const Eigen::Index ne = p.edges.rows(), nvc = p.vertices.rows();
+    std::vector<Vec2> q(static_cast<std::size_t>(nvc));
+    for (Eigen::Index i = 0; i < nvc; ++i)
+      q[std::size_t(i)] = fr.project(p.vertices.row(i).transpose());
+    std::vector<int> degree(static_cast<std::size_t>(nvc), 0);
+    for (Eigen::Index e = 0; e < ne; ++e)
+      ++degree[std::size_t(p.edges(e, 0))], ++degree[std::size_t(p.edges(e, 1))];
+    std::vector<int> piece_of;
+    const std::vector<Piece> pieces = clip_pieces(poly, p, q, piece_of);
     if (pieces.empty()) return;
     // end of a piece at its curve vertex: continue through interior degree-2 vertices
     auto point_of = [&](const Piece& pc, bool at_end) -> Vec3 {
@@ -730,7 +789,7 @@ class PlaneArrangement {
       ArcEnd end;
       const Vec3 x = point_of(pc, at_end);
       std::size_t be = 0;
-      if (boundary_dist(fr.project(x), &be) <= 2 * m_eps) {
+      if (polygon_boundary_dist(poly, fr.project(x), &be) <= 2 * m_eps) {
         end.edge = af.edges[be];
         for (int v : {af.vertices[be], af.vertices[(be + 1) % m]})
           if ((m_vertices[std::size_t(v)].position - x).norm() <= 2 * m_eps) end.vertex = v;
