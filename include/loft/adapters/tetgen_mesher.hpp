@@ -342,6 +342,13 @@ class TetgenMesher {
   }
 
  private:
+  // The points and curve segments of a PLC (`mesh_plc`).
+  struct Plc {
+    std::vector<Vec3> pts;                                     // the PLC points
+    std::vector<std::vector<std::array<int, 2>>> segs;         // per face: its curve segments
+    std::vector<std::vector<std::pair<Scalar, int>>> on_edge;  // per edge: (t from v0, point)
+  };
+
   // the mesh of one PLC: with the crossing points on the arrangement edges or without
   SectionMesh<Scalar> mesh_plc(const PlaneArrangement<Scalar>& arr,
                                const std::vector<int>& refine_planes, int curve_resolution,
@@ -357,7 +364,42 @@ class TetgenMesher {
         if (k >= 0 && std::size_t(k) < arr.num_planes()) refine[std::size_t(k)] = 1;
 
     // --- the PLC --------------------------------------------------------------------------
-    std::vector<Vec3> pts;
+    const Plc plc = plc_points(arr, diag, crossings, asked);
+    const auto& pts = plc.pts;
+    const auto& segs = plc.segs;
+    const std::size_t nf = arr.faces().size();
+    tetgenio in, out;
+    tetgen_input(arr, plc, refine, hc, in);
+
+    // --- TetGen -----------------------------------------------------------------------------
+    char sw[128];
+    if (params.max_volume > 0)
+      std::snprintf(sw, sizeof sw, "pzQAq%.6ga%.9g", double(params.radius_edge),
+                    double(params.max_volume * ext.prod()));
+    else
+      std::snprintf(sw, sizeof sw, "pzQAq%.6g", double(params.radius_edge));
+    const int code = run_tetgen(sw, in, out, where);
+    if (code != 0)
+      throw NumericalError(where, "TetGen failed with code " + std::to_string(code) + " (" +
+                                      tetgen_error(code) + ") on switches '" + sw + "'");
+    // the embedded curve segments of each plane, for `separate_curves`
+    std::vector<std::vector<std::array<Vec3, 2>>> plane_segs(arr.num_planes());
+    for (std::size_t f = 0; f < nf; ++f) {
+      const int wall = arr.faces()[f].wall;
+      if (wall < 0) continue;
+      for (const auto& sg : segs[f])
+        plane_segs[std::size_t(wall)].push_back({pts[std::size_t(sg[0])], pts[std::size_t(sg[1])]});
+    }
+    return convert(arr, out, plane_segs, where);
+  }
+
+  // The PLC points (the arrangement vertices, the curve points strictly inside their faces,
+  // with `crossings` those where arcs meet arrangement edges) and the curve segments per face;
+  // `asked`: the crossing points and their planes, for the fallback report.
+  Plc plc_points(const PlaneArrangement<Scalar>& arr, Scalar diag, bool crossings,
+                 CrossingFallback* asked) const {
+    Plc plc;
+    auto& pts = plc.pts;
     for (const auto& v : arr.vertices()) pts.push_back(v.position);
     // curve points strictly inside their face (farther than the margin from its boundary);
     // junctions inside a face are one point per (plane, curve vertex)
@@ -374,12 +416,14 @@ class TetgenMesher {
       return best;
     };
     std::map<std::pair<int, int>, int> junction;  // (plane, curve vertex) -> point
-    std::vector<std::vector<std::array<int, 2>>> segs(arr.faces().size());
+    auto& segs = plc.segs;
+    segs.resize(arr.faces().size());
     std::vector<std::vector<int>> face_points(arr.faces().size());
     // embed_crossings: the points where arcs meet arrangement edges, on the edge (parameter t
     // from v0), shared by every face on the edge; within boundary_margin of another one (or of
     // an end of the edge) they are that point
-    std::vector<std::vector<std::pair<Scalar, int>>> on_edge(arr.edges().size());
+    auto& on_edge = plc.on_edge;
+    on_edge.resize(arr.edges().size());
     auto crossing_point = [&](const ArcEnd& e, const Vec3& x) {
       if (e.vertex >= 0) return e.vertex;
       const auto& ae = arr.edges()[std::size_t(e.edge)];
@@ -462,7 +506,16 @@ class TetgenMesher {
       asked->planes.assign(crossing_planes.begin(), crossing_planes.end());
       asked->points = int(crossing_ids.size());
     }
-    tetgenio in, out;
+    return plc;
+  }
+
+  // The TetGen input of a PLC: points, one facet per face (its polygon with the crossing points,
+  // its curve segments), the refinement constraints of the planes `refine` (size hc), regions.
+  static void tetgen_input(const PlaneArrangement<Scalar>& arr, const Plc& plc,
+                           const std::vector<char>& refine, Scalar hc, tetgenio& in) {
+    const auto& pts = plc.pts;
+    const auto& segs = plc.segs;
+    const auto& on_edge = plc.on_edge;
     in.firstnumber = 0;
     in.numberofpoints = int(pts.size());
     in.pointlist = new REAL[3 * pts.size()];
@@ -531,14 +584,10 @@ class TetgenMesher {
       in.regionlist[5 * c + 3] = REAL(c + 1);
       in.regionlist[5 * c + 4] = REAL(-1);  // no regional volume bound
     }
+  }
 
-    // --- TetGen -----------------------------------------------------------------------------
-    char sw[128];
-    if (params.max_volume > 0)
-      std::snprintf(sw, sizeof sw, "pzQAq%.6ga%.9g", double(params.radius_edge),
-                    double(params.max_volume * ext.prod()));
-    else
-      std::snprintf(sw, sizeof sw, "pzQAq%.6g", double(params.radius_edge));
+  // Runs TetGen on `in` (in a child process with `isolate`); its error code, 0 on success.
+  int run_tetgen(char* sw, tetgenio& in, tetgenio& out, const std::string& where) const {
     int code = 0;
     if (params.isolate) {
       const std::vector<char> bytes = detail::run_in_child(
@@ -561,18 +610,7 @@ class TetgenMesher {
         code = c;
       }
     }
-    if (code != 0)
-      throw NumericalError(where, "TetGen failed with code " + std::to_string(code) + " (" +
-                                      tetgen_error(code) + ") on switches '" + sw + "'");
-    // the embedded curve segments of each plane, for `separate_curves`
-    std::vector<std::vector<std::array<Vec3, 2>>> plane_segs(arr.num_planes());
-    for (std::size_t f = 0; f < nf; ++f) {
-      const int wall = arr.faces()[f].wall;
-      if (wall < 0) continue;
-      for (const auto& sg : segs[f])
-        plane_segs[std::size_t(wall)].push_back({pts[std::size_t(sg[0])], pts[std::size_t(sg[1])]});
-    }
-    return convert(arr, out, plane_segs, where);
+    return code;
   }
 
   // the parts of TetGen's output that `convert` reads, with TetGen's error code first
