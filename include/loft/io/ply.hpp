@@ -270,13 +270,18 @@ inline PlyHeader ply_read_header(PlyLines& r, const std::string& file) {
 /// least one character and a separator per ASCII value, the fixed sizes in binary).
 inline void ply_check_body_size(std::ifstream& in, const PlyHeader& h, const std::string& file,
                                 long lineno) {
-  const std::streampos body = in.tellg();
-  in.seekg(0, std::ios::end);
-  const std::streampos end = in.tellg();
-  in.clear();
-  in.seekg(body);
-  if (!(body >= 0 && end >= body)) return;
-  const double left = static_cast<double>(end - body);
+  // A header whose last line ends the file leaves the stream at its end, where tellg fails:
+  // then no byte follows.
+  double left = 0;
+  if (!in.eof()) {
+    const std::streampos body = in.tellg();
+    in.seekg(0, std::ios::end);
+    const std::streampos end = in.tellg();
+    in.clear();
+    in.seekg(body);
+    if (!(body >= 0 && end >= body)) return;
+    left = static_cast<double>(end - body);
+  }
   double need = 0;
   for (const auto& e : h.elements) {
     double per = 0;
