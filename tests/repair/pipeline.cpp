@@ -901,3 +901,128 @@ TEST_CASE("repair: a 10-plane 2-label network agrees exactly on its lines",
   CHECK(report.complete());
   CHECK(report.max_hausdorff < 5 * p.step);
 }
+
+TEST_CASE("reduced run: the repair's last problem rebuilt, re-solved and extended",
+          "[repair][reduced_run]") {
+  // the component that runs the repair's reduced problems (detail/reduced_run.hpp), checked
+  // against the repair's own result and against the full energy of eq. 3.4 (independent of the
+  // Schur reduction): the extension is the minimiser with the kept values, its full energy is
+  // the reduced problem's
+  const auto net = loft_test::nested_network(0.04, 7);
+  const auto params = loft_test::small_params();
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
+  repair.compute(net, params);
+  REQUIRE(repair.stats().runs >= 1);
+  const auto& disc = repair.discretization();
+  const int np = int(disc.planes.size());
+  const auto planes = static_cast<std::size_t>(np);
+  std::vector<Eigen::MatrixXd> F(planes);
+  std::vector<Eigen::SparseMatrix<double>> W(planes), L(planes);
+  std::vector<std::vector<int>> R(planes);
+  for (int p = 0; p < np; ++p) {
+    F[std::size_t(p)] = repair.initial_function(p);
+    for (Eigen::Index i = 0; i < F[std::size_t(p)].cols(); ++i)
+      if (std::isfinite(F[std::size_t(p)](0, i))) R[std::size_t(p)].push_back(int(i));
+    loft::plane_energy_matrices(disc.planes[std::size_t(p)], W[std::size_t(p)], L[std::size_t(p)]);
+  }
+  const loft::detail::ReducedPlanes<double> d{disc, F, W, L, R, params.lambda, params.epsilon};
+  const auto& S = repair.reduced_set();
+  const auto& fixed = repair.fixed_labels();
+  loft::detail::ReducedRun<double> rr;
+  CHECK(rr.set_vertices(d, S, fixed, 1) == int(repair.label_problem().blocks.size()));
+  const auto lp = rr.problem(d, S, fixed, loft::allowed_labels(disc, F));
+  const auto& rlp = repair.label_problem();
+  REQUIRE(lp.blocks.size() == rlp.blocks.size());
+  CHECK(lp.candidates == rlp.candidates);
+  CHECK(lp.block_offset == rlp.block_offset);
+  // the repair's last run from its start labels: the same labels
+  std::vector<int> init = repair.initial_reduced_labels();
+  for (const auto& f : fixed) init.push_back(f.label);
+  loft::GreedyParams gp;
+  gp.max_iterations = params.max_iterations;
+  gp.threads = 1;
+  loft::GreedyLabelSolver<double> greedy;
+  greedy.compute(lp, init, gp);
+  for (std::size_t s = 0; s < S.size(); ++s)
+    CHECK(greedy.labels()[s] == repair.labels()[std::size_t(S[s])]);
+  double full = 0;
+  for (int p = 0; p < np; ++p) {
+    Eigen::MatrixXd G;
+    rr.extend(d, greedy.solution(), lp, p, G);
+    CHECK((G - repair.change(p)).cwiseAbs().maxCoeff() < 1e-9);
+    const int m = int(R[std::size_t(p)].size());
+    if (rr.block_of(p) < 0) {
+      CHECK(G.cwiseAbs().maxCoeff() == 0);
+      continue;
+    }
+    // g vertex-major over the present labels; kept values are those of x
+    const Eigen::Index nv = G.rows();
+    Eigen::VectorXd g(nv * m);
+    for (Eigen::Index v = 0; v < nv; ++v)
+      for (int i = 0; i < m; ++i) g(v * m + i) = G(v, R[std::size_t(p)][std::size_t(i)]);
+    const int o = lp.block_offset[std::size_t(rr.block_of(p))];
+    const auto& kept = rr.kept(p);
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      for (int i = 0; i < m; ++i)
+        CHECK(g(kept[k] * m + i) == Approx(greedy.solution()(o + int(k) * m + i)).margin(1e-12));
+    const auto M =
+        loft::deformation_energy_matrix(W[std::size_t(p)], L[std::size_t(p)], m, params.lambda);
+    const Eigen::VectorXd Mg = M * g;
+    std::vector<char> is_kept(std::size_t(nv), 0);
+    for (int v : kept) is_kept[std::size_t(v)] = 1;
+    double grad = 0, scale = 0;
+    for (Eigen::Index v = 0; v < nv; ++v)
+      for (int i = 0; i < m; ++i) {
+        scale = std::max(scale, std::abs(Mg(v * m + i)));
+        if (!is_kept[std::size_t(v)]) grad = std::max(grad, std::abs(Mg(v * m + i)));
+      }
+    CHECK(grad <= 1e-8 * std::max(scale, 1.0));  // minimiser: no gradient on the free vertices
+    full += g.dot(Mg);
+  }
+  CHECK(full == Approx(double(lp.energy(greedy.solution()))).epsilon(1e-8));
+  CHECK(double(greedy.energy()) == Approx(repair.stats().energy_final).epsilon(1e-10));
+}
+
+TEST_CASE("repair: the discretisation parameters are forwarded", "[repair][params]") {
+  const auto net = loft_test::nested_network(0.04, 3);
+  auto params = loft_test::small_params();
+  params.margin = 0.2;
+  params.snap = 0.1;
+  params.share_rounds = 1;
+  loft::CurveNetworkRepair<double, loft::NativeTriangulator> repair;
+  repair.compute(net, params);
+  loft::DiscretizationParams<double> dp;
+  dp.step = params.step;
+  dp.max_area = params.max_area;
+  dp.margin = 0.2;
+  dp.snap = 0.1;
+  dp.share_rounds = 1;
+  const auto disc = loft::discretize_planes(net, dp, loft::NativeTriangulator{});
+  REQUIRE(disc.planes.size() == repair.discretization().planes.size());
+  for (std::size_t p = 0; p < disc.planes.size(); ++p) {
+    CHECK(disc.planes[p].vertices == repair.discretization().planes[p].vertices);
+    CHECK(disc.planes[p].triangles == repair.discretization().planes[p].triangles);
+  }
+  CHECK(disc.unshared_line_points == repair.stats().unshared_line_points);
+  // the default margin gives another domain; a compute with it does not reuse the preprocessing
+  loft::DiscretizationParams<double> dflt;
+  dflt.step = params.step;
+  dflt.max_area = params.max_area;
+  const auto defaults = loft::discretize_planes(net, dflt, loft::NativeTriangulator{});
+  CHECK(defaults.planes[0].vertices.rows() != disc.planes[0].vertices.rows());
+  auto q = params;
+  q.margin = 0.05;
+  repair.compute(net, q);
+  CHECK_FALSE(repair.stats().preprocessing_reused);
+  CHECK(repair.discretization().planes[0].vertices == defaults.planes[0].vertices);
+  repair.compute(net, q);
+  CHECK(repair.stats().preprocessing_reused);
+  q.snap = 0.5;
+  CHECK_THROWS_AS(repair.compute(net, q), loft::InvalidInput);
+  q.snap = 0.05;
+  q.margin = 0;
+  CHECK_THROWS_AS(repair.compute(net, q), loft::InvalidInput);
+  q.margin = 0.05;
+  q.share_rounds = -1;
+  CHECK_THROWS_AS(repair.compute(net, q), loft::InvalidInput);
+}

@@ -534,7 +534,7 @@ TEST_CASE("topology sites: a gap that consistency forces closed", "[repair][repo
   REQUIRE(repair.stats().inconsistent_after == 0);
   const auto report = loft::repair_report(net, repair.result(), 2);
   loft::TopologySiteAnalysis<double> a;
-  a.compute(repair, params);
+  a.compute(repair);
   CHECK(a.reconstruction_error() < 1e-8);
   // the curves and the vertex labelling agree on what changed
   CHECK(a.changed() == report.changed_pairs());
@@ -594,7 +594,7 @@ TEST_CASE("topology sites: an inconsistency fixed without a topology change",
   REQUIRE(repair.stats().inconsistent_after == 0);
   CHECK(loft::repair_report(net, repair.result(), 2).topology_changes == 0);
   loft::TopologySiteAnalysis<double> a;
-  a.compute(repair, params);
+  a.compute(repair);
   CHECK(a.changed().empty());
   CHECK(a.sites().empty());
   CHECK(a.reconstruction_error() < 1e-8);
@@ -668,7 +668,7 @@ TEST_CASE("topology sites: shipped newliver data", "[repair][report][sites][data
     CHECK(raw.max_length() < 1e-9 * loft_test::network_diagonal(net));
   }
   loft::TopologySiteAnalysis<double> a;
-  a.compute(repair, p);
+  a.compute(repair);
   CHECK(a.reconstruction_error() < 1e-8);
   CHECK(a.changed() == report.changed_pairs());
   // every changed (plane, label) has a site; every verdict's counterfactual is a consistent

@@ -80,7 +80,7 @@ nlohmann::json sites_json(const Repair& repair, const loft::RepairParams<double>
   loft::TopologySiteParams<double> sp;
   sp.threads = params.threads;
   loft::TopologySiteAnalysis<double, Backend> a;
-  a.compute(repair, params, sp);
+  a.compute(repair, sp);
   nlohmann::json j;
   j["changed"] = pairs_json(a.changed());
   j["energy_repair"] = a.energy_repair();

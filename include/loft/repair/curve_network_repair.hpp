@@ -26,6 +26,7 @@
 #include "loft/interface/pl_interface.hpp"
 #include "loft/interface/taubin_fair.hpp"
 #include "loft/repair/deformation_energy.hpp"
+#include "loft/repair/detail/reduced_run.hpp"
 #include "loft/repair/discretize_planes.hpp"
 #include "loft/repair/greedy_label_solver.hpp"
 #include "loft/repair/initial_labels.hpp"
@@ -38,12 +39,6 @@
 
 namespace loft {
 
-// (the deprecated field `shape_bound` would warn in the implicit constructors: only uses of it
-// in user code should)
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
-#endif
 /// Parameters of `loft::CurveNetworkRepair` (the `fcm` options in brackets).
 template <class Scalar = double>
 struct RepairParams {
@@ -60,12 +55,17 @@ struct RepairParams {
   /// (consistent by construction, larger QPs; `RepairStats::closing_run`).
   int max_reruns = 5;
   int fairing_iterations = 10;  ///< Taubin fairing steps of the output curves, >= 0
-  /// Not used: the repair cannot pass a bound to an arbitrary triangulator. Set the
-  /// triangulator's own (`NativeTriangulator{b}`, `CgalTriangulator{b}`, given to the repair's
-  /// constructor) instead.
-  [[deprecated(
-      "not used; set the triangulator's shape_bound (NativeTriangulator{b})")]] Scalar shape_bound =
-      Scalar(0.125);
+  /// Discretisation: the margin of every plane's domain around the bounding box of all curve
+  /// vertices, as a fraction of its diagonal (`DiscretizationParams::margin`), > 0. (The
+  /// triangles' shape bound is the triangulator's: `NativeTriangulator{b}`, `CgalTriangulator{b}`,
+  /// given to the repair's constructor.)
+  Scalar margin = Scalar(0.05);
+  /// Discretisation: points on a line closer than `snap * step` are merged, curve vertices that
+  /// close to a line moved onto it (`DiscretizationParams::snap`), in [0, 0.5).
+  Scalar snap = Scalar(0.05);
+  /// Discretisation: rounds of sharing the Steiner points that the triangulator put on
+  /// intersection lines (`DiscretizationParams::share_rounds`), >= 0.
+  int share_rounds = 4;
   int threads = 0;  ///< worker threads (0: all cores)
   /// The greedy's optional region moves (`GreedyParams::region_moves`, `--region-moves`): off by
   /// default (the dissertation's 3.4.2); on, the greedy escapes single-flip local minima by
@@ -93,11 +93,26 @@ struct RepairParams {
     if (max_reruns < 0) throw InvalidInput("loft::RepairParams::max_reruns", "must be >= 0");
     if (fairing_iterations < 0)
       throw InvalidInput("loft::RepairParams::fairing_iterations", "must be >= 0");
+    if (!(margin > 0) || !std::isfinite(double(margin)))
+      throw InvalidInput("loft::RepairParams::margin", "must be > 0");
+    if (!(snap >= 0) || !(snap < Scalar(0.5)))
+      throw InvalidInput("loft::RepairParams::snap", "must be in [0, 0.5)");
+    if (share_rounds < 0) throw InvalidInput("loft::RepairParams::share_rounds", "must be >= 0");
+  }
+
+  /// The discretisation parameters of the repair (`step`, `max_area`, `margin`, `snap`,
+  /// `share_rounds`, `progress`).
+  DiscretizationParams<Scalar> discretization_params() const {
+    DiscretizationParams<Scalar> dp;
+    dp.step = step;
+    dp.max_area = max_area;
+    dp.margin = margin;
+    dp.snap = snap;
+    dp.share_rounds = share_rounds;
+    dp.progress = progress;
+    return dp;
   }
 };
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
 
 /// The diagonal of the bounding box of all curve vertices of a network (0 if it has none).
 template <class Scalar>
@@ -150,13 +165,6 @@ RepairParams<Scalar> with_relative_sizes(RepairParams<Scalar> params,
   return params;
 }
 
-/// A label fixed at a mesh vertex off the intersection lines (`CurveNetworkRepair::compute`).
-struct FixedLabel {
-  int plane = -1;   ///< the plane
-  int vertex = -1;  ///< a vertex of `discretization().planes[plane]` that is not shared
-  int label = -1;   ///< the label it must keep (present on the plane)
-};
-
 /// Counters and timings of one repair.
 struct RepairStats {
   int planes = 0;                 ///< number of planes
@@ -190,7 +198,8 @@ struct RepairStats {
   /// output curves are closed (`keep_boundary_labels`; 0 unless a label reached the boundary).
   int boundary_labels_kept = 0;
   /// The preprocessing (discretisation, functions, energy matrices) of the previous `compute`
-  /// was reused: same network, `step`, `max_area` and `epsilon` (e.g. the re-repairs of
+  /// was reused: same network, discretisation parameters (`step`, `max_area`, `margin`, `snap`,
+  /// `share_rounds`) and `epsilon` (e.g. the re-repairs of
   /// `keep_unforced_topology`); `time_preprocess` is then only the checks.
   bool preprocessing_reused = false;
   double time_preprocess = 0;  ///< seconds: discretisation, functions, energies
@@ -247,9 +256,6 @@ class CurveNetworkRepair {
   CurveNetworkRepair& compute(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params,
                               const std::vector<FixedLabel>& fixed = {}) {
     using clock = std::chrono::steady_clock;
-    auto secs = [](clock::time_point a, clock::time_point b) {
-      return std::chrono::duration<double>(b - a).count();
-    };
     params.check();
     for (std::size_t k = 0; k < net.planes.size(); ++k)  // read_contour accepts empty planes
       if (net.planes[k].edges.rows() == 0)
@@ -263,222 +269,47 @@ class CurveNetworkRepair {
     m_reduced.clear();
     m_initial_reduced.clear();
     const auto t0 = clock::now();
-    // the preprocessing depends only on the network, the sizes and epsilon (and the
-    // triangulator): a compute with the same ones (e.g. the re-repairs of
+    // the preprocessing depends only on the network, the discretisation parameters and epsilon
+    // (and the triangulator): a compute with the same ones (e.g. the re-repairs of
     // keep_unforced_topology) reuses the previous one's
     const bool reuse = m_pre_valid && same_preprocessing(net, params);
     const int n = std::max(net.num_labels(), 1);
     const int threads = params.threads <= 0 ? default_thread_count() : params.threads;
     if (!reuse) preprocess(net, params, n, threads);
     const int np = int(m_disc.planes.size());
-    const auto& W = m_W;
-    const auto& L = m_L;
     m_stats.planes = np;
     m_stats.labels = n;
     m_stats.unshared_line_points = m_disc.unshared_line_points;
     m_stats.preprocessing_reused = reuse;
     for (int p = 0; p < np; ++p)
       m_stats.vertices += long(m_disc.planes[std::size_t(p)].vertices.rows());
-    const int nI = int(m_disc.holders.size());
-    m_stats.intersection_vertices = nI;
+    m_stats.intersection_vertices = int(m_disc.holders.size());
     check_fixed(fixed);
     const auto allowed = allowed_labels(m_disc, m_F);
     std::vector<char> bad = inconsistent(m_F);
     for (char b : bad) m_stats.inconsistent_before += b;
     const auto t1 = clock::now();
-    m_stats.time_preprocess = secs(t0, t1);
+    m_stats.time_preprocess = seconds(t0, t1);
     m_fixed = fixed;
+    m_params = params;
 
     m_labels = initial_labels<Scalar, QpBackend>(m_disc, m_F, params.lambda, params.epsilon);
     const auto t2 = clock::now();
-    m_stats.time_initial = secs(t1, t2);
+    m_stats.time_initial = seconds(t1, t2);
 
-    // reduced set: inconsistent vertices + eta |I| nearest others
-    std::vector<char> in_set(std::size_t(nI), 0);
-    std::vector<int> seeds;
-    for (int g = 0; g < nI; ++g)
-      if (bad[std::size_t(g)] && !allowed[std::size_t(g)].empty()) {
-        in_set[std::size_t(g)] = 1;
-        seeds.push_back(g);
-      }
-    if (!seeds.empty()) {
-      std::vector<std::pair<Scalar, int>> dist;
-      for (int g = 0; g < nI; ++g) {
-        if (in_set[std::size_t(g)] || allowed[std::size_t(g)].empty()) continue;
-        Scalar d = std::numeric_limits<Scalar>::max();
-        for (int s : seeds)
-          d = std::min(d, (m_disc.points.row(g) - m_disc.points.row(s)).squaredNorm());
-        dist.push_back({d, g});
-      }
-      std::sort(dist.begin(), dist.end());
-      const std::size_t extra =
-          std::min(dist.size(), std::size_t(std::ceil(double(params.eta) * nI)));
-      for (std::size_t k = 0; k < extra; ++k) in_set[std::size_t(dist[k].second)] = 1;
-    }
+    std::vector<char> in_set = initial_reduced_set(bad, allowed, params.eta);
     m_G.assign(std::size_t(np), Matrix());
     for (int p = 0; p < np; ++p) m_G[std::size_t(p)] = Matrix::Zero(m_F[std::size_t(p)].rows(), n);
-    GreedyParams gp;
-    gp.max_iterations = params.max_iterations;
-    gp.threads = params.threads;
-    gp.progress = params.progress;
-    gp.qp_method = params.qp_method;
-    bool first = true;
-    // Schur reductions per plane, kept across the re-runs: a plane whose kept vertices did not
-    // change keeps its reduced block and inverse
-    std::vector<SchurReduction<Scalar>> red(static_cast<std::size_t>(np));
-    std::vector<std::vector<int>> red_kept(static_cast<std::size_t>(np));
-    std::vector<Matrix> red_N(static_cast<std::size_t>(np)), red_Ninv(static_cast<std::size_t>(np));
-    bool closing = false;  // the final run over every shared vertex
-    for (int run = 0; run <= params.max_reruns + 1; ++run) {
-      std::vector<int> S;
-      for (int g = 0; g < nI; ++g)
-        if (in_set[std::size_t(g)]) S.push_back(g);
-      if (S.empty()) break;
-      ++m_stats.runs;
-      m_stats.reduced_set = int(S.size());
-      // the reduced problem
-      LabelProblem<Scalar> lp;
-      lp.epsilon = params.epsilon;
-      lp.entries.assign(S.size() + fixed.size(), {});
-      lp.candidates.assign(S.size() + fixed.size(), {});
-      std::vector<std::vector<int>> kept(static_cast<std::size_t>(np));
-      std::vector<std::vector<int>> kept_s(static_cast<std::size_t>(np));
-      for (std::size_t s = 0; s < S.size(); ++s)
-        for (const auto& h : m_disc.holders[std::size_t(S[s])]) {
-          kept[std::size_t(h.first)].push_back(h.second);
-          kept_s[std::size_t(h.first)].push_back(int(s));
-        }
-      for (std::size_t k = 0; k < fixed.size(); ++k) {
-        kept[std::size_t(fixed[k].plane)].push_back(fixed[k].vertex);
-        kept_s[std::size_t(fixed[k].plane)].push_back(int(S.size() + k));
-      }
-      std::vector<int> block_of(std::size_t(np), -1);
-      int offset = 0;
-      const auto tr0 = clock::now();
-      // the planes whose kept vertices changed are reduced again, in parallel, largest first
-      std::vector<int> todo;
-      for (int p = 0; p < np; ++p)
-        if (!kept[std::size_t(p)].empty() && kept[std::size_t(p)] != red_kept[std::size_t(p)])
-          todo.push_back(p);
-      std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) {
-        return kept[std::size_t(a)].size() * m_R[std::size_t(a)].size() >
-               kept[std::size_t(b)].size() * m_R[std::size_t(b)].size();
-      });
-      parallel_tasks(
-          int(todo.size()),
-          [&](int t) {
-            const int p = todo[std::size_t(t)];
-            red[std::size_t(p)].compute(W[std::size_t(p)], L[std::size_t(p)],
-                                        int(m_R[std::size_t(p)].size()), params.lambda,
-                                        kept[std::size_t(p)]);
-            red_N[std::size_t(p)] = red[std::size_t(p)].reduced();
-            red_Ninv[std::size_t(p)] = red[std::size_t(p)].reduced_inverse();
-          },
-          std::max(1, std::min(threads, int(todo.size()))));
-      for (int p : todo) red_kept[std::size_t(p)] = kept[std::size_t(p)];
-      m_stats.reductions += int(todo.size());
-      for (int p = 0; p < np; ++p) {
-        if (kept[std::size_t(p)].empty()) continue;
-        const int m = int(m_R[std::size_t(p)].size());
-        block_of[std::size_t(p)] = int(lp.blocks.size());
-        lp.blocks.push_back(red_N[std::size_t(p)]);
-        lp.block_inverses.push_back(red_Ninv[std::size_t(p)]);
-        lp.block_offset.push_back(offset);
-        lp.block_labels.push_back(m_R[std::size_t(p)]);
-        for (std::size_t k = 0; k < kept[std::size_t(p)].size(); ++k) {
-          typename LabelProblem<Scalar>::Entry e;
-          e.block = block_of[std::size_t(p)];
-          e.offset = offset + int(k) * m;
-          for (int i : m_R[std::size_t(p)])
-            e.f.push_back(m_F[std::size_t(p)](kept[std::size_t(p)][k], i));
-          lp.entries[std::size_t(kept_s[std::size_t(p)][k])].push_back(std::move(e));
-        }
-        offset += int(kept[std::size_t(p)].size()) * m;
-      }
-      std::vector<int> init(S.size() + fixed.size());
-      for (std::size_t s = 0; s < S.size(); ++s) {
-        lp.candidates[s] = allowed[std::size_t(S[s])];
-        init[s] = m_labels[std::size_t(S[s])];
-      }
-      for (std::size_t k = 0; k < fixed.size(); ++k) {
-        lp.candidates[S.size() + k] = {fixed[k].label};
-        init[S.size() + k] = fixed[k].label;
-      }
-      const auto tr1 = clock::now();
-      m_stats.time_reduction += secs(tr0, tr1);
-      GreedyLabelSolver<Scalar, QpBackend> greedy;
-      gp.region_moves = params.region_moves && !closing;
-      greedy.compute(lp, init, gp);
-      if (greedy.info() == Info::NoConvergence) ++m_stats.capped_runs;
-      m_stats.time_greedy += secs(tr1, clock::now());
-      m_initial_reduced.assign(init.begin(), init.begin() + std::ptrdiff_t(S.size()));
-      m_reduced = S;
-      if (first) m_stats.energy_initial = double(greedy.initial_energy());
-      first = false;
-      m_stats.energy_final = double(greedy.energy());
-      m_stats.iterations += greedy.iterations();
-      m_stats.qp_solves += greedy.qp_solves();
-      for (std::size_t s = 0; s < S.size(); ++s) m_labels[std::size_t(S[s])] = greedy.labels()[s];
-      // extend to every vertex (planes as parallel tasks)
-      const Vector& x = greedy.solution();
-      parallel_tasks(
-          np,
-          [&](int p) {
-            m_G[std::size_t(p)].setZero();
-            if (kept[std::size_t(p)].empty()) return;
-            const int m = int(m_R[std::size_t(p)].size());
-            const int o = lp.block_offset[std::size_t(block_of[std::size_t(p)])];
-            Matrix gK(Eigen::Index(kept[std::size_t(p)].size()), m);
-            for (Eigen::Index k = 0; k < gK.rows(); ++k)
-              for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
-            const Matrix full = red[std::size_t(p)].extend(gK);
-            for (int i = 0; i < m; ++i)
-              m_G[std::size_t(p)].col(m_R[std::size_t(p)][std::size_t(i)]) = full.col(i);
-          },
-          std::max(1, std::min(threads, np)));
-      m_lp = std::move(lp);  // the reduced problem of the last run (moved, not copied)
-      // newly inconsistent vertices
-      std::vector<Matrix> Fm(static_cast<std::size_t>(np));
-      for (int p = 0; p < np; ++p) Fm[std::size_t(p)] = m_F[std::size_t(p)] + m_G[std::size_t(p)];
-      const auto now_bad = inconsistent(Fm);
-      // adds vertex g to I, labelled by the largest sum of the modified functions
-      auto add = [&](int g) {
-        in_set[std::size_t(g)] = 1;
-        m_labels[std::size_t(g)] = detail::argmax_label(allowed[std::size_t(g)], [&](int i) {
-          Scalar sum = 0;
-          for (const auto& h : m_disc.holders[std::size_t(g)])
-            sum += Fm[std::size_t(h.first)](h.second, i);
-          return sum;
-        });
-      };
-      bool added = false;
-      for (int g = 0; g < nI; ++g)
-        if (now_bad[std::size_t(g)] && !in_set[std::size_t(g)] &&
-            !allowed[std::size_t(g)].empty()) {
-          add(g);
-          added = true;
-        }
-      if (!added) break;
-      if (run == params.max_reruns) {
-        // re-runs exhausted and still inconsistent: one closing run with every shared line
-        // vertex in I, consistent by construction (its constraints hold on all planes); plain
-        // single flips there, from the labels reached so far
-        closing = true;
-        m_stats.closing_run = true;
-        for (int g = 0; g < nI; ++g)
-          if (!in_set[std::size_t(g)] && !allowed[std::size_t(g)].empty()) add(g);
-      }
-    }
-    std::vector<Matrix> Fm(static_cast<std::size_t>(np));
-    for (int p = 0; p < np; ++p) Fm[std::size_t(p)] = m_F[std::size_t(p)] + m_G[std::size_t(p)];
+    run_reduced_problems(params, fixed, allowed, in_set, threads);
+    std::vector<Matrix> Fm = modified_functions();
     for (char b : inconsistent(Fm)) m_stats.inconsistent_after += b;
     const auto t3 = clock::now();
-    m_stats.time_update = secs(t2, t3);
+    m_stats.time_update = seconds(t2, t3);
 
     write_output(net, params, Fm, threads);
     const auto t4 = clock::now();
-    m_stats.time_output = secs(t3, t4);
-    m_stats.time_total = secs(t0, t4);
+    m_stats.time_output = seconds(t3, t4);
+    m_stats.time_total = seconds(t0, t4);
     // docs/concepts.md, section 1: a promised property that does not hold (consistency) or a
     // cap that was hit (a greedy run stopped at max_iterations) -> NoConvergence
     m_info = m_stats.inconsistent_after > 0 || m_stats.capped_runs > 0 ? Info::NoConvergence
@@ -537,6 +368,12 @@ class CurveNetworkRepair {
   const std::vector<FixedLabel>& fixed_labels() const {
     check();
     return m_fixed;
+  }
+  /// The parameters of the last `compute` (what `TopologySiteAnalysis` re-solves the repair
+  /// with).
+  const RepairParams<Scalar>& params() const {
+    check();
+    return m_params;
   }
   /// The labels the last greedy run started from (one per vertex of `reduced_set()`).
   const std::vector<int>& initial_reduced_labels() const {
@@ -631,17 +468,125 @@ class CurveNetworkRepair {
     if (m_info == Info::NotComputed)
       throw LogicError("loft::CurveNetworkRepair", "compute() has not run");
   }
+  using Clock = std::chrono::steady_clock;
+  static double seconds(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  }
+  // the data the reduced problems are built from
+  detail::ReducedPlanes<Scalar> reduced_planes(const RepairParams<Scalar>& params) const {
+    return {m_disc, m_F, m_W, m_L, m_R, params.lambda, params.epsilon};
+  }
+  // f + g per plane
+  std::vector<Matrix> modified_functions() const {
+    std::vector<Matrix> Fm(m_F.size());
+    for (std::size_t p = 0; p < m_F.size(); ++p) Fm[p] = m_F[p] + m_G[p];
+    return Fm;
+  }
+  // The reduced set I of the first run (3.5): the inconsistent shared vertices with an allowed
+  // label, and the fraction eta of all shared vertices nearest to them.
+  std::vector<char> initial_reduced_set(const std::vector<char>& bad,
+                                        const std::vector<std::vector<int>>& allowed,
+                                        Scalar eta) const {
+    const int nI = int(m_disc.holders.size());
+    std::vector<char> in_set(std::size_t(nI), 0);
+    std::vector<int> seeds;
+    for (int g = 0; g < nI; ++g)
+      if (bad[std::size_t(g)] && !allowed[std::size_t(g)].empty()) {
+        in_set[std::size_t(g)] = 1;
+        seeds.push_back(g);
+      }
+    if (seeds.empty()) return in_set;
+    std::vector<std::pair<Scalar, int>> dist;
+    for (int g = 0; g < nI; ++g) {
+      if (in_set[std::size_t(g)] || allowed[std::size_t(g)].empty()) continue;
+      Scalar d = std::numeric_limits<Scalar>::max();
+      for (int s : seeds)
+        d = std::min(d, (m_disc.points.row(g) - m_disc.points.row(s)).squaredNorm());
+      dist.push_back({d, g});
+    }
+    std::sort(dist.begin(), dist.end());
+    const std::size_t extra = std::min(dist.size(), std::size_t(std::ceil(double(eta) * nI)));
+    for (std::size_t k = 0; k < extra; ++k) in_set[std::size_t(dist[k].second)] = 1;
+    return in_set;
+  }
+  // The greedy runs (3.4.2, 3.5) from the reduced set `in_set`: each solves the reduced problem
+  // of the set (ascending) and the fixed labels, extends the change to every vertex (m_G) and
+  // adds the newly inconsistent shared vertices; after `max_reruns` re-runs a closing run takes
+  // every shared vertex. Leaves m_labels, m_G, m_lp, m_reduced, m_initial_reduced and the stats.
+  void run_reduced_problems(const RepairParams<Scalar>& params,
+                            const std::vector<FixedLabel>& fixed,
+                            const std::vector<std::vector<int>>& allowed, std::vector<char>& in_set,
+                            int threads) {
+    const int np = int(m_disc.planes.size()), nI = int(m_disc.holders.size());
+    const auto d = reduced_planes(params);
+    GreedyParams gp = detail::reduced_greedy_params(params.max_iterations, params.threads,
+                                                    params.region_moves, params.qp_method);
+    gp.progress = params.progress;
+    detail::ReducedRun<Scalar> rr;  // its Schur reductions are kept across the re-runs
+    bool closing = false;           // the final run over every shared vertex
+    for (int run = 0; run <= params.max_reruns + 1; ++run) {
+      std::vector<int> S;
+      for (int g = 0; g < nI; ++g)
+        if (in_set[std::size_t(g)]) S.push_back(g);
+      if (S.empty()) break;
+      ++m_stats.runs;
+      m_stats.reduced_set = int(S.size());
+      const auto tr0 = Clock::now();
+      m_stats.reductions += rr.set_vertices(d, S, fixed, threads);
+      LabelProblem<Scalar> lp = rr.problem(d, S, fixed, allowed);
+      std::vector<int> init(S.size());
+      for (std::size_t s = 0; s < S.size(); ++s) init[s] = m_labels[std::size_t(S[s])];
+      for (const auto& f : fixed) init.push_back(f.label);
+      const auto tr1 = Clock::now();
+      m_stats.time_reduction += seconds(tr0, tr1);
+      GreedyLabelSolver<Scalar, QpBackend> greedy;
+      gp.region_moves = params.region_moves && !closing;
+      greedy.compute(lp, init, gp);
+      if (greedy.info() == Info::NoConvergence) ++m_stats.capped_runs;
+      m_stats.time_greedy += seconds(tr1, Clock::now());
+      m_initial_reduced.assign(init.begin(), init.begin() + std::ptrdiff_t(S.size()));
+      m_reduced = S;
+      if (run == 0) m_stats.energy_initial = double(greedy.initial_energy());
+      m_stats.energy_final = double(greedy.energy());
+      m_stats.iterations += greedy.iterations();
+      m_stats.qp_solves += greedy.qp_solves();
+      for (std::size_t s = 0; s < S.size(); ++s) m_labels[std::size_t(S[s])] = greedy.labels()[s];
+      // extend to every vertex (planes as parallel tasks)
+      const Vector& x = greedy.solution();
+      parallel_tasks(
+          np, [&](int p) { rr.extend(d, x, lp, p, m_G[std::size_t(p)]); },
+          std::max(1, std::min(threads, np)));
+      m_lp = std::move(lp);  // the reduced problem of the last run (moved, not copied)
+      // newly inconsistent vertices join I, labelled by the largest sum of the modified functions
+      const std::vector<Matrix> Fm = modified_functions();
+      auto member = [&](int g) { return in_set[std::size_t(g)] != 0; };
+      const auto add = detail::rerun_additions(m_disc, allowed, Fm, inconsistent(Fm), member);
+      for (const auto& a : add) {
+        in_set[std::size_t(a.first)] = 1;
+        m_labels[std::size_t(a.first)] = a.second;
+      }
+      if (add.empty()) break;
+      if (run == params.max_reruns) {
+        // re-runs exhausted and still inconsistent: one closing run with every shared line
+        // vertex in I, consistent by construction (its constraints hold on all planes); plain
+        // single flips there, from the labels reached so far
+        closing = true;
+        m_stats.closing_run = true;
+        const std::vector<char> all(std::size_t(nI), 1);
+        for (const auto& a : detail::rerun_additions(m_disc, allowed, Fm, all, member)) {
+          in_set[std::size_t(a.first)] = 1;
+          m_labels[std::size_t(a.first)] = a.second;
+        }
+      }
+    }
+  }
   // The preprocessing of `net` (depends only on the network, the sizes and epsilon): the
   // discretisation, and per plane the initial function, its labels, the energy matrices and
   // the complex.
   void preprocess(const CurveNetwork<Scalar>& net, const RepairParams<Scalar>& params, int n,
                   int threads) {
     m_pre_valid = false;
-    DiscretizationParams<Scalar> dp;
-    dp.step = params.step;
-    dp.max_area = params.max_area;
-    dp.progress = params.progress;
-    m_disc = discretize_planes(net, dp, m_triangulate);
+    m_disc = discretize_planes(net, params.discretization_params(), m_triangulate);
     const int np = int(m_disc.planes.size());
     m_F.assign(std::size_t(np), Matrix());
     m_W.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
@@ -667,9 +612,7 @@ class CurveNetworkRepair {
         },
         plane_threads);
     m_pre_net = net;
-    m_pre_step = params.step;
-    m_pre_area = params.max_area;
-    m_pre_epsilon = params.epsilon;
+    m_pre_params = params;
     m_pre_valid = true;
   }
   // Throws loft::InvalidInput naming the first bad entry of `fixed` (after the preprocessing).
@@ -725,8 +668,10 @@ class CurveNetworkRepair {
   // does compute(net, params) need the same preprocessing as the one held?
   bool same_preprocessing(const CurveNetwork<Scalar>& net,
                           const RepairParams<Scalar>& params) const {
-    if (params.step != m_pre_step || params.max_area != m_pre_area ||
-        params.epsilon != m_pre_epsilon || net.planes.size() != m_pre_net.planes.size())
+    const auto& q = m_pre_params;
+    if (params.step != q.step || params.max_area != q.max_area || params.margin != q.margin ||
+        params.snap != q.snap || params.share_rounds != q.share_rounds ||
+        params.epsilon != q.epsilon || net.planes.size() != m_pre_net.planes.size())
       return false;
     for (std::size_t k = 0; k < net.planes.size(); ++k) {
       const auto &a = net.planes[k], &b = m_pre_net.planes[k];
@@ -767,7 +712,8 @@ class CurveNetworkRepair {
   // the input of the preprocessing held in m_disc, m_F, m_W, m_L, m_R, m_cx (reused if equal)
   bool m_pre_valid = false;
   CurveNetwork<Scalar> m_pre_net;
-  Scalar m_pre_step = 0, m_pre_area = 0, m_pre_epsilon = 0;
+  RepairParams<Scalar> m_pre_params;  // (its step, max_area, margin, snap, share_rounds, epsilon)
+  RepairParams<Scalar> m_params;      // the parameters of the last compute
   std::vector<int> m_labels, m_reduced, m_initial_reduced;
   std::vector<FixedLabel> m_fixed;
   LabelProblem<Scalar> m_lp;

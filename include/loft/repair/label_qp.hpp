@@ -292,20 +292,18 @@ class LabelQpSolver {
            2;
   }
 
-  // The fast path (see the class comment). Returns false on a numerical breakdown (a row that
-  // cannot be bordered, no progress, the iteration limit); the caller then takes the backend
-  // path, so the fast path can only cost time.
-  bool solve_direct(const LabelProblem<Scalar>& pb, const std::vector<Row>& rows,
-                    const std::vector<int>& warm_rows, Scalar cutoff, Result& out) const {
-    const int n = pb.num_variables();
-    const int m = int(rows.size());
-    out.direct = true;
-    std::vector<int> P;  // rows in the factor, in factor order
-    std::vector<char> inP(std::size_t(m), 0);
-    Matrix R;           // upper factor: Q_PP = R^T R (top-left k x k)
-    Vector mu, z, col;  // multipliers (factor order), subspace minimiser, work
+  // The factor of the fast path: the rows P in the factor (in factor order), Q_PP = R^T R
+  // (top-left k x k), the multipliers mu and the subspace minimiser z (factor order).
+  struct DirectFactor {
+    std::vector<int> P;     // rows in the factor, in factor order
+    std::vector<char> inP;  // per row: in P?
+    Matrix R;               // upper factor: Q_PP = R^T R (top-left k x k)
+    Vector mu, z, col;      // multipliers (factor order), subspace minimiser, work
     int k = 0;
-    auto reserve = [&](int need) {
+
+    explicit DirectFactor(int m) : inP(std::size_t(m), 0) {}
+
+    void reserve(int need) {
       if (R.rows() >= need) return;
       const int cap = std::max(need, std::max(16, 2 * int(R.rows())));
       Matrix t = Matrix::Zero(cap, cap);
@@ -316,13 +314,13 @@ class LabelQpSolver {
       mu.swap(a);
       z.resize(cap);
       col.resize(cap);
-    };
+    }
     // borders the factor with row r (multiplier 0); false if r is numerically dependent
-    auto border = [&](int r) {
+    bool border(const LabelQpSolver& qp, const std::vector<Row>& rows, int r) {
       reserve(k + 1);
       const Row& rr = rows[std::size_t(r)];
-      for (int i = 0; i < k; ++i) col(i) = qentry(rows[std::size_t(P[std::size_t(i)])], rr);
-      const Scalar qrr = qentry(rr, rr);
+      for (int i = 0; i < k; ++i) col(i) = qp.qentry(rows[std::size_t(P[std::size_t(i)])], rr);
+      const Scalar qrr = qp.qentry(rr, rr);
       if (k > 0)
         R.topLeftCorner(k, k).template triangularView<Eigen::Upper>().transpose().solveInPlace(
             col.head(k));
@@ -335,9 +333,9 @@ class LabelQpSolver {
       inP[std::size_t(r)] = 1;
       ++k;
       return true;
-    };
+    }
     // removes position j from the factor: shift the columns, re-triangularise by rotations
-    auto remove = [&](int j) {
+    void remove(int j) {
       for (int c = j; c + 1 < k; ++c) {
         R.col(c).head(c + 2) = R.col(c + 1).head(c + 2);
         mu(c) = mu(c + 1);
@@ -360,10 +358,88 @@ class LabelQpSolver {
       inP[std::size_t(P[std::size_t(j)])] = 0;
       P.erase(P.begin() + j);
       --k;
-    };
+    }
+  };
+
+  // The inner loop of the fast path: the minimiser on P, with Lawson–Hanson steps back to
+  // mu >= 0 (rows whose multiplier reaches 0 leave P). `stepped`: some step was not zero.
+  // Returns false when the iteration count `it` passes `max_it`.
+  bool minimise_on_factor(DirectFactor& f, const std::vector<Row>& rows, int& it, int max_it,
+                          bool& stepped) const {
+    const int& k = f.k;
+    Vector &mu = f.mu, &z = f.z;
+    for (;;) {
+      if (++it > max_it) return false;
+      for (int i = 0; i < k; ++i) z(i) = rows[std::size_t(f.P[std::size_t(i)])].b;
+      if (k > 0) {
+        const auto U = f.R.topLeftCorner(k, k).template triangularView<Eigen::Upper>();
+        U.transpose().solveInPlace(z.head(k));
+        U.solveInPlace(z.head(k));
+      }
+      Scalar alpha = 1;
+      int jmin = -1;
+      for (int i = 0; i < k; ++i)
+        if (z(i) <= 0) {
+          const Scalar ratio = mu(i) / (mu(i) - z(i));
+          if (jmin < 0 || ratio < alpha) {
+            alpha = ratio;
+            jmin = i;
+          }
+        }
+      if (jmin < 0) {
+        for (int i = 0; i < k; ++i) mu(i) = z(i);
+        return true;
+      }
+      if (alpha > 0) stepped = true;
+      for (int i = 0; i < k; ++i) mu(i) += alpha * (z(i) - mu(i));
+      mu(jmin) = 0;
+      const Scalar mmax = k > 0 ? mu.head(k).cwiseAbs().maxCoeff() : Scalar(0);
+      for (int i = k - 1; i >= 0; --i)
+        if (z(i) <= 0 && mu(i) <= Scalar(16) * std::numeric_limits<Scalar>::epsilon() * mmax)
+          f.remove(i);
+    }
+  }
+
+  // The primal iterate x = 1/2 N^{-1} A_P^T mu of the factor's rows and multipliers.
+  void direct_primal(const DirectFactor& f, const std::vector<Row>& rows, Vector& x) const {
+    x.setZero();
+    for (int i = 0; i < f.k; ++i) {
+      const Scalar w = f.mu(i) / 2;
+      if (w == 0) continue;
+      const Row& ra = rows[std::size_t(f.P[std::size_t(i)])];
+      const int b = m_block_of[std::size_t(ra.plus)];
+      const int o = m_off[std::size_t(b)];
+      const Matrix& Ni = m_ninv[std::size_t(b)];
+      x.segment(o, Ni.rows()) += w * (Ni.col(ra.plus - o) - Ni.col(ra.minus - o));
+    }
+  }
+
+  // The rows outside P that x violates, most violated first.
+  void violated_rows(const DirectFactor& f, const std::vector<Row>& rows, const Vector& x,
+                     std::vector<std::pair<Scalar, int>>& viol) const {
+    viol.clear();
+    for (int r = 0; r < int(rows.size()); ++r) {
+      if (f.inP[std::size_t(r)]) continue;
+      const Row& rw = rows[std::size_t(r)];
+      const Scalar s = x(rw.plus) - x(rw.minus) - rw.b;
+      if (s < -m_tol * (1 + std::abs(rw.b))) viol.push_back({s, r});
+    }
+    std::sort(viol.begin(), viol.end());
+  }
+
+  // The fast path (see the class comment). Returns false on a numerical breakdown (a row that
+  // cannot be bordered, no progress, the iteration limit); the caller then takes the backend
+  // path, so the fast path can only cost time.
+  bool solve_direct(const LabelProblem<Scalar>& pb, const std::vector<Row>& rows,
+                    const std::vector<int>& warm_rows, Scalar cutoff, Result& out) const {
+    const int n = pb.num_variables();
+    const int m = int(rows.size());
+    out.direct = true;
+    DirectFactor f(m);
+    const int& k = f.k;
     for (int r : warm_rows)
-      if (!inP[std::size_t(r)]) border(r);  // a dependent warm row is just skipped
-    reserve(1);
+      if (!f.inP[std::size_t(r)]) f.border(*this, rows, r);  // a dependent warm row is skipped
+    f.reserve(1);
     Vector& x = out.x;
     x.setZero(n);
     std::vector<std::pair<Scalar, int>> viol;
@@ -371,88 +447,42 @@ class LabelQpSolver {
     const int max_it = 4 * m + 50;
     int it = 0;
     for (;;) {
-      // inner loop: the minimiser on P, with Lawson–Hanson steps back to mu >= 0
       bool stepped = false;
-      for (;;) {
-        if (++it > max_it) return false;
-        for (int i = 0; i < k; ++i) z(i) = rows[std::size_t(P[std::size_t(i)])].b;
-        if (k > 0) {
-          const auto U = R.topLeftCorner(k, k).template triangularView<Eigen::Upper>();
-          U.transpose().solveInPlace(z.head(k));
-          U.solveInPlace(z.head(k));
-        }
-        Scalar alpha = 1;
-        int jmin = -1;
-        for (int i = 0; i < k; ++i)
-          if (z(i) <= 0) {
-            const Scalar ratio = mu(i) / (mu(i) - z(i));
-            if (jmin < 0 || ratio < alpha) {
-              alpha = ratio;
-              jmin = i;
-            }
-          }
-        if (jmin < 0) {
-          for (int i = 0; i < k; ++i) mu(i) = z(i);
-          break;
-        }
-        if (alpha > 0) stepped = true;
-        for (int i = 0; i < k; ++i) mu(i) += alpha * (z(i) - mu(i));
-        mu(jmin) = 0;
-        const Scalar mmax = k > 0 ? mu.head(k).cwiseAbs().maxCoeff() : Scalar(0);
-        for (int i = k - 1; i >= 0; --i)
-          if (z(i) <= 0 && mu(i) <= Scalar(16) * std::numeric_limits<Scalar>::epsilon() * mmax)
-            remove(i);
-      }
+      if (!minimise_on_factor(f, rows, it, max_it, stepped)) return false;
       if (!batch.empty() && !stepped &&
-          std::none_of(batch.begin(), batch.end(), [&](int r) { return inP[std::size_t(r)]; }))
+          std::none_of(batch.begin(), batch.end(), [&](int r) { return f.inP[std::size_t(r)]; }))
         return false;  // the rows just added all left again at a zero step: no progress
       out.iterations = it;
       Scalar bound = 0;
-      for (int i = 0; i < k; ++i) bound += rows[std::size_t(P[std::size_t(i)])].b * mu(i);
+      for (int i = 0; i < k; ++i) bound += rows[std::size_t(f.P[std::size_t(i)])].b * f.mu(i);
       bound /= 2;
-      // the primal iterate x = 1/2 N^{-1} A_P^T mu
-      x.setZero();
-      for (int i = 0; i < k; ++i) {
-        const Scalar w = mu(i) / 2;
-        if (w == 0) continue;
-        const Row& ra = rows[std::size_t(P[std::size_t(i)])];
-        const int b = m_block_of[std::size_t(ra.plus)];
-        const int o = m_off[std::size_t(b)];
-        const Matrix& Ni = m_ninv[std::size_t(b)];
-        x.segment(o, Ni.rows()) += w * (Ni.col(ra.plus - o) - Ni.col(ra.minus - o));
-      }
+      direct_primal(f, rows, x);
       if (bound > cutoff) {
         out.cut_off = true;
         out.energy = bound;
         out.info = Info::Success;
-        for (int i = 0; i < k; ++i) out.working.push_back(rows[std::size_t(P[std::size_t(i)])].key);
+        for (int i = 0; i < k; ++i)
+          out.working.push_back(rows[std::size_t(f.P[std::size_t(i)])].key);
         return true;
       }
-      viol.clear();
-      for (int r = 0; r < m; ++r) {
-        if (inP[std::size_t(r)]) continue;
-        const Row& rw = rows[std::size_t(r)];
-        const Scalar s = x(rw.plus) - x(rw.minus) - rw.b;
-        if (s < -m_tol * (1 + std::abs(rw.b))) viol.push_back({s, r});
-      }
+      violated_rows(f, rows, x, viol);
       if (viol.empty()) break;
-      std::sort(viol.begin(), viol.end());
       const std::size_t add = std::max<std::size_t>(1, viol.size() / 2 + 1);
       batch.clear();
       for (std::size_t q = 0; q < viol.size() && q < add; ++q)
-        if (border(viol[q].second)) batch.push_back(viol[q].second);
+        if (f.border(*this, rows, viol[q].second)) batch.push_back(viol[q].second);
       if (batch.empty()) return false;
     }
     out.info = Info::Success;
     // x^T N x = 1/2 mu^T A_P x, since N x = 1/2 A_P^T mu: O(|P|) instead of O(sum |N_p|^2)
     Scalar e = 0;
     for (int i = 0; i < k; ++i) {
-      const Row& ra = rows[std::size_t(P[std::size_t(i)])];
-      e += mu(i) * (x(ra.plus) - x(ra.minus));
+      const Row& ra = rows[std::size_t(f.P[std::size_t(i)])];
+      e += f.mu(i) * (x(ra.plus) - x(ra.minus));
     }
     out.energy = e / 2;
     for (int i = 0; i < k; ++i)
-      if (mu(i) > 0) out.working.push_back(rows[std::size_t(P[std::size_t(i)])].key);
+      if (f.mu(i) > 0) out.working.push_back(rows[std::size_t(f.P[std::size_t(i)])].key);
     return true;
   }
 

@@ -21,8 +21,10 @@
 #include <Eigen/SparseCore>
 
 #include "loft/core/error.hpp"
+#include "loft/core/parallel.hpp"
 #include "loft/repair/curve_network_repair.hpp"
 #include "loft/repair/deformation_energy.hpp"
+#include "loft/repair/detail/reduced_run.hpp"
 #include "loft/repair/discretize_planes.hpp"
 #include "loft/repair/greedy_label_solver.hpp"
 #include "loft/repair/initial_labels.hpp"
@@ -261,19 +263,17 @@ class TopologySiteAnalysis {
 
   TopologySiteAnalysis() = default;
 
-  /// Analyses a finished repair.
+  /// Analyses a finished repair, with the parameters it ran with (`repair.params()`: λ, `step`,
+  /// `region_moves` and `qp_method` are used).
   /// \param repair a repair after `compute`
-  /// \param params the parameters the repair ran with (λ, `step`, `region_moves` and `qp_method`
-  ///        are used)
   /// \param site_params parameters (checked)
   /// \return `*this`
   /// \throws loft::LogicError if `repair` has not run or its data do not fit together;
   ///         loft::InvalidInput on bad parameters; loft::NumericalError if a reduction fails
   template <class Triangulator, class Backend>
   TopologySiteAnalysis& compute(const CurveNetworkRepair<Scalar, Triangulator, Backend>& repair,
-                                const RepairParams<Scalar>& params,
                                 const TopologySiteParams<Scalar>& site_params = {}) {
-    params.check();
+    const RepairParams<Scalar>& params = repair.params();
     site_params.check();
     m_computed = false;
     m_info = Info::NotComputed;
@@ -303,15 +303,12 @@ class TopologySiteAnalysis {
     m_after.assign(std::size_t(np), {});
     m_topo_before.assign(std::size_t(np), LabelTopology());
     m_topo_after.assign(std::size_t(np), LabelTopology());
-    m_red.clear();
-    m_red.resize(std::size_t(np));
-    m_block_of.assign(std::size_t(np), -1);
+    m_run = detail::ReducedRun<Scalar>();
     m_W.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
     m_L.assign(std::size_t(np), Eigen::SparseMatrix<Scalar>());
     m_lambda = params.lambda;
     m_region_moves = params.region_moves;
     m_qp_method = params.qp_method;
-    m_kept.assign(std::size_t(np), {});
     for (int p = 0; p < np; ++p) {
       const auto& pm = m_disc.planes[std::size_t(p)];
       m_F[std::size_t(p)] = repair.initial_function(p);
@@ -341,32 +338,22 @@ class TopologySiteAnalysis {
           m_bad_input[g] = 1;
       }
     }
-    // the Schur reductions of the last run (kept vertices in the repair's order)
     m_spos.assign(m_disc.holders.size(), -1);
-    for (std::size_t s = 0; s < m_S.size(); ++s) {
-      m_spos[std::size_t(m_S[s])] = int(s);
-      for (const auto& h : m_disc.holders[std::size_t(m_S[s])])
-        m_kept[std::size_t(h.first)].push_back(h.second);
-    }
-    for (const auto& f : m_fixed) m_kept[std::size_t(f.plane)].push_back(f.vertex);
+    for (std::size_t s = 0; s < m_S.size(); ++s) m_spos[std::size_t(m_S[s])] = int(s);
     {  // the least-change labelling of the repair's own labels
       m_least = least_change(repair_labels());
       m_topo_least.assign(std::size_t(np), LabelTopology());
       for (int p = 0; p < np; ++p)
         m_topo_least[std::size_t(p)] = topology(p, m_least[std::size_t(p)]);
     }
-    int b = 0;
+    // the Schur reductions of the last run (kept vertices in the repair's order)
+    m_run.set_vertices(reduced_planes(), m_S, m_fixed, reduction_threads());
     for (int p = 0; p < np; ++p) {
-      if (m_kept[std::size_t(p)].empty()) continue;
-      const int m = int(m_R[std::size_t(p)].size());
-      if (b >= int(m_lp.blocks.size()) ||
-          m_lp.blocks[std::size_t(b)].rows() != Eigen::Index(m_kept[std::size_t(p)].size()) * m)
+      const int b = m_run.block_of(p);
+      const auto rows = Eigen::Index(m_run.kept(p).size() * m_R[std::size_t(p)].size());
+      if (b >= 0 && (b >= int(m_lp.blocks.size()) || m_lp.blocks[std::size_t(b)].rows() != rows))
         throw LogicError("loft::TopologySiteAnalysis",
                          "the repair's reduced problem does not match its reduced set");
-      m_block_of[std::size_t(p)] = b++;
-      m_red[std::size_t(p)] = std::make_unique<SchurReduction<Scalar>>();
-      m_red[std::size_t(p)]->compute(m_W[std::size_t(p)], m_L[std::size_t(p)], m, params.lambda,
-                                     m_kept[std::size_t(p)]);
     }
     // the repair's own solution, re-extended: must reproduce change(p)
     GreedyLabelSolver<Scalar, QpBackend> solver;
@@ -408,6 +395,19 @@ class TopologySiteAnalysis {
       if (s.counterfactual.capped || s.keep.capped) m_info = Info::NoConvergence;
     reset.computed = nullptr;
     return *this;
+  }
+
+  /// Analyses a finished repair (the old form: `params` is checked, then the repair's own
+  /// parameters are used, as by `compute(repair, site_params)`).
+  /// \throws as `compute(repair, site_params)`; loft::InvalidInput on bad `params`
+  template <class Triangulator, class Backend>
+  [[deprecated(
+      "the repair's own parameters are used: call compute(repair, "
+      "site_params)")]] TopologySiteAnalysis&
+  compute(const CurveNetworkRepair<Scalar, Triangulator, Backend>& repair,
+          const RepairParams<Scalar>& params, const TopologySiteParams<Scalar>& site_params = {}) {
+    params.check();
+    return compute(repair, site_params);
   }
 
   /// `Info::Success` after `compute` when no greedy run of a site's counterfactual or keep cost
@@ -514,13 +514,8 @@ class TopologySiteAnalysis {
       cf.energy = m_energy_repair;
       G = m_G;
     } else {
-      GreedyParams gp;
-      gp.max_iterations = m_sp.max_iterations;
-      gp.threads = m_sp.threads;
-      gp.region_moves = m_region_moves;
-      gp.qp_method = m_qp_method;
       GreedyLabelSolver<Scalar, QpBackend> greedy;
-      greedy.compute(lp, lab, gp);
+      greedy.compute(lp, lab, greedy_params());
       cf.capped = greedy.info() == Info::NoConvergence;
       cf.energy = double(greedy.energy());
       cf.flips = greedy.iterations();
@@ -635,66 +630,16 @@ class TopologySiteAnalysis {
       }
       lab[std::size_t(in_s[std::size_t(g)])] = labels[k];
     }
-    GreedyParams gp;
-    gp.max_iterations = m_sp.max_iterations;
-    gp.threads = m_sp.threads;
-    gp.region_moves = m_region_moves;
-    gp.qp_method = m_qp_method;
+    const auto d = reduced_planes();
+    const GreedyParams gp = greedy_params();
+    detail::ReducedRun<Scalar> rr;
     std::vector<std::vector<int>> L(static_cast<std::size_t>(np));
     std::vector<Matrix> Fm(static_cast<std::size_t>(np));
     for (int run = 0;; ++run) {
-      LabelProblem<Scalar> lp;
-      lp.epsilon = m_lp.epsilon;
-      const std::size_t nv = S.size() + extra.size();
-      lp.entries.assign(nv, {});
-      lp.candidates.assign(nv, {});
-      std::vector<std::vector<int>> kept(static_cast<std::size_t>(np)),
-          kept_i(static_cast<std::size_t>(np));
-      for (std::size_t s = 0; s < S.size(); ++s)
-        for (const auto& h : m_disc.holders[std::size_t(S[s])]) {
-          kept[std::size_t(h.first)].push_back(h.second);
-          kept_i[std::size_t(h.first)].push_back(int(s));
-        }
-      for (std::size_t j = 0; j < extra.size(); ++j) {
-        kept[std::size_t(extra[j].plane)].push_back(extra[j].vertex);
-        kept_i[std::size_t(extra[j].plane)].push_back(int(S.size() + j));
-      }
-      std::vector<std::unique_ptr<SchurReduction<Scalar>>> red(static_cast<std::size_t>(np));
-      std::vector<int> block(static_cast<std::size_t>(np), -1);
-      int offset = 0;
-      for (int q = 0; q < np; ++q) {
-        if (kept[std::size_t(q)].empty()) continue;
-        const int m = int(m_R[std::size_t(q)].size());
-        red[std::size_t(q)] = std::make_unique<SchurReduction<Scalar>>();
-        red[std::size_t(q)]->compute(m_W[std::size_t(q)], m_L[std::size_t(q)], m, m_lambda,
-                                     kept[std::size_t(q)]);
-        block[std::size_t(q)] = int(lp.blocks.size());
-        lp.blocks.push_back(red[std::size_t(q)]->reduced());
-        lp.block_inverses.push_back(red[std::size_t(q)]->reduced_inverse());
-        lp.block_offset.push_back(offset);
-        lp.block_labels.push_back(m_R[std::size_t(q)]);
-        for (std::size_t k = 0; k < kept[std::size_t(q)].size(); ++k) {
-          typename LabelProblem<Scalar>::Entry e;
-          e.block = block[std::size_t(q)];
-          e.offset = offset + int(k) * m;
-          for (int i : m_R[std::size_t(q)])
-            e.f.push_back(m_F[std::size_t(q)](kept[std::size_t(q)][k], i));
-          lp.entries[std::size_t(kept_i[std::size_t(q)][k])].push_back(std::move(e));
-        }
-        offset += int(kept[std::size_t(q)].size()) * m;
-      }
+      rr.set_vertices(d, S, extra, reduction_threads());
+      const LabelProblem<Scalar> lp = rr.problem(d, S, extra, allowed, &pin);
       std::vector<int> init = lab;
-      for (std::size_t s = 0; s < S.size(); ++s) {
-        const int g = S[s];
-        if (pin[std::size_t(g)] >= 0)
-          lp.candidates[s] = {pin[std::size_t(g)]};
-        else
-          lp.candidates[s] = allowed[std::size_t(g)];
-      }
-      for (std::size_t j = 0; j < extra.size(); ++j) {
-        lp.candidates[S.size() + j] = {extra[j].label};
-        init.push_back(extra[j].label);
-      }
+      for (const auto& f : extra) init.push_back(f.label);
       GreedyLabelSolver<Scalar, QpBackend> greedy;
       greedy.compute(lp, init, gp);
       kc.capped = kc.capped || greedy.info() == Info::NoConvergence;
@@ -702,44 +647,24 @@ class TopologySiteAnalysis {
       kc.flips += greedy.iterations();
       ++kc.runs;
       for (std::size_t s = 0; s < S.size(); ++s) lab[s] = greedy.labels()[s];
-      const Vector& x = greedy.solution();
       for (int q = 0; q < np; ++q) {
-        Matrix G = Matrix::Zero(m_F[std::size_t(q)].rows(), m_n);
-        if (block[std::size_t(q)] >= 0) {
-          const int m = int(m_R[std::size_t(q)].size());
-          const int o = lp.block_offset[std::size_t(block[std::size_t(q)])];
-          Matrix gK(Eigen::Index(kept[std::size_t(q)].size()), m);
-          for (Eigen::Index k = 0; k < gK.rows(); ++k)
-            for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
-          const Matrix full = red[std::size_t(q)]->extend(gK);
-          for (int i = 0; i < m; ++i) G.col(m_R[std::size_t(q)][std::size_t(i)]) = full.col(i);
-        }
+        Matrix G;
+        rr.extend(d, greedy.solution(), lp, q, G);
         Fm[std::size_t(q)] = m_F[std::size_t(q)] + G;
         L[std::size_t(q)] = argmax_labels(Fm[std::size_t(q)]);
       }
       // newly inconsistent shared vertices join the problem
-      kc.inconsistent = 0;
-      bool added = false;
-      for (int g = 0; g < nI; ++g) {
-        const auto& hs = m_disc.holders[std::size_t(g)];
-        bool bad = false;
-        for (const auto& h : hs)
-          bad = bad || L[std::size_t(h.first)][std::size_t(h.second)] !=
-                           L[std::size_t(hs[0].first)][std::size_t(hs[0].second)];
-        kc.inconsistent += bad;
-        if (!bad || in_s[std::size_t(g)] >= 0 || allowed[std::size_t(g)].empty() ||
-            run >= max_reruns)
-          continue;
-        in_s[std::size_t(g)] = int(S.size());
-        S.push_back(g);
-        lab.push_back(detail::argmax_label(allowed[std::size_t(g)], [&](int i) {
-          Scalar sum = 0;
-          for (const auto& h : hs) sum += Fm[std::size_t(h.first)](h.second, i);
-          return sum;
-        }));
-        added = true;
+      const std::vector<char> bad = disagreeing(L);
+      kc.inconsistent = int(std::count(bad.begin(), bad.end(), char(1)));
+      if (run >= max_reruns) break;
+      auto member = [&](int g) { return in_s[std::size_t(g)] >= 0; };
+      const auto add = detail::rerun_additions(m_disc, allowed, Fm, bad, member);
+      for (const auto& a : add) {
+        in_s[std::size_t(a.first)] = int(S.size());
+        S.push_back(a.first);
+        lab.push_back(a.second);
       }
-      if (!added) break;
+      if (add.empty()) break;
     }
     kc.computed = true;
     kc.constrained = int(site_fixed.size());
@@ -1173,23 +1098,33 @@ class TopologySiteAnalysis {
 
   // changes of all vertices of every plane from the solution x of the repair's reduced problem
   std::vector<Matrix> extend(const Vector& x, const LabelProblem<Scalar>& lp) const {
-    const int np = int(m_disc.planes.size());
-    std::vector<Matrix> G(static_cast<std::size_t>(np));
-    for (int p = 0; p < np; ++p) {
-      G[std::size_t(p)] = Matrix::Zero(m_F[std::size_t(p)].rows(), m_n);
-      const int b = m_block_of[std::size_t(p)];
-      if (b < 0) continue;
-      const auto& red = *m_red[std::size_t(p)];
-      const int m = int(m_R[std::size_t(p)].size());
-      const int o = lp.block_offset[std::size_t(b)];
-      Matrix gK(Eigen::Index(red.kept().size()), m);
-      for (Eigen::Index k = 0; k < gK.rows(); ++k)
-        for (int i = 0; i < m; ++i) gK(k, i) = x(o + int(k) * m + i);
-      const Matrix full = red.extend(gK);
-      for (int i = 0; i < m; ++i)
-        G[std::size_t(p)].col(m_R[std::size_t(p)][std::size_t(i)]) = full.col(i);
-    }
+    std::vector<Matrix> G(m_disc.planes.size());
+    for (std::size_t p = 0; p < G.size(); ++p) m_run.extend(reduced_planes(), x, lp, int(p), G[p]);
     return G;
+  }
+
+  // the data the reduced problems are built from (the repair's, recomputed or copied)
+  detail::ReducedPlanes<Scalar> reduced_planes() const {
+    return {m_disc, m_F, m_W, m_L, m_R, m_lambda, m_lp.epsilon};
+  }
+  // the greedy parameters of a counterfactual or keep cost
+  GreedyParams greedy_params() const {
+    return detail::reduced_greedy_params(m_sp.max_iterations, m_sp.threads, m_region_moves,
+                                         m_qp_method);
+  }
+  int reduction_threads() const {
+    return m_sp.threads <= 0 ? default_thread_count() : m_sp.threads;
+  }
+  // per shared vertex: do the labels `L` of the planes holding it differ?
+  std::vector<char> disagreeing(const std::vector<std::vector<int>>& L) const {
+    std::vector<char> bad(m_disc.holders.size(), 0);
+    for (std::size_t g = 0; g < bad.size(); ++g) {
+      const auto& hs = m_disc.holders[g];
+      for (const auto& h : hs)
+        bad[g] = bad[g] || L[std::size_t(h.first)][std::size_t(h.second)] !=
+                               L[std::size_t(hs[0].first)][std::size_t(hs[0].second)];
+    }
+    return bad;
   }
 
   // is there an event of the site's label between the input labels and L near the site?
@@ -1212,15 +1147,14 @@ class TopologySiteAnalysis {
   std::vector<int> m_S, m_spos, m_final;
   std::vector<FixedLabel> m_fixed;  // the repair's fixed labels
   std::vector<Matrix> m_F, m_G;
-  std::vector<std::vector<int>> m_R, m_kept;
+  std::vector<std::vector<int>> m_R;
   std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, 3>> m_pos;
   std::vector<SimplicialComplex> m_cx;
   std::vector<std::vector<int>> m_adj_start, m_adj;
   std::vector<std::vector<int>> m_before, m_after, m_least;
   std::vector<LabelTopology> m_topo_before, m_topo_after, m_topo_least;
   std::vector<char> m_bad_input;
-  std::vector<std::unique_ptr<SchurReduction<Scalar>>> m_red;  // SimplicialLDLT is not movable
-  std::vector<int> m_block_of;
+  detail::ReducedRun<Scalar> m_run;  // the repair's last reduced problem, reduced again
   std::vector<Eigen::SparseMatrix<Scalar>> m_W, m_L;
   Scalar m_lambda = 0;
   bool m_region_moves = false;
@@ -1268,7 +1202,7 @@ KeepTopologyResult keep_unforced_topology(CurveNetworkRepair<Scalar, Triangulato
   sp.price_keep = false;  // only the verdicts and keep_labels are used here
   for (;;) {
     TopologySiteAnalysis<Scalar, Backend> a;
-    a.compute(repair, params, sp);
+    a.compute(repair, sp);
     r.changed = a.changed();
     r.unforced.clear();
     std::set<std::pair<int, int>> have;
