@@ -1005,9 +1005,11 @@ TEST_CASE("repair: the discretisation parameters are forwarded", "[repair][param
   }
   CHECK(disc.unshared_line_points == repair.stats().unshared_line_points);
   // the default margin gives another domain; a compute with it does not reuse the preprocessing
-  loft::DiscretizationParams<double> dflt;
+  loft::DiscretizationParams<double> dflt;  // the default margin, the other two as above
   dflt.step = params.step;
   dflt.max_area = params.max_area;
+  dflt.snap = 0.1;
+  dflt.share_rounds = 1;
   const auto defaults = loft::discretize_planes(net, dflt, loft::NativeTriangulator{});
   CHECK(defaults.planes[0].vertices.rows() != disc.planes[0].vertices.rows());
   auto q = params;
