@@ -698,6 +698,8 @@ TEST_CASE("selection: a ring of cells is a torus or, constrained to genus 0, bre
   const Instance in = ring(6, tube, caps);
   loft::CandidateSelection sel(in.net, in.cells);
   CHECK(sel.label_manifold(0));
+  CHECK_THROWS_AS(sel.label_manifold(-1), loft::InvalidInput);
+  CHECK_THROWS_AS(sel.label_manifold(sel.num_labels()), loft::InvalidInput);
   // unconstrained and genus 1: all tubes, label 1 (and 0) one torus
   for (const auto& tc : {loft::TopologyConstraints{}, constrain("1=1")}) {
     const auto r = sel.solve(tc);

@@ -145,7 +145,14 @@ class CandidateSelection {
   int num_labels() const { return m_num_labels; }
   /// Whether label `l`'s surface is a manifold at every point whatever the choice (one wedge
   /// cycle around every point); the open-genus bound of the second pruning needs it.
-  bool label_manifold(int l) const { return m_inc[std::size_t(l)].manifold; }
+  /// \throws loft::InvalidInput for a label that does not exist
+  bool label_manifold(int l) const {
+    if (l < 0 || l >= int(m_inc.size()))
+      throw InvalidInput(
+          "loft::CandidateSelection::label_manifold",
+          "no label " + std::to_string(l) + " (" + std::to_string(m_inc.size()) + " labels)");
+    return m_inc[std::size_t(l)].manifold;
+  }
 
   /// The surfaces of every label for a choice of one candidate per cell (`picks` per input
   /// entry: a rank, -1 for single-label cells).
