@@ -77,6 +77,36 @@ TEST_CASE("discretize: two planes share their intersection line", "[repair][disc
   }
 }
 
+TEST_CASE("discretize: max_vertices limits the plane meshes", "[repair][discretize]") {
+  std::istringstream in(contour_text::two_squares_shifted());
+  const auto net = loft::read_contour<double>(in, "two.contour");
+  loft::DiscretizationParams<double> p;
+  p.step = 0.05;
+  p.max_area = 0.01;
+  const auto d = loft::discretize_planes(net, p, loft::NativeTriangulator{});
+  long long total = 0;
+  for (const auto& m : d.planes) total += m.vertices.rows();
+  REQUIRE(total > 100);
+  // exactly the count passes and gives the same meshes; one less fails, naming the count
+  p.max_vertices = int(total);
+  const auto same = loft::discretize_planes(net, p, loft::NativeTriangulator{});
+  for (std::size_t a = 0; a < d.planes.size(); ++a)
+    CHECK(same.planes[a].vertices == d.planes[a].vertices);
+  p.max_vertices = int(total) - 1;
+  try {
+    (void)loft::discretize_planes(net, p, loft::NativeTriangulator{});
+    FAIL("no exception");
+  } catch (const loft::InvalidInput& e) {
+    CHECK(std::string(e.where()) == "loft::discretize_planes");
+    CHECK_THAT(e.what(), Catch::Contains("more than max_vertices = " + std::to_string(total - 1)));
+  }
+  // a limit below the first plane's mesh stops before the second plane is triangulated
+  p.max_vertices = 10;
+  CHECK_THROWS_AS(loft::discretize_planes(net, p, loft::NativeTriangulator{}), loft::InvalidInput);
+  p.max_vertices = -1;
+  CHECK_THROWS_AS(p.check(), loft::InvalidInput);
+}
+
 TEST_CASE("discretize: shipped data", "[repair][discretize][data]") {
   const std::string file = loft_test::shipped_contour("Bermano");
   if (file.empty()) {

@@ -1022,4 +1022,15 @@ TEST_CASE("repair: the discretisation parameters are forwarded", "[repair][param
   q.margin = 0.05;
   q.share_rounds = -1;
   CHECK_THROWS_AS(repair.compute(net, q), loft::InvalidInput);
+  // max_vertices reaches the discretisation, also where the preprocessing could be reused
+  q.share_rounds = 1;
+  repair.compute(net, q);
+  long long total = 0;
+  for (const auto& m : repair.discretization().planes) total += m.vertices.rows();
+  q.max_vertices = -1;
+  CHECK_THROWS_AS(repair.compute(net, q), loft::InvalidInput);
+  q.max_vertices = int(total) - 1;
+  CHECK_THROWS_AS(repair.compute(net, q), loft::InvalidInput);
+  q.max_vertices = int(total);
+  CHECK_NOTHROW(repair.compute(net, q));
 }

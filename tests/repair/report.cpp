@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -578,7 +579,29 @@ TEST_CASE("topology sites: a gap that consistency forces closed", "[repair][repo
     for (const auto& c : k.changed) other_changes = other_changes || c.first == other;
     CHECK(other_changes);
     CHECK(k.energy > k.energy_repair);
+    // compute() shares one counterfactual and one keep cost among the sites with the same
+    // pins and kept vertices: each equals the public call's own computation
+    const auto cf2 = a.counterfactual(cf.pinned, cf.pin_labels);
+    CHECK(cf2.energy == cf.energy);
+    CHECK(cf2.flips == cf.flips);
+    CHECK(cf2.labels == cf.labels);
+    CHECK(cf2.changed == cf.changed);
+    CHECK(cf2.new_changes == cf.new_changes);
+    const auto k2 = a.keep_cost(s, cf.pinned, cf.pin_labels);
+    CHECK(k2.energy == k.energy);
+    CHECK(k2.flips == k.flips);
+    CHECK(k2.runs == k.runs);
+    CHECK(k2.keeps == k.keeps);
+    CHECK(k2.changed == k.changed);
+    CHECK(k2.constrained == k.constrained);
+    REQUIRE(k2.functions.size() == k.functions.size());
+    for (std::size_t q = 0; q < k.functions.size(); ++q)
+      CHECK(k2.functions[q].cwiseEqual(k.functions[q]).all());
   }
+  // the sites of plane 0 (label 1 merges, label 0 loses a hole) pin the same vertices
+  std::set<std::vector<int>> pin_sets;
+  for (const auto& s : a.sites()) pin_sets.insert(s.counterfactual.pinned);
+  CHECK(pin_sets.size() < a.sites().size());
   WARN(a.sites().front().summary);
 }
 

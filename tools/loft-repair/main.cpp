@@ -281,6 +281,7 @@ int main(int argc, char** argv) {
     t.map_field("loft::RepairParams::max_area", "--max-area");
     t.map_field("loft::RepairParams::eta", "--eta");
     t.map_field("loft::RepairParams::max_iterations", "--max-iter");
+    t.map_field("loft::RepairParams::max_vertices", "--max-vertices");
     t.map_field("loft::RelativeSizes::step", "--step-fraction");
     t.map_field("loft::RelativeSizes::max_area", "--area-fraction");
     return t;
@@ -332,6 +333,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-iter", params.max_iterations, "greedy label flips at most per run")
       ->capture_default_str();
   app.add_option("--threads", params.threads, "worker threads (0: all cores)")
+      ->capture_default_str();
+  app.add_option("--max-vertices", params.max_vertices,
+                 "stop with an error (exit 1) when the plane meshes get more vertices than "
+                 "this, all planes together (0: no limit; a resource limit for untrusted input)")
       ->capture_default_str();
   app.add_option("--qp", ro.backend, "QP backend")
       ->check(CLI::IsMember({"active-set", "admm"}))

@@ -66,6 +66,9 @@ struct RepairParams {
   /// Discretisation: rounds of sharing the Steiner points that the triangulator put on
   /// intersection lines (`DiscretizationParams::share_rounds`), >= 0.
   int share_rounds = 4;
+  /// Discretisation: most plane-mesh vertices, all planes together, 0: no limit
+  /// (`DiscretizationParams::max_vertices`, a resource limit for untrusted input), >= 0.
+  int max_vertices = 0;
   int threads = 0;  ///< worker threads (0: all cores)
   /// The greedy's optional region moves (`GreedyParams::region_moves`, `--region-moves`): off by
   /// default (the dissertation's 3.4.2); on, the greedy escapes single-flip local minima by
@@ -98,10 +101,11 @@ struct RepairParams {
     if (!(snap >= 0) || !(snap < Scalar(0.5)))
       throw InvalidInput("loft::RepairParams::snap", "must be in [0, 0.5)");
     if (share_rounds < 0) throw InvalidInput("loft::RepairParams::share_rounds", "must be >= 0");
+    if (max_vertices < 0) throw InvalidInput("loft::RepairParams::max_vertices", "must be >= 0");
   }
 
   /// The discretisation parameters of the repair (`step`, `max_area`, `margin`, `snap`,
-  /// `share_rounds`, `progress`).
+  /// `share_rounds`, `max_vertices`, `progress`).
   DiscretizationParams<Scalar> discretization_params() const {
     DiscretizationParams<Scalar> dp;
     dp.step = step;
@@ -109,6 +113,7 @@ struct RepairParams {
     dp.margin = margin;
     dp.snap = snap;
     dp.share_rounds = share_rounds;
+    dp.max_vertices = max_vertices;
     dp.progress = progress;
     return dp;
   }
@@ -671,6 +676,7 @@ class CurveNetworkRepair {
     const auto& q = m_pre_params;
     if (params.step != q.step || params.max_area != q.max_area || params.margin != q.margin ||
         params.snap != q.snap || params.share_rounds != q.share_rounds ||
+        params.max_vertices != q.max_vertices ||
         params.epsilon != q.epsilon || net.planes.size() != m_pre_net.planes.size())
       return false;
     for (std::size_t k = 0; k < net.planes.size(); ++k) {

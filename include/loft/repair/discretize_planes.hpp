@@ -41,6 +41,11 @@ struct DiscretizationParams {
   Scalar snap = Scalar(0.05);
   /// Rounds of sharing the Steiner points that the triangulator put on intersection lines.
   int share_rounds = 4;
+  /// Most plane-mesh vertices, all planes together; 0: no limit. A resource limit for untrusted
+  /// input: refinement around features much smaller than `step` can make many vertices from a
+  /// tiny file, and the repair's cost grows with them. Exceeding it throws
+  /// `loft::InvalidInput` ("loft::discretize_planes") as soon as a plane is triangulated.
+  int max_vertices = 0;
   /// Optional progress callback (stage `"repair.discretize"`).
   ProgressCallback progress;
 
@@ -56,6 +61,8 @@ struct DiscretizationParams {
       throw InvalidInput("loft::DiscretizationParams::snap", "must be in [0, 0.5)");
     if (share_rounds < 0)
       throw InvalidInput("loft::DiscretizationParams::share_rounds", "must be >= 0");
+    if (max_vertices < 0)
+      throw InvalidInput("loft::DiscretizationParams::max_vertices", "must be >= 0");
   }
 };
 
@@ -846,6 +853,19 @@ void compact_shared_points(const DiscWork<Scalar>& w, Discretization<Scalar>& ou
 /// \param params sampling and size parameters (checked)
 /// \param triangulate the triangulator
 /// \throws loft::InvalidInput on bad parameters or a network without planes
+namespace detail {
+// throws when the plane meshes together have more than `limit` vertices
+template <class Scalar>
+void check_vertex_limit(const std::vector<PlaneMesh<Scalar>>& planes, int limit) {
+  long long n = 0;
+  for (const auto& pm : planes) n += static_cast<long long>(pm.vertices.rows());
+  if (n > limit)
+    throw InvalidInput("loft::discretize_planes",
+                       "the plane meshes have " + std::to_string(n) +
+                           " vertices, more than max_vertices = " + std::to_string(limit));
+}
+}  // namespace detail
+
 template <class Scalar, class Triangulator>
 Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
                                          const DiscretizationParams<Scalar>& params,
@@ -875,6 +895,7 @@ Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
           net, dom, params.max_area, triangulate, a, w, out.planes[std::size_t(a)],
           round < params.share_rounds ? &added : nullptr);
       any = any || found;
+      if (params.max_vertices > 0) detail::check_vertex_limit(out.planes, params.max_vertices);
     }
     if (!any) break;
     detail::add_line_steiner_points(added, dom.tol, w, dirty);

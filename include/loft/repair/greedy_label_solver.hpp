@@ -265,6 +265,10 @@ class GreedyLabelSolver {
     if (moves.empty()) return false;
     std::vector<Solution> sols(moves.size());
     const int nt = std::max(1, std::min<int>(threads, int(moves.size())));
+    // a move is taken only below `accept`; without a ranking, a candidate whose dual bound
+    // passes it is abandoned (its energy is then that bound, still above `accept`)
+    const Scalar accept = m_energy - Scalar(params.min_decrease) * std::max(Scalar(1), m_energy);
+    const Scalar cutoff = ranked ? std::numeric_limits<Scalar>::infinity() : accept;
     parallel_for(
         0, std::ptrdiff_t(moves.size()),
         [&](std::ptrdiff_t b, std::ptrdiff_t e) {
@@ -272,7 +276,7 @@ class GreedyLabelSolver {
           for (std::ptrdiff_t k = b; k < e; ++k) {
             lab = m_labels;
             for (const auto& f : moves[std::size_t(k)]) lab[std::size_t(f.first)] = f.second;
-            sols[std::size_t(k)] = solve(problem, lab, cur.working);
+            sols[std::size_t(k)] = solve(problem, lab, cur.working, cutoff);
           }
         },
         nt, 1);
@@ -287,9 +291,7 @@ class GreedyLabelSolver {
         if (sols[k].info == Info::Success) ranked->push_back({sols[k].energy, k});
       std::sort(ranked->begin(), ranked->end());
     }
-    if (best == moves.size() || !(sols[best].energy < m_energy - Scalar(params.min_decrease) *
-                                                                     std::max(Scalar(1), m_energy)))
-      return false;
+    if (best == moves.size() || !(sols[best].energy < accept)) return false;
     for (const auto& f : moves[best]) m_labels[std::size_t(f.first)] = f.second;
     cur = std::move(sols[best]);
     m_x = cur.x;
@@ -468,10 +470,11 @@ class GreedyLabelSolver {
   }
 
   Solution solve(const LabelProblem<Scalar>& pb, const std::vector<int>& labels,
-                 const std::vector<long>& warm) const {
+                 const std::vector<long>& warm,
+                 Scalar cutoff = std::numeric_limits<Scalar>::infinity()) const {
     Solution out;
     QpBackend backend;
-    m_qp.solve(pb, labels, warm, backend, out);
+    m_qp.solve(pb, labels, warm, backend, out, cutoff);
     return out;
   }
 

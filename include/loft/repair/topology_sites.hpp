@@ -389,7 +389,8 @@ class TopologySiteAnalysis {
             m_sites.push_back(std::move(e));
       }
     }
-    for (auto& s : m_sites) analyse(s);
+    SiteCache cache;
+    for (auto& s : m_sites) analyse(s, cache);
     m_info = Info::Success;  // docs/concepts.md, section 1: a cap hit -> NoConvergence
     for (const auto& s : m_sites)
       if (s.counterfactual.capped || s.keep.capped) m_info = Info::NoConvergence;
@@ -594,16 +595,32 @@ class TopologySiteAnalysis {
                      const std::vector<int>& labels = {}, int max_reruns = 5) const {
     check();
     const std::string where = "loft::TopologySiteAnalysis::keep_cost";
-    KeepCost kc;
-    kc.energy_repair = m_energy_repair;
     const int p = site.plane;
-    const int np = int(m_disc.planes.size());
-    const int nI = int(m_disc.holders.size());
-    if (p < 0 || p >= np) throw InvalidInput(where, "plane out of range");
+    if (p < 0 || p >= int(m_disc.planes.size())) throw InvalidInput(where, "plane out of range");
     if (pinned.size() != labels.size())
       throw InvalidInput(where, "expected one label per pinned vertex");
     if (max_reruns < 0) throw InvalidInput(where, "max_reruns must be >= 0");
-    const std::vector<FixedLabel> site_fixed = keep_labels(site);
+    std::vector<int> L;
+    KeepCost kc = kept_repair(p, keep_labels(site), pinned, labels, max_reruns, L);
+    if (kc.computed) kc.keeps = !near_event(site, L);
+    return kc;
+  }
+
+ private:
+  void check() const {
+    if (!m_computed) throw LogicError("loft::TopologySiteAnalysis", "compute() has not run");
+  }
+
+  // keep_cost without its site: the repair with `site_fixed` (plane p's kept vertices) and the
+  // pins added; `Lp` gets argmax(f + g) of plane p (`keeps` is left to the caller)
+  KeepCost kept_repair(int p, const std::vector<FixedLabel>& site_fixed,
+                       const std::vector<int>& pinned, const std::vector<int>& labels,
+                       int max_reruns, std::vector<int>& Lp) const {
+    const std::string where = "loft::TopologySiteAnalysis::keep_cost";
+    KeepCost kc;
+    kc.energy_repair = m_energy_repair;
+    const int np = int(m_disc.planes.size());
+    const int nI = int(m_disc.holders.size());
     if (site_fixed.empty()) return kc;
     // the repair's own fixed labels, then the site's
     std::vector<FixedLabel> extra = m_fixed;
@@ -675,13 +692,44 @@ class TopologySiteAnalysis {
       for (int l = 0; l < m_n; ++l)
         if (sc[std::size_t(l)] != sb[std::size_t(l)]) kc.changed.push_back({q, l});
     }
-    kc.keeps = !near_event(site, L[std::size_t(p)]);
+    Lp = L[std::size_t(p)];
     return kc;
   }
 
- private:
-  void check() const {
-    if (!m_computed) throw LogicError("loft::TopologySiteAnalysis", "compute() has not run");
+  // the counterfactuals and kept repairs of one compute() by their inputs: the sites of one
+  // plane and label often pin the same vertices and keep the same labels
+  struct SiteCache {
+    std::map<std::vector<int>, PinCounterfactual> counterfactuals;
+    std::map<std::vector<int>, std::pair<KeepCost, std::vector<int>>> kept;
+  };
+
+  PinCounterfactual cached_counterfactual(const std::vector<int>& pins,
+                                          const std::vector<int>& labels,
+                                          SiteCache& cache) const {
+    std::vector<int> key = pins;
+    key.insert(key.end(), labels.begin(), labels.end());
+    auto it = cache.counterfactuals.find(key);
+    if (it == cache.counterfactuals.end())
+      it = cache.counterfactuals.emplace(std::move(key), counterfactual(pins, labels)).first;
+    return it->second;
+  }
+
+  KeepCost cached_keep_cost(const Site& s, const std::vector<int>& pins,
+                            const std::vector<int>& labels, SiteCache& cache) const {
+    const std::vector<FixedLabel> fixed = keep_labels(s);
+    std::vector<int> key{s.plane, int(fixed.size())};
+    for (const auto& f : fixed) key.insert(key.end(), {f.plane, f.vertex, f.label});
+    key.insert(key.end(), pins.begin(), pins.end());
+    key.insert(key.end(), labels.begin(), labels.end());
+    auto it = cache.kept.find(key);
+    if (it == cache.kept.end()) {
+      std::vector<int> L;
+      KeepCost kc = kept_repair(s.plane, fixed, pins, labels, 5, L);
+      it = cache.kept.emplace(std::move(key), std::make_pair(std::move(kc), std::move(L))).first;
+    }
+    KeepCost kc = it->second.first;
+    if (kc.computed) kc.keeps = !near_event(s, it->second.second);
+    return kc;
   }
 
   // argmax over the finite columns, lowest label on ties
@@ -974,7 +1022,7 @@ class TopologySiteAnalysis {
               });
   }
 
-  void analyse(Site& s) const {
+  void analyse(Site& s, SiteCache& cache) const {
     const int p = s.plane;
     // nearest input inconsistency on this plane
     for (std::size_t g = 0; g < m_disc.holders.size(); ++g) {
@@ -1001,10 +1049,10 @@ class TopologySiteAnalysis {
       pins.push_back(g);
       pin_labels.push_back(B[v]);
     }
-    s.counterfactual = counterfactual(pins, pin_labels);
+    s.counterfactual = cached_counterfactual(pins, pin_labels, cache);
     const auto& cf = s.counterfactual;
     const bool keep = cf.feasible && !near_event(s, cf.labels[std::size_t(p)]);
-    if (m_sp.price_keep) s.keep = keep_cost(s, pins, pin_labels);
+    if (m_sp.price_keep) s.keep = cached_keep_cost(s, pins, pin_labels, cache);
     // keeping the site with a smooth g (keep_cost): consistent, nothing capped, and no plane's
     // topology changed, so consistency does not force the change whatever the counterfactual says
     auto witness = [&] {
@@ -1047,7 +1095,7 @@ class TopologySiteAnalysis {
     }
     if (s.verdict != SiteVerdict::NotForced && by_lines && !pins.empty() && cf.feasible &&
         (m_sp.price_keep || m_sp.keep_witness)) {
-      if (!m_sp.price_keep) s.keep = keep_cost(s, pins, pin_labels);
+      if (!m_sp.price_keep) s.keep = cached_keep_cost(s, pins, pin_labels, cache);
       if (witness()) {
         std::snprintf(buf, sizeof buf, "energy %.6g vs %.6g", s.keep.energy, s.keep.energy_repair);
         s.verdict = SiteVerdict::NotForced;
