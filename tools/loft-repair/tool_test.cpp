@@ -405,6 +405,17 @@ void check_relative_sizes(const Setup& setup, const nlohmann::json& j) {
                "--step-fraction 0", "--step-fraction");
   expect_error(tool, dir, "-i \"" + in + "\" -o \"" + out + "\" --area-fraction nan", 2,
                "--area-fraction nan", "--area-fraction");
+  // --max-vertices: a plane-mesh size above it stops the run after the discretisation (exit 1,
+  // one line with the count); exactly the run's own vertex count passes
+  const long nv = h.value("vertices", 0L);
+  check(nv > 10, "--step-fraction 0.02: STATS.json vertices");
+  const std::string cut = "-i \"" + in + "\" -o \"" + out +
+                          "\" --quiet --lambda 0.005 --threads 1 --step-fraction 0.02 "
+                          "--area-fraction 0 --max-vertices ";
+  expect_error(tool, dir, cut + std::to_string(nv - 1), 1, "--max-vertices below the mesh",
+               "more than max_vertices = " + std::to_string(nv - 1));
+  check(run(tool, dir, cut + std::to_string(nv)).code == 0,
+        "--max-vertices equal to the mesh's vertex count runs");
 }
 
 // --allow-topology-changes: the plain repair, not with --keep-topology; --help names the
@@ -508,6 +519,7 @@ void check_bad_input(const Setup& setup) {
     expect_error(tool, dir, io + "--max-area inf", 2, "--max-area inf" + w, "--max-area");
     expect_error(tool, dir, io + "--max-iter -1", 2, "--max-iter -1" + w, "--max-iter");
     expect_error(tool, dir, io + "--threads -1", 2, "--threads -1" + w, "--threads");
+    expect_error(tool, dir, io + "--max-vertices -1", 2, "--max-vertices -1" + w, "--max-vertices");
     expect_error(tool, dir, io + "--shape-bound -1", 2, "--shape-bound -1" + w, "--shape-bound");
     expect_error(tool, dir, io + "--shape-bound 0.3", 2,
                  "--shape-bound 0.3 with the native triangulator" + w, "--shape-bound");

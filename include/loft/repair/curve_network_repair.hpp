@@ -676,8 +676,8 @@ class CurveNetworkRepair {
     const auto& q = m_pre_params;
     if (params.step != q.step || params.max_area != q.max_area || params.margin != q.margin ||
         params.snap != q.snap || params.share_rounds != q.share_rounds ||
-        params.max_vertices != q.max_vertices ||
-        params.epsilon != q.epsilon || net.planes.size() != m_pre_net.planes.size())
+        params.max_vertices != q.max_vertices || params.epsilon != q.epsilon ||
+        net.planes.size() != m_pre_net.planes.size())
       return false;
     for (std::size_t k = 0; k < net.planes.size(); ++k) {
       const auto &a = net.planes[k], &b = m_pre_net.planes[k];

@@ -704,8 +704,7 @@ class TopologySiteAnalysis {
   };
 
   PinCounterfactual cached_counterfactual(const std::vector<int>& pins,
-                                          const std::vector<int>& labels,
-                                          SiteCache& cache) const {
+                                          const std::vector<int>& labels, SiteCache& cache) const {
     std::vector<int> key = pins;
     key.insert(key.end(), labels.begin(), labels.end());
     auto it = cache.counterfactuals.find(key);
