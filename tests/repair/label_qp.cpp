@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -381,6 +382,18 @@ TEST_CASE("label_qp: method selection and the backend policy", "[repair][label_q
   REQUIRE(s.solve(lp, none, {}, be, b) == loft::Info::Success);
   CHECK(b.energy == 0);
   CHECK(b.working.empty());
+}
+
+TEST_CASE("label_qp: a tolerance that is not > 0 and finite is refused", "[repair][label_qp]") {
+  for (double t : {0.0, -1e-7, std::nan(""), std::numeric_limits<double>::infinity()})
+    CHECK_THROWS_AS(Solver(t), loft::InvalidInput);
+  Solver s(1e-6);
+  CHECK(s.tolerance() == 1e-6);
+  CHECK_THROWS_AS(s.set_tolerance(0.0), loft::InvalidInput);
+  CHECK_THROWS_AS(s.set_tolerance(std::nan("")), loft::InvalidInput);
+  CHECK(s.tolerance() == 1e-6);  // unchanged by the refused values
+  s.set_tolerance(1e-8);
+  CHECK(s.tolerance() == 1e-8);
 }
 
 // docs/concepts.md, section 5: LabelQpMethod::Auto follows the capability a backend declares

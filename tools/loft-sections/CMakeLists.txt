@@ -39,6 +39,7 @@ endif()
 if(LOFT_BUILD_TESTS)
   # Part 3: --until selection (constraints, protocol files, pins, exit 4 with STATS).
   add_executable(loft-sections-selection-test selection_tool_test.cpp)
+  target_include_directories(loft-sections-selection-test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
   target_link_libraries(loft-sections-selection-test PRIVATE loft::loft loft_dev_flags
                                                              nlohmann_json::nlohmann_json)
   add_test(NAME tools.loft_sections_selection

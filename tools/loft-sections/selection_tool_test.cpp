@@ -5,49 +5,32 @@
 //
 // usage: loft-sections-selection-test <path to loft-sections> <work folder>
 #include <sys/stat.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
+#include "common/tool_test_support.hpp"
 #include "loft/io/contour.hpp"
 
 namespace {
-int failures = 0;
-
-void expect(bool ok, const std::string& what) {
-  if (!ok) {
-    ++failures;
-    std::cerr << "FAILED: " << what << "\n";
-  }
-}
-
-std::string slurp(const std::string& file) {
-  std::ifstream f(file);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using namespace loft_tool_test;  // check, failures, read_all, run
 
 // runs the tool, returns the exit code; stderr in `err`
 int tool_run(const std::string& tool, const std::string& dir, const std::string& args,
              std::string& err) {
-  const std::string e = dir + "/stderr.txt";
-  const int st =
-      std::system(("\"" + tool + "\" " + args + " > /dev/null 2> \"" + e + "\"").c_str());
-  err = slurp(e);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  const Run r = run(tool, dir, args);
+  err = r.err;
+  return r.code;
 }
 
 nlohmann::json stats_of(const std::string& file) {
   try {
-    return nlohmann::json::parse(slurp(file));
+    return nlohmann::json::parse(read_all(file));
   } catch (const std::exception& e) {
-    expect(false, file + " parses: " + e.what());
+    check(false, file + " parses: " + e.what());
   }
   return nlohmann::json::object();
 }
@@ -87,27 +70,27 @@ int main(int argc, char** argv) {
   for (const auto& c : {std::string("1=0"), std::string("1=0,0"), std::string("1=-1")}) {
     std::remove((dir + "/s.json").c_str());
     const int code = tool_run(tool, dir, base + "--constrain " + c, err);
-    expect(code == 0, "--constrain " + c + ": exit 0, got " + std::to_string(code) + " " + err);
+    check(code == 0, "--constrain " + c + ": exit 0, got " + std::to_string(code) + " " + err);
     const auto j = stats_of(dir + "/s.json");
-    expect(j.value("constraints_met", false), c + ": constraints_met");
-    expect(j.contains("picked_per_cell") && j["picked_per_cell"].size() == 3, c + ": 3 picks");
-    expect(j.contains("dp_states_max") && j.contains("dp_front_max"), c + ": dp counters");
-    expect(j.contains("timings_s") && j["timings_s"].contains("selection"), c + ": timing");
-    expect(!j.contains("closest"), c + ": no closest when met");
-    expect(j.value("num_labels", -1) == 2, c + ": num_labels is the label count");
-    expect(!j["selection"].contains("num_labels"), c + ": one key per meaning");
-    expect(j.contains("labels") && j["labels"].is_object(),
-           c + ": labels is the achieved topology (an object) in selection runs");
+    check(j.value("constraints_met", false), c + ": constraints_met");
+    check(j.contains("picked_per_cell") && j["picked_per_cell"].size() == 3, c + ": 3 picks");
+    check(j.contains("dp_states_max") && j.contains("dp_front_max"), c + ": dp counters");
+    check(j.contains("timings_s") && j["timings_s"].contains("selection"), c + ": timing");
+    check(!j.contains("closest"), c + ": no closest when met");
+    check(j.value("num_labels", -1) == 2, c + ": num_labels is the label count");
+    check(!j["selection"].contains("num_labels"), c + ": one key per meaning");
+    check(j.contains("labels") && j["labels"].is_object(),
+          c + ": labels is the achieved topology (an object) in selection runs");
     if (j.contains("labels") && j["labels"].contains("1")) {
       const auto g = j["labels"]["1"];
-      expect(c == "1=0,0" ? g == nlohmann::json({0, 0}) : g == nlohmann::json({0}),
-             c + ": achieved genera of label 1 " + g.dump());
+      check(c == "1=0,0" ? g == nlohmann::json({0, 0}) : g == nlohmann::json({0}),
+            c + ": achieved genera of label 1 " + g.dump());
     } else {
-      expect(false, c + ": labels.1 in STATS");
+      check(false, c + ": labels.1 in STATS");
     }
     if (j.contains("picked_per_cell") && j["picked_per_cell"].size() == 3 && c != "1=-1") {
       // the middle cell decides: tube vs caps; the outer cells have one candidate
-      expect(j["picked_per_cell"][0] == 0 && j["picked_per_cell"][2] == 0, c + ": outer picks");
+      check(j["picked_per_cell"][0] == 0 && j["picked_per_cell"][2] == 0, c + ": outer picks");
     }
   }
   // the two middle picks differ
@@ -116,46 +99,46 @@ int main(int argc, char** argv) {
     const auto a = stats_of(dir + "/s.json");
     tool_run(tool, dir, base + "--constrain 1=0,0", err);
     const auto b = stats_of(dir + "/s.json");
-    expect(a.contains("picked_per_cell") && b.contains("picked_per_cell") &&
-               a["picked_per_cell"][1] != b["picked_per_cell"][1],
-           "tube and caps are different picks of the middle cell");
+    check(a.contains("picked_per_cell") && b.contains("picked_per_cell") &&
+              a["picked_per_cell"][1] != b["picked_per_cell"][1],
+          "tube and caps are different picks of the middle cell");
     // pinning the caps' rank under the one-sphere constraint cannot be met: exit 4, STATS
     if (b.contains("picked_per_cell")) {
       const std::string pin = "--pin 1=" + b["picked_per_cell"][1].dump();
       std::remove((dir + "/s.json").c_str());
       const int code = tool_run(tool, dir, base + "--constrain 1=0 " + pin, err);
-      expect(code == 4, "pinned caps + one sphere: exit 4, got " + std::to_string(code));
-      expect(err.find("cannot be met") != std::string::npos, "message: " + err);
+      check(code == 4, "pinned caps + one sphere: exit 4, got " + std::to_string(code));
+      check(err.find("cannot be met") != std::string::npos, "message: " + err);
       const auto j = stats_of(dir + "/s.json");
-      expect(j.contains("constraints_met") && j["constraints_met"] == false, "met false");
-      expect(j.contains("closest") && !j["closest"].empty() &&
-                 j["closest"][0]["labels"]["1"] == nlohmann::json({0, 0}) &&
-                 j["closest"][0]["distance"] == 1,
-             "closest: two spheres at distance 1");
+      check(j.contains("constraints_met") && j["constraints_met"] == false, "met false");
+      check(j.contains("closest") && !j["closest"].empty() &&
+                j["closest"][0]["labels"]["1"] == nlohmann::json({0, 0}) &&
+                j["closest"][0]["distance"] == 1,
+            "closest: two spheres at distance 1");
     }
   }
   // genus 1 is not reachable: exit 4, closest reported
   {
     const int code = tool_run(tool, dir, base + "--constrain 1=1", err);
-    expect(code == 4, "1=1: exit 4, got " + std::to_string(code));
+    check(code == 4, "1=1: exit 4, got " + std::to_string(code));
     const auto j = stats_of(dir + "/s.json");
-    expect(j.contains("closest") && !j["closest"].empty(), "1=1: closest");
+    check(j.contains("closest") && !j["closest"].empty(), "1=1: closest");
   }
   // protocol files: the published form (labels 0 and 1), a wrong label count, --constrain wins
   {
     std::ofstream(dir + "/ok.txt") << "-1 2\n-1\n0 0\n#\n-1 1\n-1\n0\n";
     int code = tool_run(tool, dir, base + "--topology \"" + dir + "/ok.txt\"", err);
-    expect(code == 0, "protocol: exit 0, got " + std::to_string(code) + " " + err);
+    check(code == 0, "protocol: exit 0, got " + std::to_string(code) + " " + err);
     auto j = stats_of(dir + "/s.json");
-    expect(j.contains("labels") && j["labels"]["1"] == nlohmann::json({0, 0}), "protocol: 2x g0");
+    check(j.contains("labels") && j["labels"]["1"] == nlohmann::json({0, 0}), "protocol: 2x g0");
     code = tool_run(tool, dir, base + "--topology \"" + dir + "/ok.txt\" --constrain 1=0", err);
     j = stats_of(dir + "/s.json");
-    expect(code == 0 && j["labels"]["1"] == nlohmann::json({0}), "--constrain overrides");
+    check(code == 0 && j["labels"]["1"] == nlohmann::json({0}), "--constrain overrides");
     std::ofstream(dir + "/bad.txt") << "-1 1 -1\n-1\n0\n-1\n";
     code = tool_run(tool, dir, base + "--topology \"" + dir + "/bad.txt\"", err);
-    expect(code == 1 && err.find("bad.txt:1") != std::string::npos &&
-               err.find("3 entries") != std::string::npos,
-           "label count mismatch names line 1: " + err);
+    check(code == 1 && err.find("bad.txt:1") != std::string::npos &&
+              err.find("3 entries") != std::string::npos,
+          "label count mismatch names line 1: " + err);
   }
   // malformed options: exit 2 (a bad command line, checked before the input is read) with one
   // line naming the flag; options that do not fit the input (a label or cell it does not have,
@@ -171,10 +154,10 @@ int main(int argc, char** argv) {
     const int code = tool_run(tool, dir, base + bad.args, err);
     int lines = 0;
     for (char ch : err) lines += ch == '\n';
-    expect(code == bad.code && lines == 1 && err.rfind("loft-sections: ", 0) == 0 &&
-               err.find(bad.names) != std::string::npos,
-           bad.args + ": exit " + std::to_string(bad.code) + " with one line naming '" + bad.names +
-               "', got " + std::to_string(code) + " [" + err + "]");
+    check(code == bad.code && lines == 1 && err.rfind("loft-sections: ", 0) == 0 &&
+              err.find(bad.names) != std::string::npos,
+          bad.args + ": exit " + std::to_string(bad.code) + " with one line naming '" + bad.names +
+              "', got " + std::to_string(code) + " [" + err + "]");
   }
   if (failures) std::cerr << failures << " failure(s)\n";
   return failures ? 1 : 0;

@@ -98,13 +98,16 @@ class LabelQpSolver {
   };
 
   /// \param tight_tolerance a row counts as satisfied when its slack is at least
-  ///        `-tight_tolerance · (1 + |b|)` (> 0)
-  explicit LabelQpSolver(Scalar tight_tolerance = Scalar(1e-7)) : m_tol(tight_tolerance) {}
+  ///        `-tight_tolerance · (1 + |b|)` (> 0 and finite)
+  /// \throws loft::InvalidInput if it is not
+  explicit LabelQpSolver(Scalar tight_tolerance = Scalar(1e-7))
+      : m_tol(checked_tolerance(tight_tolerance)) {}
 
   /// The feasibility tolerance (see the constructor).
   Scalar tolerance() const noexcept { return m_tol; }
-  /// Sets the feasibility tolerance (> 0).
-  void set_tolerance(Scalar t) noexcept { m_tol = t; }
+  /// Sets the feasibility tolerance (> 0 and finite).
+  /// \throws loft::InvalidInput if it is not (the tolerance is then unchanged)
+  void set_tolerance(Scalar t) { m_tol = checked_tolerance(t); }
   /// How the dual is solved (default `LabelQpMethod::Auto`).
   LabelQpMethod method() const noexcept { return m_method; }
   /// Chooses how the dual is solved (all methods give the same minimiser to the tolerance).
@@ -214,6 +217,11 @@ class LabelQpSolver {
   }
 
  private:
+  static Scalar checked_tolerance(Scalar t) {
+    if (!(t > 0) || !std::isfinite(double(t)))
+      throw InvalidInput("loft::LabelQpSolver", "the tolerance must be > 0 and finite");
+    return t;
+  }
   // The reference path: constraint generation, the backend solving each working-set dual.
   Info solve_backend(const LabelProblem<Scalar>& pb, const std::vector<Row>& rows,
                      std::vector<int> W, QpBackend& backend, Result& out) const {
