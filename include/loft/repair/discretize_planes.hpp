@@ -836,6 +836,16 @@ void compact_shared_points(const DiscWork<Scalar>& w, Discretization<Scalar>& ou
   }
 }
 
+// throws when the plane meshes together have more than `limit` vertices
+template <class Scalar>
+void check_vertex_limit(const std::vector<PlaneMesh<Scalar>>& planes, int limit) {
+  long long n = 0;
+  for (const auto& pm : planes) n += static_cast<long long>(pm.vertices.rows());
+  if (n > limit)
+    throw InvalidInput("loft::discretize_planes",
+                       "the plane meshes have " + std::to_string(n) +
+                           " vertices, more than max_vertices = " + std::to_string(limit));
+}
 }  // namespace detail
 
 /// Triangulates each plane of `net` (dissertation 3.3.1, "Discretization").
@@ -852,20 +862,8 @@ void compact_shared_points(const DiscWork<Scalar>& w, Discretization<Scalar>& ou
 ///        `loft::read_contour`)
 /// \param params sampling and size parameters (checked)
 /// \param triangulate the triangulator
-/// \throws loft::InvalidInput on bad parameters or a network without planes
-namespace detail {
-// throws when the plane meshes together have more than `limit` vertices
-template <class Scalar>
-void check_vertex_limit(const std::vector<PlaneMesh<Scalar>>& planes, int limit) {
-  long long n = 0;
-  for (const auto& pm : planes) n += static_cast<long long>(pm.vertices.rows());
-  if (n > limit)
-    throw InvalidInput("loft::discretize_planes",
-                       "the plane meshes have " + std::to_string(n) +
-                           " vertices, more than max_vertices = " + std::to_string(limit));
-}
-}  // namespace detail
-
+/// \throws loft::InvalidInput on bad parameters, a network without planes, or more vertices
+///         than `params.max_vertices`
 template <class Scalar, class Triangulator>
 Discretization<Scalar> discretize_planes(const CurveNetwork<Scalar>& net,
                                          const DiscretizationParams<Scalar>& params,
