@@ -36,26 +36,21 @@ if(LOFT_BUILD_TESTS)
   set_tests_properties(tools.loft_repair_shipped PROPERTIES TIMEOUT 600 LABELS slow)
   # The inputs fuzz_tool_repair found (tests/fuzz_regressions/tool_repair/), replayed with the
   # target's base command line (fuzz/tool_repair.cpp, with --stats): exit 0-3, failures as one
-  # prefixed line, no memory error in the sanitizer build.
-  add_test(NAME tools.loft_repair_fuzz_regressions
-    COMMAND ${CMAKE_COMMAND}
-      -DTOOL=$<TARGET_FILE:loft-repair>
-      -DDIR=${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/tool_repair
-      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_regressions
-      -DPREFIX=loft-repair -DCODES=0,1,2,3 -DOUT_EXT=.contour
-      "-DARGS=--quiet,--threads,1,--step-fraction,0.1,--area-fraction,0.01,--max-iter,20,--max-vertices,1000,--stats,${CMAKE_CURRENT_BINARY_DIR}/fuzz_regressions/s.json"
-      -P ${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/replay_tool.cmake)
-  set_tests_properties(tools.loft_repair_fuzz_regressions PROPERTIES TIMEOUT 300)
-  # The same inputs without the size limit: the whole run, site analysis included (label `slow`:
-  # the release build only; tool_repair/small_feature_4780_vertices.contour takes 3 s there).
-  add_test(NAME tools.loft_repair_fuzz_regressions_unlimited
-    COMMAND ${CMAKE_COMMAND}
-      -DTOOL=$<TARGET_FILE:loft-repair>
-      -DDIR=${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/tool_repair
-      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_regressions_unlimited
-      -DPREFIX=loft-repair -DCODES=0,1,2,3 -DOUT_EXT=.contour
-      "-DARGS=--quiet,--threads,1,--step-fraction,0.1,--area-fraction,0.01,--max-iter,20,--stats,${CMAKE_CURRENT_BINARY_DIR}/fuzz_regressions_unlimited/s.json"
-      -P ${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/replay_tool.cmake)
-  set_tests_properties(tools.loft_repair_fuzz_regressions_unlimited
-                       PROPERTIES TIMEOUT 300 LABELS slow)
+  # prefixed line, no memory error in the sanitizer build. `_unlimited`: the same without
+  # --max-vertices, the whole run with its site analysis (label `slow`: the release build only;
+  # tool_repair/small_feature_4780_vertices.contour takes 3 s there).
+  foreach(_name IN ITEMS fuzz_regressions fuzz_regressions_unlimited)
+    set(_work ${CMAKE_CURRENT_BINARY_DIR}/${_name})
+    set(_args --quiet,--threads,1,--step-fraction,0.1,--area-fraction,0.01,--max-iter,20)
+    if(_name STREQUAL "fuzz_regressions")
+      string(APPEND _args ,--max-vertices,1000)
+    endif()
+    add_test(NAME tools.loft_repair_${_name}
+      COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:loft-repair>
+        -DDIR=${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/tool_repair -DWORK=${_work}
+        -DPREFIX=loft-repair -DCODES=0,1,2,3 -DOUT_EXT=.contour "-DARGS=${_args},--stats,${_work}/s.json"
+        -P ${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/replay_tool.cmake)
+    set_tests_properties(tools.loft_repair_${_name} PROPERTIES TIMEOUT 300)
+  endforeach()
+  set_tests_properties(tools.loft_repair_fuzz_regressions_unlimited PROPERTIES LABELS slow)
 endif()
