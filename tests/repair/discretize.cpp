@@ -13,12 +13,24 @@
 #include "../support/contour_texts.hpp"
 #include "grid_fixture.hpp"
 
-TEST_CASE("discretize: two planes share their intersection line", "[repair][discretize]") {
+namespace {
+// two unit squares on crossing planes (contour_text::two_squares_shifted)
+loft::CurveNetwork<double> two_squares() {
   std::istringstream in(contour_text::two_squares_shifted());
-  const auto net = loft::read_contour<double>(in, "two.contour");
+  return loft::read_contour<double>(in, "two.contour");
+}
+// the sizes the two-squares cases use
+loft::DiscretizationParams<double> two_squares_params() {
   loft::DiscretizationParams<double> p;
   p.step = 0.05;
   p.max_area = 0.01;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("discretize: two planes share their intersection line", "[repair][discretize]") {
+  const auto net = two_squares();
+  const auto p = two_squares_params();
   const auto d = loft::discretize_planes(net, p, loft::NativeTriangulator{});
   REQUIRE(d.planes.size() == 2);
   REQUIRE(d.lines.size() == 1);
@@ -78,11 +90,8 @@ TEST_CASE("discretize: two planes share their intersection line", "[repair][disc
 }
 
 TEST_CASE("discretize: max_vertices limits the plane meshes", "[repair][discretize]") {
-  std::istringstream in(contour_text::two_squares_shifted());
-  const auto net = loft::read_contour<double>(in, "two.contour");
-  loft::DiscretizationParams<double> p;
-  p.step = 0.05;
-  p.max_area = 0.01;
+  const auto net = two_squares();
+  auto p = two_squares_params();
   const auto d = loft::discretize_planes(net, p, loft::NativeTriangulator{});
   long long total = 0;
   for (const auto& m : d.planes) total += m.vertices.rows();
